@@ -1,0 +1,39 @@
+#pragma once
+// A job kind is the unit that the CLI, the queue and the server know about.
+// Adding a kind = one file in api/kinds/ plus one line in api/kinds/builtin.cpp;
+// the queue, the store and the UI shell never change.
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "engine/common/progress.hpp"
+
+namespace scole::api {
+
+using nlohmann::json;
+
+struct JobKind {
+  std::string name;     // "modes", "stability", ...
+  std::string summary;  // one line for /api/presets, OpenAPI and `scole run --help`
+  // Validates a whole spec {"kind","model","params"} and returns it normalized:
+  // defaults filled in, so equal normalized specs mean equal results (content hash).
+  // Throws ApiError (400, field named) on bad input. Must be fast: runs on HTTP threads.
+  std::function<json(const json& spec)> normalize;
+  // Runs a normalized spec. Reports progress; throws scole::Cancelled when asked to stop.
+  std::function<json(const json& normalized_spec, const ProgressFn& progress)> run;
+  // JSON Schema of "params" (for the OpenAPI document and the dashboard's forms).
+  json params_schema = json::object();
+};
+
+// All registered kinds, in registration order (built-ins registered on first use).
+const std::vector<JobKind>& job_kinds();
+const JobKind* find_job_kind(const std::string& name);
+
+// Validates the envelope and dispatches to the kind. Throws ApiError
+// ("unknown_kind" 400, "invalid_field" 400, ...).
+json normalize_spec(const json& spec);
+// Runs an already normalized spec.
+json run_spec(const json& normalized_spec, const ProgressFn& progress = {});
+
+}  // namespace scole::api

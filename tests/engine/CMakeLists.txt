@@ -1,0 +1,2 @@
+file(GLOB ENGINE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+scole_add_test_suite(engine_tests SOURCES ${ENGINE_TEST_SOURCES} LIBS scole_engine)
