@@ -1,0 +1,69 @@
+// Paper-vs-engine comparison for Tables 4 and 5 (pure: no DOM, unit-tested in web/test/).
+//
+// Tolerances (issue 6): modes 1-3 of the actual and massless-cable columns 15%,
+// except mode 1 (absolute 0.001 Hz); modes 6-7 2%; every other entry 1%.
+// A paper entry of 0.0 Hz passes when |ours| < 0.001 Hz.
+
+export const ZERO_ABS_HZ = 0.001;
+
+export const TABLE4_COLUMNS = [
+  { key: 'actual', label: 'Actual', group: 'Equilibrium position', spec: { case: 'actual' } },
+  { key: 'massless_cable', label: 'Massless cable', group: 'Equilibrium position', spec: { case: 'massless-cable' } },
+  { key: 'zero_gravity', label: 'Actual', group: 'Zero gravity (space)', spec: { case: 'zero-gravity' } },
+  { key: 'rigid_antenna', label: 'Rigid antenna', group: 'Zero gravity (space)', spec: { case: 'rigid-antenna' } },
+];
+
+export const TABLE5_COLUMNS = [
+  { key: 'roll_0_deg', label: '0 deg', group: 'Roll angle', spec: { case: 'cantilever', roll_deg: 0 } },
+  { key: 'roll_180_deg', label: '180 deg', group: 'Roll angle', spec: { case: 'cantilever', roll_deg: 180 } },
+];
+
+// Tolerance rule for one entry: {type:'abs'|'rel', value, text}
+export function toleranceFor(table, column, mode, paperValue) {
+  if (paperValue === 0) return { type: 'abs', value: ZERO_ABS_HZ, text: '|f| < 0.001 Hz' };
+  if (table === 4 && (column === 'actual' || column === 'massless_cable') && mode <= 3) {
+    if (mode === 1) return { type: 'abs', value: ZERO_ABS_HZ, text: '±0.001 Hz' };
+    return { type: 'rel', value: 15, text: '15%' };
+  }
+  if (table === 4 && (mode === 6 || mode === 7)) return { type: 'rel', value: 2, text: '2%' };
+  return { type: 'rel', value: 1, text: '1%' };
+}
+
+// Pairs the engine's ascending frequencies with the paper's non-null entries by rank,
+// then puts them back in the paper's rows. (The paper lists the zero-gravity rigid-body
+// modes as rows 1-5 and 15, and leaves cable rows empty for the massless cable.)
+export function matchByRank(paper, ours) {
+  const rows = paper.map((v, i) => ({ v, i })).filter((r) => r.v !== null && r.v !== undefined);
+  rows.sort((a, b) => a.v - b.v || a.i - b.i);
+  const out = paper.map(() => null);
+  const sorted = (ours || []).filter((f) => typeof f === 'number' && Number.isFinite(f)).slice().sort((a, b) => a - b);
+  rows.forEach((r, k) => {
+    out[r.i] = k < sorted.length ? sorted[k] : null;
+  });
+  return out;
+}
+
+// One compared entry: {paper, ours, diffPct, absDiff, tol, status:'pass'|'fail'|'missing'|'none'}
+export function compareEntry(table, column, mode, paper, ours) {
+  if (paper === null || paper === undefined) return { paper: null, ours, status: 'none' };
+  const tol = toleranceFor(table, column, mode, paper);
+  if (ours === null || ours === undefined) return { paper, ours: null, tol, status: 'missing' };
+  const absDiff = ours - paper;
+  const diffPct = paper !== 0 ? (100 * absDiff) / paper : null;
+  const ok = tol.type === 'abs' ? Math.abs(paper === 0 ? ours : absDiff) < tol.value : Math.abs(diffPct) <= tol.value;
+  return { paper, ours, absDiff, diffPct, tol, status: ok ? 'pass' : 'fail' };
+}
+
+export function compareColumn(table, column, paper, oursFrequencies) {
+  const matched = matchByRank(paper, oursFrequencies);
+  return paper.map((p, i) => compareEntry(table, column, i + 1, p, matched[i]));
+}
+
+export function summarize(entries) {
+  const s = { pass: 0, fail: 0, missing: 0, compared: 0 };
+  for (const e of entries) {
+    if (e.status === 'pass' || e.status === 'fail') s.compared += 1;
+    if (e.status in s) s[e.status] += 1;
+  }
+  return s;
+}

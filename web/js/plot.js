@@ -1,0 +1,100 @@
+// Plot helpers on top of Plotly (vendor/plotly.min.js, a global). Every axis carries
+// its unit: axis titles are built from {label, unit} and a missing unit is an error.
+import { el } from './dom.js';
+
+export const PALETTE = ['#2563eb', '#dc2626', '#059669', '#d97706', '#7c3aed', '#0891b2', '#db2777', '#4b5563'];
+const FONT = 'Inter, "Segoe UI", system-ui, -apple-system, sans-serif';
+
+export function plotlyAvailable() {
+  return typeof window !== 'undefined' && typeof window.Plotly === 'object';
+}
+
+export function axisTitle({ label, unit }) {
+  if (!unit) throw new Error(`axis "${label}" has no unit`);
+  return `${label} (${unit})`;
+}
+
+function axis(spec, extra = {}) {
+  return {
+    title: { text: axisTitle(spec), font: { size: 13 } },
+    zeroline: false,
+    gridcolor: '#e5e7eb',
+    linecolor: '#9ca3af',
+    mirror: true,
+    ticks: 'outside',
+    tickcolor: '#9ca3af',
+    automargin: true,
+    ...extra,
+  };
+}
+
+// Shaded vertical bands, e.g. stable roll ranges: [[a,b],...]
+export function bands(ranges, { color = 'rgba(16,185,129,0.13)', xref = 'x', yref = 'paper' } = {}) {
+  return (ranges || []).map(([a, b]) => ({
+    type: 'rect', xref, yref, x0: a, x1: b, y0: 0, y1: 1,
+    fillcolor: color, line: { width: 0 }, layer: 'below',
+  }));
+}
+
+export function hline(y, { color = '#6b7280', dash = 'dot', xref = 'paper', yref = 'y' } = {}) {
+  return { type: 'line', xref, yref, x0: 0, x1: 1, y0: y, y1: y, line: { color, width: 1, dash } };
+}
+
+// Draws (or redraws) a line plot. x/y: {label, unit, ...extraAxisProps}.
+export async function linePlot(node, { traces, x, y, title, shapes = [], annotations = [], filename = 'scole-plot', legend = true, height }) {
+  if (!plotlyAvailable()) {
+    node.replaceChildren(el('div', { class: 'notice error' }, 'Plotting library missing: run `npm ci` in web/ on the server machine, then reload.'));
+    return null;
+  }
+  const layout = {
+    title: title ? { text: title, font: { size: 14 }, x: 0.02, xanchor: 'left' } : undefined,
+    font: { family: FONT, size: 12, color: '#1f2937' },
+    paper_bgcolor: '#ffffff',
+    plot_bgcolor: '#ffffff',
+    margin: { l: 64, r: 16, t: title ? 40 : 16, b: 52 },
+    xaxis: axis(x, x.extra),
+    yaxis: axis(y, y.extra),
+    shapes,
+    annotations,
+    showlegend: legend,
+    legend: { orientation: 'h', x: 0, y: -0.2, yanchor: 'top', font: { size: 11 } },
+    hovermode: 'closest',
+    height,
+    autosize: true,
+  };
+  const config = {
+    responsive: true,
+    displaylogo: false,
+    modeBarButtonsToRemove: ['lasso2d', 'select2d'],
+    toImageButtonOptions: { format: 'png', filename, scale: 2 },
+  };
+  const styled = traces.map((t, i) => ({
+    type: 'scatter',
+    mode: 'lines',
+    ...t,
+    line: { width: 2, color: PALETTE[i % PALETTE.length], ...(t.line || {}) },
+  }));
+  await window.Plotly.react(node, styled, layout, config);
+  node.dataset.traces = String(styled.length);
+  node.dataset.points = String(styled.reduce((n, t) => n + (t.x ? t.x.length : 0), 0));
+  return node;
+}
+
+export function exportPng(node, filename) {
+  if (!plotlyAvailable() || !node || !node.data) return Promise.resolve();
+  return window.Plotly.downloadImage(node, { format: 'png', filename, scale: 2, width: node.clientWidth || 900, height: node.clientHeight || 500 });
+}
+
+export function purge(node) {
+  if (plotlyAvailable() && node) window.Plotly.purge(node);
+}
+
+// A titled card holding a plot with its own "PNG" button.
+export function plotCard(title, filename, { subtitle } = {}) {
+  const plot = el('div', { class: 'plot' });
+  const btn = el('button', { class: 'btn small ghost', title: 'Save this plot as a PNG image', onclick: () => exportPng(plot, filename) }, 'Export PNG');
+  const card = el('section', { class: 'card plot-card' },
+    el('header', { class: 'card-head' }, el('div', {}, el('h3', {}, title), subtitle ? el('p', { class: 'muted small' }, subtitle) : null), btn),
+    plot);
+  return { card, plot, button: btn };
+}

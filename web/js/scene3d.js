@@ -1,0 +1,336 @@
+// Three.js rendering of the SCOLE structure: undeformed shape dashed (as in the paper's
+// figures), deformed shape as tubes coloured by part, shuttle plate and lumped masses
+// moving rigidly with the shuttle, the universal joint as a star. z_O is up.
+import * as THREE from 'three';
+import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import { shapeRow, shuttleNode } from './modeshape.js';
+import { GROUP_STYLE } from './style3d.js';
+
+function textSprite(text, { color = '#111827', size = 28, bold = true } = {}) {
+  const c = document.createElement('canvas');
+  const ctx = c.getContext('2d');
+  ctx.font = `${bold ? '600 ' : ''}${size}px Inter, "DejaVu Sans", sans-serif`;
+  const w = Math.ceil(ctx.measureText(text).width) + 8;
+  c.width = w;
+  c.height = size + 10;
+  ctx.font = `${bold ? '600 ' : ''}${size}px Inter, "DejaVu Sans", sans-serif`;
+  ctx.fillStyle = color;
+  ctx.textBaseline = 'middle';
+  ctx.fillText(text, 4, c.height / 2);
+  const tex = new THREE.CanvasTexture(c);
+  tex.colorSpace = THREE.SRGBColorSpace;
+  const s = new THREE.Sprite(new THREE.SpriteMaterial({ map: tex, depthTest: false, sizeAttenuation: false, transparent: true }));
+  const h = 0.032;
+  s.scale.set((h * c.width) / c.height, h, 1);
+  s.renderOrder = 10;
+  return s;
+}
+
+function starSprite() {
+  const c = document.createElement('canvas');
+  c.width = c.height = 64;
+  const g = c.getContext('2d');
+  g.beginPath();
+  for (let k = 0; k < 10; k++) {
+    const r = k % 2 ? 12 : 29;
+    const a = -Math.PI / 2 + (k * Math.PI) / 5;
+    g.lineTo(32 + r * Math.cos(a), 32 + r * Math.sin(a));
+  }
+  g.closePath();
+  g.fillStyle = '#f59e0b';
+  g.strokeStyle = '#78350f';
+  g.lineWidth = 3;
+  g.fill();
+  g.stroke();
+  const tex = new THREE.CanvasTexture(c);
+  tex.colorSpace = THREE.SRGBColorSpace;
+  const s = new THREE.Sprite(new THREE.SpriteMaterial({ map: tex, depthTest: false, sizeAttenuation: false }));
+  s.scale.set(0.045, 0.045, 1);
+  s.renderOrder = 11;
+  return s;
+}
+
+const UP = new THREE.Vector3(0, 1, 0);
+
+export class StructureScene {
+  constructor(container) {
+    this.container = container;
+    this.renderer = new THREE.WebGLRenderer({ antialias: true, alpha: true, preserveDrawingBuffer: true });
+    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
+    container.append(this.renderer.domElement);
+    this.scene = new THREE.Scene();
+    this.camera = new THREE.PerspectiveCamera(32, 1, 0.05, 500);
+    this.camera.up.set(0, 0, 1);
+    this.controls = new OrbitControls(this.camera, this.renderer.domElement);
+    this.controls.enableDamping = true;
+    this.controls.dampingFactor = 0.12;
+    this.scene.add(new THREE.HemisphereLight(0xffffff, 0x8090a0, 2.2));
+    const sun = new THREE.DirectionalLight(0xffffff, 1.6);
+    sun.position.set(8, -12, 20);
+    this.scene.add(sun);
+    this.root = new THREE.Group();
+    this.scene.add(this.root);
+    this.showCable = true;
+    this.amplitude = 0; // displayed displacement = amplitude * field
+    this.field = null; // [[ux,uy,uz,rx,ry,rz] per node]
+    this.animate = true;
+    this.phaseHz = 0.6; // visual oscillation rate
+    this.t0 = performance.now();
+    this._resize = () => this.resize();
+    this.ro = new ResizeObserver(this._resize);
+    this.ro.observe(container);
+    this.resize();
+    this._loop = () => {
+      this.raf = requestAnimationFrame(this._loop);
+      this.frame();
+    };
+    this.raf = requestAnimationFrame(this._loop);
+  }
+
+  dispose() {
+    cancelAnimationFrame(this.raf);
+    this.ro.disconnect();
+    this.controls.dispose();
+    this.root.traverse((o) => {
+      o.geometry?.dispose?.();
+      if (o.material) [].concat(o.material).forEach((m) => { m.map?.dispose?.(); m.dispose?.(); });
+    });
+    this.renderer.dispose();
+    this.renderer.domElement.remove();
+  }
+
+  resize() {
+    const w = this.container.clientWidth || 800;
+    const h = this.container.clientHeight || 600;
+    this.renderer.setSize(w, h, false);
+    this.camera.aspect = w / h;
+    this.camera.updateProjectionMatrix();
+  }
+
+  setModel(result) {
+    this.result = result;
+    this.root.clear();
+    const nodes = (result.nodes || []).map((p) => new THREE.Vector3(p[0] || 0, p[1] || 0, p[2] || 0));
+    this.nodes = nodes;
+    const elements = (result.elements || []).filter(([i, j]) => nodes[i] && nodes[j]);
+    const groups = result.element_groups || [];
+    this.elements = elements.map(([i, j], e) => ({ i, j, group: groups[e] || 'structure' }));
+    this.b = shuttleNode(result);
+
+    // undeformed: dashed lines
+    const pts = [];
+    for (const { i, j } of this.elements) pts.push(nodes[i], nodes[j]);
+    const dashed = new THREE.LineSegments(new THREE.BufferGeometry().setFromPoints(pts),
+      new THREE.LineDashedMaterial({ color: 0x64748b, dashSize: 0.14, gapSize: 0.1, transparent: true, opacity: 0.75 }));
+    dashed.computeLineDistances();
+    this.undeformed = dashed;
+    this.root.add(dashed);
+
+    // deformed: tubes
+    this.tubes = new THREE.Group();
+    const geo = new THREE.CylinderGeometry(1, 1, 1, 10, 1);
+    const mats = {};
+    this.tubeList = this.elements.map((el) => {
+      const st = GROUP_STYLE[el.group] || GROUP_STYLE.structure;
+      mats[el.group] ||= new THREE.MeshStandardMaterial({ color: st.color, roughness: 0.45, metalness: 0.25 });
+      const m = new THREE.Mesh(geo, mats[el.group]);
+      m.userData = { ...el, radius: st.radius };
+      this.tubes.add(m);
+      return m;
+    });
+    this.root.add(this.tubes);
+
+    // node markers for the small appendage masses
+    const tags = result.node_tags || {};
+    this.markers = [];
+    const sphere = new THREE.SphereGeometry(1, 18, 12);
+    for (const [tag, color, r] of [['mast_tip', 0x1e3a8a, 0.11], ['hub', 0x92400e, 0.1]]) {
+      if (!Number.isInteger(tags[tag]) || !nodes[tags[tag]]) continue;
+      const m = new THREE.Mesh(sphere, new THREE.MeshStandardMaterial({ color, roughness: 0.5 }));
+      m.scale.setScalar(r);
+      m.userData.node = tags[tag];
+      this.markers.push(m);
+      this.root.add(m);
+    }
+    // joint star and anchor
+    this.star = null;
+    if (Number.isInteger(tags.joint) && nodes[tags.joint]) {
+      this.star = starSprite();
+      this.star.userData.node = tags.joint;
+      this.root.add(this.star);
+    }
+    if (Number.isInteger(tags.anchor) && nodes[tags.anchor]) {
+      const a = nodes[tags.anchor];
+      const ceiling = new THREE.Mesh(new THREE.BoxGeometry(1.6, 1.6, 0.08), new THREE.MeshStandardMaterial({ color: 0x9ca3af, roughness: 0.8 }));
+      ceiling.position.set(a.x, a.y, a.z + 0.04);
+      ceiling.userData.cable = true;
+      this.root.add(ceiling);
+      this.anchor = ceiling;
+    }
+
+    // shuttle: pivot at the shuttle node, children in absolute coordinates
+    const pb = nodes[this.b] || new THREE.Vector3();
+    this.pb = pb.clone();
+    this.pivot = new THREE.Group();
+    this.pivot.position.copy(pb);
+    const body = new THREE.Group();
+    body.position.copy(pb).multiplyScalar(-1);
+    this.pivot.add(body);
+    const outline = result.shuttle?.outline || [];
+    if (outline.length >= 3) {
+      const z = outline.reduce((s, p) => s + (p[2] || 0), 0) / outline.length;
+      const shape = new THREE.Shape(outline.map((p) => new THREE.Vector2(p[0], p[1])));
+      const plateGeo = new THREE.ExtrudeGeometry(shape, { depth: 0.12, bevelEnabled: false });
+      const plate = new THREE.Mesh(plateGeo, new THREE.MeshStandardMaterial({ color: 0xcbd5e1, roughness: 0.7, metalness: 0.1, transparent: true, opacity: 0.85, side: THREE.DoubleSide }));
+      plate.position.z = z - 0.06;
+      body.add(plate);
+      const edge = new THREE.LineSegments(new THREE.EdgesGeometry(plateGeo), new THREE.LineBasicMaterial({ color: 0x334155 }));
+      edge.position.z = z - 0.06;
+      body.add(edge);
+      const ring = outline.concat([outline[0]]).map((p) => new THREE.Vector3(p[0], p[1], z));
+      const ghost = new THREE.Line(new THREE.BufferGeometry().setFromPoints(ring), new THREE.LineDashedMaterial({ color: 0x64748b, dashSize: 0.14, gapSize: 0.1 }));
+      ghost.computeLineDistances();
+      this.root.add(ghost);
+    }
+    const masses = result.shuttle?.lumped_masses || [];
+    this.massLabels = [];
+    for (const lm of masses) {
+      const p = lm.position || [0, 0, 0];
+      const r = 0.22 * Math.cbrt(Math.max(lm.mass || 0.1, 0.05));
+      const m = new THREE.Mesh(sphere, new THREE.MeshStandardMaterial({ color: 0x7c3aed, roughness: 0.4, metalness: 0.2 }));
+      m.scale.setScalar(r);
+      m.position.set(p[0], p[1], p[2]);
+      body.add(m);
+      const label = textSprite(`${lm.name} · ${lm.mass} slug`, { color: '#4c1d95', size: 24 });
+      label.position.set(p[0], p[1], p[2] + r + 0.35);
+      body.add(label);
+      this.massLabels.push(label);
+    }
+    this.root.add(this.pivot);
+
+    // axes triad at O
+    const axes = new THREE.Group();
+    const L = 1.6;
+    [[1, 0, 0, 0xdc2626, 'x_O'], [0, 1, 0, 0x059669, 'y_O'], [0, 0, 1, 0x2563eb, 'z_O']].forEach(([x, y, z, c, t]) => {
+      const dir = new THREE.Vector3(x, y, z);
+      axes.add(new THREE.ArrowHelper(dir, new THREE.Vector3(), L, c, 0.28, 0.14));
+      const s = textSprite(t, { color: `#${c.toString(16).padStart(6, '0')}`, size: 26 });
+      s.position.copy(dir.multiplyScalar(L + 0.35));
+      axes.add(s);
+    });
+    this.axes = axes;
+    this.root.add(axes);
+
+    this.setCableVisible(this.showCable);
+    this.updateDeformed(0);
+    this.fit();
+  }
+
+  setField(field, amplitude, { animate = true } = {}) {
+    this.field = field;
+    this.amplitude = amplitude;
+    this.animate = animate;
+    this.t0 = performance.now();
+    this.updateDeformed(this.animate ? 0 : 1);
+  }
+
+  setAmplitude(a) {
+    this.amplitude = a;
+    if (!this.animate) this.updateDeformed(1);
+  }
+
+  setAnimate(on) {
+    this.animate = on;
+    this.t0 = performance.now();
+    if (!on) this.updateDeformed(1);
+  }
+
+  setCableVisible(on) {
+    this.showCable = on;
+    if (!this.tubeList) return;
+    for (const m of this.tubeList) if (m.userData.group === 'cable') m.visible = on;
+    if (this.anchor) this.anchor.visible = on;
+    // dashed undeformed lines: rebuild without cable when hidden
+    const pts = [];
+    for (const { i, j, group } of this.elements) if (on || group !== 'cable') pts.push(this.nodes[i], this.nodes[j]);
+    this.undeformed.geometry.dispose();
+    this.undeformed.geometry = new THREE.BufferGeometry().setFromPoints(pts);
+    this.undeformed.computeLineDistances();
+  }
+
+  displaced(i, s) {
+    const p = this.nodes[i];
+    if (!this.field || !s) return p.clone();
+    const u = shapeRow(this.field, i);
+    return new THREE.Vector3(p.x + s * u[0], p.y + s * u[1], p.z + s * u[2]);
+  }
+
+  updateDeformed(phase) {
+    const s = this.amplitude * phase;
+    const pos = this.nodes.map((_, i) => this.displaced(i, s));
+    this.currentPositions = pos;
+    for (const m of this.tubeList) {
+      const { i, j, radius } = m.userData;
+      const a = pos[i], b = pos[j];
+      const d = new THREE.Vector3().subVectors(b, a);
+      const len = d.length() || 1e-6;
+      m.position.copy(a).addScaledVector(d, 0.5);
+      m.quaternion.setFromUnitVectors(UP, d.divideScalar(len));
+      m.scale.set(radius, len, radius);
+    }
+    for (const mk of this.markers) mk.position.copy(pos[mk.userData.node]);
+    if (this.star) this.star.position.copy(pos[this.star.userData.node]);
+    // shuttle rigid motion from the shuttle node's six components
+    const u = this.field ? shapeRow(this.field, this.b) : [0, 0, 0, 0, 0, 0];
+    this.pivot.position.set(this.pb.x + s * u[0], this.pb.y + s * u[1], this.pb.z + s * u[2]);
+    const rv = new THREE.Vector3(u[3], u[4], u[5]).multiplyScalar(s);
+    const ang = rv.length();
+    if (ang > 1e-12) this.pivot.quaternion.setFromAxisAngle(rv.normalize(), ang);
+    else this.pivot.quaternion.identity();
+  }
+
+  frame() {
+    if (this.field && this.animate) {
+      const t = (performance.now() - this.t0) / 1000;
+      this.updateDeformed(Math.sin(2 * Math.PI * this.phaseHz * t));
+    }
+    this.controls.update();
+    this.renderer.render(this.scene, this.camera);
+  }
+
+  bounds() {
+    const box = new THREE.Box3();
+    this.nodes.forEach((p, i) => {
+      const cableOnly = this.elements.some((e) => e.group === 'cable' && (e.i === i || e.j === i)) &&
+        !this.elements.some((e) => e.group !== 'cable' && (e.i === i || e.j === i));
+      if (this.showCable || !cableOnly) box.expandByPoint(p);
+    });
+    for (const lm of this.result?.shuttle?.outline || []) box.expandByPoint(new THREE.Vector3(...lm));
+    if (box.isEmpty()) box.setFromCenterAndSize(new THREE.Vector3(), new THREE.Vector3(10, 10, 10));
+    return box;
+  }
+
+  // view: 'iso' (from above and slightly behind the shuttle, as the paper), 'front', 'side', 'top'
+  fit(view = 'iso') {
+    const box = this.bounds();
+    const c = box.getCenter(new THREE.Vector3());
+    const size = box.getSize(new THREE.Vector3());
+    const r = Math.max(size.length() / 2, 1);
+    const dist = (r / Math.sin(THREE.MathUtils.degToRad(this.camera.fov / 2))) * 0.92;
+    const dirs = { iso: [-0.9, -0.55, 0.45], front: [0, -1, 0.0001], side: [1, 0, 0.0001], top: [0.0001, -0.0001, 1] };
+    const d = new THREE.Vector3(...(dirs[view] || dirs.iso)).normalize();
+    this.camera.up.set(0, 0, 1);
+    if (view === 'top') this.camera.up.set(0, 1, 0);
+    this.camera.position.copy(c).addScaledVector(d, dist);
+    this.camera.near = dist / 100;
+    this.camera.far = dist * 10;
+    this.camera.updateProjectionMatrix();
+    this.controls.target.copy(c);
+    this.controls.update();
+  }
+
+  pngDataUrl() {
+    this.renderer.render(this.scene, this.camera);
+    return this.renderer.domElement.toDataURL('image/png');
+  }
+}

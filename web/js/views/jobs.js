@@ -1,0 +1,152 @@
+// Jobs view: every job on the server with status and progress; cancel, and download
+// of each result as JSON or CSV.
+import { el, clear, fmt, fmtTime, toDate, download, progressBar } from '../dom.js';
+import { ensureMeta, errorNotice } from './common.js';
+import { TERMINAL } from '../api.js';
+import { resultToCsv } from '../csv.js';
+
+let state = null;
+const PAGE = 25;
+
+async function mount(root, ctx) {
+  state = { ctx, root, offset: 0, timer: null, alive: true, busy: false };
+  const status = el('select', { id: 'jobs-status', 'aria-label': 'Status' }, ['', 'queued', 'running', 'succeeded', 'failed', 'cancelled'].map((v) => el('option', { value: v }, v || 'any status')));
+  const kind = el('select', { id: 'jobs-kind', 'aria-label': 'Kind' }, el('option', { value: '' }, 'any kind'));
+  const auto = el('input', { type: 'checkbox', id: 'jobs-auto', checked: true });
+  const refreshBtn = el('button', { class: 'btn', id: 'jobs-refresh', onclick: () => refresh() }, 'Refresh');
+  const selftest = el('button', { class: 'btn', id: 'jobs-selftest', onclick: () => runSelftest() }, 'Run self-test job');
+  root.append(el('div', { class: 'view-head' },
+    el('div', {}, el('h2', {}, 'Jobs'), el('p', {}, 'Every computation is a job on the server: queued, running, then succeeded, failed or cancelled. Results stay in the server\'s database and can be downloaded here.')),
+    el('div', { class: 'row' }, status, kind, el('label', { class: 'row small', for: 'jobs-auto' }, auto, 'auto-refresh'), refreshBtn, selftest)));
+  const msg = el('div', {});
+  const body = el('tbody');
+  const pager = el('div', { class: 'row', style: { justifyContent: 'space-between', padding: '10px 16px' } });
+  root.append(msg, el('section', { class: 'card' }, el('div', { class: 'table-wrap' }, el('table', { class: 'data', id: 'jobs-table' },
+    el('thead', {}, el('tr', {}, ...['Job', 'Kind', 'Status', 'Progress', 'Stage', 'Created', 'Duration', ''].map((h, i) => el('th', { class: i < 5 && i !== 3 ? 'l' : i === 3 ? 'l' : '' }, h)))), body)), pager));
+  Object.assign(state, { status, kind, auto, body, pager, msg, selftest });
+  status.addEventListener('change', () => { state.offset = 0; refresh(); });
+  kind.addEventListener('change', () => { state.offset = 0; refresh(); });
+  auto.addEventListener('change', () => schedule());
+  if (await ensureMeta(ctx, el('div'), () => {})) {
+    for (const k of ctx.kinds) kind.append(el('option', { value: k.name }, k.name));
+  }
+  selftest.hidden = !ctx.hasKind('selftest');
+  await refresh();
+}
+
+function schedule() {
+  const s = state;
+  if (!s) return;
+  clearTimeout(s.timer);
+  if (s.auto.checked) s.timer = setTimeout(refresh, s.anyActive ? 1000 : 3000);
+}
+
+async function refresh() {
+  const s = state;
+  if (!s || s.busy) return;
+  s.busy = true;
+  try {
+    const data = await s.ctx.api.listJobs({ status: s.status.value, kind: s.kind.value, limit: PAGE, offset: s.offset });
+    if (!s.alive) return;
+    clear(s.msg);
+    render(data);
+  } catch (e) {
+    if (!s.alive) return;
+    clear(s.msg, errorNotice(s.ctx, e, () => refresh()));
+  } finally {
+    s.busy = false;
+    if (s.alive) schedule();
+  }
+}
+
+function duration(j) {
+  const a = toDate(j.started_at);
+  const b = toDate(j.finished_at) || (j.status === 'running' ? new Date() : null);
+  if (!a || !b) return '—';
+  const ms = b - a;
+  return ms < 1000 ? `${ms} ms` : `${fmt(ms / 1000, 3)} s`;
+}
+
+function render(data) {
+  const s = state;
+  const jobs = Array.isArray(data) ? data : data?.jobs || [];
+  const total = Number.isFinite(data?.total) ? data.total : jobs.length;
+  s.anyActive = jobs.some((j) => !TERMINAL.has(j.status));
+  if (!jobs.length) {
+    clear(s.body, el('tr', {}, el('td', { colspan: '8', class: 'empty' }, 'No jobs yet. Computations started in the other views appear here.')));
+  } else {
+    clear(s.body, jobs.map((j) => row(j)));
+  }
+  const first = total ? s.offset + 1 : 0;
+  const last = s.offset + jobs.length;
+  clear(s.pager,
+    el('span', { class: 'small muted' }, `${first}–${last} of ${total} job${total === 1 ? '' : 's'}`),
+    el('div', { class: 'row' },
+      el('button', { class: 'btn small', disabled: s.offset === 0, onclick: () => { s.offset = Math.max(0, s.offset - PAGE); refresh(); } }, '‹ Newer'),
+      el('button', { class: 'btn small', disabled: last >= total, onclick: () => { s.offset += PAGE; refresh(); } }, 'Older ›')));
+}
+
+function row(j) {
+  const s = state;
+  const bar = progressBar();
+  bar.set(j.status === 'succeeded' ? 1 : j.progress || 0, `${Math.round((j.status === 'succeeded' ? 1 : j.progress || 0) * 100)}%`);
+  const active = !TERMINAL.has(j.status);
+  const err = j.error ? (typeof j.error === 'string' ? j.error : j.error.message || JSON.stringify(j.error)) : '';
+  return el('tr', { dataset: { id: String(j.id), status: j.status } },
+    el('td', { class: 'l mono', title: String(j.id) }, String(j.id).slice(0, 12)),
+    el('td', { class: 'l' }, j.kind || '—'),
+    el('td', { class: 'l' }, el('span', { class: `badge ${j.status}` }, j.status), err ? el('div', { class: 'small', style: { color: 'var(--bad)', whiteSpace: 'normal', maxWidth: '320px', marginTop: '3px' } }, err) : null),
+    el('td', { class: 'l', style: { width: '170px' } }, bar.node),
+    el('td', { class: 'l small muted' }, j.stage || ''),
+    el('td', { class: 'small' }, fmtTime(j.created_at)),
+    el('td', { class: 'small' }, duration(j)),
+    el('td', {}, el('div', { class: 'row', style: { justifyContent: 'flex-end', flexWrap: 'nowrap' } },
+      active ? el('button', { class: 'btn small danger', onclick: (e) => cancel(j, e.currentTarget) }, 'Cancel') : null,
+      j.status === 'succeeded' ? [
+        el('button', { class: 'btn small', title: 'Download the result as JSON', onclick: () => fetchResult(j, 'json') }, 'JSON'),
+        el('button', { class: 'btn small', title: 'Download the result as CSV', onclick: () => fetchResult(j, 'csv') }, 'CSV'),
+      ] : null)));
+}
+
+async function cancel(j, btn) {
+  const s = state;
+  btn.disabled = true;
+  try {
+    await s.ctx.api.cancelJob(j.id);
+    s.ctx.toast(`Cancellation of job ${String(j.id).slice(0, 12)} requested.`, 'ok', 3000);
+  } catch (e) {
+    s.ctx.toast(s.ctx.errorText(e), 'error');
+  }
+  refresh();
+}
+
+async function fetchResult(j, format) {
+  const s = state;
+  try {
+    const r = await s.ctx.api.result(j.id);
+    const base = `scole-${j.kind || 'job'}-${j.id}`;
+    if (format === 'json') download(`${base}.json`, JSON.stringify(r, null, 1), 'application/json');
+    else download(`${base}.csv`, resultToCsv(j.kind, r), 'text/csv');
+  } catch (e) {
+    s.ctx.toast(s.ctx.errorText(e), 'error');
+  }
+}
+
+async function runSelftest() {
+  const s = state;
+  try {
+    await s.ctx.api.submitJob({ kind: 'selftest', params: { steps: 20, step_ms: 150 } });
+    refresh();
+  } catch (e) {
+    s.ctx.toast(s.ctx.errorText(e), 'error');
+  }
+}
+
+function unmount() {
+  if (!state) return;
+  state.alive = false;
+  clearTimeout(state.timer);
+  state = null;
+}
+
+export default { id: 'jobs', title: 'Jobs', mount, unmount };

@@ -1,0 +1,272 @@
+// Model view: the structure in 3D, any eigenmode animated with the paper's FACT scale,
+// the static deflection on its own, and a case selector.
+import { el, clear, fmt, download } from '../dom.js';
+import { ensureMeta, kindMissing, jobPanel, errorNotice } from './common.js';
+import { describeModes, peakTranslation } from '../modeshape.js';
+import { GROUP_STYLE, webglAvailable } from '../style3d.js';
+
+export const CASES = [
+  { value: 'actual', label: 'Actual (laboratory, gravity + cable)' },
+  { value: 'massless-cable', label: 'Massless cable' },
+  { value: 'zero-gravity', label: 'Zero gravity (space)' },
+  { value: 'rigid-antenna', label: 'Rigid antenna (zero gravity)' },
+  { value: 'cantilever', label: 'Cantilevered appendage' },
+];
+
+let state = null;
+
+function modesSpec({ caseName, roll, count }) {
+  const params = { case: caseName, count };
+  if (caseName === 'cantilever') params.roll_deg = roll;
+  return { kind: 'modes', model: { preset: 'lab' }, params };
+}
+
+async function mount(root, ctx) {
+  state = { ctx, root, scene: null, result: null, selected: null, fact: 0.75, run: 0, sceneMod: null };
+  const head = el('div', { class: 'view-head' },
+    el('div', {}, el('h2', {}, 'Model'),
+      el('p', {}, 'The laboratory SCOLE in its static equilibrium: shuttle plate with its lumped masses, the 10 ft mast, the hexagonal antenna and the 11 ft cable to the universal joint (★). Pick a mode to animate it; FACT scales the deformation as in the paper\'s figures (undeformed shape dashed).')));
+  root.append(head);
+  if (!(await ensureMeta(ctx, root, () => remount(ctx)))) return;
+  if (!ctx.hasKind('modes')) root.append(kindMissing(ctx, 'modes'));
+
+  // ---- controls
+  const caseSel = el('select', { id: 'model-case', 'aria-label': 'Case' }, CASES.map((c) => el('option', { value: c.value }, c.label)));
+  const roll = el('input', { type: 'number', id: 'model-roll', value: '0', step: '1', min: '-180', max: '180', disabled: true });
+  const rollPresets = el('div', { class: 'seg' },
+    [0, 180].map((v) => el('button', { type: 'button', onclick: () => { roll.value = String(v); compute(); } }, `${v}°`)));
+  const count = el('input', { type: 'number', id: 'model-count', value: '20', min: '1', max: '60', step: '1' });
+  const computeBtn = el('button', { class: 'btn primary', id: 'model-compute', onclick: () => compute() }, 'Compute modes');
+  const job = jobPanel(ctx, { label: 'Computing modes' });
+  const status = el('div', { class: 'model-status' });
+  const modeTable = el('tbody');
+  const info = el('div', { class: 'card-body', id: 'model-info' });
+  caseSel.addEventListener('change', () => {
+    roll.disabled = caseSel.value !== 'cantilever';
+    rollPresets.hidden = roll.disabled;
+    compute();
+  });
+  rollPresets.hidden = true;
+  const controls = el('section', { class: 'card' },
+    el('header', { class: 'card-head' }, el('h3', {}, 'Case')),
+    el('div', { class: 'card-body' },
+      el('div', { class: 'field' }, el('label', { for: 'model-case' }, 'Configuration'), caseSel),
+      el('div', { class: 'row' },
+        el('div', { class: 'field' }, el('label', { for: 'model-roll' }, 'Roll angle θ (deg)'), roll),
+        el('div', { class: 'field' }, el('label', { for: 'model-count' }, 'Modes'), count)),
+      el('div', { class: 'row', style: { marginTop: '-4px', marginBottom: '10px' } }, rollPresets,
+        el('span', { class: 'hint small muted' }, 'Roll applies to the cantilever case (Table 5: 0° and 180°).')),
+      el('div', { class: 'row' }, computeBtn),
+      job.node, status),
+    el('div', { class: 'mode-list' }, el('table', { class: 'data', id: 'mode-table' },
+      el('thead', {}, el('tr', {}, el('th', {}, '#'), el('th', {}, 'f (Hz)'), el('th', { class: 'l' }, 'Description'))), modeTable)),
+    info);
+
+  // ---- viewport
+  const viewport = el('div', { class: 'viewport', id: 'model-viewport' });
+  const titleBox = el('div', { class: 'overlay mode-title', id: 'mode-title' }, el('div', { class: 'big' }, 'No model yet'), el('div', { class: 'freq muted' }, 'Compute the modes of a case to see the structure.'));
+  const factRange = el('input', { type: 'range', id: 'fact', min: '0', max: '3', step: '0.05', value: '0.75', 'aria-label': 'FACT' });
+  const factOut = el('output', { for: 'fact' }, '0.75');
+  const animBtn = el('button', { class: 'btn small', id: 'anim-toggle', onclick: () => {
+    if (!state.scene) return;
+    state.scene.setAnimate(!state.scene.animate);
+    animBtn.textContent = state.scene.animate ? 'Pause' : 'Animate';
+  } }, 'Pause');
+  const factHint = el('span', { class: 'small muted', id: 'fact-hint' }, 'peak displacement, ft');
+  const factBar = el('div', { class: 'overlay fact-bar' }, el('label', { for: 'fact' }, 'FACT'), factRange, factOut, factHint, animBtn);
+  factRange.addEventListener('input', () => {
+    state.fact = Number(factRange.value);
+    factOut.textContent = fmt(state.fact, 3);
+    applyAmplitude();
+  });
+  const cableBtn = el('button', { class: 'btn small', onclick: () => {
+    if (!state.scene) return;
+    state.scene.setCableVisible(!state.scene.showCable);
+    cableBtn.textContent = state.scene.showCable ? 'Hide cable' : 'Show cable';
+    state.scene.fit(state.lastView || 'iso');
+  } }, 'Hide cable');
+  const viewBtns = el('div', { class: 'overlay view-buttons' },
+    el('div', { class: 'seg' }, [['iso', 'Iso'], ['front', 'x–z'], ['side', 'y–z'], ['top', 'Top']].map(([v, t]) =>
+      el('button', { type: 'button', title: `View ${t}`, onclick: () => { state.lastView = v; state.scene?.fit(v); } }, t))),
+    cableBtn,
+    el('button', { class: 'btn small', title: 'Save the 3D view as a PNG image', onclick: () => {
+      if (!state.scene) return;
+      const a = el('a', { href: state.scene.pngDataUrl(), download: `scole-model-${state.caseLabel || 'view'}.png` });
+      document.body.append(a); a.click(); a.remove();
+    } }, 'Export PNG'));
+  const legend = el('div', { class: 'overlay legend3d' },
+    ['mast', 'antenna', 'cable'].map((g) => [el('span', { class: 'swatch', style: { background: `#${GROUP_STYLE[g].color.toString(16).padStart(6, '0')}` } }), el('span', {}, GROUP_STYLE[g].label)]),
+    el('span', { class: 'swatch', style: { background: '#7c3aed', height: '10px', width: '10px', borderRadius: '50%', marginTop: '3px' } }), el('span', {}, 'Lumped masses'),
+    el('span', { style: { color: '#f59e0b', fontSize: '15px', lineHeight: '1' } }, '★'), el('span', {}, 'Universal joint'),
+    el('span', { class: 'swatch', style: { background: 'repeating-linear-gradient(90deg,#64748b 0 5px,transparent 5px 8px)' } }), el('span', {}, 'Undeformed'));
+  const vpCard = el('section', { class: 'card viewport-card' }, viewport, titleBox, viewBtns, legend, factBar);
+  root.append(el('div', { class: 'split' }, controls, vpCard));
+
+  Object.assign(state, { caseSel, roll, count, computeBtn, job, status, modeTable, info, viewport, titleBox, factRange, factOut, factHint, animBtn });
+
+  if (!webglAvailable()) {
+    clear(viewport, el('div', { class: 'empty' }, 'This browser cannot draw 3D graphics (WebGL is off or unsupported). The mode list and frequencies still work.'));
+  } else {
+    try {
+      state.sceneMod = await import('../scene3d.js');
+      state.scene = new state.sceneMod.StructureScene(viewport);
+    } catch (e) {
+      clear(viewport, errorNotice(ctx, new Error(`the 3D library failed to load (${e.message}); run \`npm ci\` in web/`)));
+    }
+  }
+  if (ctx.hasKind('modes')) compute();
+}
+
+function remount(ctx) {
+  const root = state?.root;
+  if (!root) return;
+  unmount();
+  root.replaceChildren();
+  mount(root, ctx);
+}
+
+async function compute() {
+  const s = state;
+  const { ctx } = s;
+  if (!ctx.hasKind('modes')) {
+    ctx.toast('The server does not offer the "modes" computation yet.', 'error');
+    return;
+  }
+  const caseName = s.caseSel.value;
+  const roll = Number(s.roll.value);
+  const count = Math.round(Number(s.count.value));
+  if (!Number.isFinite(count) || count < 1) return ctx.toast('The number of modes must be a whole number of at least 1.', 'error');
+  if (caseName === 'cantilever' && !Number.isFinite(roll)) return ctx.toast('The roll angle must be a number of degrees.', 'error');
+  const spec = modesSpec({ caseName, roll, count });
+  const run = ++s.run;
+  s.computeBtn.disabled = true;
+  clear(s.status);
+  s.job.start(`Computing modes: ${s.caseSel.selectedOptions[0].textContent}${caseName === 'cantilever' ? `, θ = ${roll}°` : ''}`);
+  try {
+    const { result } = await ctx.runCached(spec, { onUpdate: (j) => run === s.run && s.job.update(j), onSubmitted: (id) => s.job.submitted(id) });
+    if (run !== s.run || state !== s) return;
+    s.caseLabel = caseName + (caseName === 'cantilever' ? `-roll${roll}` : '');
+    showResult(result);
+  } catch (e) {
+    if (run !== s.run || state !== s) return;
+    clear(s.status, errorNotice(ctx, e, () => compute()));
+  } finally {
+    if (run === s.run && state === s) {
+      s.job.done();
+      s.computeBtn.disabled = false;
+    }
+  }
+}
+
+function hasStatic(result) {
+  const d = result.static?.deflection;
+  return Array.isArray(d) && d.some((r) => Array.isArray(r) && r.some((x) => Math.abs(x) > 0));
+}
+
+function showResult(result) {
+  const s = state;
+  s.result = result;
+  s.descriptions = describeModes(result);
+  s.scene?.setModel(result);
+  s.viewport.dataset.nodes = String((result.nodes || []).length);
+  s.viewport.dataset.elements = String((result.elements || []).length);
+  // mode list
+  const rows = [];
+  const st = hasStatic(result);
+  rows.push(el('tr', { class: `clickable${st ? '' : ' disabled'}`, dataset: { mode: 'static' }, onclick: () => st && select('static') },
+    el('td', {}, '—'), el('td', { class: 'num' }, '0'), el('td', { class: 'desc' }, st ? el('strong', {}, 'Static deflection (Fig. 4)') : el('span', { class: 'muted' }, 'No static deflection in this case'))));
+  const modes = result.modes?.length ? result.modes : (result.frequencies_hz || []).map((f, i) => ({ index: i + 1, frequency_hz: f }));
+  modes.forEach((m, k) => {
+    const unstable = m.stable === false || m.frequency_hz < 0;
+    rows.push(el('tr', { class: 'clickable', dataset: { mode: String(k) }, onclick: () => select(k) },
+      el('td', {}, String(m.index ?? k + 1)),
+      el('td', { class: `num${unstable ? ' fail' : ''}` }, fmt(m.frequency_hz, 7)),
+      el('td', { class: 'desc' }, s.descriptions[k]?.text || '', unstable ? el('span', { class: 'badge failed', style: { marginLeft: '6px' } }, 'unstable') : null)));
+  });
+  clear(s.modeTable, rows);
+  // info
+  const t = result.timing_ms || {};
+  const stc = result.static || {};
+  const paperMc = state.ctx.reference?.locations_table3?.true_mass_center;
+  clear(s.info,
+    el('h3', { style: { marginBottom: '8px' } }, 'Solution'),
+    el('dl', { class: 'kv' },
+      el('dt', {}, 'Nodes / elements'), el('dd', {}, `${(result.nodes || []).length} / ${(result.elements || []).length}`),
+      stc.converged !== undefined ? [el('dt', {}, 'Static solve'), el('dd', {}, `${stc.converged ? 'converged' : 'NOT converged'}${stc.iterations !== undefined ? `, ${stc.iterations} it.` : ''}`)] : null,
+      stc.true_mass_center ? [el('dt', {}, 'True mass centre (ft)'), el('dd', {}, stc.true_mass_center.map((x) => fmt(x, 6)).join(', '))] : null,
+      stc.true_mass_center && paperMc ? [el('dt', {}, 'Paper, Table 3 (ft)'), el('dd', {}, paperMc.map((x) => fmt(x, 6)).join(', '))] : null,
+      t.total !== undefined ? [el('dt', {}, 'Time (ms)'), el('dd', {}, `${fmt(t.total, 4)} total${t.eigen !== undefined ? `, ${fmt(t.eigen, 3)} eigen` : ''}`)] : null),
+    el('div', { class: 'row', style: { marginTop: '10px' } },
+      el('button', { class: 'btn small ghost', onclick: () => download(`scole-modes-${s.caseLabel}.json`, JSON.stringify(result, null, 1)) }, 'Download JSON')));
+  // default selection: first elastic mode (first with f > 0.5 Hz), as in the paper's Fig. 5
+  let def = modes.findIndex((m) => m.frequency_hz > 0.5);
+  if (def < 0) def = 0;
+  select(modes.length ? def : (st ? 'static' : null));
+}
+
+function select(which) {
+  const s = state;
+  s.selected = which;
+  for (const tr of s.modeTable.querySelectorAll('tr')) tr.classList.toggle('selected', tr.dataset.mode === String(which));
+  const r = s.result;
+  const big = s.titleBox.querySelector('.big');
+  const sub = s.titleBox.querySelector('.freq');
+  if (which === 'static') {
+    const d = r.static.deflection;
+    const peak = peakTranslation(d);
+    s.field = d;
+    s.scale = 1; // true scale: FACT multiplies the real deflection
+    setFactRange(0, 50, 0.5, 2.5);
+    s.factHint.textContent = `× true deflection (peak ${fmt(peak, 3)} ft)`;
+    big.textContent = 'Static deflection';
+    sub.textContent = `Equilibrium under gravity, peak ${fmt(peak, 4)} ft · FACT ${fmt(s.fact, 3)}`;
+    s.titleBox.dataset.mode = 'static';
+    s.scene?.setField(d, s.fact * s.scale, { animate: false });
+    s.animBtn.disabled = true;
+    return;
+  }
+  const modes = r.modes?.length ? r.modes : null;
+  const m = modes?.[which];
+  s.animBtn.disabled = false;
+  if (!m) {
+    big.textContent = `Mode ${which + 1}`;
+    sub.textContent = `${fmt(r.frequencies_hz?.[which], 7)} Hz · no shape in the result`;
+    s.scene?.setField(null, 0);
+    return;
+  }
+  const peak = peakTranslation(m.shape);
+  s.field = m.shape;
+  s.scale = peak > 0 ? 1 / peak : 0; // FACT = peak displayed displacement in ft
+  if (s.factRange.max !== '3') setFactRange(0, 3, 0.05, 0.75);
+  s.factHint.textContent = 'peak displacement, ft';
+  const unstable = m.stable === false || m.frequency_hz < 0;
+  const d = s.descriptions[which];
+  big.textContent = `Mode ${m.index ?? which + 1}${d?.text ? ` · ${d.text}` : ''}`;
+  sub.textContent = `${fmt(m.frequency_hz, 7)} Hz${m.eigenvalue !== undefined ? ` · λ = ${fmt(m.eigenvalue, 5)} rad²/s²` : ''}${unstable ? ' · UNSTABLE' : ''} · FACT ${fmt(s.fact, 3)}`;
+  s.titleBox.dataset.mode = String(m.index ?? which + 1);
+  s.scene?.setField(m.shape, s.fact * s.scale, { animate: !unstable && s.animBtn.textContent === 'Pause' });
+}
+
+function setFactRange(min, max, step, value) {
+  const s = state;
+  Object.assign(s.factRange, { min: String(min), max: String(max), step: String(step) });
+  s.factRange.value = String(value);
+  s.fact = value;
+  s.factOut.textContent = fmt(value, 3);
+}
+
+function applyAmplitude() {
+  const s = state;
+  s.scene?.setAmplitude(s.fact * (s.scale || 0));
+  const sub = s.titleBox.querySelector('.freq');
+  sub.textContent = sub.textContent.replace(/FACT [\d.e+-]+$/, `FACT ${fmt(s.fact, 3)}`);
+}
+
+function unmount() {
+  if (!state) return;
+  state.run++;
+  state.scene?.dispose();
+  state = null;
+}
+
+export default { id: 'model', title: 'Model', mount, unmount };

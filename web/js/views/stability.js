@@ -1,0 +1,189 @@
+// Stability view: lowest eigenvalues vs roll angle for joint heights z_B the user picks
+// (the paper's Fig. 10), first two bending frequencies vs roll (Fig. 9), stable ranges shaded.
+import { el, clear, fmt, download } from '../dom.js';
+import { ensureMeta, kindMissing, jobPanel, errorNotice } from './common.js';
+import { linePlot, plotCard, bands, hline, purge, PALETTE } from '../plot.js';
+import { resultToCsv } from '../csv.js';
+
+let state = null;
+
+function fmtRanges(r) {
+  if (!r || !r.length) return 'nowhere in the sweep';
+  return r.map(([a, b]) => `${fmt(a, 4)}° to ${fmt(b, 4)}°`).join(', ');
+}
+
+async function mount(root, ctx) {
+  state = { ctx, root, heights: [], results: new Map(), alive: true, plots: [] };
+  root.append(el('div', { class: 'view-head' },
+    el('div', {}, el('h2', {}, 'Stability'),
+      el('p', {}, 'Rolling the laboratory structure about x_O moves gravity relative to it. The configuration is stable while the static stiffness matrix stays positive semidefinite, i.e. no eigenvalue is negative. The joint height z_B (above the shuttle\'s mass centre O) is the critical parameter.'))));
+  if (!(await ensureMeta(ctx, root, () => remount(ctx)))) return;
+  if (!ctx.hasKind('stability')) root.append(kindMissing(ctx, 'stability'));
+  const f10 = ctx.reference?.stability_fig10 || {};
+  state.paper = f10;
+  state.heights = [f10.zB1, f10.zB2].filter((x) => typeof x === 'number');
+  if (!state.heights.length) state.heights = [0.493662];
+
+  const chips = el('div', { class: 'chips', id: 'zb-chips' });
+  const zbInput = el('input', { type: 'number', id: 'zb-input', step: '0.001', placeholder: 'e.g. 0.4967' });
+  const addBtn = el('button', { class: 'btn small', type: 'button', onclick: () => addHeight() }, 'Add');
+  zbInput.addEventListener('keydown', (e) => e.key === 'Enter' && addHeight());
+  const from = el('input', { type: 'number', id: 'roll-from', value: '-90', step: '1' });
+  const to = el('input', { type: 'number', id: 'roll-to', value: '90', step: '1' });
+  const step = el('input', { type: 'number', id: 'roll-step', value: '2', step: '0.5', min: '0.1' });
+  const count = el('input', { type: 'number', id: 'eig-count', value: '3', step: '1', min: '1', max: '10' });
+  const runBtn = el('button', { class: 'btn primary', id: 'stability-run', onclick: () => runAll() }, 'Run sweep');
+  const csvBtn = el('button', { class: 'btn', onclick: () => exportCsv() }, 'Download CSV');
+  const jobs = el('div', { id: 'stability-jobs' });
+  const msg = el('div', {});
+  const summary = el('tbody');
+  const controls = el('section', { class: 'card' },
+    el('header', { class: 'card-head' }, el('h3', {}, 'Sweep')),
+    el('div', { class: 'card-body' },
+      el('div', { class: 'field' }, el('span', { class: 'field-label' }, 'Joint heights z_B (ft)'), chips,
+        el('div', { class: 'row', style: { marginTop: '6px' } }, zbInput, addBtn),
+        el('span', { class: 'hint' }, `Paper: z_B1 = ${f10.zB1 ?? '—'} ft (unstable at 0°), z_B2 = ${f10.zB2 ?? '—'} ft (the laboratory's), z_B3 larger (value not given).`)),
+      el('div', { class: 'row' },
+        el('div', { class: 'field' }, el('label', { for: 'roll-from' }, 'Roll from (deg)'), from),
+        el('div', { class: 'field' }, el('label', { for: 'roll-to' }, 'to (deg)'), to)),
+      el('div', { class: 'row' },
+        el('div', { class: 'field' }, el('label', { for: 'roll-step' }, 'Step (deg)'), step),
+        el('div', { class: 'field' }, el('label', { for: 'eig-count' }, 'Eigenvalues'), count)),
+      el('div', { class: 'row' }, runBtn, csvBtn), jobs, msg),
+    el('div', { class: 'card-body' }, el('h3', { style: { marginBottom: '6px' } }, 'Stable roll ranges'),
+      el('table', { class: 'data', id: 'stable-ranges' }, el('thead', {}, el('tr', {}, el('th', { class: 'l' }, 'z_B (ft)'), el('th', { class: 'l' }, 'Ours'), el('th', { class: 'l' }, 'Paper'))), summary)));
+  const fig10 = el('div', { class: 'grid-2', id: 'fig10' });
+  const fig9 = plotCard('Fig. 9 · First two bending frequencies vs roll angle', 'scole-fig9-bending-vs-roll', { subtitle: 'Shaded: stable range of the first z_B.' });
+  fig9.plot.id = 'fig9-plot';
+  const plots = el('div', { style: { display: 'flex', flexDirection: 'column', gap: '16px' } },
+    el('div', { class: 'card card-body', style: { padding: '10px 16px' } }, el('h3', {}, 'Fig. 10 · Lowest eigenvalues vs roll angle'),
+      el('p', { class: 'small muted' }, 'One panel per joint height. Green bands: stable ranges (no negative eigenvalue). Dotted line: λ = 0.')),
+    fig10, fig9.card);
+  root.append(el('div', { class: 'split' }, controls, plots));
+  Object.assign(state, { chips, zbInput, from, to, step, count, runBtn, jobs, msg, summary, fig10, fig9 });
+  renderChips();
+  renderPlots();
+}
+
+function remount(ctx) {
+  const root = state?.root;
+  unmount();
+  root.replaceChildren();
+  mount(root, ctx);
+}
+
+function renderChips() {
+  const s = state;
+  clear(s.chips, s.heights.map((z) => el('span', { class: 'chip' }, fmt(z, 7),
+    el('button', { 'aria-label': `Remove ${z}`, title: 'Remove', onclick: () => { s.heights = s.heights.filter((x) => x !== z); renderChips(); } }, '×'))));
+}
+
+function addHeight() {
+  const s = state;
+  const v = Number(s.zbInput.value);
+  if (s.zbInput.value.trim() === '' || !Number.isFinite(v)) return s.ctx.toast('Type a joint height in feet, e.g. 0.4967.', 'error');
+  if (Math.abs(v) > 20) return s.ctx.toast('A joint height beyond ±20 ft is outside the structure.', 'error');
+  if (!s.heights.includes(v)) s.heights.push(v);
+  s.zbInput.value = '';
+  renderChips();
+}
+
+async function runAll() {
+  const s = state;
+  const { ctx } = s;
+  if (!ctx.hasKind('stability')) return ctx.toast('The server does not offer the "stability" computation yet.', 'error');
+  const p = { roll_from_deg: Number(s.from.value), roll_to_deg: Number(s.to.value), step_deg: Number(s.step.value), count: Math.round(Number(s.count.value)) };
+  if (![p.roll_from_deg, p.roll_to_deg, p.step_deg, p.count].every(Number.isFinite)) return ctx.toast('Roll range, step and eigenvalue count must all be numbers.', 'error');
+  if (p.roll_to_deg <= p.roll_from_deg) return ctx.toast('"Roll to" must be larger than "roll from".', 'error');
+  if (p.step_deg <= 0) return ctx.toast('The roll step must be positive.', 'error');
+  if (!s.heights.length) return ctx.toast('Add at least one joint height z_B.', 'error');
+  s.runBtn.disabled = true;
+  clear(s.msg);
+  clear(s.jobs);
+  s.results = new Map();
+  renderPlots();
+  const runs = s.heights.map((z) => {
+    const panel = jobPanel(ctx, { label: `z_B = ${fmt(z, 7)} ft` });
+    s.jobs.append(panel.node);
+    panel.start();
+    const spec = { kind: 'stability', params: { joint_z: z, ...p } };
+    return ctx.runCached(spec, { onUpdate: (j) => s.alive && panel.update(j), onSubmitted: (id) => panel.submitted(id) })
+      .then(({ result }) => {
+        if (!s.alive) return;
+        s.results.set(z, result);
+        panel.done();
+        renderPlots();
+      })
+      .catch((e) => {
+        if (!s.alive) return;
+        panel.done();
+        s.msg.append(errorNotice(ctx, new Error(`z_B = ${fmt(z, 7)} ft: ${ctx.errorText(e)}`)));
+      });
+  });
+  await Promise.all(runs);
+  if (s.alive) s.runBtn.disabled = false;
+}
+
+function renderPlots() {
+  const s = state;
+  for (const p of s.plots) purge(p);
+  s.plots = [];
+  clear(s.fig10);
+  clear(s.summary);
+  const entries = s.heights.filter((z) => s.results.has(z)).map((z) => [z, s.results.get(z)]);
+  if (!entries.length) {
+    s.fig10.append(el('div', { class: 'card empty', style: { gridColumn: '1 / -1' } }, 'Run a sweep to plot the eigenvalues against the roll angle.'));
+    purge(s.fig9.plot);
+    clear(s.fig9.plot, el('div', { class: 'empty' }, 'No sweep yet.'));
+    return;
+  }
+  const paperRange = s.paper.zB2_stable_roll_range_deg;
+  entries.forEach(([z, r], idx) => {
+    const letter = String.fromCharCode(97 + idx);
+    const card = plotCard(`${letter}) z_B = ${fmt(z, 7)} ft`, `scole-fig10${letter}-eigenvalues-zB-${z}`, { subtitle: `Stable: ${fmtRanges(r.stable_ranges_deg)}` });
+    card.plot.classList.add('fig10-plot');
+    s.fig10.append(card.card);
+    const n = Math.max(0, ...(r.eigenvalues || []).map((e) => e.length));
+    const traces = [];
+    for (let k = 0; k < n; k++) traces.push({ name: `λ${k + 1}`, x: r.roll_deg, y: r.eigenvalues.map((e) => e[k]) });
+    const shapes = [...bands(r.stable_ranges_deg), hline(0)];
+    const annotations = [];
+    if (paperRange && Math.abs(z - s.paper.zB2) < 1e-9) {
+      for (const a of paperRange) shapes.push({ type: 'line', xref: 'x', yref: 'paper', x0: a, x1: a, y0: 0, y1: 1, line: { color: '#9333ea', width: 1.2, dash: 'dash' } });
+      annotations.push({ xref: 'x', yref: 'paper', x: (paperRange[0] + paperRange[1]) / 2, y: 1, yanchor: 'bottom', text: `paper: ${paperRange[0]}° to ${paperRange[1]}°`, showarrow: false, font: { size: 11, color: '#7e22ce' } });
+    }
+    linePlot(card.plot, { traces, shapes, annotations, x: { label: 'Roll angle θ', unit: 'deg' }, y: { label: 'Eigenvalue λ', unit: 'rad²/s²' }, filename: `scole-fig10${letter}` });
+    s.plots.push(card.plot);
+    const paperText = Math.abs(z - s.paper.zB2) < 1e-9 && paperRange ? `${paperRange[0]}° < θ < ${paperRange[1]}°` : Math.abs(z - s.paper.zB1) < 1e-9 ? 'first two modes unstable at 0°' : '—';
+    s.summary.append(el('tr', {}, el('td', { class: 'l num' }, fmt(z, 7)), el('td', { class: 'l' }, fmtRanges(r.stable_ranges_deg)), el('td', { class: 'l' }, paperText)));
+  });
+  // Fig. 9: first two bending frequencies for every z_B
+  const traces = [];
+  entries.forEach(([z, r], idx) => {
+    const color = PALETTE[idx % PALETTE.length];
+    for (let k = 0; k < 2; k++) {
+      if (!(r.bending_hz || []).some((b) => Number.isFinite(b?.[k]))) continue;
+      traces.push({ name: `f${k + 1}, z_B = ${fmt(z, 7)} ft`, x: r.roll_deg, y: r.bending_hz.map((b) => b?.[k] ?? null), line: { color, dash: k ? 'dash' : 'solid' } });
+    }
+  });
+  clear(s.fig9.plot);
+  linePlot(s.fig9.plot, { traces, shapes: bands(entries[0][1].stable_ranges_deg), x: { label: 'Roll angle θ', unit: 'deg' }, y: { label: 'Bending frequency', unit: 'Hz' }, filename: 'scole-fig9' });
+}
+
+function exportCsv() {
+  const s = state;
+  if (!s.results.size) return s.ctx.toast('Run a sweep first.', 'info');
+  const parts = [];
+  for (const [z, r] of s.results) parts.push(`# joint_z_ft=${z}\n${resultToCsv('stability', r)}`);
+  download('scole-stability.csv', parts.join('\n'), 'text/csv');
+}
+
+function unmount() {
+  if (!state) return;
+  state.alive = false;
+  for (const p of state.plots) purge(p);
+  purge(state.fig9?.plot);
+  state = null;
+}
+
+export default { id: 'stability', title: 'Stability', mount, unmount };

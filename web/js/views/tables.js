@@ -1,0 +1,185 @@
+// Table view: the paper's Tables 4 and 5 beside the engine's frequencies (modes jobs),
+// with the difference and a highlight where it exceeds the tolerance.
+import { el, clear, fmt, download } from '../dom.js';
+import { ensureMeta, kindMissing, jobPanel, errorNotice } from './common.js';
+import { TABLE4_COLUMNS, TABLE5_COLUMNS, compareColumn, summarize } from '../compare.js';
+import { toCsvRows } from '../csv.js';
+
+let state = null;
+
+const specFor = (col, count) => ({ kind: 'modes', model: { preset: 'lab' }, params: { ...col.spec, count } });
+
+async function mount(root, ctx) {
+  state = { ctx, root, results: {}, errors: {}, alive: true };
+  root.append(el('div', { class: 'view-head' },
+    el('div', {}, el('h2', {}, 'Paper tables'),
+      el('p', {}, 'Natural frequencies of the paper (Tables 4 and 5, served by /api/reference) beside this engine\'s, from modes jobs. Δ is (ours − paper) / paper. Cells outside the tolerance are red. Entries the paper leaves empty are not compared.')),
+    el('div', { class: 'row' },
+      el('button', { class: 'btn primary', id: 'tables-compute', onclick: () => computeAll(true) }, 'Recompute all'),
+      el('button', { class: 'btn', id: 'tables-csv', onclick: () => exportCsv() }, 'Download CSV'))));
+  if (!(await ensureMeta(ctx, root, () => remount(ctx)))) return;
+  if (!ctx.hasKind('modes')) root.append(kindMissing(ctx, 'modes'));
+  state.job = jobPanel(ctx, { label: 'Computing' });
+  state.msg = el('div', {});
+  root.append(el('div', {}, state.job.node, state.msg));
+  state.t4 = el('section', { class: 'card', id: 'table4' });
+  state.t5 = el('section', { class: 'card', id: 'table5' });
+  state.t3 = el('section', { class: 'card', id: 'table3' });
+  root.append(state.t4, el('div', { class: 'grid-2' }, state.t5, state.t3),
+    el('div', { class: 'legend-line' },
+      el('span', { class: 'key' }, el('span', { class: 'box', style: { background: 'var(--ok-soft)' } }), 'within tolerance'),
+      el('span', { class: 'key' }, el('span', { class: 'box', style: { background: 'var(--bad-soft)' } }), 'outside tolerance'),
+      el('span', {}, 'Tolerances: modes 1–3 of actual and massless cable 15 % (mode 1: ±0.001 Hz); modes 6–7 2 %; all others 1 %; a paper value of 0.0 Hz passes when |ours| < 0.001 Hz.')));
+  render();
+  if (ctx.hasKind('modes')) computeAll(false);
+}
+
+function remount(ctx) {
+  const root = state?.root;
+  unmount();
+  root.replaceChildren();
+  mount(root, ctx);
+}
+
+async function computeAll(force) {
+  const s = state;
+  const { ctx } = s;
+  if (!ctx.hasKind('modes')) return ctx.toast('The server does not offer the "modes" computation yet.', 'error');
+  const cols = [...TABLE4_COLUMNS, ...TABLE5_COLUMNS];
+  clear(s.msg);
+  if (force) s.results = {};
+  s.errors = {};
+  let k = 0;
+  for (const col of cols) {
+    if (!s.alive) return;
+    k += 1;
+    if (s.results[col.key]) continue;
+    s.job.start(`Computing ${k} of ${cols.length}: ${col.group} · ${col.label}`);
+    const spec = specFor(col, 20);
+    try {
+      const { result } = await ctx.runCached(spec, { ...opts(s), force });
+      if (!s.alive) return;
+      s.results[col.key] = result;
+    } catch (e) {
+      if (!s.alive) return;
+      s.errors[col.key] = ctx.errorText(e);
+      if (e.kind === 'network' || e.kind === 'timeout') {
+        clear(s.msg, errorNotice(ctx, e, () => computeAll(false)));
+        break;
+      }
+    }
+    render();
+  }
+  if (s.alive) {
+    s.job.done();
+    render();
+  }
+}
+
+const opts = (s) => ({ onUpdate: (j) => s.alive && s.job.update(j), onSubmitted: (id) => s.job.submitted(id) });
+
+function cellClass(e) {
+  return e.status;
+}
+
+function diffText(e) {
+  if (e.status === 'none') return '';
+  if (e.status === 'missing') return 'n/a';
+  if (e.diffPct === null || e.diffPct === undefined) return `${fmt(e.absDiff, 2)} Hz`;
+  const d = e.diffPct;
+  return `${d > 0 ? '+' : ''}${Math.abs(d) < 0.001 ? d.toExponential(1) : d.toFixed(Math.abs(d) < 10 ? 3 : 1)} %`;
+}
+
+function buildTable(table, cols, paperCols, caption) {
+  const s = state;
+  const nrows = Math.max(...cols.map((c) => paperCols[c.key]?.length || 0));
+  const comps = {};
+  for (const c of cols) {
+    const paper = paperCols[c.key] || [];
+    const ours = s.results[c.key]?.frequencies_hz;
+    comps[c.key] = compareColumn(table, c.key, paper, ours || []);
+  }
+  const groupRow = el('tr', {}, el('th', {}, ''));
+  let g = null;
+  for (const c of cols) {
+    if (c.group !== g) {
+      const span = cols.filter((x) => x.group === c.group).length * 3;
+      groupRow.append(el('th', { class: 'group', colspan: String(span) }, c.group));
+      g = c.group;
+    }
+  }
+  const colRow = el('tr', {}, el('th', {}, ''));
+  const subRow = el('tr', {}, el('th', { class: 'l' }, 'Mode'));
+  for (const c of cols) {
+    const err = s.errors[c.key];
+    colRow.append(el('th', { class: 'sep', colspan: '3', style: { textAlign: 'center' } }, c.label, err ? el('span', { class: 'badge failed', title: err, style: { marginLeft: '6px' } }, 'error') : null));
+    subRow.append(el('th', { class: 'sep' }, 'Paper (Hz)'), el('th', {}, 'Ours (Hz)'), el('th', {}, 'Δ'));
+  }
+  const body = el('tbody');
+  for (let i = 0; i < nrows; i++) {
+    const tr = el('tr', {}, el('td', { class: 'l' }, String(i + 1)));
+    for (const c of cols) {
+      const e = comps[c.key][i] || { status: 'none', paper: null };
+      const title = e.tol ? `tolerance ${e.tol.text}` : '';
+      tr.append(
+        el('td', { class: 'num sep' }, e.paper === null ? '—' : fmt(e.paper, 9)),
+        el('td', { class: `num ${e.status === 'none' ? 'none' : ''}` }, e.ours === null || e.ours === undefined ? (s.results[c.key] ? '—' : '…') : fmt(e.ours, 7)),
+        el('td', { class: `num ${cellClass(e)}`, title, dataset: { status: e.status } }, diffText(e)));
+    }
+    body.append(tr);
+  }
+  const foot = el('tr', {}, el('td', { class: 'l' }, el('strong', {}, 'Within')));
+  for (const c of cols) {
+    const sm = summarize(comps[c.key]);
+    const done = !!s.results[c.key];
+    foot.append(el('td', { class: 'sep', colspan: '3', style: { textAlign: 'center' } },
+      done ? el('span', { class: `badge ${sm.fail ? 'failed' : 'succeeded'}` }, `${sm.pass} / ${sm.compared}`) : el('span', { class: 'muted' }, s.errors[c.key] ? 'failed' : 'pending')));
+  }
+  body.append(foot);
+  return { node: el('div', { class: 'table-wrap' }, el('table', { class: 'data', dataset: { table: String(table) } }, el('thead', {}, groupRow, colRow, subRow), body)), comps, caption };
+}
+
+function render() {
+  const s = state;
+  const ref = s.ctx.reference || {};
+  const t4 = buildTable(4, TABLE4_COLUMNS, ref.table4_natural_frequencies_hz || {});
+  const t5 = buildTable(5, TABLE5_COLUMNS, ref.table5_cantilever_frequencies_hz || {});
+  s.last = { t4, t5 };
+  clear(s.t4, el('header', { class: 'card-head' }, el('div', {}, el('h3', {}, 'Table 4 · Natural frequencies (Hz)'),
+    el('p', { class: 'small muted' }, ref.table4_natural_frequencies_hz?.note || ''))), t4.node);
+  clear(s.t5, el('header', { class: 'card-head' }, el('div', {}, el('h3', {}, 'Table 5 · Cantilever natural frequencies (Hz)'),
+    el('p', { class: 'small muted' }, ref.table5_cantilever_frequencies_hz?.note || ''))), t5.node);
+  // Table 3: static deflection signature (true mass centre)
+  const paper = ref.locations_table3 || {};
+  const ours = s.results.actual?.static?.true_mass_center;
+  const rows = [['Rigid-body mass centre', paper.rigid_body_mass_center, null], ['True mass centre', paper.true_mass_center, ours]];
+  clear(s.t3, el('header', { class: 'card-head' }, el('div', {}, el('h3', {}, 'Table 3 · Mass centre after the static deflection (ft)'),
+    el('p', { class: 'small muted' }, 'The static deflection moves the whole mass centre toward the hub side and down; the "actual" case\'s static solution should reproduce the shift.'))),
+  el('div', { class: 'table-wrap' }, el('table', { class: 'data' },
+    el('thead', {}, el('tr', {}, el('th', { class: 'l' }, 'Location'), el('th', {}, 'Source'), el('th', {}, 'x (ft)'), el('th', {}, 'y (ft)'), el('th', {}, 'z (ft)'))),
+    el('tbody', {}, rows.flatMap(([name, p, o]) => [
+      el('tr', {}, el('td', { class: 'l' }, name), el('td', {}, 'paper'), ...(p || [null, null, null]).map((x) => el('td', { class: 'num' }, fmt(x, 8)))),
+      o ? el('tr', {}, el('td', { class: 'l' }, ''), el('td', {}, 'ours'), ...o.map((x) => el('td', { class: 'num' }, fmt(x, 8)))) : null,
+    ]),
+    ours && paper.true_mass_center && paper.rigid_body_mass_center ? el('tr', {}, el('td', { class: 'l' }, 'Shift (true − rigid)'), el('td', {}, 'paper / ours'),
+      ...[0, 1, 2].map((k) => el('td', { class: 'num' }, `${fmt(paper.true_mass_center[k] - paper.rigid_body_mass_center[k], 3)} / ${fmt(ours[k] - paper.rigid_body_mass_center[k], 3)}`))) : null))));
+}
+
+function exportCsv() {
+  const s = state;
+  if (!s?.last) return;
+  const rows = [['table', 'column', 'mode', 'paper_hz', 'ours_hz', 'diff_pct', 'tolerance', 'status']];
+  for (const [table, cols, key] of [[4, TABLE4_COLUMNS, 't4'], [5, TABLE5_COLUMNS, 't5']]) {
+    for (const c of cols) {
+      s.last[key].comps[c.key].forEach((e, i) => rows.push([table, c.key, i + 1, e.paper, e.ours, e.diffPct, e.tol?.text, e.status]));
+    }
+  }
+  download('scole-tables-4-5.csv', toCsvRows(rows), 'text/csv');
+}
+
+function unmount() {
+  if (state) state.alive = false;
+  state = null;
+}
+
+export default { id: 'tables', title: 'Tables', mount, unmount };
