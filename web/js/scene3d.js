@@ -20,7 +20,7 @@ function textSprite(text, { color = '#111827', size = 28, bold = true } = {}) {
   const tex = new THREE.CanvasTexture(c);
   tex.colorSpace = THREE.SRGBColorSpace;
   const s = new THREE.Sprite(new THREE.SpriteMaterial({ map: tex, depthTest: false, sizeAttenuation: false, transparent: true }));
-  const h = 0.032;
+  const h = 0.022;
   s.scale.set((h * c.width) / c.height, h, 1);
   s.renderOrder = 10;
   return s;
@@ -45,7 +45,7 @@ function starSprite() {
   const tex = new THREE.CanvasTexture(c);
   tex.colorSpace = THREE.SRGBColorSpace;
   const s = new THREE.Sprite(new THREE.SpriteMaterial({ map: tex, depthTest: false, sizeAttenuation: false }));
-  s.scale.set(0.045, 0.045, 1);
+  s.scale.set(0.034, 0.034, 1);
   s.renderOrder = 11;
   return s;
 }
@@ -201,8 +201,9 @@ export class StructureScene {
       m.scale.setScalar(r);
       m.position.set(p[0], p[1], p[2]);
       body.add(m);
-      const label = textSprite(`${lm.name} · ${lm.mass} slug`, { color: '#4c1d95', size: 24 });
-      label.position.set(p[0], p[1], p[2] + r + 0.35);
+      const label = textSprite(lm.name, { color: '#4c1d95', size: 22 });
+      label.scale.multiplyScalar(0.8);
+      label.position.set(p[0], p[1], p[2] + r + 0.3);
       body.add(label);
       this.massLabels.push(label);
     }

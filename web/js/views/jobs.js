@@ -43,8 +43,10 @@ function schedule() {
 
 async function refresh() {
   const s = state;
-  if (!s || s.busy) return;
+  if (!s) return;
+  if (s.busy) { s.again = true; return; }
   s.busy = true;
+  s.again = false;
   try {
     const data = await s.ctx.api.listJobs({ status: s.status.value, kind: s.kind.value, limit: PAGE, offset: s.offset });
     if (!s.alive) return;
@@ -55,7 +57,7 @@ async function refresh() {
     clear(s.msg, errorNotice(s.ctx, e, () => refresh()));
   } finally {
     s.busy = false;
-    if (s.alive) schedule();
+    if (s.alive) { if (s.again) refresh(); else schedule(); }
   }
 }
 

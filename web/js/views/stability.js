@@ -166,6 +166,7 @@ function renderPlots() {
       traces.push({ name: `f${k + 1}, z_B = ${fmt(z, 7)} ft`, x: r.roll_deg, y: r.bending_hz.map((b) => b?.[k] ?? null), line: { color, dash: k ? 'dash' : 'solid' } });
     }
   });
+  purge(s.fig9.plot);
   clear(s.fig9.plot);
   linePlot(s.fig9.plot, { traces, shapes: bands(entries[0][1].stable_ranges_deg), x: { label: 'Roll angle θ', unit: 'deg' }, y: { label: 'Bending frequency', unit: 'Hz' }, filename: 'scole-fig9' });
 }

@@ -25,7 +25,7 @@ async function mount(root, ctx) {
   state.t4 = el('section', { class: 'card', id: 'table4' });
   state.t5 = el('section', { class: 'card', id: 'table5' });
   state.t3 = el('section', { class: 'card', id: 'table3' });
-  root.append(state.t4, el('div', { class: 'grid-2' }, state.t5, state.t3),
+  root.append(state.t4, el('div', { class: 'grid-t5' }, state.t5, state.t3),
     el('div', { class: 'legend-line' },
       el('span', { class: 'key' }, el('span', { class: 'box', style: { background: 'var(--ok-soft)' } }), 'within tolerance'),
       el('span', { class: 'key' }, el('span', { class: 'box', style: { background: 'var(--bad-soft)' } }), 'outside tolerance'),
@@ -87,7 +87,8 @@ function diffText(e) {
   if (e.status === 'missing') return 'n/a';
   if (e.diffPct === null || e.diffPct === undefined) return `${fmt(e.absDiff, 2)} Hz`;
   const d = e.diffPct;
-  return `${d > 0 ? '+' : ''}${Math.abs(d) < 0.001 ? d.toExponential(1) : d.toFixed(Math.abs(d) < 10 ? 3 : 1)} %`;
+  const txt = d.toFixed(Math.abs(d) < 10 ? 3 : 1);
+  return `${d > 0 && Number(txt) !== 0 ? '+' : ''}${Number(txt) === 0 ? '0.000' : txt} %`;
 }
 
 function buildTable(table, cols, paperCols, caption) {

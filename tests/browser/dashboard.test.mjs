@@ -1,0 +1,293 @@
+// Browser test of the dashboard: starts the real `scole serve` on a free loopback port
+// with a temporary SQLite file, drives Debian's Chromium through playwright-core, loads
+// every view, runs a modes job and a stability sweep through the UI, checks the plots
+// hold data and the console stays clean, and keeps screenshots as artifacts.
+//
+//   node dashboard.test.mjs SCOLE_BINARY [--artifacts DIR] [--web DIR]
+//   node dashboard.test.mjs --mock            (against tests/browser/mock-server.mjs)
+//   node dashboard.test.mjs --url http://127.0.0.1:8080   (an already running server)
+//
+// Exit 0 all passed, 1 a check failed, 77 skipped (no node_modules or no Chromium).
+import { spawn } from 'node:child_process';
+import { createServer } from 'node:net';
+import { existsSync, mkdirSync, mkdtempSync, rmSync, readFileSync } from 'node:fs';
+import { createRequire } from 'node:module';
+import { tmpdir } from 'node:os';
+import { dirname, join, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+const SKIP = 77;
+const here = dirname(fileURLToPath(import.meta.url));
+const repo = resolve(here, '../..');
+const argv = process.argv.slice(2);
+const flag = (n) => argv.includes(n);
+const opt = (n, d) => { const i = argv.indexOf(n); return i >= 0 && argv[i + 1] ? argv[i + 1] : d; };
+const positional = argv.filter((a, i) => !a.startsWith('--') && !(i > 0 && ['--artifacts', '--web', '--url', '--chromium'].includes(argv[i - 1])));
+const webDir = resolve(opt('--web', join(repo, 'web')));
+const artifacts = resolve(opt('--artifacts', join(repo, 'build', 'test-artifacts')));
+const chromiumPath = opt('--chromium', process.env.CHROMIUM || '/usr/bin/chromium');
+const binary = positional[0];
+const T0 = Date.now();
+const log = (...a) => console.log(`[${((Date.now() - T0) / 1000).toFixed(1).padStart(5)}s]`, ...a);
+
+// ---- skip cleanly when the tools are not there
+let chromium;
+try {
+  const require = createRequire(join(webDir, 'package.json'));
+  ({ chromium } = require('playwright-core'));
+} catch {
+  console.log(`SKIP: playwright-core is not installed in ${webDir}/node_modules (run npm ci in web/)`);
+  process.exit(SKIP);
+}
+if (!existsSync(chromiumPath)) {
+  console.log(`SKIP: no Chromium at ${chromiumPath} (apt-get install chromium)`);
+  process.exit(SKIP);
+}
+if (!existsSync(join(webDir, 'vendor', 'plotly.min.js'))) {
+  console.log(`SKIP: ${webDir}/vendor is missing (npm ci in web/ creates it)`);
+  process.exit(SKIP);
+}
+
+// ---- checks bookkeeping
+const results = [];
+async function check(name, fn, { skipIf } = {}) {
+  if (skipIf) {
+    results.push({ name, status: 'skipped', note: skipIf });
+    log(`SKIP  ${name}: ${skipIf}`);
+    return;
+  }
+  const t = Date.now();
+  try {
+    await fn();
+    results.push({ name, status: 'passed' });
+    log(`PASS  ${name} (${Date.now() - t} ms)`);
+  } catch (e) {
+    results.push({ name, status: 'failed', note: e.message });
+    log(`FAIL  ${name}: ${e.message.split('\n')[0]}`);
+  }
+}
+const assert = (c, msg) => { if (!c) throw new Error(msg); };
+
+function freePort() {
+  return new Promise((res, rej) => {
+    const s = createServer();
+    s.once('error', rej);
+    s.listen(0, '127.0.0.1', () => { const { port } = s.address(); s.close(() => res(port)); });
+  });
+}
+
+async function waitHealthy(base, proc, ms = 20000) {
+  const until = Date.now() + ms;
+  while (Date.now() < until) {
+    if (proc && proc.exitCode !== null) throw new Error(`server exited early with code ${proc.exitCode}`);
+    try {
+      const r = await fetch(`${base}/api/health`, { signal: AbortSignal.timeout(1000) });
+      if (r.ok) return await r.json();
+    } catch {}
+    await new Promise((r) => setTimeout(r, 150));
+  }
+  throw new Error(`server at ${base} not healthy within ${ms} ms`);
+}
+
+// ---- start the server
+mkdirSync(artifacts, { recursive: true });
+const tmp = mkdtempSync(join(tmpdir(), 'scole-browser-'));
+let server = null;
+let base = opt('--url', '');
+let serverLog = '';
+if (!base) {
+  const port = await freePort();
+  base = `http://127.0.0.1:${port}`;
+  let cmd, args;
+  if (flag('--mock')) [cmd, args] = [process.execPath, [join(here, 'mock-server.mjs'), '--port', String(port), '--web', webDir]];
+  else {
+    if (!binary || !existsSync(binary)) {
+      console.error(`usage: node dashboard.test.mjs SCOLE_BINARY (got ${binary || 'nothing'})`);
+      console.log('0 passed, 1 failed');
+      process.exit(1);
+    }
+    [cmd, args] = [binary, ['serve', '--port', String(port), '--db', join(tmp, 'scole.db'), '--web', webDir]];
+  }
+  log(`starting ${cmd} ${args.join(' ')}`);
+  server = spawn(cmd, args, { stdio: ['ignore', 'pipe', 'pipe'] });
+  server.stdout.on('data', (d) => (serverLog += d));
+  server.stderr.on('data', (d) => (serverLog += d));
+}
+const cleanup = () => {
+  if (server && server.exitCode === null) server.kill('SIGTERM');
+  rmSync(tmp, { recursive: true, force: true });
+};
+process.on('exit', cleanup);
+
+let health;
+try {
+  health = await waitHealthy(base, server);
+} catch (e) {
+  console.error(e.message, '\n--- server output ---\n', serverLog);
+  console.log('0 passed, 1 failed');
+  process.exit(1);
+}
+log(`server healthy: ${JSON.stringify(health)}`);
+const presets = await (await fetch(`${base}/api/presets`)).json();
+const kindList = (Array.isArray(presets) ? presets : presets.kinds || presets.presets || presets.job_kinds || Object.keys(presets)).map((k) => (typeof k === 'string' ? k : k.name || k.kind));
+const hasModes = kindList.includes('modes');
+const hasStability = kindList.includes('stability');
+log(`job kinds on the server: ${kindList.join(', ') || 'none'}`);
+
+// ---- browser
+const userData = mkdtempSync(join(tmpdir(), 'scole-chromium-'));
+// A fresh, empty profile: launchPersistentContext passes it as --user-data-dir.
+const context = await chromium.launchPersistentContext(userData, {
+  executablePath: chromiumPath,
+  headless: true,
+  args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking',
+    '--disable-component-update', '--disable-sync', '--enable-unsafe-swiftshader', '--use-angle=swiftshader'],
+  viewport: { width: 1600, height: 1000 },
+  acceptDownloads: true,
+  deviceScaleFactor: 1,
+});
+const page = context.pages()[0] || (await context.newPage());
+page.setDefaultTimeout(15000);
+const consoleErrors = [];
+let expectNetworkErrors = false;
+page.on('console', (m) => { if (m.type() === 'error' && !expectNetworkErrors) consoleErrors.push(m.text()); });
+page.on('pageerror', (e) => consoleErrors.push(`page error: ${e.message}`));
+page.on('requestfailed', (r) => { if (!expectNetworkErrors) consoleErrors.push(`request failed: ${r.url()} ${r.failure()?.errorText}`); });
+const shot = async (name, opts = {}) => {
+  const p = join(artifacts, `${name}.png`);
+  await page.screenshot({ path: p, fullPage: false, ...opts });
+  log(`screenshot ${p}`);
+};
+const plotPoints = (sel) => page.$$eval(sel, (els) => els.map((e) => Number(e.dataset.points || 0)));
+
+await check('shell loads with four views and the server online', async () => {
+  await page.goto(`${base}/`, { waitUntil: 'load' });
+  await page.waitForSelector('body[data-ready="true"]');
+  const links = await page.$$eval('#nav a', (a) => a.map((x) => x.textContent));
+  assert(links.join(',') === 'Model,Tables,Stability,Jobs', `nav is ${links}`);
+  await page.waitForSelector('#server-status.online');
+});
+
+await check('model view: modes job, 3D structure drawn, mode animated with FACT', async () => {
+  await page.goto(`${base}/#/model`);
+  await page.waitForSelector('#mode-table tbody tr[data-mode="0"]', { timeout: 60000 });
+  const n = await page.$$eval('#mode-table tbody tr', (r) => r.length);
+  assert(n >= 10, `only ${n} rows in the mode list`);
+  const nodes = Number(await page.getAttribute('#model-viewport', 'data-nodes'));
+  assert(nodes > 10, `viewport has ${nodes} nodes`);
+  const title = await page.textContent('#mode-title');
+  assert(/Hz/.test(title), `mode title "${title}" has no frequency`);
+  // the canvas shows more than a blank background
+  const colours = await page.$eval('#model-viewport canvas', (c) => {
+    const t = document.createElement('canvas'); t.width = 200; t.height = 150;
+    const g = t.getContext('2d'); g.drawImage(c, 0, 0, 200, 150);
+    const d = g.getImageData(0, 0, 200, 150).data; const set = new Set();
+    for (let i = 0; i < d.length; i += 4) set.add((d[i] >> 4) << 8 | (d[i + 1] >> 4) << 4 | d[i + 2] >> 4);
+    return set.size;
+  });
+  assert(colours > 30, `3D canvas looks blank (${colours} colours)`);
+  await page.$eval('#fact', (r) => { r.value = '1.5'; r.dispatchEvent(new Event('input')); });
+  assert((await page.textContent('#mode-title')).includes('FACT 1.5'), 'FACT change not shown');
+  await page.click('#mode-table tbody tr[data-mode="6"]');
+  await page.waitForTimeout(700);
+  await shot('model-mode');
+  await page.click('#mode-table tbody tr[data-mode="static"]');
+  await page.waitForTimeout(300);
+  assert(/Static deflection/.test(await page.textContent('#mode-title')), 'static deflection not selected');
+  await shot('model-static');
+}, { skipIf: hasModes ? '' : 'the server has no "modes" kind yet' });
+
+await check('model view: cantilever case at 180 deg roll', async () => {
+  await page.selectOption('#model-case', 'cantilever');
+  await page.fill('#model-roll', '180');
+  await page.click('#model-compute');
+  await page.waitForFunction(() => document.querySelector('#model-compute') && !document.querySelector('#model-compute').disabled, null, { timeout: 60000 });
+  const err = await page.$('.model-status .notice.error');
+  assert(!err, `error shown: ${err && (await err.textContent())}`);
+  await page.waitForSelector('#mode-table tbody tr[data-mode="0"]');
+  await shot('model-cantilever');
+}, { skipIf: hasModes ? '' : 'the server has no "modes" kind yet' });
+
+await check('model view without physics: plain-words notice', async () => {
+  await page.goto(`${base}/#/model`);
+  await page.waitForSelector('.notice.warn');
+  await shot('model-no-physics');
+}, { skipIf: hasModes ? 'physics present' : '' });
+
+await check('tables view: Tables 4 and 5 with paper and engine values', async () => {
+  await page.goto(`${base}/#/tables`);
+  await page.waitForSelector('table[data-table="4"] tbody tr');
+  const rows4 = await page.$$eval('table[data-table="4"] tbody tr', (r) => r.length);
+  assert(rows4 === 21, `Table 4 has ${rows4} rows (20 modes + summary expected)`);
+  if (hasModes) {
+    await page.waitForFunction(() => document.querySelectorAll('#table4 .badge, #table5 .badge').length >= 6 && !document.querySelector('#table4 td.num')?.textContent.includes('…'), null, { timeout: 90000 });
+    const compared = await page.$$eval('td[data-status="pass"], td[data-status="fail"]', (t) => t.length);
+    assert(compared > 50, `only ${compared} compared cells`);
+  }
+  await shot('tables', { fullPage: true });
+});
+
+await check('stability view: sweep through the UI, Fig. 10 and Fig. 9 plotted', async () => {
+  await page.goto(`${base}/#/stability`);
+  await page.waitForSelector('#stability-run');
+  await page.fill('#roll-step', '5');
+  await page.click('#stability-run');
+  await page.waitForSelector('#stability-jobs .progress');
+  await page.waitForFunction(() => document.querySelectorAll('.fig10-plot').length >= 2 && !document.querySelector('#stability-run').disabled, null, { timeout: 90000 });
+  const pts = await plotPoints('.fig10-plot');
+  assert(pts.every((p) => p > 10), `Fig. 10 points: ${pts}`);
+  await page.waitForSelector('#fig9-plot .main-svg');
+  const f9 = await plotPoints('#fig9-plot');
+  assert(f9[0] > 10, `Fig. 9 points: ${f9}`);
+  const titles = await page.$$eval('.fig10-plot .g-xtitle, .fig10-plot .g-ytitle, #fig9-plot .g-xtitle, #fig9-plot .g-ytitle', (e) => e.map((x) => x.textContent));
+  assert(titles.length >= 6 && titles.every((t) => /\(.+\)/.test(t)), `axis titles without units: ${titles}`);
+  await shot('stability', { fullPage: true });
+}, { skipIf: hasStability ? '' : 'the server has no "stability" kind yet' });
+
+await check('jobs view: list, CSV and JSON download, cancel', async () => {
+  await page.goto(`${base}/#/jobs`);
+  await page.waitForSelector('#jobs-table tbody tr');
+  if (kindList.includes('selftest')) {
+    await page.click('#jobs-selftest');
+    await page.waitForSelector('#jobs-table tbody tr[data-status="running"] button.danger, #jobs-table tbody tr[data-status="queued"] button.danger', { timeout: 10000 });
+    await page.click('#jobs-table tbody tr button.danger');
+    await page.waitForSelector('#jobs-table tbody tr[data-status="cancelled"]', { timeout: 15000 });
+    await page.evaluate(() => window.scole.api.submitJob({ kind: 'selftest', params: { steps: 3, step_ms: 10 } }));
+  }
+  await page.waitForSelector('#jobs-table tbody tr[data-status="succeeded"]', { timeout: 20000 });
+  const [csv] = await Promise.all([page.waitForEvent('download'), page.click('#jobs-table tbody tr[data-status="succeeded"] button:text("CSV")')]);
+  const csvText = readFileSync(await csv.path(), 'utf8');
+  assert(csvText.split('\n').length > 1 && csvText.includes(','), 'CSV download is empty');
+  const [js] = await Promise.all([page.waitForEvent('download'), page.click('#jobs-table tbody tr[data-status="succeeded"] button:text("JSON")')]);
+  JSON.parse(readFileSync(await js.path(), 'utf8'));
+  await shot('jobs');
+});
+
+await check('no console errors while the server is up', async () => {
+  assert(consoleErrors.length === 0, `console errors:\n  ${consoleErrors.join('\n  ')}`);
+});
+
+await check('server down: plain-words error, no hang, retry offered', async () => {
+  assert(server, 'needs a server this test started');
+  expectNetworkErrors = true;
+  server.kill('SIGTERM');
+  await new Promise((r) => server.once('exit', r));
+  const t = Date.now();
+  await page.click('#jobs-refresh');
+  await page.waitForSelector('.notice.error', { timeout: 12000 });
+  const text = await page.textContent('.notice.error');
+  assert(/Cannot reach the SCOLE server|did not answer/.test(text), `error text: ${text}`);
+  assert(await page.$('.notice.error button'), 'no Retry button');
+  await page.waitForSelector('#banner:not([hidden])', { timeout: 15000 });
+  log(`offline error shown after ${Date.now() - t} ms`);
+  await shot('offline');
+}, { skipIf: server ? '' : 'server not started by this test' });
+
+await context.close();
+rmSync(userData, { recursive: true, force: true });
+const count = (s) => results.filter((r) => r.status === s).length;
+for (const r of results.filter((x) => x.status === 'failed')) console.log(`\nFAILED: ${r.name}\n  ${r.note}`);
+if (count('failed')) console.log(`\n--- server output (tail) ---\n${serverLog.slice(-3000)}`);
+console.log(`\nscreenshots in ${artifacts}`);
+console.log(`${count('passed')} passed, ${count('failed')} failed${count('skipped') ? `, ${count('skipped')} skipped` : ''}`);
+process.exit(count('failed') ? 1 : 0);
