@@ -1,0 +1,21 @@
+# Browser tests of the dashboard (web/): headless Debian Chromium driven by playwright-core
+# from web/node_modules, against the real `scole serve` on a free loopback port.
+# They skip (exit 77) when web/node_modules or /usr/bin/chromium are missing.
+# Screenshots land in ${CMAKE_BINARY_DIR}/test-artifacts.
+find_program(NODE_EXECUTABLE node)
+set(SCOLE_WEB_DIR ${SCOLE_SOURCE_DIR}/web)
+
+if(NOT NODE_EXECUTABLE)
+  add_test(NAME browser_dashboard COMMAND sh -c "echo 'SKIP: node is not installed'; exit 77")
+  set_tests_properties(browser_dashboard PROPERTIES SKIP_RETURN_CODE 77)
+  return()
+endif()
+
+add_test(NAME browser_dashboard
+  COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/dashboard.test.mjs $<TARGET_FILE:scole>
+          --web ${SCOLE_WEB_DIR} --artifacts ${CMAKE_BINARY_DIR}/test-artifacts)
+set_tests_properties(browser_dashboard PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240 LABELS browser RUN_SERIAL TRUE)
+
+# The dashboard's pure modules (paper comparison, CSV export, mode descriptions).
+add_test(NAME web_unit COMMAND ${NODE_EXECUTABLE} --test ${SCOLE_WEB_DIR}/test/)
+set_tests_properties(web_unit PROPERTIES TIMEOUT 60 LABELS browser)

@@ -1,0 +1,61 @@
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
+import { toleranceFor, matchByRank, compareColumn, compareEntry, summarize } from '../js/compare.js';
+
+const ref = JSON.parse(readFileSync(new URL('../../docs/reference/paper-values.json', import.meta.url)));
+const t4 = ref.table4_natural_frequencies_hz;
+
+test('tolerances follow the issue', () => {
+  assert.deepEqual(toleranceFor(4, 'actual', 1, 0), { type: 'abs', value: 0.001, text: '|f| < 0.001 Hz' });
+  assert.equal(toleranceFor(4, 'actual', 2, 0.0266).value, 15);
+  assert.equal(toleranceFor(4, 'massless_cable', 3, 0.0333).value, 15);
+  assert.equal(toleranceFor(4, 'actual', 4, 0.275).value, 1);
+  assert.equal(toleranceFor(4, 'zero_gravity', 6, 0.956).value, 2);
+  assert.equal(toleranceFor(4, 'rigid_antenna', 7, 1.02).value, 2);
+  assert.equal(toleranceFor(4, 'actual', 8, 2.87).value, 1);
+  assert.equal(toleranceFor(5, 'roll_0_deg', 1, 0.903).value, 1);
+});
+
+test('zero paper entries pass when |ours| < 0.001 Hz', () => {
+  assert.equal(compareEntry(4, 'zero_gravity', 15, 0, 0.0009).status, 'pass');
+  assert.equal(compareEntry(4, 'zero_gravity', 15, 0, -0.0011).status, 'fail');
+  assert.equal(compareEntry(4, 'actual', 1, 0, 0.0004).status, 'pass');
+});
+
+test('relative differences and limits', () => {
+  const e = compareEntry(4, 'actual', 8, 2.86993771, 2.86993771 * 1.0099);
+  assert.equal(e.status, 'pass');
+  assert.ok(Math.abs(e.diffPct - 0.99) < 1e-9);
+  assert.equal(compareEntry(4, 'actual', 8, 2.86993771, 2.86993771 * 1.011).status, 'fail');
+  assert.equal(compareEntry(4, 'actual', 2, 0.026618, 0.03).status, 'pass'); // 12.7 % < 15 %
+  assert.equal(compareEntry(4, 'actual', 6, 1.0, 0.975).status, 'fail'); // 2.5 % > 2 %
+  assert.equal(compareEntry(4, 'actual', 6, 1.0, null).status, 'missing');
+  assert.equal(compareEntry(4, 'massless_cable', 12, null, 12).status, 'none');
+});
+
+test('zero-gravity rigid-body rows 1-5 and 15 are matched by rank', () => {
+  const ours = [0, 0, 0, 1e-5, 0, 0, 0.956, 1.022, 2.858, 4.122, 7.136, 11.807, 14.47, 29.38, 31.87, 35.57, 40, 41];
+  const m = matchByRank(t4.zero_gravity, ours);
+  assert.ok(Math.abs(m[14]) < 0.001); // row 15 takes one of the six near-zero values
+  assert.equal(m[5], 0.956);
+  assert.equal(m[13], 14.47);
+  assert.equal(m[17], 29.38);
+  assert.equal(m[11], null); // no paper entry
+  const s = summarize(compareColumn(4, 'zero_gravity', t4.zero_gravity, ours));
+  assert.equal(s.compared, 16);
+  assert.equal(s.fail, 0);
+});
+
+test('massless cable skips the cable rows', () => {
+  const ours = t4.massless_cable.filter((x) => x !== null);
+  const c = compareColumn(4, 'massless_cable', t4.massless_cable, ours);
+  assert.equal(c[11].status, 'none');
+  assert.equal(c[13].ours, 14.5271319);
+  assert.equal(summarize(c).pass, 16);
+});
+
+test('an engine with fewer modes leaves the rest missing', () => {
+  const c = compareColumn(4, 'actual', t4.actual, t4.actual.slice(0, 5));
+  assert.equal(summarize(c).missing, 15);
+});

@@ -1,0 +1,22 @@
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { resultToCsv } from '../js/csv.js';
+
+test('modes result as one row per mode', () => {
+  const csv = resultToCsv('modes', { frequencies_hz: [0, 1.5], modes: [{ index: 1, frequency_hz: 0, eigenvalue: 0, stable: true, description: 'yaw rigid-body' }, { index: 2, frequency_hz: 1.5, eigenvalue: 88.8, stable: true, description: 'bending, "x"' }] });
+  const lines = csv.trim().split('\n');
+  assert.equal(lines[0], 'mode,frequency_hz,eigenvalue_rad2_per_s2,stable,description');
+  assert.equal(lines[2], '2,1.5,88.8,true,"bending, ""x"""');
+});
+
+test('stability result as one row per roll angle', () => {
+  const csv = resultToCsv('stability', { roll_deg: [-1, 0], eigenvalues: [[0, -0.1, 2], [0, 0.1, 2]], bending_hz: [[0.9, 0.92], [0.91, 0.93]], stable: [false, true] });
+  const lines = csv.trim().split('\n');
+  assert.equal(lines[0], 'roll_deg,eigenvalue_1_rad2_per_s2,eigenvalue_2_rad2_per_s2,eigenvalue_3_rad2_per_s2,bending_1_hz,bending_2_hz,stable');
+  assert.equal(lines[1], '-1,0,-0.1,2,0.9,0.92,false');
+});
+
+test('other results flatten to path,value', () => {
+  const csv = resultToCsv('selftest', { steps: 3, nested: { a: [1, 2] } });
+  assert.equal(csv, 'path,value\nsteps,3\nnested.a[0],1\nnested.a[1],2\n');
+});
