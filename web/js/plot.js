@@ -9,6 +9,26 @@ export function plotlyAvailable() {
   return typeof window !== 'undefined' && typeof window.Plotly === 'object';
 }
 
+// Plotly (4.8 MB) is loaded on first use, so the shell and the 3D view never wait for it.
+let plotlyPromise = null;
+export function loadPlotly() {
+  if (plotlyAvailable()) return Promise.resolve(window.Plotly);
+  if (!plotlyPromise) {
+    plotlyPromise = new Promise((resolve, reject) => {
+      const s = document.createElement('script');
+      s.src = 'vendor/plotly.min.js';
+      s.async = true;
+      s.onload = () => (plotlyAvailable() ? resolve(window.Plotly) : reject(new Error('plotly did not initialise')));
+      s.onerror = () => reject(new Error('vendor/plotly.min.js could not be loaded'));
+      document.head.append(s);
+    }).catch((e) => {
+      plotlyPromise = null;
+      throw e;
+    });
+  }
+  return plotlyPromise;
+}
+
 export function axisTitle({ label, unit }) {
   if (!unit) throw new Error(`axis "${label}" has no unit`);
   return `${label} (${unit})`;
@@ -43,8 +63,14 @@ export function hline(y, { color = '#6b7280', dash = 'dot', xref = 'paper', yref
 // Draws (or redraws) a line plot. x/y: {label, unit, ...extraAxisProps}.
 export async function linePlot(node, { traces, x, y, title, shapes = [], annotations = [], filename = 'scole-plot', legend = true, height }) {
   if (!plotlyAvailable()) {
-    node.replaceChildren(el('div', { class: 'notice error' }, 'Plotting library missing: run `npm ci` in web/ on the server machine, then reload.'));
-    return null;
+    node.replaceChildren(el('div', { class: 'empty' }, el('span', { class: 'spinner' }), ' Loading the plotting library…'));
+    try {
+      await loadPlotly();
+    } catch (e) {
+      node.replaceChildren(el('div', { class: 'notice error' }, `The plotting library could not be loaded (${e.message}). If web/vendor is missing, run \`npm ci\` in web/ on the server machine; then reload.`));
+      return null;
+    }
+    node.replaceChildren();
   }
   const layout = {
     title: title ? { text: title, font: { size: 14 }, x: 0.02, xanchor: 'left' } : undefined,
@@ -75,6 +101,15 @@ export async function linePlot(node, { traces, x, y, title, shapes = [], annotat
     line: { width: 2, color: PALETTE[i % PALETTE.length], ...(t.line || {}) },
   }));
   await window.Plotly.react(node, styled, layout, config);
+  if (!node._scoleResize && typeof ResizeObserver !== 'undefined') {
+    // Plotly's "responsive" follows the window only; follow the card as well.
+    let pending = 0;
+    node._scoleResize = new ResizeObserver(() => {
+      cancelAnimationFrame(pending);
+      pending = requestAnimationFrame(() => node.isConnected && node._fullLayout && window.Plotly.Plots.resize(node));
+    });
+    node._scoleResize.observe(node);
+  }
   node.dataset.traces = String(styled.length);
   node.dataset.points = String(styled.reduce((n, t) => n + (t.x ? t.x.length : 0), 0));
   return node;
@@ -86,7 +121,10 @@ export function exportPng(node, filename) {
 }
 
 export function purge(node) {
-  if (plotlyAvailable() && node) window.Plotly.purge(node);
+  if (!node) return;
+  node._scoleResize?.disconnect();
+  node._scoleResize = null;
+  if (plotlyAvailable()) window.Plotly.purge(node);
 }
 
 // A titled card holding a plot with its own "PNG" button.

@@ -110,6 +110,7 @@ export class StructureScene {
   setModel(result) {
     this.result = result;
     this.root.clear();
+    this._axesPlaced = false;
     const nodes = (result.nodes || []).map((p) => new THREE.Vector3(p[0] || 0, p[1] || 0, p[2] || 0));
     this.nodes = nodes;
     const elements = (result.elements || []).filter(([i, j]) => nodes[i] && nodes[j]);
@@ -221,6 +222,9 @@ export class StructureScene {
     });
     this.axes = axes;
     this.root.add(axes);
+    const sb = this.bounds(false);
+    axes.position.set(sb.min.x - 1.2, sb.min.y - 0.6, sb.min.z);
+    this._axesPlaced = true;
 
     this.setCableVisible(this.showCable);
     this.updateDeformed(0);
@@ -299,25 +303,28 @@ export class StructureScene {
     this.renderer.render(this.scene, this.camera);
   }
 
-  bounds() {
+  // Bounds of the spacecraft, with the cable only when asked for.
+  bounds(withCable = false) {
     const box = new THREE.Box3();
     this.nodes.forEach((p, i) => {
       const cableOnly = this.elements.some((e) => e.group === 'cable' && (e.i === i || e.j === i)) &&
         !this.elements.some((e) => e.group !== 'cable' && (e.i === i || e.j === i));
-      if (this.showCable || !cableOnly) box.expandByPoint(p);
+      if (withCable || !cableOnly) box.expandByPoint(p);
     });
-    for (const lm of this.result?.shuttle?.outline || []) box.expandByPoint(new THREE.Vector3(...lm));
+    for (const p of this.result?.shuttle?.outline || []) box.expandByPoint(new THREE.Vector3(...p));
+    for (const lm of this.result?.shuttle?.lumped_masses || []) if (lm.position) box.expandByPoint(new THREE.Vector3(...lm.position).add(new THREE.Vector3(0, 0, 0.8)));
+    if (this.axes && this._axesPlaced) box.expandByPoint(this.axes.position);
     if (box.isEmpty()) box.setFromCenterAndSize(new THREE.Vector3(), new THREE.Vector3(10, 10, 10));
     return box;
   }
 
   // view: 'iso' (from above and slightly behind the shuttle, as the paper), 'front', 'side', 'top'
-  fit(view = 'iso') {
-    const box = this.bounds();
+  fit(view = 'iso', { withCable = false } = {}) {
+    const box = this.bounds(withCable);
     const c = box.getCenter(new THREE.Vector3());
     const size = box.getSize(new THREE.Vector3());
     const r = Math.max(size.length() / 2, 1);
-    const dist = (r / Math.sin(THREE.MathUtils.degToRad(this.camera.fov / 2))) * 0.92;
+    const dist = (r / Math.sin(THREE.MathUtils.degToRad(this.camera.fov / 2))) * 1.02;
     const dirs = { iso: [-0.9, -0.55, 0.45], front: [0, -1, 0.0001], side: [1, 0, 0.0001], top: [0.0001, -0.0001, 1] };
     const d = new THREE.Vector3(...(dirs[view] || dirs.iso)).normalize();
     this.camera.up.set(0, 0, 1);

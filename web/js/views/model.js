@@ -87,7 +87,8 @@ async function mount(root, ctx) {
   } }, 'Hide cable');
   const viewBtns = el('div', { class: 'overlay view-buttons' },
     el('div', { class: 'seg' }, [['iso', 'Iso'], ['front', 'x–z'], ['side', 'y–z'], ['top', 'Top']].map(([v, t]) =>
-      el('button', { type: 'button', title: `View ${t}`, onclick: () => { state.lastView = v; state.scene?.fit(v); } }, t))),
+      el('button', { type: 'button', title: `View ${t}`, onclick: () => { state.lastView = v; state.scene?.fit(v); } }, t)),
+      el('button', { type: 'button', title: 'Fit the whole structure, cable and ceiling anchor included', onclick: () => state.scene?.fit(state.lastView || 'iso', { withCable: true }) }, 'All')),
     cableBtn,
     el('button', { class: 'btn small', title: 'Save the 3D view as a PNG image', onclick: () => {
       if (!state.scene) return;
