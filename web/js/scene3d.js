@@ -196,6 +196,7 @@ export class StructureScene {
     const masses = result.shuttle?.lumped_masses || [];
     this.massLabels = [];
     for (const lm of masses) {
+      if (/plate/i.test(lm.name || '')) continue; // the plate itself is drawn as the plate
       const p = lm.position || [0, 0, 0];
       const r = 0.22 * Math.cbrt(Math.max(lm.mass || 0.1, 0.05));
       const m = new THREE.Mesh(sphere, new THREE.MeshStandardMaterial({ color: 0x7c3aed, roughness: 0.4, metalness: 0.2 }));

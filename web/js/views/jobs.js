@@ -22,7 +22,7 @@ async function mount(root, ctx) {
   const body = el('tbody');
   const pager = el('div', { class: 'row', style: { justifyContent: 'space-between', padding: '10px 16px' } });
   root.append(msg, el('section', { class: 'card' }, el('div', { class: 'table-wrap' }, el('table', { class: 'data', id: 'jobs-table' },
-    el('thead', {}, el('tr', {}, ...['Job', 'Kind', 'Status', 'Progress', 'Stage', 'Created', 'Duration', ''].map((h, i) => el('th', { class: i < 5 && i !== 3 ? 'l' : i === 3 ? 'l' : '' }, h)))), body)), pager));
+    el('thead', {}, el('tr', {}, ...['Job', 'Kind', 'Parameters', 'Status', 'Progress', 'Stage', 'Created', 'Duration', ''].map((h, i) => el('th', { class: i < 6 ? 'l' : '' }, h)))), body)), pager));
   Object.assign(state, { status, kind, auto, body, pager, msg, selftest });
   status.addEventListener('change', () => { state.offset = 0; refresh(); });
   kind.addEventListener('change', () => { state.offset = 0; refresh(); });
@@ -75,7 +75,7 @@ function render(data) {
   const total = Number.isFinite(data?.total) ? data.total : jobs.length;
   s.anyActive = jobs.some((j) => !TERMINAL.has(j.status));
   if (!jobs.length) {
-    clear(s.body, el('tr', {}, el('td', { colspan: '8', class: 'empty' }, 'No jobs yet. Computations started in the other views appear here.')));
+    clear(s.body, el('tr', {}, el('td', { colspan: '9', class: 'empty' }, 'No jobs yet. Computations started in the other views appear here.')));
   } else {
     clear(s.body, jobs.map((j) => row(j)));
   }
@@ -96,7 +96,8 @@ function row(j) {
   const err = j.error ? (typeof j.error === 'string' ? j.error : j.error.message || JSON.stringify(j.error)) : '';
   return el('tr', { dataset: { id: String(j.id), status: j.status } },
     el('td', { class: 'l mono', title: String(j.id) }, String(j.id).slice(0, 12)),
-    el('td', { class: 'l' }, j.kind || '—'),
+    el('td', { class: 'l' }, j.kind || '—', j.cached ? el('span', { class: 'badge queued', title: 'Answered from an earlier identical job', style: { marginLeft: '6px' } }, 'cached') : null),
+    el('td', { class: 'l small params', title: j.spec ? JSON.stringify(j.spec) : '' }, paramsText(j.spec)),
     el('td', { class: 'l' }, el('span', { class: `badge ${j.status}` }, j.status), err ? el('div', { class: 'small', style: { color: 'var(--bad)', whiteSpace: 'normal', maxWidth: '320px', marginTop: '3px' } }, err) : null),
     el('td', { class: 'l', style: { width: '170px' } }, bar.node),
     el('td', { class: 'l small muted' }, j.stage || ''),
@@ -108,6 +109,15 @@ function row(j) {
         el('button', { class: 'btn small', title: 'Download the result as JSON', onclick: () => fetchResult(j, 'json') }, 'JSON'),
         el('button', { class: 'btn small', title: 'Download the result as CSV', onclick: () => fetchResult(j, 'csv') }, 'CSV'),
       ] : null)));
+}
+
+function paramsText(spec) {
+  if (!spec || typeof spec !== 'object') return '—';
+  const p = spec.params || {};
+  const parts = Object.entries(p).filter(([, v]) => v !== null && typeof v !== 'object').map(([k, v]) => `${k} ${typeof v === 'number' ? fmt(v, 7) : v}`);
+  if (spec.model?.preset && spec.model.preset !== 'lab') parts.unshift(`model ${spec.model.preset}`);
+  const text = parts.join(' · ');
+  return text.length > 70 ? `${text.slice(0, 68)}…` : text || '—';
 }
 
 async function cancel(j, btn) {

@@ -196,6 +196,7 @@ function showResult(result) {
       stc.converged !== undefined ? [el('dt', {}, 'Static solve'), el('dd', {}, `${stc.converged ? 'converged' : 'NOT converged'}${stc.iterations !== undefined ? `, ${stc.iterations} it.` : ''}`)] : null,
       stc.true_mass_center ? [el('dt', {}, 'True mass centre (ft)'), el('dd', {}, stc.true_mass_center.map((x) => fmt(x, 6)).join(', '))] : null,
       stc.true_mass_center && paperMc ? [el('dt', {}, 'Paper, Table 3 (ft)'), el('dd', {}, paperMc.map((x) => fmt(x, 6)).join(', '))] : null,
+      ...(result.shuttle?.lumped_masses || []).map((lm) => [el('dt', {}, `${lm.name} (slug)`), el('dd', {}, `${fmt(lm.mass, 5)} at ${(lm.position || []).map((x) => fmt(x, 4)).join(', ')}`)]),
       t.total !== undefined ? [el('dt', {}, 'Time (ms)'), el('dd', {}, `${fmt(t.total, 4)} total${t.eigen !== undefined ? `, ${fmt(t.eigen, 3)} eigen` : ''}`)] : null),
     el('div', { class: 'row', style: { marginTop: '10px' } },
       el('button', { class: 'btn small ghost', onclick: () => download(`scole-modes-${s.caseLabel}.json`, JSON.stringify(result, null, 1)) }, 'Download JSON')));
