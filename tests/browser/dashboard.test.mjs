@@ -233,7 +233,10 @@ await check('stability view: sweep through the UI, Fig. 10 and Fig. 9 plotted', 
   await page.fill('#roll-step', '5');
   await page.click('#stability-run');
   await page.waitForSelector('#stability-jobs .progress');
-  await page.waitForFunction(() => document.querySelectorAll('.fig10-plot').length >= 2 && !document.querySelector('#stability-run').disabled, null, { timeout: 90000 });
+  await page.waitForFunction(() => {
+    const plots = [...document.querySelectorAll('.fig10-plot, #fig9-plot')];
+    return plots.length >= 3 && plots.every((p) => Number(p.dataset.points) > 0) && !document.querySelector('#stability-run').disabled;
+  }, null, { timeout: 90000 });
   const pts = await plotPoints('.fig10-plot');
   assert(pts.every((p) => p > 10), `Fig. 10 points: ${pts}`);
   await page.waitForSelector('#fig9-plot .main-svg');

@@ -62,14 +62,18 @@ export function hline(y, { color = '#6b7280', dash = 'dot', xref = 'paper', yref
 
 // Draws (or redraws) a line plot. x/y: {label, unit, ...extraAxisProps}.
 export async function linePlot(node, { traces, x, y, title, shapes = [], annotations = [], filename = 'scole-plot', legend = true, height }) {
+  const gen = (node._plotGen = (node._plotGen || 0) + 1);
+  node.dataset.points = '0';
   if (!plotlyAvailable()) {
     node.replaceChildren(el('div', { class: 'empty' }, el('span', { class: 'spinner' }), ' Loading the plotting library…'));
     try {
       await loadPlotly();
     } catch (e) {
-      node.replaceChildren(el('div', { class: 'notice error' }, `The plotting library could not be loaded (${e.message}). If web/vendor is missing, run \`npm ci\` in web/ on the server machine; then reload.`));
+      if (gen === node._plotGen) node.replaceChildren(el('div', { class: 'notice error' }, `The plotting library could not be loaded (${e.message}). If web/vendor is missing, run \`npm ci\` in web/ on the server machine; then reload.`));
       return null;
     }
+    if (gen !== node._plotGen) return null; // a newer drawing of this node superseded this one
+    window.Plotly.purge(node);
     node.replaceChildren();
   }
   const layout = {
