@@ -70,6 +70,7 @@ export class StructureScene {
     this.scene.add(sun);
     this.root = new THREE.Group();
     this.scene.add(this.root);
+    this.buildGizmo();
     this.showCable = true;
     this.amplitude = 0; // displayed displacement = amplitude * field
     this.field = null; // [[ux,uy,uz,rx,ry,rz] per node]
@@ -110,7 +111,6 @@ export class StructureScene {
   setModel(result) {
     this.result = result;
     this.root.clear();
-    this._axesPlaced = false;
     const nodes = (result.nodes || []).map((p) => new THREE.Vector3(p[0] || 0, p[1] || 0, p[2] || 0));
     this.nodes = nodes;
     const elements = (result.elements || []).filter(([i, j]) => nodes[i] && nodes[j]);
@@ -211,22 +211,6 @@ export class StructureScene {
     }
     this.root.add(this.pivot);
 
-    // axes triad at O
-    const axes = new THREE.Group();
-    const L = 1.6;
-    [[1, 0, 0, 0xdc2626, 'x_O'], [0, 1, 0, 0x059669, 'y_O'], [0, 0, 1, 0x2563eb, 'z_O']].forEach(([x, y, z, c, t]) => {
-      const dir = new THREE.Vector3(x, y, z);
-      axes.add(new THREE.ArrowHelper(dir, new THREE.Vector3(), L, c, 0.28, 0.14));
-      const s = textSprite(t, { color: `#${c.toString(16).padStart(6, '0')}`, size: 26 });
-      s.position.copy(dir.multiplyScalar(L + 0.35));
-      axes.add(s);
-    });
-    this.axes = axes;
-    this.root.add(axes);
-    const sb = this.bounds(false);
-    axes.position.set(sb.min.x - 1.2, sb.min.y - 0.6, sb.min.z);
-    this._axesPlaced = true;
-
     this.setCableVisible(this.showCable);
     this.updateDeformed(0);
     this.fit();
@@ -295,6 +279,40 @@ export class StructureScene {
     else this.pivot.quaternion.identity();
   }
 
+  // Axes x_O y_O z_O in a corner, turning with the camera.
+  buildGizmo() {
+    this.gizmo = new THREE.Scene();
+    this.gizmoCam = new THREE.OrthographicCamera(-1.6, 1.6, 1.6, -1.6, 0.1, 10);
+    [[1, 0, 0, 0xdc2626, 'x_O'], [0, 1, 0, 0x059669, 'y_O'], [0, 0, 1, 0x2563eb, 'z_O']].forEach(([x, y, z, c, t]) => {
+      const dir = new THREE.Vector3(x, y, z);
+      this.gizmo.add(new THREE.ArrowHelper(dir, new THREE.Vector3(), 1, c, 0.3, 0.16));
+      const s = textSprite(t, { color: `#${c.toString(16).padStart(6, '0')}`, size: 30 });
+      s.material.sizeAttenuation = true;
+      s.scale.set((0.62 * s.scale.x) / s.scale.y, 0.62, 1);
+      s.position.copy(dir.multiplyScalar(1.38));
+      this.gizmo.add(s);
+    });
+  }
+
+  renderGizmo() {
+    const size = 124;
+    const w = this.container.clientWidth || 800;
+    const dir = new THREE.Vector3().subVectors(this.camera.position, this.controls.target).normalize();
+    this.gizmoCam.position.copy(dir.multiplyScalar(4));
+    this.gizmoCam.up.copy(this.camera.up);
+    this.gizmoCam.lookAt(0, 0, 0);
+    const r = this.renderer;
+    r.autoClear = false;
+    r.clearDepth();
+    r.setScissorTest(true);
+    r.setViewport(w - size - 12, 84, size, size);
+    r.setScissor(w - size - 12, 84, size, size);
+    r.render(this.gizmo, this.gizmoCam);
+    r.setScissorTest(false);
+    r.setViewport(0, 0, w, this.container.clientHeight || 600);
+    r.autoClear = true;
+  }
+
   frame() {
     if (this.field && this.animate) {
       const t = (performance.now() - this.t0) / 1000;
@@ -302,6 +320,7 @@ export class StructureScene {
     }
     this.controls.update();
     this.renderer.render(this.scene, this.camera);
+    this.renderGizmo();
   }
 
   // Bounds of the spacecraft, with the cable only when asked for.
@@ -314,7 +333,6 @@ export class StructureScene {
     });
     for (const p of this.result?.shuttle?.outline || []) box.expandByPoint(new THREE.Vector3(...p));
     for (const lm of this.result?.shuttle?.lumped_masses || []) if (lm.position) box.expandByPoint(new THREE.Vector3(...lm.position).add(new THREE.Vector3(0, 0, 0.8)));
-    if (this.axes && this._axesPlaced) box.expandByPoint(this.axes.position);
     if (box.isEmpty()) box.setFromCenterAndSize(new THREE.Vector3(), new THREE.Vector3(10, 10, 10));
     return box;
   }
@@ -340,6 +358,7 @@ export class StructureScene {
 
   pngDataUrl() {
     this.renderer.render(this.scene, this.camera);
+    this.renderGizmo();
     return this.renderer.domElement.toDataURL('image/png');
   }
 }
