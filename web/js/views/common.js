@@ -25,12 +25,12 @@ export function kindMissing(ctx, kind) {
 // A compact "job in flight" line: progress bar + cancel button.
 export function jobPanel(ctx, { label = '' } = {}) {
   const bar = progressBar();
-  let jobId = null;
+  let jobIds = [];
   const cancel = el('button', { class: 'btn small danger', disabled: true, onclick: async () => {
-    if (!jobId) return;
+    if (!jobIds.length) return;
     cancel.disabled = true;
     try {
-      await ctx.api.cancelJob(jobId);
+      await Promise.all(jobIds.map((id) => ctx.api.cancelJob(id)));
     } catch (e) {
       ctx.toast(ctx.errorText(e), 'error');
     }
@@ -41,12 +41,12 @@ export function jobPanel(ctx, { label = '' } = {}) {
     node,
     start(text) {
       node.hidden = false;
-      jobId = null;
+      jobIds = [];
       title.textContent = text || label;
       bar.set(0, 'submitting…');
     },
     submitted(id) {
-      jobId = id;
+      jobIds.push(id);
       cancel.disabled = false;
     },
     update(job) {

@@ -49,34 +49,44 @@ async function computeAll(force) {
   clear(s.msg);
   if (force) s.results = {};
   s.errors = {};
-  let k = 0;
-  for (const col of cols) {
-    if (!s.alive) return;
-    k += 1;
-    if (s.results[col.key]) continue;
-    s.job.start(`Computing ${k} of ${cols.length}: ${col.group} · ${col.label}`);
-    const spec = specFor(col, 20);
+  render();
+  // All cases at once: the server queues them and runs as many as it has workers.
+  const todo = cols.filter((c) => !s.results[c.key]);
+  if (!todo.length) return;
+  const progress = Object.fromEntries(todo.map((c) => [c.key, 0]));
+  let done = 0;
+  const update = () => {
+    const frac = Object.values(progress).reduce((a, b) => a + b, 0) / todo.length;
+    s.job.update({ status: 'running', progress: frac, stage: `${done} of ${todo.length} cases done` });
+  };
+  s.job.start(`Computing ${todo.length} cases of Tables 4 and 5`);
+  let offline = null;
+  await Promise.all(todo.map(async (col) => {
     try {
-      const { result } = await ctx.runCached(spec, { ...opts(s), force });
+      const { result } = await ctx.runCached(specFor(col, 20), {
+        force,
+        onSubmitted: (id) => s.alive && s.job.submitted(id),
+        onUpdate: (j) => { if (s.alive) { progress[col.key] = j.progress || 0; update(); } },
+      });
       if (!s.alive) return;
       s.results[col.key] = result;
     } catch (e) {
       if (!s.alive) return;
       s.errors[col.key] = ctx.errorText(e);
-      if (e.kind === 'network' || e.kind === 'timeout') {
-        clear(s.msg, errorNotice(ctx, e, () => computeAll(false)));
-        break;
-      }
+      if (e.kind === 'network' || e.kind === 'timeout') offline = e;
     }
-    render();
-  }
-  if (s.alive) {
-    s.job.done();
-    render();
-  }
+    progress[col.key] = 1;
+    done += 1;
+    if (s.alive) { update(); render(); }
+  }));
+  if (!s.alive) return;
+  s.job.done();
+  const failed = Object.entries(s.errors);
+  if (offline) clear(s.msg, errorNotice(ctx, offline, () => computeAll(false)));
+  else if (failed.length) clear(s.msg, errorNotice(ctx, new Error(`${failed.length} case(s) failed: ${failed.map(([k, m]) => `${k}: ${m}`).join('; ')}`), () => computeAll(false)));
+  render();
 }
 
-const opts = (s) => ({ onUpdate: (j) => s.alive && s.job.update(j), onSubmitted: (id) => s.job.submitted(id) });
 
 function cellClass(e) {
   return e.status;
