@@ -58,7 +58,7 @@ function modes(params) {
   let freqs;
   if (c === 'cantilever') freqs = (Math.abs(params.roll_deg || 0) > 90 ? reference.table5_cantilever_frequencies_hz.roll_180_deg : reference.table5_cantilever_frequencies_hz.roll_0_deg).slice();
   else freqs = t4[key].filter((x) => x !== null).slice().sort((a, b) => a - b);
-  freqs = freqs.map((f, i) => f * (1 + (i % 3 === 0 ? 0.004 : -0.006) * (i > 4 ? 1 : 0))).slice(0, params.count || 20);
+  freqs = freqs.map((f, i) => f * (1 + (i % 3 === 0 ? 0.004 : -0.006) * (i > 4 ? 1 : 0) + (c === 'actual' && (i === 1 || i === 6) ? 0.19 * (i === 1 ? 1 : 0.15) : 0))).slice(0, params.count || 20); // a few deliberately out of tolerance
   const z0 = g.nodes[g.node_tags.mast_base][2];
   const mk = (i) => g.nodes.map((p, n) => {
     const depth = Math.max(0, z0 - p[2]) / 10;

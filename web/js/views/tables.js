@@ -163,17 +163,21 @@ function render() {
   // Table 3: static deflection signature (true mass centre)
   const paper = ref.locations_table3 || {};
   const ours = s.results.actual?.static?.true_mass_center;
-  const rows = [['Rigid-body mass centre', paper.rigid_body_mass_center, null], ['True mass centre', paper.true_mass_center, ours]];
+  const rb = paper.rigid_body_mass_center;
+  const shift = (p) => (p && rb ? p.map((x, k) => x - rb[k]) : null);
+  const rows = [
+    ['Rigid-body mass centre', 'paper', rb],
+    ['True mass centre', 'paper', paper.true_mass_center],
+    ['True mass centre', 'ours', ours],
+    ['Shift by the static deflection', 'paper', shift(paper.true_mass_center)],
+    ['Shift by the static deflection', 'ours', shift(ours)],
+  ];
   clear(s.t3, el('header', { class: 'card-head' }, el('div', {}, el('h3', {}, 'Table 3 · Mass centre after the static deflection (ft)'),
-    el('p', { class: 'small muted' }, 'The static deflection moves the whole mass centre toward the hub side and down; the "actual" case\'s static solution should reproduce the shift.'))),
-  el('div', { class: 'table-wrap' }, el('table', { class: 'data' },
-    el('thead', {}, el('tr', {}, el('th', { class: 'l' }, 'Location'), el('th', {}, 'Source'), el('th', {}, 'x (ft)'), el('th', {}, 'y (ft)'), el('th', {}, 'z (ft)'))),
-    el('tbody', {}, rows.flatMap(([name, p, o]) => [
-      el('tr', {}, el('td', { class: 'l' }, name), el('td', {}, 'paper'), ...(p || [null, null, null]).map((x) => el('td', { class: 'num' }, fmt(x, 8)))),
-      o ? el('tr', {}, el('td', { class: 'l' }, ''), el('td', {}, 'ours'), ...o.map((x) => el('td', { class: 'num' }, fmt(x, 8)))) : null,
-    ]),
-    ours && paper.true_mass_center && paper.rigid_body_mass_center ? el('tr', {}, el('td', { class: 'l' }, 'Shift (true − rigid)'), el('td', {}, 'paper / ours'),
-      ...[0, 1, 2].map((k) => el('td', { class: 'num' }, `${fmt(paper.true_mass_center[k] - paper.rigid_body_mass_center[k], 3)} / ${fmt(ours[k] - paper.rigid_body_mass_center[k], 3)}`))) : null))));
+    el('p', { class: 'small muted' }, 'The static deflection moves the whole mass centre toward the hub side and down; the actual case\'s static solution should reproduce the shift.'))),
+  el('div', { class: 'table-wrap' }, el('table', { class: 'data', id: 'table3-data' },
+    el('thead', {}, el('tr', {}, el('th', { class: 'l' }, 'Location'), el('th', { class: 'l' }, 'Source'), el('th', {}, 'x (ft)'), el('th', {}, 'y (ft)'), el('th', {}, 'z (ft)'))),
+    el('tbody', {}, rows.map(([name, src, p]) => el('tr', {}, el('td', { class: 'l' }, name), el('td', { class: 'l muted' }, src),
+      ...(p || [null, null, null]).map((x) => el('td', { class: 'num' }, p ? fmt(x, 6) : (src === 'ours' ? '…' : '—')))))))));
 }
 
 function exportCsv() {
