@@ -1,0 +1,113 @@
+// Job kind "modes": static equilibrium and premaneuver eigensolution (Tables 4 and 5).
+#include <cmath>
+
+#include "api/errors.hpp"
+#include "api/geometry_json.hpp"
+#include "api/job_kind.hpp"
+#include "api/model_spec.hpp"
+#include "api/validate.hpp"
+#include "engine/common/errors.hpp"
+
+namespace scole::api {
+
+namespace {
+
+constexpr int kMaxModes = 200;
+
+json normalize_modes(const json& spec) {
+  const ModelSpec model = parse_model(spec.contains("model") ? spec.at("model") : json());
+  const json empty = json::object();
+  const json& p = spec.contains("params") ? require_object(spec.at("params"), "params") : empty;
+  reject_unknown_keys(p, "params", {"case", "roll_deg", "count", "include_shapes"});
+  const std::string c = get_choice(p, "case", "params", "actual",
+                                   {"actual", "massless-cable", "zero-gravity", "rigid-antenna", "cantilever"});
+  if (!model.is_lab && c != "actual") throw invalid_field("params.case", "a custom structure supports only the case 'actual'");
+  const double roll = get_number(p, "roll_deg", "params", 0.0, {-360, 360});
+  if (roll != 0.0 && c != "cantilever") throw invalid_field("params.roll_deg", "applies to the 'cantilever' case only");
+  const int count = get_int(p, "count", "params", 20, 1, kMaxModes);
+  const bool shapes = get_bool(p, "include_shapes", "params", true);
+  return {{"kind", "modes"},
+          {"model", model.normalized},
+          {"params", {{"case", c}, {"roll_deg", roll}, {"count", count}, {"include_shapes", shapes}}}};
+}
+
+json run_modes(const json& spec, const ProgressFn& progress) {
+  const ModelSpec model = parse_model(spec.at("model"));
+  const json& p = spec.at("params");
+  const std::string case_name = p.at("case").get<std::string>();
+  const double roll = p.at("roll_deg").get<double>();
+  LabCaseModel lc;
+  if (model.is_lab) {
+    lc = build_lab_case(*parse_lab_case(case_name), model.lab, model.system, roll, model.joint_placement);
+  } else {
+    lc.structure = model.custom;
+    lc.options = model.system;
+  }
+  lc.modal.eigen.count = p.at("count").get<int>();
+  lc.modal.eigen.method = model.eigen_method;
+  const FloatingSystem system(lc.structure, lc.options);
+  const ModalResult r = modal_analysis(system, lc.modal, progress);
+
+  json out;
+  out["case"] = case_name;
+  out["roll_deg"] = roll;
+  out["units"] = {{"length", "ft"}, {"mass", "slug"}, {"force", "lb"}, {"time", "s"}, {"frequency", "Hz"},
+                  {"eigenvalue", "rad^2/s^2"}};
+  json freqs = json::array(), eig = json::array(), modes = json::array();
+  const bool shapes = p.at("include_shapes").get<bool>();
+  for (size_t k = 0; k < r.modes.size(); ++k) {
+    const Mode& m = r.modes[k];
+    freqs.push_back(m.frequency_hz);
+    eig.push_back(m.eigenvalue);
+    json mj = {{"index", k + 1}, {"frequency_hz", m.frequency_hz}, {"eigenvalue", m.eigenvalue},
+               {"stable", m.stable}, {"description", m.description}};
+    if (shapes) {
+      mj["shape"] = nodal_json(m.shape);
+      mj["shuttle_motion"] = shuttle_motion_json(system, m.shape);
+    }
+    modes.push_back(mj);
+  }
+  out["frequencies_hz"] = freqs;
+  out["eigenvalues"] = eig;
+  out["modes"] = modes;
+  write_geometry(out, system);
+  const Matrix3d R = r.static_state.orientation;
+  const Vector3d tilt = Eigen::AngleAxisd(R).angle() * Eigen::AngleAxisd(R).axis();
+  json st = {{"converged", r.static_state.converged},
+             {"iterations", r.static_state.iterations},
+             {"deflection", nodal_json(r.deflection)},
+             {"orientation_deg", {rad2deg(tilt.x()), rad2deg(tilt.y()), rad2deg(tilt.z())}},
+             {"holding_moment", {r.static_state.holding_moment.x(), r.static_state.holding_moment.y(), r.static_state.holding_moment.z()}}};
+  if (system.has_body() && system.gravity().norm() > 0) {
+    st["true_mass_center"] = {r.mass_center.x(), r.mass_center.y(), r.mass_center.z()};
+    st["paper_true_mass_center"] = {-0.15456184, 0.010386841, 0.48172838};
+  }
+  double max_defl = 0;
+  for (const auto& d : r.deflection) max_defl = std::max(max_defl, d.head<3>().norm());
+  st["max_deflection"] = max_defl;
+  out["static"] = st;
+  out["solver"] = {{"eigen", r.method == EigenMethod::Dense ? "dense" : "shift-invert"}, {"stiffness_asymmetry", r.asymmetry},
+                   {"dofs", system.linearize(r.static_state).size()}};
+  out["timing_ms"] = {{"assembly", r.assembly_ms}, {"static", r.static_ms}, {"eigen", r.eigen_ms}, {"total", r.total_ms}};
+  return out;
+}
+
+}  // namespace
+
+JobKind modes_job_kind() {
+  JobKind k;
+  k.name = "modes";
+  k.summary = "Static equilibrium under gravity and the lowest natural modes (paper Tables 4 and 5)";
+  k.normalize = normalize_modes;
+  k.run = run_modes;
+  k.params_schema = {
+      {"type", "object"},
+      {"properties",
+       {{"case", {{"type", "string"}, {"enum", {"actual", "massless-cable", "zero-gravity", "rigid-antenna", "cantilever"}}, {"default", "actual"}}},
+        {"roll_deg", {{"type", "number"}, {"default", 0}, {"description", "cantilever only: roll of gravity about x_O, deg"}}},
+        {"count", {{"type", "integer"}, {"minimum", 1}, {"maximum", kMaxModes}, {"default", 20}}},
+        {"include_shapes", {{"type", "boolean"}, {"default", true}}}}}};
+  return k;
+}
+
+}  // namespace scole::api

@@ -1,0 +1,108 @@
+#include "engine/analysis/eigen_solver.hpp"
+
+#include <Eigen/SparseLU>
+#include <Spectra/MatOp/SparseSymMatProd.h>
+#include <Spectra/MatOp/SymShiftInvert.h>
+#include <Spectra/SymGEigsShiftSolver.h>
+#include <algorithm>
+#include <numeric>
+
+#include "engine/common/errors.hpp"
+
+namespace scole {
+
+namespace {
+
+EigenResult dense_modes(const SparseMatrix& K, const SparseMatrix& M, int count) {
+  const Eigen::MatrixXd Kd(K), Md(M);
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(Kd, Md);
+  if (es.info() != Eigen::Success) throw NumericalError("dense eigensolver failed (is the mass matrix positive definite?)");
+  EigenResult r;
+  const int n = std::min<int>(count, K.rows());
+  r.eigenvalues = es.eigenvalues().head(n);
+  r.vectors = es.eigenvectors().leftCols(n);
+  r.method_used = EigenMethod::Dense;
+  return r;
+}
+
+EigenResult shift_invert_modes(const SparseMatrix& K, const SparseMatrix& M, int count, double shift) {
+  using Op = Spectra::SymShiftInvert<double, Eigen::Sparse, Eigen::Sparse>;
+  using BOp = Spectra::SparseSymMatProd<double>;
+  Op op(K, M);
+  BOp bop(M);
+  const int n = static_cast<int>(K.rows());
+  const int ncv = std::min(n, std::max(2 * count + 1, count + 20));
+  Spectra::SymGEigsShiftSolver<Op, BOp, Spectra::GEigsMode::ShiftInvert> solver(op, bop, count, ncv, shift);
+  solver.init();
+  solver.compute(Spectra::SortRule::LargestMagn, 1000, 1e-12);
+  if (solver.info() != Spectra::CompInfo::Successful) throw NumericalError("shift-invert eigensolver did not converge");
+  EigenResult r;
+  Eigen::VectorXd lam = solver.eigenvalues();
+  Eigen::MatrixXd vec = solver.eigenvectors();
+  std::vector<int> order(lam.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return lam(a) < lam(b); });
+  r.eigenvalues.resize(lam.size());
+  r.vectors.resize(vec.rows(), lam.size());
+  for (size_t i = 0; i < order.size(); ++i) {
+    r.eigenvalues(i) = lam(order[i]);
+    r.vectors.col(i) = vec.col(order[i]);
+  }
+  r.method_used = EigenMethod::ShiftInvert;
+  return r;
+}
+
+}  // namespace
+
+EigenResult lowest_modes(const SparseMatrix& K, const SparseMatrix& M, const EigenOptions& opt, const std::vector<int>& condense) {
+  const int n = static_cast<int>(K.rows());
+  if (n == 0) throw InputError("model", "the model has no free degrees of freedom");
+  std::vector<char> is_c(n, 0);
+  for (int c : condense) is_c[c] = 1;
+  std::vector<int> keep, cond;
+  for (int i = 0; i < n; ++i) (is_c[i] ? cond : keep).push_back(i);
+
+  // Reduced matrices (Guyan): K* = Krr - Krc Kcc^-1 Kcr, M* = Mrr (massless c).
+  SparseMatrix Kr, Mr;
+  Eigen::MatrixXd recover;  // x_c = recover * x_r
+  auto sub = [](const SparseMatrix& A, const std::vector<int>& rows, const std::vector<int>& cols) {
+    std::vector<int> pr(A.rows(), -1), pc(A.cols(), -1);
+    for (size_t i = 0; i < rows.size(); ++i) pr[rows[i]] = static_cast<int>(i);
+    for (size_t i = 0; i < cols.size(); ++i) pc[cols[i]] = static_cast<int>(i);
+    std::vector<Eigen::Triplet<double>> t;
+    for (int k = 0; k < A.outerSize(); ++k)
+      for (SparseMatrix::InnerIterator it(A, k); it; ++it)
+        if (pr[it.row()] >= 0 && pc[it.col()] >= 0) t.emplace_back(pr[it.row()], pc[it.col()], it.value());
+    SparseMatrix B(rows.size(), cols.size());
+    B.setFromTriplets(t.begin(), t.end());
+    return B;
+  };
+  if (cond.empty()) {
+    Kr = K;
+    Mr = M;
+  } else {
+    const SparseMatrix Kcc = sub(K, cond, cond), Kcr = sub(K, cond, keep);
+    Eigen::SparseLU<SparseMatrix> lu(Kcc);
+    if (lu.info() != Eigen::Success) throw NumericalError("massless DOFs have a singular stiffness");
+    recover = -lu.solve(Eigen::MatrixXd(Kcr));
+    Kr = sub(K, keep, keep) + SparseMatrix((Eigen::MatrixXd(Kcr).transpose() * recover).sparseView(1e-300, 1));
+    Mr = sub(M, keep, keep);
+  }
+
+  const int nr = static_cast<int>(Kr.rows());
+  const int count = std::min(opt.count, nr);
+  EigenMethod method = opt.method;
+  if (method == EigenMethod::Auto) method = (nr > 3 * count + 40) ? EigenMethod::ShiftInvert : EigenMethod::Dense;
+  if (method == EigenMethod::ShiftInvert && nr <= count + 1) method = EigenMethod::Dense;
+  EigenResult r = method == EigenMethod::Dense ? dense_modes(Kr, Mr, count) : shift_invert_modes(Kr, Mr, count, opt.shift);
+
+  if (cond.empty()) return r;
+  EigenResult full = r;
+  full.vectors = Eigen::MatrixXd::Zero(n, r.vectors.cols());
+  for (size_t i = 0; i < keep.size(); ++i) full.vectors.row(keep[i]) = r.vectors.row(i);
+  const Eigen::MatrixXd xc = recover * r.vectors;
+  for (size_t i = 0; i < cond.size(); ++i) full.vectors.row(cond[i]) = xc.row(i);
+  return full;
+}
+
+}  // namespace scole

@@ -1,0 +1,396 @@
+#include "engine/analysis/floating_system.hpp"
+
+#include <Eigen/SparseCholesky>
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <cstdio>
+#include <cstdlib>
+
+#include "engine/common/errors.hpp"
+
+namespace scole {
+
+namespace {
+
+using Triplets = std::vector<Eigen::Triplet<double>>;
+
+SparseMatrix select(const SparseMatrix& A, const std::vector<int>& idx) {
+  // A(idx, idx) for a symmetric-pattern sparse matrix.
+  std::vector<int> pos(A.rows(), -1);
+  for (size_t i = 0; i < idx.size(); ++i) pos[idx[i]] = static_cast<int>(i);
+  Triplets t;
+  for (int k = 0; k < A.outerSize(); ++k)
+    for (SparseMatrix::InnerIterator it(A, k); it; ++it)
+      if (pos[it.row()] >= 0 && pos[it.col()] >= 0) t.emplace_back(pos[it.row()], pos[it.col()], it.value());
+  SparseMatrix B(idx.size(), idx.size());
+  B.setFromTriplets(t.begin(), t.end());
+  return B;
+}
+
+void add_block(Triplets& t, int r0, int c0, const Eigen::MatrixXd& B) {
+  for (int j = 0; j < B.cols(); ++j)
+    for (int i = 0; i < B.rows(); ++i)
+      if (B(i, j) != 0.0) t.emplace_back(r0 + i, c0 + j, B(i, j));
+}
+
+void add_block_mapped(Triplets& t, const std::vector<int>& rows, const std::vector<int>& cols, const Eigen::MatrixXd& B) {
+  for (int j = 0; j < B.cols(); ++j)
+    for (int i = 0; i < B.rows(); ++i)
+      if (B(i, j) != 0.0) t.emplace_back(rows[i], cols[j], B(i, j));
+}
+
+void add_sparse(Triplets& t, int r0, int c0, const SparseMatrix& A) {
+  for (int k = 0; k < A.outerSize(); ++k)
+    for (SparseMatrix::InnerIterator it(A, k); it; ++it) t.emplace_back(r0 + it.row(), c0 + it.col(), it.value());
+}
+
+Eigen::VectorXd solve_spd(const SparseMatrix& K, const Eigen::VectorXd& f, const char* what) {
+  Eigen::SimplicialLDLT<SparseMatrix> ldlt(K);
+  if (ldlt.info() != Eigen::Success) throw NumericalError(std::string("singular stiffness in ") + what);
+  Eigen::VectorXd x = ldlt.solve(f);
+  if (!x.allFinite()) throw NumericalError(std::string("non-finite static solution in ") + what);
+  return x;
+}
+
+Matrix3d point_inertia(double m, const Vector3d& r) { return m * (r.squaredNorm() * Matrix3d::Identity() - r * r.transpose()); }
+
+}  // namespace
+
+FloatingSystem::FloatingSystem(const Structure& s, const SystemOptions& opt) : structure_(s), opt_(opt), mesh_(build_mesh(s)) {
+  const int n_nodes = static_cast<int>(mesh_.nodes.size());
+  for (size_t i = 0; i < s.supports.size(); ++i)
+    if (s.supports[i] < 0 || s.supports[i] >= static_cast<int>(s.nodes.size()))
+      throw InputError("supports[" + std::to_string(i) + "]", "node index out of range");
+  for (size_t i = 0; i < s.lumped_masses.size(); ++i) {
+    const auto& lm = s.lumped_masses[i];
+    if (lm.node < 0 || lm.node >= static_cast<int>(s.nodes.size()))
+      throw InputError("lumped_masses[" + std::to_string(i) + "].node", "node index out of range");
+  }
+
+  std::vector<int> app_nodes;
+  std::vector<int> barriers = s.supports;
+  if (s.joint) barriers.push_back(s.joint->ground_node);
+  if (s.body) app_nodes = connected_nodes(mesh_, s.body->attached_nodes, barriers);
+  std::vector<char> in_app(n_nodes, 0);
+  for (int n : app_nodes) in_app[n] = 1;
+  std::vector<char> used(n_nodes, 0);
+  for (const auto& e : mesh_.elements) used[e.a] = used[e.b] = 1;
+  std::vector<int> gnd_nodes;
+  for (int n = 0; n < n_nodes; ++n)
+    if (used[n] && !in_app[n]) gnd_nodes.push_back(n);
+  app_ = make_node_set(mesh_, app_nodes);
+  gnd_ = make_node_set(mesh_, gnd_nodes);
+
+  // Ground DOFs: everything but the supports.
+  std::vector<char> fixed(gnd_.dofs(), 0);
+  for (int sp : s.supports)
+    if (gnd_.local_of[sp] >= 0)
+      for (int d = 0; d < 6; ++d) fixed[6 * gnd_.local_of[sp] + d] = 1;
+  for (int i = 0; i < gnd_.dofs(); ++i)
+    if (!fixed[i]) gnd_free_.push_back(i);
+  if (s.joint) {
+    if (!s.body) throw InputError("joint", "a universal joint needs a rigid body");
+    const int local = gnd_.local_of[s.joint->ground_node];
+    if (local < 0) throw InputError("joint", "the joint's ground node is not on a member");
+    for (int d = 0; d < 3; ++d) {
+      auto it = std::find(gnd_free_.begin(), gnd_free_.end(), 6 * local + d);
+      if (it == gnd_free_.end()) throw InputError("joint", "the joint's ground node is supported");
+      joint_eta_.push_back(static_cast<int>(it - gnd_free_.begin()));
+    }
+  }
+
+  KC_ = assemble_stiffness(mesh_, gnd_);
+  MC_ = assemble_mass(mesh_, gnd_);
+  if (gnd_.dofs() > 0) {
+    const Eigen::MatrixXd E = rigid_field(mesh_, gnd_, Vector3d::Zero()).leftCols(3);
+    ground_mass_ = (E.transpose() * (MC_ * E))(0, 0);
+  }
+  if (!s.body) return;
+
+  // Appendage constraint map P: q -> d_A. Attached nodes are clamped to the body; with
+  // the rigid-group option, that group's nodes follow its master node rigidly.
+  const RigidBody& body = *s.body;
+  std::vector<char> clamped(app_.nodes.size(), 0);
+  for (int a : body.attached_nodes)
+    if (app_.local_of[a] >= 0) clamped[app_.local_of[a]] = 1;
+  std::vector<int> master(app_.nodes.size(), -1);  // slaved node -> master local index
+  if (opt_.rigid_group) {
+    auto tag = s.node_tags.find(opt_.rigid_master_tag);
+    if (tag == s.node_tags.end()) throw InputError("rigid_group", "no node tagged " + opt_.rigid_master_tag);
+    const int m_local = app_.local_of[tag->second];
+    for (int e : app_.elements) {
+      const Element& el = mesh_.elements[e];
+      if (el.group != opt_.rigid_group_name) continue;
+      for (int n : {el.a, el.b})
+        if (app_.local_of[n] != m_local) master[app_.local_of[n]] = m_local;
+    }
+  }
+  std::vector<int> q_of(app_.nodes.size(), -1);
+  int nq = 0;
+  for (size_t i = 0; i < app_.nodes.size(); ++i)
+    if (!clamped[i] && master[i] < 0) q_of[i] = (nq += 6) - 6;
+  Triplets pt;
+  for (size_t i = 0; i < app_.nodes.size(); ++i) {
+    if (clamped[i]) continue;
+    if (master[i] < 0) {
+      for (int d = 0; d < 6; ++d) pt.emplace_back(6 * i + d, q_of[i] + d, 1.0);
+    } else {
+      const int m = master[i];
+      const Matrix3d rho_x = -skew(mesh_.nodes[app_.nodes[i]] - mesh_.nodes[app_.nodes[m]]);
+      for (int d = 0; d < 3; ++d) {
+        pt.emplace_back(6 * i + d, q_of[m] + d, 1.0);
+        pt.emplace_back(6 * i + 3 + d, q_of[m] + 3 + d, 1.0);
+        for (int c = 0; c < 3; ++c)
+          if (rho_x(d, c) != 0.0) pt.emplace_back(6 * i + d, q_of[m] + 3 + c, rho_x(d, c));
+      }
+    }
+  }
+  P_.resize(app_.dofs(), nq);
+  P_.setFromTriplets(pt.begin(), pt.end());
+
+  KA_ = assemble_stiffness(mesh_, app_);
+  MA_ = assemble_mass(mesh_, app_);
+  const Vector3d B = body.reference_point;
+  rigidA_ = rigid_field(mesh_, app_, B);
+  phibar_ = rigidA_.leftCols(3).transpose() * MA_;  // 3 x nA
+  Eigen::VectorXd rho = Eigen::VectorXd::Zero(app_.dofs());
+  for (size_t i = 0; i < app_.nodes.size(); ++i) rho.segment<3>(6 * i) = mesh_.nodes[app_.nodes[i]] - B;
+  appendage_mass_ = (rigidA_.leftCols(3).transpose() * (MA_ * rigidA_.leftCols(3)))(0, 0);
+  const Vector3d c = body.mass_center - B;
+  S0_ = body.mass * c + phibar_ * rho;
+  floating_mass_ = body.mass + appendage_mass_;
+  body_mass6_.block<3, 3>(0, 0) = body.mass * Matrix3d::Identity();
+  body_mass6_.block<3, 3>(0, 3) = -body.mass * skew(c);
+  body_mass6_.block<3, 3>(3, 0) = body.mass * skew(c);
+  body_mass6_.block<3, 3>(3, 3) = body.inertia_about_center + point_inertia(body.mass, c);
+
+}
+
+Vector3d FloatingSystem::joint() const { return structure_.body ? structure_.body->reference_point : Vector3d::Zero(); }
+
+std::vector<double> FloatingSystem::preload(const NodeSet& set, const std::vector<double>& axial, const Vector3d& g,
+                                            double carried_mass) const {
+  std::vector<double> N = axial;
+  if (opt_.mast_preload != MastPreload::UniformWeight) return N;
+  // The preload group (the mast) carries the whole weight of its part along its axis,
+  // the axis taken from the group's first element (from the clamped end outward).
+  Vector3d axis = Vector3d::Zero();
+  for (size_t k = 0; k < set.elements.size(); ++k) {
+    const Element& el = mesh_.elements[set.elements[k]];
+    if (el.group != opt_.preload_group) continue;
+    if (axis.isZero()) axis = (mesh_.nodes[el.b] - mesh_.nodes[el.a]).normalized();
+    N[k] = carried_mass * g.dot(axis);
+  }
+  return N;
+}
+
+FloatingSystem::AppendageSolution FloatingSystem::solve_appendage(const Vector3d& g_body) const {
+  AppendageSolution out;
+  const SparseMatrix K0 = SparseMatrix(P_.transpose() * KA_ * P_);
+  if (P_.cols() == 0) {
+    out.d = Eigen::VectorXd::Zero(app_.dofs());
+    out.axial.assign(app_.elements.size(), 0.0);
+    out.K_qq = K0;
+    return out;
+  }
+  const Eigen::VectorXd f = P_.transpose() * (MA_ * (rigidA_.leftCols(3) * g_body));
+  Eigen::VectorXd d = P_ * solve_spd(K0, f, "the appendage");
+  out.axial = preload(app_, element_axial_forces(mesh_, app_, d, g_body), g_body, appendage_mass_);
+  if (opt_.geometric_stiffness) {
+    out.K_qq = K0 + SparseMatrix(P_.transpose() * assemble_geometric(mesh_, app_, out.axial) * P_);
+    if (opt_.second_order_static) d = P_ * solve_spd(out.K_qq, f, "the preloaded appendage");
+  } else {
+    out.K_qq = K0;
+  }
+  out.d = d;
+  return out;
+}
+
+void FloatingSystem::solve_ground(StaticState& st) const {
+  st.ground = Eigen::VectorXd::Zero(gnd_.dofs());
+  st.ground_axial.assign(gnd_.elements.size(), 0.0);
+  if (gnd_free_.empty()) return;
+  const Vector3d g = structure_.gravity;
+  Eigen::VectorXd f = MC_ * (rigid_field(mesh_, gnd_, Vector3d::Zero()).leftCols(3) * g);
+  if (structure_.joint) f.segment<3>(6 * gnd_.local_of[structure_.joint->ground_node]) += floating_mass_ * g;
+  if (g.norm() == 0.0) return;
+  if (structure_.supports.empty())
+    throw InputError("supports", "a structure under gravity needs at least one support");
+  Eigen::VectorXd ff(gnd_free_.size());
+  for (size_t i = 0; i < gnd_free_.size(); ++i) ff(i) = f(gnd_free_[i]);
+  const Eigen::VectorXd x = solve_spd(select(KC_, gnd_free_), ff, "the supported members");
+  for (size_t i = 0; i < gnd_free_.size(); ++i) st.ground(gnd_free_[i]) = x(i);
+  st.ground_axial = preload(gnd_, element_axial_forces(mesh_, gnd_, st.ground, g), g, ground_mass_);
+}
+
+Vector3d FloatingSystem::first_moment(const Eigen::VectorXd& d_app) const { return S0_ + phibar_ * d_app; }
+
+StaticState FloatingSystem::solve_held(const Matrix3d& R) const {
+  StaticState st;
+  st.orientation = R;
+  solve_ground(st);
+  if (!has_body()) return st;
+  const Vector3d g_b = R.transpose() * structure_.gravity;
+  AppendageSolution a = solve_appendage(g_b);
+  st.appendage = a.d;
+  st.appendage_axial = a.axial;
+  st.first_moment = first_moment(a.d);
+  st.holding_moment = -st.first_moment.cross(g_b);  // Eq. 13: S_B x C0 g + M = 0
+  return st;
+}
+
+Matrix3d FloatingSystem::rotational_stiffness(const StaticState& st) const {
+  if (!has_body()) return Matrix3d::Zero();
+  const Vector3d g_b = st.orientation.transpose() * structure_.gravity;
+  // Eq. 13b: K_bb = S~_B [C0 g~] (follower holding moment), K_bq = [C0 g~] Phi-bar.
+  const Matrix3d Kbb = -skew(st.first_moment) * skew(g_b);
+  if (P_.cols() == 0) return Kbb;
+  const AppendageSolution a = solve_appendage(g_b);
+  const Eigen::MatrixXd Kbq = skew(g_b) * (phibar_ * P_);
+  Eigen::SimplicialLDLT<SparseMatrix> ldlt(a.K_qq);
+  if (ldlt.info() != Eigen::Success) throw NumericalError("singular appendage stiffness");
+  const Eigen::MatrixXd X = ldlt.solve(Eigen::MatrixXd(Kbq.transpose()));  // K_qq^-1 K_qb (K_qb = K_bq^T)
+  return Kbb - Kbq * X;
+}
+
+StaticState FloatingSystem::solve_free(const Matrix3d& start, int max_iterations) const {
+  if (!has_body()) return solve_held(Matrix3d::Identity());
+  const Vector3d g = structure_.gravity;
+  if (g.norm() == 0.0) return solve_held(start);
+  const double tol = 1e-11 * floating_mass_ * g.norm();  // ft lb, for a 1 ft lever
+  Matrix3d R = start;
+  StaticState st;
+  for (int it = 0; it <= max_iterations; ++it) {
+    st = solve_held(R);
+    st.iterations = it;
+    if (std::getenv("SCOLE_DEBUG_NEWTON")) std::fprintf(stderr, "newton %d |M|=%.3e\n", it, st.holding_moment.norm());
+    if (st.holding_moment.norm() < tol) {
+      st.converged = true;
+      return st;
+    }
+    // Newton step in the plane normal to gravity (the yaw about the cable is free).
+    const Vector3d gh = (R.transpose() * g).normalized();
+    Eigen::Matrix<double, 3, 2> U;
+    U.col(0) = gh.unitOrthogonal();
+    U.col(1) = gh.cross(U.col(0));
+    const Matrix3d K = rotational_stiffness(st);
+    const Eigen::Matrix2d K2 = U.transpose() * K * U;
+    // Gravity moment = -holding moment; step so that K * dbeta = gravity moment.
+    const Eigen::Vector2d y = K2.fullPivLu().solve(U.transpose() * (-st.holding_moment));
+    if (!y.allFinite()) throw NumericalError("static equilibrium: singular rotational stiffness");
+    Vector3d step = U * y;
+    if (step.norm() > 0.5) step *= 0.5 / step.norm();  // keep Newton steps within ~30 deg
+    R = R * rotation_from_vector(step);
+  }
+  st.converged = false;
+  throw NumericalError("static equilibrium did not converge in " + std::to_string(max_iterations) +
+                       " Newton iterations (remaining moment " + std::to_string(st.holding_moment.norm()) + " ft lb)");
+}
+
+LinearSystem FloatingSystem::linearize(const StaticState& st) const {
+  LinearSystem L;
+  L.n_ground = static_cast<int>(gnd_free_.size());
+  L.n_body_translation = (has_body() && !structure_.joint) ? 3 : 0;
+  L.n_rotation = has_body() ? 3 : 0;
+  L.n_elastic = has_body() ? static_cast<int>(P_.cols()) : 0;
+  const int n = L.n_ground + L.n_body_translation + L.n_rotation + L.n_elastic;
+  Triplets tk, tm, tka, tkg, tme, tmg;
+
+  // Ground (cable): elastic + preload geometric stiffness, consistent mass.
+  SparseMatrix Kc = KC_;
+  if (opt_.geometric_stiffness && !gnd_.elements.empty()) Kc += assemble_geometric(mesh_, gnd_, st.ground_axial);
+  const SparseMatrix Kcf = select(Kc, gnd_free_), Mcf = select(MC_, gnd_free_);
+  add_sparse(tk, 0, 0, Kcf);
+  add_sparse(tkg, 0, 0, Kcf);
+  add_sparse(tm, 0, 0, Mcf);
+  add_sparse(tmg, 0, 0, Mcf);
+
+  if (has_body()) {
+    const Matrix3d R0 = st.orientation;
+    const Vector3d g_b = R0.transpose() * structure_.gravity;
+    // Rigid coordinates r = [u_B (inertial axes), beta (body axes)] and where they live in x.
+    std::vector<int> rdofs(6);
+    for (int d = 0; d < 3; ++d) {
+      rdofs[d] = structure_.joint ? joint_eta_[d] : L.n_ground + d;
+      rdofs[3 + d] = L.offset_rotation() + d;
+    }
+    std::vector<int> qdofs(L.n_elastic);
+    for (int i = 0; i < L.n_elastic; ++i) qdofs[i] = L.offset_elastic() + i;
+    Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Identity();
+    H.block<3, 3>(0, 0) = R0.transpose();
+    const Eigen::MatrixXd G = rigidA_ * H;  // d_A = G r + P q
+    const Eigen::MatrixXd MAG = MA_ * G;
+    const Eigen::MatrixXd MP = Eigen::MatrixXd(P_.transpose() * MA_);  // nq x nA
+    add_block_mapped(tm, rdofs, rdofs, H.transpose() * body_mass6_ * H + G.transpose() * MAG);
+    const Eigen::MatrixXd Mrq = (MP * G).transpose();
+    add_block_mapped(tm, rdofs, qdofs, Mrq);
+    add_block_mapped(tm, qdofs, rdofs, Mrq.transpose());
+    const SparseMatrix Mqq = SparseMatrix(P_.transpose() * MA_ * P_);
+    add_sparse(tm, L.offset_elastic(), L.offset_elastic(), Mqq);
+    add_sparse(tme, L.offset_elastic(), L.offset_elastic(), Mqq);
+
+    // Stiffness: Eq. 13b about this state, plus the appendage's elastic + geometric stiffness.
+    const AppendageSolution a = solve_appendage(g_b);
+    const Matrix3d Kbb = -skew(st.first_moment) * skew(g_b);
+    const Eigen::MatrixXd Kbq = skew(g_b) * (phibar_ * P_);
+    add_block(tk, L.offset_rotation(), L.offset_rotation(), Kbb);
+    add_block(tk, L.offset_rotation(), L.offset_elastic(), Kbq);
+    add_block(tk, L.offset_elastic(), L.offset_rotation(), Kbq.transpose());
+    add_sparse(tk, L.offset_elastic(), L.offset_elastic(), a.K_qq);
+    add_sparse(tka, L.offset_elastic(), L.offset_elastic(), a.K_qq);
+  }
+  L.K.resize(n, n);
+  L.M.resize(n, n);
+  L.K_appendage.resize(n, n);
+  L.K_ground.resize(n, n);
+  L.K.setFromTriplets(tk.begin(), tk.end());
+  L.M.setFromTriplets(tm.begin(), tm.end());
+  L.K_appendage.setFromTriplets(tka.begin(), tka.end());
+  L.K_ground.setFromTriplets(tkg.begin(), tkg.end());
+  L.M_elastic.resize(n, n);
+  L.M_ground.resize(n, n);
+  L.M_elastic.setFromTriplets(tme.begin(), tme.end());
+  L.M_ground.setFromTriplets(tmg.begin(), tmg.end());
+  return L;
+}
+
+std::vector<Eigen::Matrix<double, 6, 1>> FloatingSystem::nodal_shape(const StaticState& st, const Eigen::VectorXd& x) const {
+  using V6 = Eigen::Matrix<double, 6, 1>;
+  std::vector<V6> out(mesh_.nodes.size(), V6::Zero());
+  const Matrix3d Rt = st.orientation.transpose();
+  const int ng = static_cast<int>(gnd_free_.size());
+  Eigen::VectorXd eta = Eigen::VectorXd::Zero(gnd_.dofs());
+  for (int i = 0; i < ng; ++i) eta(gnd_free_[i]) = x(i);
+  for (size_t i = 0; i < gnd_.nodes.size(); ++i) {
+    out[gnd_.nodes[i]].head<3>() = Rt * eta.segment<3>(6 * i);
+    out[gnd_.nodes[i]].tail<3>() = Rt * eta.segment<3>(6 * i + 3);
+  }
+  if (!has_body()) return out;
+  Eigen::Matrix<double, 6, 1> r;
+  const int off_r = ng + ((structure_.joint) ? 0 : 3);
+  if (structure_.joint)
+    for (int d = 0; d < 3; ++d) r(d) = x(joint_eta_[d]);
+  else
+    r.head<3>() = x.segment<3>(ng);
+  r.tail<3>() = x.segment<3>(off_r);
+  Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Identity();
+  H.block<3, 3>(0, 0) = Rt;
+  const Eigen::VectorXd dA = rigidA_ * (H * r) + P_ * x.segment(off_r + 3, P_.cols());
+  for (size_t i = 0; i < app_.nodes.size(); ++i) out[app_.nodes[i]] = dA.segment<6>(6 * i);
+  return out;
+}
+
+std::vector<Eigen::Matrix<double, 6, 1>> FloatingSystem::nodal_deflection(const StaticState& st) const {
+  using V6 = Eigen::Matrix<double, 6, 1>;
+  std::vector<V6> out(mesh_.nodes.size(), V6::Zero());
+  const Matrix3d Rt = st.orientation.transpose();
+  for (size_t i = 0; i < gnd_.nodes.size(); ++i) {
+    out[gnd_.nodes[i]].head<3>() = Rt * st.ground.segment<3>(6 * i);
+    out[gnd_.nodes[i]].tail<3>() = Rt * st.ground.segment<3>(6 * i + 3);
+  }
+  for (size_t i = 0; i < app_.nodes.size() && st.appendage.size() > 0; ++i) out[app_.nodes[i]] = st.appendage.segment<6>(6 * i);
+  return out;
+}
+
+}  // namespace scole

@@ -1,0 +1,114 @@
+#pragma once
+// The suspended structure in the paper's coordinates (Eq. 9a): x = [eta | beta | q]
+//   eta  : ground-connected FE DOFs (the cable), inertial axes; its end carries the joint B
+//   beta : small rotations of the shuttle frame x_O y_O z_O about B (body axes)
+//   q    : elastic DOFs of the appendage relative to the shuttle frame (clamped at the mast base)
+// Gravity enters through the orientation C0 of the body frame (Eqs. 11, 13): the static
+// deflection, the axial preloads (geometric stiffness) and the rigid-body terms
+// S~_B [C0 g~] and [C0 g~] Phi-bar. Without a rigid body the structure is a plain FE model.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/fem/assembly.hpp"
+#include "engine/model/lab_preset.hpp"
+#include "engine/model/structure.hpp"
+
+namespace scole {
+
+struct SystemOptions {
+  // UniformWeight reproduces Table 5 and Table 3's static mass-centre shift (docs/model.md).
+  MastPreload mast_preload = MastPreload::UniformWeight;
+  std::string preload_group = "mast";      // the member group the MastPreload option applies to
+  bool rigid_group = false;                // make `rigid_group_name` rigid (slaved to `rigid_master_tag`)
+  std::string rigid_group_name = "antenna";
+  std::string rigid_master_tag = "mast_tip";
+  bool geometric_stiffness = true;         // axial preload stress stiffening
+  bool second_order_static = true;         // include the preload in the static deflection
+};
+
+// Static equilibrium (Eq. 13) at a body orientation.
+struct StaticState {
+  Matrix3d orientation = Matrix3d::Identity();  // C0^T: body axes -> inertial axes
+  Eigen::VectorXd ground;      // eta, full ground-set DOFs (inertial)
+  Eigen::VectorXd appendage;   // relative appendage displacement, full appendage-set DOFs (body)
+  std::vector<double> ground_axial, appendage_axial;  // element axial forces (tension +), lb
+  Vector3d first_moment = Vector3d::Zero();    // S_B of the deformed floating part about B (body)
+  Vector3d holding_moment = Vector3d::Zero();  // moment about B needed to hold it (body), ft lb
+  int iterations = 0;
+  bool converged = true;
+};
+
+// The linearised equations M x'' + K x = 0 about a static state, with the maps back to nodes.
+struct LinearSystem {
+  SparseMatrix K, M;  // K may be unsymmetric away from equilibrium
+  int n_ground = 0, n_body_translation = 0, n_rotation = 0, n_elastic = 0;
+  int offset_rotation() const { return n_ground + n_body_translation; }
+  int offset_elastic() const { return n_ground + n_body_translation + n_rotation; }
+  int size() const { return static_cast<int>(K.rows()); }
+  // Kinetic/strain bookkeeping for describing modes.
+  SparseMatrix K_appendage, K_ground;  // elastic + geometric, in x coordinates (zero-padded)
+  SparseMatrix M_elastic, M_ground;    // mass of the appendage's relative motion and of the cable alone
+};
+
+class FloatingSystem {
+ public:
+  FloatingSystem(const Structure& s, const SystemOptions& opt);
+
+  const Mesh& mesh() const { return mesh_; }
+  bool has_body() const { return structure_.body.has_value(); }
+  const Structure& structure() const { return structure_; }
+  double floating_mass() const { return floating_mass_; }
+  Vector3d gravity() const { return structure_.gravity; }
+
+  // Equilibrium with the shuttle free to rotate (Newton on the orientation, yaw fixed).
+  StaticState solve_free(const Matrix3d& start = Matrix3d::Identity(), int max_iterations = 50) const;
+  // Equilibrium with the shuttle held at `orientation` (the holding moment is reported).
+  StaticState solve_held(const Matrix3d& orientation) const;
+
+  LinearSystem linearize(const StaticState& st) const;
+  // Condensed 3x3 static stiffness of the rotations (Eq. 13b with q condensed out).
+  Matrix3d rotational_stiffness(const StaticState& st) const;
+
+  // Nodal displacements [ux uy uz rx ry rz] of every mesh node for a vector x of the
+  // linear system, in body axes at the static orientation.
+  std::vector<Eigen::Matrix<double, 6, 1>> nodal_shape(const StaticState& st, const Eigen::VectorXd& x) const;
+  // Static deflection per mesh node (body axes; the cable's too).
+  std::vector<Eigen::Matrix<double, 6, 1>> nodal_deflection(const StaticState& st) const;
+
+  // Node sets (exposed for tests and reports).
+  const NodeSet& appendage_set() const { return app_; }
+  const NodeSet& ground_set() const { return gnd_; }
+  Vector3d joint() const;
+
+ private:
+  struct AppendageSolution {
+    Eigen::VectorXd d;
+    std::vector<double> axial;
+    SparseMatrix K_qq;  // P^T (K_A + K_G) P
+  };
+  AppendageSolution solve_appendage(const Vector3d& g_body) const;
+  void solve_ground(StaticState& st) const;
+  Vector3d first_moment(const Eigen::VectorXd& d_app) const;
+  // Applies the MastPreload option to the element axial forces of `set`; `carried_mass`
+  // is the mass the preload group holds up under the UniformWeight option.
+  std::vector<double> preload(const NodeSet& set, const std::vector<double>& axial_from_solution, const Vector3d& g,
+                              double carried_mass) const;
+
+  Structure structure_;
+  SystemOptions opt_;
+  Mesh mesh_;
+  NodeSet app_, gnd_;
+  std::vector<int> gnd_free_;          // ground-set local DOFs that are free, in eta order
+  std::vector<int> joint_eta_;         // eta indices of the joint translations (if any)
+  SparseMatrix P_;                     // appendage constraint map q -> d_A
+  SparseMatrix KA_, MA_, KC_, MC_;     // appendage (body axes) and ground (inertial) matrices
+  Eigen::MatrixXd phibar_;             // 3 x nA: Phi-bar, first moment of a displacement (Eq. 10a)
+  Eigen::MatrixXd rigidA_;             // nA x 6: rigid field of the appendage about B
+  Vector3d S0_ = Vector3d::Zero();     // undeformed first moment about B (body + appendage)
+  double floating_mass_ = 0;
+  Eigen::Matrix<double, 6, 6> body_mass6_ = Eigen::Matrix<double, 6, 6>::Zero();  // shuttle about B
+  double appendage_mass_ = 0, ground_mass_ = 0;
+};
+
+}  // namespace scole
