@@ -189,8 +189,10 @@ await check('model view: modes job, 3D structure drawn, mode animated with FACT'
   await page.$eval('#fact', (r) => { r.value = '1.5'; r.dispatchEvent(new Event('input')); });
   assert((await page.textContent('#mode-title')).includes('FACT 1.5'), 'FACT change not shown');
   await page.click('#mode-table tbody tr[data-mode="6"]');
-  await page.waitForTimeout(700);
+  await page.click('#anim-toggle'); // pause: the shape is shown at its peak
+  await page.waitForTimeout(400);
   await shot('model-mode');
+  await page.click('#anim-toggle');
   await page.click('#mode-table tbody tr[data-mode="static"]');
   await page.waitForTimeout(300);
   assert(/Static deflection/.test(await page.textContent('#mode-title')), 'static deflection not selected');

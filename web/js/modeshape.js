@@ -113,3 +113,29 @@ export function describeModes(result) {
     return { ...derived, text: m.description || derived.text, derived: !m.description };
   });
 }
+
+// Points along a beam element from node a to node b, displaced by s times the nodal
+// vectors ua, ub ([ux,uy,uz,rx,ry,rz]): linear along the axis, Hermite cubic across it
+// (slopes from the nodal rotations), as the finite element itself interpolates.
+// Returns seg+1 points [x,y,z].
+export function elementPoints(pa, pb, ua, ub, s, seg = 8) {
+  const d = sub(pb, pa);
+  const L = Math.hypot(d[0], d[1], d[2]) || 1e-12;
+  const e = d.map((x) => x / L);
+  const dot = (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+  const ta = ua.slice(0, 3), tb = ub.slice(0, 3);
+  const axA = dot(ta, e), axB = dot(tb, e);
+  const wa = ta.map((x, k) => x - axA * e[k]);
+  const wb = tb.map((x, k) => x - axB * e[k]);
+  const sa = cross(ua.slice(3, 6), e); // slope of the transverse displacement at a
+  const sb = cross(ub.slice(3, 6), e);
+  const pts = [];
+  for (let k = 0; k <= seg; k++) {
+    const x = k / seg;
+    const n1 = 1 - 3 * x * x + 2 * x * x * x, n2 = x - 2 * x * x + x * x * x;
+    const n3 = 3 * x * x - 2 * x * x * x, n4 = -x * x + x * x * x;
+    const ax = (1 - x) * axA + x * axB;
+    pts.push([0, 1, 2].map((c) => pa[c] + x * d[c] + s * (ax * e[c] + n1 * wa[c] + n2 * L * sa[c] + n3 * wb[c] + n4 * L * sb[c])));
+  }
+  return pts;
+}

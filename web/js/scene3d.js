@@ -3,8 +3,10 @@
 // moving rigidly with the shuttle, the universal joint as a star. z_O is up.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
-import { shapeRow, shuttleNode } from './modeshape.js';
+import { shapeRow, shuttleNode, elementPoints } from './modeshape.js';
 import { GROUP_STYLE } from './style3d.js';
+
+const ZERO6 = [0, 0, 0, 0, 0, 0];
 
 function textSprite(text, { color = '#111827', size = 28, bold = true } = {}) {
   const c = document.createElement('canvas');
@@ -51,6 +53,8 @@ function starSprite() {
 }
 
 const UP = new THREE.Vector3(0, 1, 0);
+const SEG = 8; // pieces per element when drawing the deformed shape
+const _m = new THREE.Matrix4(), _q = new THREE.Quaternion(), _v = new THREE.Vector3(), _a = new THREE.Vector3(), _b = new THREE.Vector3(), _sc = new THREE.Vector3();
 
 export class StructureScene {
   constructor(container) {
@@ -71,6 +75,14 @@ export class StructureScene {
     this.root = new THREE.Group();
     this.scene.add(this.root);
     this.buildGizmo();
+    this.tip = document.createElement('div');
+    this.tip.className = 'tooltip3d';
+    this.tip.hidden = true;
+    container.append(this.tip);
+    this.ray = new THREE.Raycaster();
+    this._move = (ev) => this.hover(ev);
+    this.renderer.domElement.addEventListener('pointermove', this._move);
+    this.renderer.domElement.addEventListener('pointerleave', () => (this.tip.hidden = true));
     this.showCable = true;
     this.amplitude = 0; // displayed displacement = amplitude * field
     this.field = null; // [[ux,uy,uz,rx,ry,rz] per node]
@@ -96,8 +108,10 @@ export class StructureScene {
       o.geometry?.dispose?.();
       if (o.material) [].concat(o.material).forEach((m) => { m.map?.dispose?.(); m.dispose?.(); });
     });
+    this.renderer.domElement.removeEventListener('pointermove', this._move);
     this.renderer.dispose();
     this.renderer.domElement.remove();
+    this.tip.remove();
   }
 
   resize() {
@@ -127,30 +141,34 @@ export class StructureScene {
     this.undeformed = dashed;
     this.root.add(dashed);
 
-    // deformed: tubes
+    // deformed: tubes, SEG straight pieces per element along the element's own interpolation
     this.tubes = new THREE.Group();
-    const geo = new THREE.CylinderGeometry(1, 1, 1, 10, 1);
-    const mats = {};
-    this.tubeList = this.elements.map((el) => {
-      const st = GROUP_STYLE[el.group] || GROUP_STYLE.structure;
-      mats[el.group] ||= new THREE.MeshStandardMaterial({ color: st.color, roughness: 0.45, metalness: 0.25 });
-      const m = new THREE.Mesh(geo, mats[el.group]);
-      m.userData = { ...el, radius: st.radius };
-      this.tubes.add(m);
-      return m;
+    const geo = new THREE.CylinderGeometry(1, 1, 1, 10, 1, true);
+    const byGroup = {};
+    this.elements.forEach((el, k) => (byGroup[el.group] ||= []).push(k));
+    this.instanced = Object.entries(byGroup).map(([group, list]) => {
+      const st = GROUP_STYLE[group] || GROUP_STYLE.structure;
+      const mesh = new THREE.InstancedMesh(geo, new THREE.MeshStandardMaterial({ color: st.color, roughness: 0.45, metalness: 0.25 }), list.length * SEG);
+      mesh.userData = { group, list, radius: st.radius };
+      mesh.frustumCulled = false;
+      this.tubes.add(mesh);
+      return mesh;
     });
     this.root.add(this.tubes);
 
     // node markers for the small appendage masses
     const tags = result.node_tags || {};
     this.markers = [];
+    this.pickables = [];
     const sphere = new THREE.SphereGeometry(1, 18, 12);
     for (const [tag, color, r] of [['mast_tip', 0x1e3a8a, 0.11], ['hub', 0x92400e, 0.1]]) {
       if (!Number.isInteger(tags[tag]) || !nodes[tags[tag]]) continue;
       const m = new THREE.Mesh(sphere, new THREE.MeshStandardMaterial({ color, roughness: 0.5 }));
       m.scale.setScalar(r);
       m.userData.node = tags[tag];
+      m.userData.info = tag === 'mast_tip' ? 'Antenna–mast attachment (lumped mass)' : 'Antenna hub (lumped mass)';
       this.markers.push(m);
+      this.pickables.push(m);
       this.root.add(m);
     }
     // joint star and anchor
@@ -177,6 +195,14 @@ export class StructureScene {
     const body = new THREE.Group();
     body.position.copy(pb).multiplyScalar(-1);
     this.pivot.add(body);
+    this.body = body;
+    // The joint B as a star: a mesh node when the cable is there, else the shuttle's reference point.
+    const B = result.shuttle?.joint;
+    if (!this.star && Array.isArray(B)) {
+      this.star = starSprite();
+      this.star.position.set(B[0], B[1], B[2]);
+      body.add(this.star);
+    }
     const outline = result.shuttle?.outline || [];
     if (outline.length >= 3) {
       const z = outline.reduce((s, p) => s + (p[2] || 0), 0) / outline.length;
@@ -194,7 +220,6 @@ export class StructureScene {
       this.root.add(ghost);
     }
     const masses = result.shuttle?.lumped_masses || [];
-    this.massLabels = [];
     for (const lm of masses) {
       if (/plate/i.test(lm.name || '')) continue; // the plate itself is drawn as the plate
       const p = lm.position || [0, 0, 0];
@@ -203,11 +228,8 @@ export class StructureScene {
       m.scale.setScalar(r);
       m.position.set(p[0], p[1], p[2]);
       body.add(m);
-      const label = textSprite(lm.name, { color: '#4c1d95', size: 22 });
-      label.scale.multiplyScalar(0.8);
-      label.position.set(p[0], p[1], p[2] + r + 0.3);
-      body.add(label);
-      this.massLabels.push(label);
+      m.userData.info = `${lm.name}: ${lm.mass} slug at (${p.map((x) => Number(x).toFixed(3)).join(', ')}) ft`;
+      this.pickables.push(m);
     }
     this.root.add(this.pivot);
 
@@ -216,8 +238,9 @@ export class StructureScene {
     this.fit();
   }
 
-  setField(field, amplitude, { animate = true } = {}) {
+  setField(field, amplitude, { animate = true, shuttleMotion = null } = {}) {
     this.field = field;
+    this.shuttleMotion = shuttleMotion;
     this.amplitude = amplitude;
     this.animate = animate;
     this.t0 = performance.now();
@@ -237,8 +260,8 @@ export class StructureScene {
 
   setCableVisible(on) {
     this.showCable = on;
-    if (!this.tubeList) return;
-    for (const m of this.tubeList) if (m.userData.group === 'cable') m.visible = on;
+    if (!this.instanced) return;
+    for (const m of this.instanced) if (m.userData.group === 'cable') m.visible = on;
     if (this.anchor) this.anchor.visible = on;
     // dashed undeformed lines: rebuild without cable when hidden
     const pts = [];
@@ -259,24 +282,66 @@ export class StructureScene {
     const s = this.amplitude * phase;
     const pos = this.nodes.map((_, i) => this.displaced(i, s));
     this.currentPositions = pos;
-    for (const m of this.tubeList) {
-      const { i, j, radius } = m.userData;
-      const a = pos[i], b = pos[j];
-      const d = new THREE.Vector3().subVectors(b, a);
-      const len = d.length() || 1e-6;
-      m.position.copy(a).addScaledVector(d, 0.5);
-      m.quaternion.setFromUnitVectors(UP, d.divideScalar(len));
-      m.scale.set(radius, len, radius);
+    for (const mesh of this.instanced) {
+      const { list, radius } = mesh.userData;
+      let n = 0;
+      for (const k of list) {
+        const { i, j } = this.elements[k];
+        const pa = this.nodes[i], pb = this.nodes[j];
+        const ua = this.field && s ? shapeRow(this.field, i) : ZERO6;
+        const ub = this.field && s ? shapeRow(this.field, j) : ZERO6;
+        const pts = elementPoints([pa.x, pa.y, pa.z], [pb.x, pb.y, pb.z], ua, ub, s, SEG);
+        for (let q = 0; q < SEG; q++) {
+          _a.fromArray(pts[q]);
+          _b.fromArray(pts[q + 1]);
+          _v.subVectors(_b, _a);
+          const len = _v.length() || 1e-6;
+          _q.setFromUnitVectors(UP, _v.divideScalar(len));
+          _a.addScaledVector(_v, len / 2);
+          _sc.set(radius, len * 1.02, radius);
+          _m.compose(_a, _q, _sc);
+          mesh.setMatrixAt(n++, _m);
+        }
+      }
+      mesh.instanceMatrix.needsUpdate = true;
     }
     for (const mk of this.markers) mk.position.copy(pos[mk.userData.node]);
-    if (this.star) this.star.position.copy(pos[this.star.userData.node]);
-    // shuttle rigid motion from the shuttle node's six components
-    const u = this.field ? shapeRow(this.field, this.b) : [0, 0, 0, 0, 0, 0];
+    if (this.star && Number.isInteger(this.star.userData.node)) this.star.position.copy(pos[this.star.userData.node]);
+    // Shuttle rigid motion: the mode's shuttle_motion (translation of B, rotation) when the
+    // engine sends it, else the six components of the node clamped to the shuttle.
+    let u = this.field ? shapeRow(this.field, this.b) : [0, 0, 0, 0, 0, 0];
+    let pivot = this.nodes[this.b] || new THREE.Vector3();
+    const sm = this.shuttleMotion;
+    const B = this.result?.shuttle?.joint;
+    if (sm && Array.isArray(sm.translation) && Array.isArray(sm.rotation) && Array.isArray(B)) {
+      u = [...sm.translation, ...sm.rotation].map((x) => (Number.isFinite(x) ? x : 0));
+      pivot = new THREE.Vector3(B[0], B[1], B[2]);
+    }
+    if (!this.pb.equals(pivot)) {
+      this.pb.copy(pivot);
+      this.body.position.copy(pivot).multiplyScalar(-1);
+    }
     this.pivot.position.set(this.pb.x + s * u[0], this.pb.y + s * u[1], this.pb.z + s * u[2]);
     const rv = new THREE.Vector3(u[3], u[4], u[5]).multiplyScalar(s);
     const ang = rv.length();
     if (ang > 1e-12) this.pivot.quaternion.setFromAxisAngle(rv.normalize(), ang);
     else this.pivot.quaternion.identity();
+  }
+
+  hover(ev) {
+    if (!this.pickables?.length) return;
+    const rect = this.renderer.domElement.getBoundingClientRect();
+    const ndc = new THREE.Vector2(((ev.clientX - rect.left) / rect.width) * 2 - 1, -((ev.clientY - rect.top) / rect.height) * 2 + 1);
+    this.ray.setFromCamera(ndc, this.camera);
+    const hit = this.ray.intersectObjects(this.pickables, false)[0];
+    if (!hit) {
+      this.tip.hidden = true;
+      return;
+    }
+    this.tip.textContent = hit.object.userData.info;
+    this.tip.style.left = `${ev.clientX - rect.left + 14}px`;
+    this.tip.style.top = `${ev.clientY - rect.top + 10}px`;
+    this.tip.hidden = false;
   }
 
   // Axes x_O y_O z_O in a corner, turning with the camera.

@@ -36,3 +36,26 @@ test('cable bending', () => {
 test('peak translation', () => {
   assert.equal(peakTranslation([[3, 4, 0, 9, 9, 9], [0, 0, 1, 0, 0, 0]]), 5);
 });
+
+import { elementPoints } from '../js/modeshape.js';
+
+test('element interpolation reproduces a rigid rotation exactly', () => {
+  // rotation 0.01 rad about y at node a (origin): u = r x p
+  const r = [0, 0.01, 0];
+  const pa = [0, 0, 0], pb = [0, 0, -10];
+  const ua = [0, 0, 0, ...r];
+  const ub = [r[1] * pb[2] - r[2] * pb[1], r[2] * pb[0] - r[0] * pb[2], r[0] * pb[1] - r[1] * pb[0], ...r];
+  const pts = elementPoints(pa, pb, ua, ub, 1, 4);
+  pts.forEach((p, k) => {
+    const z = (-10 * k) / 4;
+    assert.ok(Math.abs(p[0] - 0.01 * z) < 1e-12, `x at ${k}: ${p[0]}`);
+    assert.ok(Math.abs(p[2] - z) < 1e-12);
+  });
+});
+
+test('element interpolation: cantilever tip load shape is a cubic through the ends', () => {
+  const pts = elementPoints([0, 0, 0], [1, 0, 0], [0, 0, 0, 0, 0, 0], [0, 1, 0, 0, 0, 1.5], 1, 2);
+  assert.deepEqual(pts[0], [0, 0, 0]);
+  assert.ok(Math.abs(pts[2][1] - 1) < 1e-12);
+  assert.ok(Math.abs(pts[1][1] - (0.5 + 1.5 * -0.125)) < 1e-12); // n3(0.5)=0.5, n4(0.5)=-0.125
+});

@@ -246,7 +246,7 @@ function select(which) {
   big.textContent = `Mode ${m.index ?? which + 1}${d?.text ? ` · ${d.text}` : ''}`;
   sub.textContent = `${fmt(m.frequency_hz, 7)} Hz${m.eigenvalue !== undefined ? ` · λ = ${fmt(m.eigenvalue, 5)} rad²/s²` : ''}${unstable ? ' · UNSTABLE' : ''} · FACT ${fmt(s.fact, 3)}`;
   s.titleBox.dataset.mode = String(m.index ?? which + 1);
-  s.scene?.setField(m.shape, s.fact * s.scale, { animate: !unstable && s.animBtn.textContent === 'Pause' });
+  s.scene?.setField(m.shape, s.fact * s.scale, { animate: !unstable && s.animBtn.textContent === 'Pause', shuttleMotion: m.shuttle_motion || null });
 }
 
 function setFactRange(min, max, step, value) {
