@@ -155,6 +155,8 @@ page.on('pageerror', (e) => consoleErrors.push(`page error: ${e.message}`));
 page.on('requestfailed', (r) => { if (!expectNetworkErrors) consoleErrors.push(`request failed: ${r.url()} ${r.failure()?.errorText}`); });
 const shot = async (name, opts = {}) => {
   const p = join(artifacts, `${name}.png`);
+  await page.evaluate(() => window.scrollTo(0, 0));
+  await page.waitForTimeout(150);
   await page.screenshot({ path: p, fullPage: false, ...opts });
   log(`screenshot ${p}`);
 };

@@ -175,7 +175,7 @@ function showResult(result) {
   const rows = [];
   const st = hasStatic(result);
   rows.push(el('tr', { class: `clickable${st ? '' : ' disabled'}`, dataset: { mode: 'static' }, onclick: () => st && select('static') },
-    el('td', {}, '—'), el('td', { class: 'num' }, '0'), el('td', { class: 'desc' }, st ? el('strong', {}, 'Static deflection (Fig. 4)') : el('span', { class: 'muted' }, 'No static deflection in this case'))));
+    el('td', {}, '—'), el('td', { class: 'num muted' }, '—'), el('td', { class: 'desc' }, st ? el('strong', {}, 'Static deflection (Fig. 4)') : el('span', { class: 'muted' }, 'No static deflection in this case'))));
   const modes = result.modes?.length ? result.modes : (result.frequencies_hz || []).map((f, i) => ({ index: i + 1, frequency_hz: f }));
   modes.forEach((m, k) => {
     const unstable = m.stable === false || m.frequency_hz < 0;
