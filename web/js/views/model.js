@@ -174,12 +174,12 @@ function showResult(result) {
   // mode list
   const rows = [];
   const st = hasStatic(result);
-  rows.push(el('tr', { class: `clickable${st ? '' : ' disabled'}`, dataset: { mode: 'static' }, onclick: () => st && select('static') },
+  rows.push(el('tr', { class: `clickable${st ? '' : ' disabled'}`, tabindex: '0', dataset: { mode: 'static' }, onclick: () => st && select('static'), onkeydown: (e) => keyNav(e, 'static') },
     el('td', {}, '—'), el('td', { class: 'num muted' }, '—'), el('td', { class: 'desc' }, st ? el('strong', {}, 'Static deflection (Fig. 4)') : el('span', { class: 'muted' }, 'No static deflection in this case'))));
   const modes = result.modes?.length ? result.modes : (result.frequencies_hz || []).map((f, i) => ({ index: i + 1, frequency_hz: f }));
   modes.forEach((m, k) => {
     const unstable = m.stable === false || m.frequency_hz < 0;
-    rows.push(el('tr', { class: 'clickable', dataset: { mode: String(k) }, onclick: () => select(k) },
+    rows.push(el('tr', { class: 'clickable', tabindex: '0', dataset: { mode: String(k) }, onclick: () => select(k), onkeydown: (e) => keyNav(e, k) },
       el('td', {}, String(m.index ?? k + 1)),
       el('td', { class: `num${unstable ? ' fail' : ''}` }, fmt(m.frequency_hz, 7)),
       el('td', { class: 'desc' }, s.descriptions[k]?.text || '', unstable ? el('span', { class: 'badge failed', style: { marginLeft: '6px' } }, 'unstable') : null)));
@@ -204,6 +204,22 @@ function showResult(result) {
   let def = modes.findIndex((m) => m.frequency_hz > 0.5);
   if (def < 0) def = 0;
   select(modes.length ? def : (st ? 'static' : null));
+}
+
+// Enter/Space selects a row; arrow keys move through the list.
+function keyNav(e, which) {
+  const tr = e.currentTarget;
+  if (e.key === 'Enter' || e.key === ' ') {
+    e.preventDefault();
+    tr.click();
+  } else if (e.key === 'ArrowDown' || e.key === 'ArrowUp') {
+    e.preventDefault();
+    const next = e.key === 'ArrowDown' ? tr.nextElementSibling : tr.previousElementSibling;
+    if (next) {
+      next.focus();
+      next.click();
+    }
+  }
 }
 
 function select(which) {

@@ -154,6 +154,7 @@ function renderPlots() {
     }
     linePlot(card.plot, { traces, shapes, annotations, x: { label: 'Roll angle θ', unit: 'deg' }, y: { label: 'Eigenvalue λ', unit: 'rad²/s²' }, filename: `scole-fig10${letter}` });
     s.plots.push(card.plot);
+    if (Math.abs(z - s.paper.zB1) < 1e-9) annotations.push({ xref: 'x', yref: 'paper', x: 0, y: 1, yanchor: 'bottom', text: 'paper: first two modes unstable at 0°', showarrow: false, font: { size: 11, color: '#7e22ce' } });
     const paperText = Math.abs(z - s.paper.zB2) < 1e-9 && paperRange ? `${paperRange[0]}° < θ < ${paperRange[1]}°` : Math.abs(z - s.paper.zB1) < 1e-9 ? 'first two modes unstable at 0°' : '—';
     s.summary.append(el('tr', {}, el('td', { class: 'l num' }, fmt(z, 7)), el('td', { class: 'l' }, fmtRanges(r.stable_ranges_deg)), el('td', { class: 'l' }, paperText)));
   });
