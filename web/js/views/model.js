@@ -103,7 +103,7 @@ async function mount(root, ctx) {
   const vpCard = el('section', { class: 'card viewport-card' }, viewport, titleBox, viewBtns, legend, factBar);
   root.append(el('div', { class: 'split' }, controls, vpCard));
 
-  Object.assign(state, { caseSel, roll, count, computeBtn, job, status, modeTable, info, viewport, titleBox, factRange, factOut, factHint, animBtn });
+  Object.assign(state, { cableBtn, caseSel, roll, count, computeBtn, job, status, modeTable, info, viewport, titleBox, factRange, factOut, factHint, animBtn });
 
   if (!webglAvailable()) {
     clear(viewport, el('div', { class: 'empty' }, 'This browser cannot draw 3D graphics (WebGL is off or unsupported). The mode list and frequencies still work.'));
@@ -169,6 +169,9 @@ function showResult(result) {
   s.result = result;
   s.descriptions = describeModes(result);
   s.scene?.setModel(result);
+  const hasCable = (result.element_groups || []).includes('cable');
+  s.cableBtn.disabled = !hasCable;
+  s.cableBtn.title = hasCable ? 'Show or hide the suspension cable' : 'No cable in this case';
   s.viewport.dataset.nodes = String((result.nodes || []).length);
   s.viewport.dataset.elements = String((result.elements || []).length);
   // mode list
