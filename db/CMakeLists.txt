@@ -1,0 +1,5 @@
+# scole_db: the SQLite job store (jobs, results, schema migrations). Depends on api only.
+file(GLOB DB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(scole_db STATIC ${DB_SOURCES})
+target_include_directories(scole_db PUBLIC ${SCOLE_SOURCE_DIR})
+target_link_libraries(scole_db PUBLIC scole_api SQLite::SQLite3 Threads::Threads)

@@ -1,0 +1,342 @@
+#include "db/job_store.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <random>
+
+namespace scole::db {
+
+namespace {
+
+// Migration i brings the schema from version i to i+1. Append only; never edit a shipped one.
+const std::vector<std::string>& migrations() {
+  static const std::vector<std::string> m = {
+      // 0 -> 1: jobs and results.
+      R"SQL(
+CREATE TABLE jobs (
+  seq           INTEGER PRIMARY KEY AUTOINCREMENT,
+  id            TEXT NOT NULL UNIQUE,
+  kind          TEXT NOT NULL,
+  spec          TEXT NOT NULL,
+  spec_hash     TEXT NOT NULL,
+  status        TEXT NOT NULL CHECK (status IN ('queued','running','succeeded','failed','cancelled')),
+  progress      REAL NOT NULL DEFAULT 0,
+  stage         TEXT,
+  attempts      INTEGER NOT NULL DEFAULT 0,
+  error_code    TEXT,
+  error_message TEXT,
+  error_field   TEXT,
+  cached_from   TEXT,
+  created_at    TEXT NOT NULL,
+  updated_at    TEXT NOT NULL,
+  started_at    TEXT,
+  finished_at   TEXT
+);
+CREATE INDEX jobs_status_seq ON jobs(status, seq);
+CREATE INDEX jobs_kind_seq ON jobs(kind, seq);
+CREATE INDEX jobs_hash_succeeded ON jobs(spec_hash) WHERE status = 'succeeded';
+CREATE TABLE results (
+  job_id TEXT PRIMARY KEY REFERENCES jobs(id),
+  body   TEXT NOT NULL,
+  bytes  INTEGER NOT NULL
+);
+)SQL",
+  };
+  return m;
+}
+
+constexpr const char* kJobColumns =
+    "seq, id, kind, spec, spec_hash, status, progress, stage, attempts, error_code, error_message, "
+    "error_field, cached_from, created_at, updated_at, started_at, finished_at";
+
+JobRecord read_job(const Statement& s) {
+  JobRecord r;
+  r.seq = s.column_int(0);
+  r.id = s.column_text(1);
+  r.kind = s.column_text(2);
+  r.spec = s.column_text(3);
+  r.spec_hash = s.column_text(4);
+  r.status = s.column_text(5);
+  r.progress = s.column_double(6);
+  r.stage = s.column_optional_text(7);
+  r.attempts = static_cast<int>(s.column_int(8));
+  r.error_code = s.column_optional_text(9);
+  r.error_message = s.column_optional_text(10);
+  r.error_field = s.column_optional_text(11);
+  r.cached_from = s.column_optional_text(12);
+  r.created_at = s.column_text(13);
+  r.updated_at = s.column_text(14);
+  r.started_at = s.column_optional_text(15);
+  r.finished_at = s.column_optional_text(16);
+  return r;
+}
+
+std::optional<JobRecord> get_job(Connection& c, const std::string& id) {
+  auto s = c.prepare(std::string("SELECT ") + kJobColumns + " FROM jobs WHERE id = ?");
+  s.bind(1, id);
+  if (!s.step()) return std::nullopt;
+  return read_job(s);
+}
+
+void migrate(Connection& c) {
+  Transaction tx(c);
+  c.exec_script("CREATE TABLE IF NOT EXISTS schema_version (version INTEGER NOT NULL)");
+  int current = 0;
+  {
+    auto s = c.prepare("SELECT COALESCE(MAX(version), 0) FROM schema_version");
+    if (s.step()) current = static_cast<int>(s.column_int(0));
+  }
+  const int latest = static_cast<int>(migrations().size());
+  if (current > latest)
+    throw DbError(0, "database schema version " + std::to_string(current) +
+                         " is newer than this program supports (" + std::to_string(latest) + ")");
+  for (int v = current; v < latest; ++v) {
+    c.exec_script(migrations()[static_cast<size_t>(v)]);
+    c.exec_script("DELETE FROM schema_version");
+    auto ins = c.prepare("INSERT INTO schema_version(version) VALUES (?)");
+    ins.bind(1, v + 1).exec();
+  }
+  tx.commit();
+}
+
+}  // namespace
+
+bool is_valid_status(const std::string& s) {
+  return s == kQueued || s == kRunning || s == kSucceeded || s == kFailed || s == kCancelled;
+}
+bool is_terminal_status(const std::string& s) { return s == kSucceeded || s == kFailed || s == kCancelled; }
+
+std::string now_iso() {
+  using namespace std::chrono;
+  const auto now = system_clock::now();
+  const auto ms = duration_cast<milliseconds>(now.time_since_epoch()).count() % 1000;
+  const std::time_t t = system_clock::to_time_t(now);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900, tm.tm_mon + 1,
+                tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec, static_cast<int>(ms));
+  return buf;
+}
+
+std::string new_job_id() {
+  thread_local std::mt19937_64 rng = [] {
+    std::random_device rd;
+    std::seed_seq seq{rd(), rd(), rd(), rd(), rd(), rd()};
+    return std::mt19937_64(seq);
+  }();
+  char buf[33];
+  std::snprintf(buf, sizeof buf, "%016llx%016llx", static_cast<unsigned long long>(rng()),
+                static_cast<unsigned long long>(rng()));
+  return buf;
+}
+
+JobStore::JobStore(const std::string& path) : pool_(path) {
+  auto c = pool_.acquire();
+  migrate(*c);
+}
+
+int JobStore::schema_version() {
+  auto c = pool_.acquire();
+  auto s = c->prepare("SELECT COALESCE(MAX(version), 0) FROM schema_version");
+  return s.step() ? static_cast<int>(s.column_int(0)) : 0;
+}
+
+bool JobStore::ping() {
+  try {
+    auto c = pool_.acquire();
+    auto s = c->prepare("SELECT COUNT(*) FROM schema_version");
+    return s.step();
+  } catch (const DbError&) {
+    return false;
+  }
+}
+
+JobRecord JobStore::create_queued(const std::string& kind, const std::string& spec, const std::string& spec_hash) {
+  auto c = pool_.acquire();
+  const std::string id = new_job_id();
+  const std::string now = now_iso();
+  Transaction tx(*c);
+  auto s = c->prepare(
+      "INSERT INTO jobs(id, kind, spec, spec_hash, status, progress, stage, created_at, updated_at) "
+      "VALUES (?, ?, ?, ?, 'queued', 0, 'queued', ?, ?)");
+  s.bind(1, id).bind(2, kind).bind(3, spec).bind(4, spec_hash).bind(5, now).bind(6, now).exec();
+  auto rec = get_job(*c, id);
+  tx.commit();
+  return *rec;
+}
+
+std::optional<JobRecord> JobStore::create_from_cache(const std::string& kind, const std::string& spec,
+                                                     const std::string& spec_hash) {
+  auto c = pool_.acquire();
+  Transaction tx(*c);
+  std::string source;
+  {
+    // Compare the spec text too: a hash collision must never hand out a wrong result.
+    auto s = c->prepare(
+        "SELECT id FROM jobs WHERE spec_hash = ? AND status = 'succeeded' AND spec = ? "
+        "AND id IN (SELECT job_id FROM results) ORDER BY seq LIMIT 1");
+    s.bind(1, spec_hash).bind(2, spec);
+    if (!s.step()) return std::nullopt;
+    source = s.column_text(0);
+  }
+  const std::string id = new_job_id();
+  const std::string now = now_iso();
+  auto ins = c->prepare(
+      "INSERT INTO jobs(id, kind, spec, spec_hash, status, progress, stage, cached_from, created_at, "
+      "updated_at, started_at, finished_at) VALUES (?, ?, ?, ?, 'succeeded', 1, 'cached', ?, ?, ?, ?, ?)");
+  ins.bind(1, id).bind(2, kind).bind(3, spec).bind(4, spec_hash).bind(5, source);
+  ins.bind(6, now).bind(7, now).bind(8, now).bind(9, now).exec();
+  auto copy = c->prepare("INSERT INTO results(job_id, body, bytes) SELECT ?, body, bytes FROM results WHERE job_id = ?");
+  copy.bind(1, id).bind(2, source).exec();
+  auto rec = get_job(*c, id);
+  tx.commit();
+  return rec;
+}
+
+std::optional<JobRecord> JobStore::get(const std::string& id) {
+  auto c = pool_.acquire();
+  return get_job(*c, id);
+}
+
+std::optional<std::string> JobStore::result(const std::string& id) {
+  auto c = pool_.acquire();
+  auto s = c->prepare("SELECT body FROM results WHERE job_id = ?");
+  s.bind(1, id);
+  if (!s.step()) return std::nullopt;
+  return s.column_text(0);
+}
+
+JobPage JobStore::list(const JobFilter& f) {
+  auto c = pool_.acquire();
+  std::string where = " WHERE 1=1";
+  if (f.status) where += " AND status = ?1";
+  if (f.kind) where += " AND kind = ?2";
+  JobPage page;
+  {
+    auto s = c->prepare("SELECT COUNT(*) FROM jobs" + where);
+    if (f.status) s.bind(1, *f.status);
+    if (f.kind) s.bind(2, *f.kind);
+    if (s.step()) page.total = s.column_int(0);
+  }
+  auto s = c->prepare(std::string("SELECT ") + kJobColumns + " FROM jobs" + where +
+                      " ORDER BY seq DESC LIMIT ?3 OFFSET ?4");
+  if (f.status) s.bind(1, *f.status);
+  if (f.kind) s.bind(2, *f.kind);
+  s.bind(3, f.limit).bind(4, f.offset);
+  while (s.step()) page.jobs.push_back(read_job(s));
+  return page;
+}
+
+std::map<std::string, std::int64_t> JobStore::count_by_status() {
+  auto c = pool_.acquire();
+  std::map<std::string, std::int64_t> out = {
+      {kQueued, 0}, {kRunning, 0}, {kSucceeded, 0}, {kFailed, 0}, {kCancelled, 0}};
+  auto s = c->prepare("SELECT status, COUNT(*) FROM jobs GROUP BY status");
+  while (s.step()) out[s.column_text(0)] = s.column_int(1);
+  return out;
+}
+
+std::vector<std::string> JobStore::queued_ids() {
+  auto c = pool_.acquire();
+  std::vector<std::string> ids;
+  auto s = c->prepare("SELECT id FROM jobs WHERE status = 'queued' ORDER BY seq");
+  while (s.step()) ids.push_back(s.column_text(0));
+  return ids;
+}
+
+bool JobStore::mark_running(const std::string& id) {
+  auto c = pool_.acquire();
+  const std::string now = now_iso();
+  Transaction tx(*c);
+  auto s = c->prepare(
+      "UPDATE jobs SET status = 'running', attempts = attempts + 1, progress = 0, stage = 'starting', "
+      "started_at = ?, updated_at = ? WHERE id = ? AND status = 'queued'");
+  const int n = s.bind(1, now).bind(2, now).bind(3, id).exec();
+  tx.commit();
+  return n == 1;
+}
+
+bool JobStore::set_progress(const std::string& id, double progress, const std::string& stage) {
+  auto c = pool_.acquire();
+  Transaction tx(*c);
+  auto s = c->prepare("UPDATE jobs SET progress = ?, stage = ?, updated_at = ? WHERE id = ? AND status = 'running'");
+  const int n = s.bind(1, progress).bind(2, stage).bind(3, now_iso()).bind(4, id).exec();
+  tx.commit();
+  return n == 1;
+}
+
+bool JobStore::finish_succeeded(const std::string& id, const std::string& result_json) {
+  auto c = pool_.acquire();
+  const std::string now = now_iso();
+  Transaction tx(*c);
+  auto up = c->prepare(
+      "UPDATE jobs SET status = 'succeeded', progress = 1, stage = 'done', finished_at = ?, updated_at = ? "
+      "WHERE id = ? AND status = 'running'");
+  if (up.bind(1, now).bind(2, now).bind(3, id).exec() != 1) return false;  // rolled back
+  auto ins = c->prepare("INSERT OR REPLACE INTO results(job_id, body, bytes) VALUES (?, ?, ?)");
+  ins.bind(1, id).bind(2, result_json).bind(3, static_cast<std::int64_t>(result_json.size())).exec();
+  tx.commit();
+  return true;
+}
+
+bool JobStore::finish_failed(const std::string& id, const std::string& code, const std::string& message,
+                             const std::optional<std::string>& field) {
+  auto c = pool_.acquire();
+  const std::string now = now_iso();
+  Transaction tx(*c);
+  auto s = c->prepare(
+      "UPDATE jobs SET status = 'failed', stage = 'failed', error_code = ?, error_message = ?, error_field = ?, "
+      "finished_at = ?, updated_at = ? WHERE id = ? AND status IN ('running', 'queued')");
+  const int n = s.bind(1, code).bind(2, message).bind(3, field).bind(4, now).bind(5, now).bind(6, id).exec();
+  tx.commit();
+  return n == 1;
+}
+
+bool JobStore::finish_cancelled(const std::string& id, const std::string& message) {
+  auto c = pool_.acquire();
+  const std::string now = now_iso();
+  Transaction tx(*c);
+  auto s = c->prepare(
+      "UPDATE jobs SET status = 'cancelled', stage = 'cancelled', error_code = 'cancelled', error_message = ?, "
+      "finished_at = ?, updated_at = ? WHERE id = ? AND status IN ('running', 'queued')");
+  const int n = s.bind(1, message).bind(2, now).bind(3, now).bind(4, id).exec();
+  tx.commit();
+  return n == 1;
+}
+
+bool JobStore::requeue_interrupted(const std::string& id) {
+  auto c = pool_.acquire();
+  Transaction tx(*c);
+  auto s = c->prepare(
+      "UPDATE jobs SET status = 'queued', attempts = MAX(attempts - 1, 0), progress = 0, stage = 'queued', "
+      "started_at = NULL, updated_at = ? WHERE id = ? AND status = 'running'");
+  const int n = s.bind(1, now_iso()).bind(2, id).exec();
+  tx.commit();
+  return n == 1;
+}
+
+RecoveryReport JobStore::recover(int max_attempts) {
+  auto c = pool_.acquire();
+  RecoveryReport rep;
+  const std::string now = now_iso();
+  {
+    Transaction tx(*c);
+    auto fail = c->prepare(
+        "UPDATE jobs SET status = 'failed', stage = 'failed', error_code = 'interrupted', "
+        "error_message = 'the server stopped while this job was running, ' || attempts || ' times; not retried', "
+        "finished_at = ?, updated_at = ? WHERE status = 'running' AND attempts >= ?");
+    rep.failed = fail.bind(1, now).bind(2, now).bind(3, max_attempts).exec();
+    auto requeue = c->prepare(
+        "UPDATE jobs SET status = 'queued', progress = 0, stage = 'queued (recovered)', started_at = NULL, "
+        "updated_at = ? WHERE status = 'running'");
+    rep.requeued = requeue.bind(1, now).exec();
+    tx.commit();
+  }
+  auto s = c->prepare("SELECT id FROM jobs WHERE status = 'queued' ORDER BY seq");
+  while (s.step()) rep.queued_ids.push_back(s.column_text(0));
+  return rep;
+}
+
+}  // namespace scole::db
