@@ -1,0 +1,30 @@
+#pragma once
+// The OpenAPI 3.0 document of the REST API, built from the server's route table (passed in,
+// so api/ does not depend on server/) and from the registered job kinds' params_schema.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace scole::api {
+
+struct QueryParamDoc {
+  std::string name;
+  std::string description;
+  nlohmann::json schema;  // e.g. {"type":"integer","minimum":1}
+};
+
+struct RouteDoc {
+  std::string method;   // "GET", "POST", "DELETE", ...
+  std::string path;     // OpenAPI path, e.g. "/api/jobs/{id}"; "{id}" is a path parameter
+  std::string summary;
+  bool mutating = false;                     // requires the API token when one is set
+  std::vector<QueryParamDoc> query;          // query parameters
+  std::string request_schema;                // component schema name of the JSON body, or empty
+  std::string response_schema;               // component schema name of the 2xx body, or empty
+  std::vector<std::pair<int, std::string>> responses;  // status -> description
+};
+
+nlohmann::json openapi_document(const std::vector<RouteDoc>& routes);
+
+}  // namespace scole::api
