@@ -1,0 +1,23 @@
+#pragma once
+// `scole` subcommands. Each lives in its own cli_NAME.cpp and is registered from main.cpp:
+// adding `scole validate` = server/cli_validate.cpp defining add_validate_command, plus its
+// declaration here and one line in main.cpp's table.
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace scole::cli {
+
+struct Command {
+  CLI::App* app = nullptr;      // the subcommand, owned by the parent App
+  std::function<int()> run;     // called after a successful parse; returns the exit code
+};
+
+Command add_serve_command(CLI::App& parent);  // cli_serve.cpp
+Command add_run_command(CLI::App& parent);    // cli_run.cpp
+
+// Exit codes shared by the subcommands.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;  // the computation failed (numerical, engine, I/O)
+inline constexpr int kExitUsage = 2;    // bad command line or bad input spec
+
+}  // namespace scole::cli

@@ -1,0 +1,93 @@
+// `scole run SPEC.json|-`: validate a job spec, run it in this process, print the result.
+// Exit 0 with the result JSON on stdout; 2 with a JSON error body on stderr for a bad spec;
+// 1 for a failed computation.
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <sstream>
+
+#include "api/errors.hpp"
+#include "api/job_kind.hpp"
+#include "engine/common/errors.hpp"
+#include "server/cli.hpp"
+
+namespace scole::cli {
+
+namespace {
+
+struct RunOptions {
+  std::string spec_path;
+  bool compact = false;
+  bool progress = false;
+};
+
+int fail(int code, const nlohmann::json& body) {
+  std::cerr << body.dump() << "\n";
+  return code;
+}
+
+int run(const RunOptions& o) {
+  std::string text;
+  if (o.spec_path == "-") {
+    text.assign(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());
+  } else {
+    std::ifstream in(o.spec_path, std::ios::binary);
+    if (!in) return fail(kExitUsage, api::error_body("file_not_found", "cannot read '" + o.spec_path + "'", "SPEC"));
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    text = ss.str();
+  }
+  nlohmann::json spec, normalized;
+  try {
+    spec = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    return fail(kExitUsage, api::error_body("invalid_json", std::string("the spec is not valid JSON: ") + e.what()));
+  }
+  try {
+    normalized = api::normalize_spec(spec);
+  } catch (const api::ApiError& e) {
+    return fail(kExitUsage, api::error_body(e));
+  } catch (const InputError& e) {
+    return fail(kExitUsage, api::error_body("invalid_field", e.what(), e.field));
+  } catch (const nlohmann::json::exception& e) {
+    return fail(kExitUsage, api::error_body("invalid_spec", std::string("the job spec has a wrong type: ") + e.what()));
+  }
+  ProgressFn progress;
+  if (o.progress)
+    progress = [](double f, std::string_view stage) {
+      std::cerr << "[" << static_cast<int>(f * 100) << "%] " << stage << "\n";
+      return true;
+    };
+  try {
+    const nlohmann::json result = api::run_spec(normalized, progress);
+    std::cout << (o.compact ? result.dump() : result.dump(2)) << "\n";
+    return kExitOk;
+  } catch (const api::ApiError& e) {
+    return fail(e.http_status < 500 ? kExitUsage : kExitFailure, api::error_body(e));
+  } catch (const InputError& e) {
+    return fail(kExitUsage, api::error_body("invalid_input", e.what(), e.field));
+  } catch (const NumericalError& e) {
+    return fail(kExitFailure, api::error_body("numerical_error", e.what()));
+  } catch (const Cancelled&) {
+    return fail(kExitFailure, api::error_body("cancelled", "the computation stopped itself"));
+  } catch (const std::exception& e) {
+    return fail(kExitFailure, api::error_body("internal_error", e.what()));
+  }
+}
+
+}  // namespace
+
+Command add_run_command(CLI::App& parent) {
+  auto opts = std::make_shared<RunOptions>();
+  std::string kinds;
+  for (const auto& k : api::job_kinds()) kinds += "\n  " + k.name + ": " + k.summary;
+  CLI::App* sub = parent.add_subcommand("run", "Run one job spec {kind, model, params} here and print its result JSON");
+  sub->footer("Job kinds:" + (kinds.empty() ? std::string(" (none)") : kinds) +
+              "\nExit codes: 0 ok, 1 computation failed, 2 bad spec or usage (JSON error on stderr).");
+  sub->add_option("SPEC", opts->spec_path, "Job spec file, or - for standard input")->required();
+  sub->add_flag("--compact", opts->compact, "Print the result on one line");
+  sub->add_flag("--progress", opts->progress, "Print progress lines on stderr");
+  return {sub, [opts] { return run(*opts); }};
+}
+
+}  // namespace scole::cli

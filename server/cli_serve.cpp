@@ -1,0 +1,90 @@
+// `scole serve`: the REST API, the worker pool and the dashboard's static files.
+#include <pthread.h>
+#include <signal.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <iostream>
+#include <thread>
+
+#include "server/cli.hpp"
+#include "server/service.hpp"
+
+namespace scole::cli {
+
+namespace {
+
+struct ServeOptions {
+  server::ServiceConfig cfg;
+  double max_result_mb = 64;
+  double max_body_kb = 1024;
+  std::string log_level = "info";
+};
+
+int serve(ServeOptions& o) {
+  auto logger = spdlog::stderr_color_mt("scole");
+  spdlog::set_default_logger(logger);
+  spdlog::set_level(spdlog::level::from_str(o.log_level));
+  o.cfg.max_result_bytes = static_cast<std::size_t>(o.max_result_mb * 1024 * 1024);
+  o.cfg.max_body_bytes = static_cast<std::size_t>(o.max_body_kb * 1024);
+
+  // Signals are taken by one thread with sigwait: block them before any thread exists.
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  signal(SIGPIPE, SIG_IGN);
+
+  server::Service service(o.cfg);
+  int port = -1;
+  try {
+    port = service.start();
+  } catch (const std::exception& e) {
+    spdlog::error("cannot start: {}", e.what());
+    return kExitFailure;
+  }
+  std::cout << "scole listening on http://" << o.cfg.host << ":" << port << std::endl;
+
+  std::atomic<bool> signalled{false};
+  std::thread waiter([&] {
+    int sig = 0;
+    sigwait(&set, &sig);
+    signalled = true;
+    spdlog::info("signal {} received", sig);
+    service.stop();
+  });
+  const bool ok = service.run();
+  if (!signalled) pthread_kill(waiter.native_handle(), SIGTERM);
+  waiter.join();
+  service.stop();
+  return ok ? kExitOk : kExitFailure;
+}
+
+}  // namespace
+
+Command add_serve_command(CLI::App& parent) {
+  auto o = std::make_shared<ServeOptions>();
+  auto& c = o->cfg;
+  CLI::App* sub = parent.add_subcommand("serve", "Serve the REST API (/api) and the dashboard (web/) over HTTP");
+  sub->add_option("--port", c.port, "TCP port (0 = any free port)")->capture_default_str()->check(CLI::Range(0, 65535));
+  sub->add_option("--host", c.host, "Address to bind (loopback by default; 0.0.0.0 opens the service)")->capture_default_str();
+  sub->add_option("--db", c.db_path, "SQLite database file (created if missing)")->capture_default_str();
+  sub->add_option("--workers", c.workers, "Worker threads (default: hardware threads)")->check(CLI::Range(1, 256));
+  sub->add_option("--web", c.web_dir, "Folder served at / (default: the source tree's web/)");
+  sub->add_option("--token", c.token, "API token required on POST/DELETE (Authorization: Bearer TOKEN)")->envname("SCOLE_TOKEN");
+  sub->add_option("--cors", c.cors_origin, "Allowed CORS origin, e.g. http://localhost:5173 (default: CORS off)");
+  sub->add_option("--queue-size", c.queue_capacity, "Queued jobs before POST /api/jobs answers 503")->capture_default_str()->check(CLI::Range(1, 1000000));
+  sub->add_option("--job-timeout", c.job_timeout_s, "Seconds a job may run (checked at progress points)")->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--max-result-mb", o->max_result_mb, "Largest stored result, MiB")->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--max-body-kb", o->max_body_kb, "Largest request body, KiB (more: 413)")->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--max-attempts", c.max_attempts, "Starts of a job interrupted by crashes before it is failed")->capture_default_str()->check(CLI::Range(1, 100));
+  sub->add_option("--http-threads", c.http_threads, "HTTP connection threads")->capture_default_str()->check(CLI::Range(8, 1024));
+  sub->add_option("--log-level", o->log_level, "trace, debug, info, warn, error, off")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+  return {sub, [o] { return serve(*o); }};
+}
+
+}  // namespace scole::cli

@@ -1,0 +1,316 @@
+#include "server/routes.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <charconv>
+#include <mutex>
+#include <set>
+#include <sstream>
+
+#include "api/errors.hpp"
+#include "api/job_kind.hpp"
+#include "api/presets.hpp"
+#include "api/reference.hpp"
+#include "db/job_store.hpp"
+#include "db/sha256.hpp"
+#include "engine/common/errors.hpp"
+#include "server/job_queue.hpp"
+#include "server/service.hpp"
+#include "server/workers.hpp"
+
+namespace scole::server {
+
+using nlohmann::json;
+using api::ApiError;
+
+namespace {
+
+void send_json(httplib::Response& res, int status, const json& body) {
+  res.status = status;
+  res.set_content(body.dump(), "application/json");
+}
+
+std::optional<std::string> query(const httplib::Request& req, const char* name) {
+  if (!req.has_param(name)) return std::nullopt;
+  return req.get_param_value(name);
+}
+
+long long int_query(const httplib::Request& req, const char* name, long long def, long long lo, long long hi) {
+  auto v = query(req, name);
+  if (!v) return def;
+  long long x = 0;
+  const char* b = v->data();
+  const char* e = b + v->size();
+  auto [p, ec] = std::from_chars(b, e, x);
+  if (v->empty() || ec != std::errc() || p != e) throw api::invalid_field(name, "must be an integer");
+  if (x < lo || x > hi)
+    throw api::invalid_field(name, "must be between " + std::to_string(lo) + " and " + std::to_string(hi));
+  return x;
+}
+
+bool bool_query(const httplib::Request& req, const char* name, bool def) {
+  auto v = query(req, name);
+  if (!v) return def;
+  if (*v == "true" || *v == "1" || *v == "yes") return true;
+  if (*v == "false" || *v == "0" || *v == "no") return false;
+  throw api::invalid_field(name, "must be true or false");
+}
+
+json job_json(const db::JobRecord& r, const WorkerPool* workers) {
+  json j = {{"id", r.id},
+            {"kind", r.kind},
+            {"status", r.status},
+            {"progress", r.progress},
+            {"stage", r.stage ? json(*r.stage) : json(nullptr)},
+            {"attempts", r.attempts},
+            {"cached", r.cached_from.has_value()},
+            {"cached_from", r.cached_from ? json(*r.cached_from) : json(nullptr)},
+            {"created_at", r.created_at},
+            {"updated_at", r.updated_at},
+            {"started_at", r.started_at ? json(*r.started_at) : json(nullptr)},
+            {"finished_at", r.finished_at ? json(*r.finished_at) : json(nullptr)}};
+  try {
+    j["spec"] = json::parse(r.spec);
+  } catch (const json::exception&) {
+    j["spec"] = nullptr;
+  }
+  if (r.error_code) {
+    j["error"] = {{"code", *r.error_code},
+                  {"message", r.error_message.value_or("")},
+                  {"field", r.error_field ? json(*r.error_field) : json(nullptr)}};
+  } else {
+    j["error"] = nullptr;
+  }
+  if (workers && r.status == db::kRunning)
+    if (auto live = workers->live_progress(r.id)) {
+      j["progress"] = live->progress;
+      j["stage"] = live->stage;
+    }
+  j["result_url"] = r.status == db::kSucceeded ? json("/api/jobs/" + r.id + "/result") : json(nullptr);
+  return j;
+}
+
+db::JobRecord must_get(Service& s, const std::string& id) {
+  auto rec = s.store().get(id);
+  if (!rec) throw ApiError(404, "job_not_found", "no job with id '" + id + "'", "id");
+  return *rec;
+}
+
+// ---- handlers ------------------------------------------------------------------------
+
+void health(Service& s, const httplib::Request&, httplib::Response& res) {
+  const bool db_ok = s.store().ping();
+  if (!db_ok) throw ApiError(503, "database_unavailable", "the database '" + s.store().path() + "' does not answer");
+  json kinds = json::array();
+  for (const auto& k : api::job_kinds()) kinds.push_back(k.name);
+  const auto& c = s.config();
+  send_json(res, 200,
+            {{"status", "ok"},
+             {"version", SCOLE_VERSION},
+             {"database", s.store().path()},
+             {"database_ok", db_ok},
+             {"schema_version", s.store().schema_version()},
+             {"workers", s.worker_count()},
+             {"queue_depth", s.queue().depth()},
+             {"queue", {{"depth", s.queue().depth()}, {"capacity", s.queue().capacity()}, {"running", s.workers().running()}}},
+             {"jobs", s.store().count_by_status()},
+             {"kinds", kinds},
+             {"uptime_s", s.uptime_s()},
+             {"auth_required", !c.token.empty()},
+             {"web", s.web_root().empty() ? json(nullptr) : json(s.web_root())},
+             {"limits",
+              {{"max_body_bytes", c.max_body_bytes},
+               {"queue_capacity", c.queue_capacity},
+               {"job_timeout_s", c.job_timeout_s},
+               {"max_result_bytes", c.max_result_bytes},
+               {"max_attempts", c.max_attempts}}}});
+}
+
+void submit(Service& s, const httplib::Request& req, httplib::Response& res) {
+  const bool use_cache = bool_query(req, "cache", true);
+  if (req.body.empty()) throw ApiError(400, "invalid_json", "the request body is empty: send a job spec {kind, model, params}");
+  json spec;
+  try {
+    spec = json::parse(req.body);
+  } catch (const json::parse_error& e) {
+    throw ApiError(400, "invalid_json", std::string("the body is not valid JSON: ") + e.what());
+  }
+  json normalized;
+  try {
+    normalized = api::normalize_spec(spec);
+  } catch (const ApiError&) {
+    throw;
+  } catch (const InputError& e) {
+    throw ApiError(400, "invalid_field", e.what(), e.field);
+  } catch (const json::exception& e) {
+    throw ApiError(400, "invalid_spec", std::string("the job spec has a wrong type: ") + e.what());
+  }
+  const std::string canonical = normalized.dump();
+  const std::string hash = db::sha256_hex(canonical);
+  const std::string kind = normalized.at("kind").get<std::string>();
+
+  if (use_cache)
+    if (auto rec = s.store().create_from_cache(kind, canonical, hash)) {
+      res.set_header("Location", "/api/jobs/" + rec->id);
+      send_json(res, 200, {{"id", rec->id}, {"status", rec->status}, {"cached", true}, {"cached_from", *rec->cached_from}});
+      return;
+    }
+  if (!s.queue().reserve()) {
+    res.set_header("Retry-After", "5");
+    throw ApiError(503, "queue_full",
+                   "the job queue is full (" + std::to_string(s.queue().capacity()) + " jobs waiting); retry later");
+  }
+  db::JobRecord rec;
+  try {
+    rec = s.store().create_queued(kind, canonical, hash);
+  } catch (...) {
+    s.queue().release_reservation();
+    throw;
+  }
+  s.queue().push_reserved(rec.id);
+  spdlog::info("job {} ({}) queued", rec.id, kind);
+  res.set_header("Location", "/api/jobs/" + rec.id);
+  send_json(res, 202, {{"id", rec.id}, {"status", "queued"}, {"cached", false}});
+}
+
+void get_job(Service& s, const httplib::Request& req, httplib::Response& res) {
+  send_json(res, 200, job_json(must_get(s, req.matches[1]), &s.workers()));
+}
+
+void get_result(Service& s, const httplib::Request& req, httplib::Response& res) {
+  const auto rec = must_get(s, req.matches[1]);
+  if (rec.status == db::kQueued || rec.status == db::kRunning) {
+    double p = rec.progress;
+    if (auto live = s.workers().live_progress(rec.id)) p = live->progress;
+    throw ApiError(409, "not_finished",
+                   "job " + rec.id + " is " + rec.status + " (" + std::to_string(static_cast<int>(p * 100)) + "%)");
+  }
+  if (rec.status == db::kFailed)
+    throw ApiError(409, "job_failed",
+                   "job " + rec.id + " failed: " + rec.error_code.value_or("") + ": " + rec.error_message.value_or(""));
+  if (rec.status == db::kCancelled) throw ApiError(409, "job_cancelled", "job " + rec.id + " was cancelled");
+  auto body = s.store().result(rec.id);
+  if (!body) throw ApiError(500, "result_missing", "job " + rec.id + " succeeded but its result is not stored");
+  auto fields = query(req, "fields");
+  if (!fields) {
+    res.status = 200;
+    res.set_content(std::move(*body), "application/json");
+    return;
+  }
+  const json full = json::parse(*body);
+  if (!full.is_object()) throw api::invalid_field("fields", "this result is not an object; fetch it whole");
+  json part = json::object();
+  std::stringstream ss(*fields);
+  std::string name;
+  while (std::getline(ss, name, ',')) {
+    if (name.empty()) continue;
+    auto it = full.find(name);
+    if (it == full.end()) {
+      std::string known;
+      for (auto k = full.begin(); k != full.end(); ++k) known += (known.empty() ? "" : ", ") + k.key();
+      throw api::invalid_field("fields", "the result has no field '" + name + "' (fields: " + known + ")");
+    }
+    part[name] = *it;
+  }
+  send_json(res, 200, part);
+}
+
+void list_jobs(Service& s, const httplib::Request& req, httplib::Response& res) {
+  db::JobFilter f;
+  if (auto st = query(req, "status")) {
+    if (!db::is_valid_status(*st))
+      throw api::invalid_field("status", "must be one of queued, running, succeeded, failed, cancelled");
+    f.status = *st;
+  }
+  if (auto k = query(req, "kind"); k && !k->empty()) f.kind = *k;
+  f.limit = static_cast<int>(int_query(req, "limit", 50, 1, 1000));
+  f.offset = static_cast<int>(int_query(req, "offset", 0, 0, 1'000'000'000));
+  const auto page = s.store().list(f);
+  json jobs = json::array();
+  for (const auto& r : page.jobs) jobs.push_back(job_json(r, &s.workers()));
+  send_json(res, 200, {{"jobs", jobs}, {"total", page.total}, {"limit", f.limit}, {"offset", f.offset}});
+}
+
+void cancel_job(Service& s, const httplib::Request& req, httplib::Response& res) {
+  const std::string id = req.matches[1];
+  auto rec = must_get(s, id);
+  if (db::is_terminal_status(rec.status))
+    throw ApiError(409, "already_finished", "job " + id + " has already finished (" + rec.status + ")");
+  if (s.workers().request_cancel(id)) {
+    json j = job_json(must_get(s, id), &s.workers());
+    j["cancel_requested"] = true;
+    send_json(res, 202, j);
+    return;
+  }
+  if (s.store().finish_cancelled(id, "cancelled by request")) {
+    s.queue().remove(id);
+    s.workers().request_cancel(id);  // in case a worker took it meanwhile
+    spdlog::info("job {} cancelled while queued", id);
+    send_json(res, 200, job_json(must_get(s, id), &s.workers()));
+    return;
+  }
+  rec = must_get(s, id);
+  throw ApiError(409, "already_finished", "job " + id + " has already finished (" + rec.status + ")");
+}
+
+api::QueryParamDoc qp(const char* name, const char* description, json schema) {
+  return {name, description, std::move(schema)};
+}
+
+}  // namespace
+
+std::vector<Route> build_routes(Service& s) {
+  using H = std::function<void(Service&, const httplib::Request&, httplib::Response&)>;
+  auto bind = [&s](H h) { return [&s, h](const httplib::Request& q, httplib::Response& r) { h(s, q, r); }; };
+  auto openapi_text = std::make_shared<std::string>();
+  auto openapi_once = std::make_shared<std::once_flag>();
+  std::vector<Route> routes;
+  routes.push_back({{"GET", "/api/health", "Service health: version, database, schema version, workers, queue", false, {}, "", "Health",
+                     {{200, "healthy"}, {503, "database unavailable"}}},
+                    bind(health)});
+  routes.push_back({{"POST", "/api/jobs", "Submit a job spec; validated, then queued", true,
+                     {qp("cache", "false: always compute, even if an identical spec has a stored result", {{"type", "boolean"}, {"default", true}})},
+                     "JobSpec", "JobAccepted",
+                     {{202, "queued"}, {200, "answered from the stored result of an identical spec"}, {400, "invalid spec"},
+                      {401, "token required"}, {413, "body too large"}, {503, "queue full"}}},
+                    bind(submit)});
+  routes.push_back({{"GET", "/api/jobs", "List jobs, newest first", false,
+                     {qp("status", "filter by status", {{"type", "string"}, {"enum", {"queued", "running", "succeeded", "failed", "cancelled"}}}),
+                      qp("kind", "filter by job kind", {{"type", "string"}}),
+                      qp("limit", "page size", {{"type", "integer"}, {"minimum", 1}, {"maximum", 1000}, {"default", 50}}),
+                      qp("offset", "jobs to skip", {{"type", "integer"}, {"minimum", 0}, {"default", 0}})},
+                     "", "JobList", {{200, "a page of jobs"}, {400, "bad filter"}}},
+                    bind(list_jobs)});
+  routes.push_back({{"GET", "/api/jobs/{id}", "Job status, progress 0..1 with stage label, timestamps, error", false, {}, "", "Job",
+                     {{200, "the job"}, {404, "unknown job"}}},
+                    bind(get_job)});
+  routes.push_back({{"DELETE", "/api/jobs/{id}", "Cancel a job (a running job stops at its next progress point)", true, {}, "", "Job",
+                     {{200, "cancelled (it was queued)"}, {202, "cancel requested (it is running)"}, {401, "token required"},
+                      {404, "unknown job"}, {409, "already finished"}}},
+                    bind(cancel_job)});
+  routes.push_back({{"GET", "/api/jobs/{id}/result", "The result JSON of a succeeded job (gzip if accepted)", false,
+                     {qp("fields", "comma-separated top-level fields to return", {{"type", "string"}})},
+                     "", "Result",
+                     {{200, "the result"}, {400, "unknown field"}, {404, "unknown job"}, {409, "not finished, failed or cancelled"}}},
+                    bind(get_result)});
+  routes.push_back({{"GET", "/api/presets", "The lab model, the job kinds with their params_schema, named scenarios", false, {}, "",
+                     "Presets", {{200, "presets"}}},
+                    bind([](Service&, const httplib::Request&, httplib::Response& res) {
+                      static const std::string text = api::presets_document().dump();
+                      res.set_content(text, "application/json");
+                    })});
+  routes.push_back({{"GET", "/api/reference", "The paper's published values (tables and figures)", false, {}, "", "Reference",
+                     {{200, "paper values"}}},
+                    bind([](Service&, const httplib::Request&, httplib::Response& res) {
+                      static const std::string text = api::paper_values().dump();
+                      res.set_content(text, "application/json");
+                    })});
+  routes.push_back({{"GET", "/api/openapi.json", "This OpenAPI 3 document", false, {}, "", "OpenApi", {{200, "OpenAPI document"}}},
+                    bind([openapi_text, openapi_once](Service& svc, const httplib::Request&, httplib::Response& res) {
+                      std::call_once(*openapi_once, [&] { *openapi_text = api::openapi_document(svc.route_docs()).dump(); });
+                      res.set_content(*openapi_text, "application/json");
+                    })});
+  return routes;
+}
+
+}  // namespace scole::server

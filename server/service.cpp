@@ -1,0 +1,257 @@
+#include "server/service.hpp"
+
+#include <httplib.h>
+#include <spdlog/spdlog.h>
+
+#include <map>
+#include <set>
+#include <thread>
+
+#include "api/errors.hpp"
+#include "db/job_store.hpp"
+#include "server/job_queue.hpp"
+#include "server/routes.hpp"
+#include "server/static_files.hpp"
+#include "server/workers.hpp"
+
+namespace scole::server {
+
+using nlohmann::json;
+
+namespace {
+
+std::string path_regex(const std::string& openapi_path) {
+  std::string out;
+  for (size_t i = 0; i < openapi_path.size(); ++i) {
+    if (openapi_path.compare(i, 4, "{id}") == 0) {
+      out += "([A-Za-z0-9_-]{1,64})";
+      i += 3;
+    } else if (openapi_path[i] == '.') {
+      out += "\\.";
+    } else {
+      out += openapi_path[i];
+    }
+  }
+  return out;
+}
+
+bool constant_time_equal(const std::string& a, const std::string& b) {
+  if (a.size() != b.size() || b.empty()) return false;
+  unsigned char diff = 0;
+  for (size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i]);
+  return diff == 0;
+}
+
+void send_error(httplib::Response& res, int status, const std::string& code, const std::string& message,
+                const std::string& field = {}) {
+  res.status = status;
+  res.set_content(api::error_body(code, message, field).dump(), "application/json");
+}
+
+const char* default_code(int status) {
+  switch (status) {
+    case 400: return "bad_request";
+    case 401: return "unauthorized";
+    case 403: return "forbidden";
+    case 404: return "not_found";
+    case 405: return "method_not_allowed";
+    case 408: return "request_timeout";
+    case 413: return "payload_too_large";
+    case 414: return "uri_too_long";
+    case 415: return "unsupported_media_type";
+    case 416: return "range_not_satisfiable";
+    case 429: return "too_many_requests";
+    case 503: return "unavailable";
+    default: return status >= 500 ? "internal_error" : "error";
+  }
+}
+
+}  // namespace
+
+Service::Service(ServiceConfig config) : config_(std::move(config)) {
+  if (config_.workers <= 0) config_.workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (config_.http_threads < 8) config_.http_threads = 8;
+  if (config_.web_dir.empty()) config_.web_dir = SCOLE_DEFAULT_WEB_DIR;
+}
+
+Service::~Service() { stop(); }
+
+int Service::worker_count() const { return workers_ ? workers_->size() : 0; }
+
+double Service::uptime_s() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - started_at_).count();
+}
+
+const std::string& Service::web_root() const { return web_root_; }
+
+int Service::start() {
+  started_at_ = std::chrono::steady_clock::now();
+  store_ = std::make_unique<db::JobStore>(config_.db_path);
+  const auto rep = store_->recover(config_.max_attempts);
+  if (rep.requeued || rep.failed)
+    spdlog::warn("recovered {} interrupted job(s): {} queued again, {} failed after {} attempts", rep.requeued + rep.failed,
+                 rep.requeued, rep.failed, config_.max_attempts);
+  queue_ = std::make_unique<JobQueue>(config_.queue_capacity);
+  for (const auto& id : rep.queued_ids) queue_->push_unbounded(id);
+  if (!rep.queued_ids.empty()) spdlog::info("{} queued job(s) from the store", rep.queued_ids.size());
+  workers_ = std::make_unique<WorkerPool>(*store_, *queue_, config_);
+
+  static_files_ = std::make_unique<StaticFiles>(config_.web_dir);
+  if (static_files_->available())
+    web_root_ = static_files_->root().string();
+  else
+    spdlog::warn("web folder '{}' not found: only /api is served", config_.web_dir);
+
+  http_ = std::make_unique<httplib::Server>();
+  const int threads = config_.http_threads;
+  http_->new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
+  http_->set_payload_max_length(config_.max_body_bytes);
+  http_->set_keep_alive_timeout(5);
+  http_->set_read_timeout(10);
+  http_->set_write_timeout(30);
+  install_routes();
+
+  const int port = config_.port == 0 ? http_->bind_to_any_port(config_.host)
+                                     : (http_->bind_to_port(config_.host, config_.port) ? config_.port : -1);
+  if (port < 0) throw std::runtime_error("cannot listen on " + config_.host + ":" + std::to_string(config_.port));
+  port_ = port;
+  workers_->start(config_.workers);
+  started_ = true;
+  spdlog::info("scole {} serving http://{}:{} (database {}, schema v{}, {} workers)", SCOLE_VERSION, config_.host, port_,
+               store_->path(), store_->schema_version(), config_.workers);
+  return port_;
+}
+
+bool Service::run() {
+  {
+    std::lock_guard lock(stop_mutex_);
+    if (!started_ || stopped_) return false;
+    run_active_ = true;
+  }
+  const bool ok = http_->listen_after_bind();
+  run_active_ = false;
+  return ok;
+}
+
+void Service::stop() {
+  {
+    std::lock_guard lock(stop_mutex_);
+    if (stopped_ || !started_) return;
+    stopped_ = true;
+  }
+  spdlog::info("stopping: no new requests; interrupting running jobs");
+  // httplib's stop() does nothing before the listen loop runs: wait for it (or for its end).
+  while (run_active_ && !http_->is_running()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  if (run_active_) http_->stop();
+  while (run_active_) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  workers_->stop();
+  spdlog::info("stopped");
+}
+
+void Service::install_routes() {
+  auto& svr = *http_;
+  auto routes = build_routes(*this);
+  const std::string token = config_.token;
+
+  std::map<std::string, std::set<std::string>> methods_by_path;
+  for (auto& r : routes) {
+    route_docs_.push_back(r.doc);
+    methods_by_path[r.doc.path].insert(r.doc.method);
+    const bool mutating = r.doc.mutating;
+    auto handler = [h = r.handler, mutating, token](const httplib::Request& req, httplib::Response& res) {
+      try {
+        if (mutating && !token.empty()) {
+          std::string given = req.get_header_value("X-Scole-Token");
+          const std::string auth = req.get_header_value("Authorization");
+          if (given.empty() && auth.rfind("Bearer ", 0) == 0) given = auth.substr(7);
+          if (!constant_time_equal(given, token)) {
+            res.set_header("WWW-Authenticate", "Bearer");
+            send_error(res, 401, "unauthorized", "this route needs the API token (Authorization: Bearer TOKEN)");
+            return;
+          }
+        }
+        h(req, res);
+      } catch (const api::ApiError& e) {
+        send_error(res, e.http_status, e.code, e.what(), e.field);
+      } catch (const db::DbError& e) {
+        spdlog::error("{} {}: database error: {}", req.method, req.path, e.what());
+        res.set_header("Retry-After", "1");
+        send_error(res, 503, "database_error", "the database could not complete the request; retry");
+      } catch (const std::exception& e) {
+        spdlog::error("{} {}: {}", req.method, req.path, e.what());
+        send_error(res, 500, "internal_error", "internal error (see the server log)");
+      }
+    };
+    const std::string re = path_regex(r.doc.path);
+    if (r.doc.method == "GET") svr.Get(re, handler);
+    else if (r.doc.method == "POST") svr.Post(re, handler);
+    else if (r.doc.method == "DELETE") svr.Delete(re, handler);
+    else if (r.doc.method == "PUT") svr.Put(re, handler);
+    else if (r.doc.method == "PATCH") svr.Patch(re, handler);
+  }
+  // Known path, other method: 405 with Allow.
+  for (const auto& [path, methods] : methods_by_path) {
+    std::string allow;
+    for (const auto& m : methods) allow += (allow.empty() ? "" : ", ") + m;
+    auto not_allowed = [allow](const httplib::Request& req, httplib::Response& res) {
+      res.set_header("Allow", allow);
+      send_error(res, 405, "method_not_allowed", req.method + " is not allowed here (allowed: " + allow + ")");
+    };
+    const std::string re = path_regex(path);
+    if (!methods.count("GET")) svr.Get(re, not_allowed);
+    if (!methods.count("POST")) svr.Post(re, not_allowed);
+    if (!methods.count("DELETE")) svr.Delete(re, not_allowed);
+    if (!methods.count("PUT")) svr.Put(re, not_allowed);
+    if (!methods.count("PATCH")) svr.Patch(re, not_allowed);
+  }
+
+  // Static files for everything else; /api/... never falls through to a file.
+  svr.Get("/.*", [this](const httplib::Request& req, httplib::Response& res) {
+    if (req.path == "/api" || req.path.rfind("/api/", 0) == 0) {
+      send_error(res, 404, "not_found", "no API route " + req.method + " " + req.path + " (see /api/openapi.json)");
+      return;
+    }
+    if (!static_files_->serve(req.path, res))
+      send_error(res, 404, "not_found", "no such file: " + req.path);
+  });
+
+  if (!config_.cors_origin.empty()) {
+    svr.set_default_headers({{"Access-Control-Allow-Origin", config_.cors_origin}, {"Vary", "Origin"}});
+    svr.Options("/api/.*", [](const httplib::Request&, httplib::Response& res) {
+      res.status = 204;
+      res.set_header("Access-Control-Allow-Methods", "GET, POST, DELETE, OPTIONS");
+      res.set_header("Access-Control-Allow-Headers", "Content-Type, Authorization, X-Scole-Token");
+      res.set_header("Access-Control-Max-Age", "600");
+    });
+  }
+
+  // Whatever httplib answers by itself (404, 413, 400...) gets the JSON error body too.
+  const std::size_t max_body = config_.max_body_bytes;
+  svr.set_error_handler(httplib::Server::HandlerWithResponse([max_body](const httplib::Request& req, httplib::Response& res) {
+    if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+    std::string message = "HTTP " + std::to_string(res.status);
+    if (res.status == 413) message = "the request body is larger than the limit of " + std::to_string(max_body) + " bytes";
+    else if (res.status == 404) message = "not found: " + req.method + " " + req.path;
+    send_error(res, res.status, default_code(res.status), message);
+    return httplib::Server::HandlerResponse::Handled;
+  }));
+  svr.set_exception_handler([](const httplib::Request& req, httplib::Response& res, std::exception_ptr ep) {
+    std::string what = "unknown exception";
+    try {
+      if (ep) std::rethrow_exception(ep);
+    } catch (const std::exception& e) {
+      what = e.what();
+    } catch (...) {
+    }
+    spdlog::error("{} {}: unhandled: {}", req.method, req.path, what);
+    send_error(res, 500, "internal_error", "internal error (see the server log)");
+  });
+  svr.set_logger([](const httplib::Request& req, const httplib::Response& res) {
+    const auto level = res.status >= 500 ? spdlog::level::warn
+                       : (res.status >= 400 || req.method != "GET") ? spdlog::level::info
+                                                                    : spdlog::level::debug;
+    spdlog::log(level, "{} {} -> {} ({} bytes)", req.method, req.path, res.status, res.body.size());
+  });
+}
+
+}  // namespace scole::server

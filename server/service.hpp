@@ -1,0 +1,77 @@
+#pragma once
+// The SCOLE Lab service: SQLite store + job queue + worker pool + HTTP routes.
+// Used by `scole serve` and, in-process, by the tests:
+//   Service s(cfg); int port = s.start(); std::thread t([&]{ s.run(); }); ... s.stop(); t.join();
+#include <atomic>
+#include <chrono>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "api/openapi.hpp"
+#include "server/config.hpp"
+
+namespace httplib {
+class Server;
+}
+
+namespace scole::db {
+class JobStore;
+}
+
+namespace scole::server {
+
+class JobQueue;
+class WorkerPool;
+class StaticFiles;
+struct Route;
+
+class Service {
+ public:
+  explicit Service(ServiceConfig config);
+  ~Service();
+  Service(const Service&) = delete;
+  Service& operator=(const Service&) = delete;
+
+  // Opens the store (migrations, crash recovery), starts the workers and binds the port.
+  // Returns the bound port (config.port, or a free one when it is 0). Throws on failure.
+  int start();
+  // Serves until stop(). Returns false if listening failed.
+  bool run();
+  // Stops accepting requests, interrupts running jobs (they stay queued in the store) and
+  // joins the workers. Idempotent, callable from any thread.
+  void stop();
+
+  int port() const { return port_; }
+  const ServiceConfig& config() const { return config_; }
+  const std::vector<api::RouteDoc>& route_docs() const { return route_docs_; }
+  int worker_count() const;
+  db::JobStore& store() { return *store_; }
+
+  // Used by the route handlers (routes.cpp).
+  JobQueue& queue() { return *queue_; }
+  WorkerPool& workers() { return *workers_; }
+  double uptime_s() const;
+  const std::string& web_root() const;
+
+ private:
+  void install_routes();
+
+  ServiceConfig config_;
+  std::unique_ptr<db::JobStore> store_;
+  std::unique_ptr<JobQueue> queue_;
+  std::unique_ptr<WorkerPool> workers_;
+  std::unique_ptr<StaticFiles> static_files_;
+  std::unique_ptr<httplib::Server> http_;
+  std::vector<api::RouteDoc> route_docs_;
+  std::string web_root_;
+  int port_ = -1;
+  std::chrono::steady_clock::time_point started_at_;
+  std::mutex stop_mutex_;
+  bool stopped_ = false;
+  bool started_ = false;
+  std::atomic<bool> run_active_{false};
+};
+
+}  // namespace scole::server
