@@ -1,0 +1,2 @@
+file(GLOB API_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+scole_add_test_suite(api_tests SOURCES ${API_TEST_SOURCES} LIBS scole_api)

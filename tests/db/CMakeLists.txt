@@ -1,0 +1,2 @@
+file(GLOB DB_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+scole_add_test_suite(db_tests SOURCES ${DB_TEST_SOURCES} LIBS scole_db)

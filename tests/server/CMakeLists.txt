@@ -1,0 +1,10 @@
+# Server tests: a real server on an ephemeral loopback port, a real SQLite file in a temp
+# folder, and the built `scole` binary (CLI errors, kill -9 recovery).
+file(GLOB SERVER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+scole_add_test_suite(server_tests SOURCES ${SERVER_TEST_SOURCES} LIBS scole_server)
+target_compile_definitions(server_tests PRIVATE SCOLE_EXE="$<TARGET_FILE:scole>")
+add_dependencies(server_tests scole)
+
+# No Docker engine runs here: check statically that the Dockerfile installs exactly
+# scripts/debian-packages.txt and that its runtime stage has what `scole serve` needs.
+add_test(NAME dockerfile_check COMMAND bash ${SCOLE_SOURCE_DIR}/scripts/check-dockerfile.sh ${SCOLE_SOURCE_DIR})
