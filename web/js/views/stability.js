@@ -31,7 +31,7 @@ async function mount(root, ctx) {
   const from = el('input', { type: 'number', id: 'roll-from', value: '-90', step: '1' });
   const to = el('input', { type: 'number', id: 'roll-to', value: '90', step: '1' });
   const step = el('input', { type: 'number', id: 'roll-step', value: '2', step: '0.5', min: '0.1' });
-  const count = el('input', { type: 'number', id: 'eig-count', value: '3', step: '1', min: '1', max: '10' });
+  const count = el('input', { type: 'number', id: 'eig-count', value: '3', step: '1', min: '1', max: '3' });
   const runBtn = el('button', { class: 'btn primary', id: 'stability-run', onclick: () => runAll() }, 'Run sweep');
   const csvBtn = el('button', { class: 'btn', onclick: () => exportCsv() }, 'Download CSV');
   const jobs = el('div', { id: 'stability-jobs' });
