@@ -91,6 +91,9 @@ async function waitHealthy(base, proc, ms = 20000) {
 
 // ---- start the server
 mkdirSync(artifacts, { recursive: true });
+// screenshots of an earlier run would pass for this run's: remove ours first
+for (const n of ['model-mode', 'model-static', 'model-cantilever', 'model-no-physics', 'tables', 'stability', 'jobs', 'offline'])
+  rmSync(join(artifacts, `${n}.png`), { force: true });
 const tmp = mkdtempSync(join(tmpdir(), 'scole-browser-'));
 let server = null;
 let base = opt('--url', '');
