@@ -111,13 +111,19 @@ function row(j) {
       ] : null)));
 }
 
+const PARAM_ORDER = ['case', 'joint_z', 'roll_deg', 'roll_from_deg', 'roll_to_deg', 'step_deg', 'count', 'axis', 'steps', 'step_ms'];
+const PARAM_UNITS = { joint_z: ' ft', roll_deg: '°', roll_from_deg: '°', roll_to_deg: '°', step_deg: '°', step_ms: ' ms' };
+
+// The parameters that tell jobs apart, most telling first (booleans left to the tooltip).
 function paramsText(spec) {
   if (!spec || typeof spec !== 'object') return '—';
   const p = spec.params || {};
-  const parts = Object.entries(p).filter(([, v]) => v !== null && typeof v !== 'object').map(([k, v]) => `${k} ${typeof v === 'number' ? fmt(v, 7) : v}`);
+  const keys = Object.keys(p).filter((k) => p[k] !== null && (typeof p[k] === 'number' || typeof p[k] === 'string'));
+  keys.sort((a, b) => (PARAM_ORDER.indexOf(a) + 1 || 99) - (PARAM_ORDER.indexOf(b) + 1 || 99));
+  const parts = keys.map((k) => `${k} ${typeof p[k] === 'number' ? fmt(p[k], 7) : p[k]}${PARAM_UNITS[k] || ''}`);
   if (spec.model?.preset && spec.model.preset !== 'lab') parts.unshift(`model ${spec.model.preset}`);
   const text = parts.join(' · ');
-  return text.length > 70 ? `${text.slice(0, 68)}…` : text || '—';
+  return text.length > 80 ? `${text.slice(0, 78)}…` : text || '—';
 }
 
 async function cancel(j, btn) {
