@@ -53,6 +53,18 @@ function starSprite() {
 }
 
 const UP = new THREE.Vector3(0, 1, 0);
+
+function gravityDirection(r) {
+  const v = r.gravity_direction || r.gravity;
+  if (Array.isArray(v) && v.length === 3 && Math.hypot(...v) > 0) return new THREE.Vector3(...v).normalize();
+  if (r.case === 'actual' || r.case === 'massless-cable') return new THREE.Vector3(0, 0, -1);
+  if (r.case === 'cantilever') {
+    const roll = Number(r.roll_deg) || 0;
+    if (Math.abs(roll) < 1e-9) return new THREE.Vector3(0, 0, -1);
+    if (Math.abs(Math.abs(roll) - 180) < 1e-9) return new THREE.Vector3(0, 0, 1);
+  }
+  return null; // zero gravity, or a direction this client would have to guess
+}
 const SEG = 8; // pieces per element when drawing the deformed shape
 const _m = new THREE.Matrix4(), _q = new THREE.Quaternion(), _v = new THREE.Vector3(), _a = new THREE.Vector3(), _b = new THREE.Vector3(), _sc = new THREE.Vector3();
 
@@ -233,6 +245,9 @@ export class StructureScene {
     }
     this.root.add(this.pivot);
 
+    // gravity, when the case has it, as an arrow in the corner gizmo
+    this.setGravity(gravityDirection(result));
+
     this.setCableVisible(this.showCable);
     this.updateDeformed(0);
     this.fit();
@@ -347,7 +362,7 @@ export class StructureScene {
   // Axes x_O y_O z_O in a corner, turning with the camera.
   buildGizmo() {
     this.gizmo = new THREE.Scene();
-    this.gizmoCam = new THREE.OrthographicCamera(-1.6, 1.6, 1.6, -1.6, 0.1, 10);
+    this.gizmoCam = new THREE.OrthographicCamera(-2.3, 2.3, 2.3, -2.3, 0.1, 10);
     [[1, 0, 0, 0xdc2626, 'x_O'], [0, 1, 0, 0x059669, 'y_O'], [0, 0, 1, 0x2563eb, 'z_O']].forEach(([x, y, z, c, t]) => {
       const dir = new THREE.Vector3(x, y, z);
       this.gizmo.add(new THREE.ArrowHelper(dir, new THREE.Vector3(), 1, c, 0.3, 0.16));
@@ -359,13 +374,37 @@ export class StructureScene {
     });
   }
 
+  setGravity(g) {
+    if (this.gArrow) {
+      this.gizmo.remove(this.gArrow, this.gLabel);
+      this.gArrow.dispose?.();
+      this.gLabel.material.map?.dispose();
+      this.gLabel.material.dispose();
+      this.gArrow = this.gLabel = null;
+    }
+    if (!g) return;
+    this.gDir = g.clone();
+    this.gArrow = new THREE.ArrowHelper(g, new THREE.Vector3(), 1.1, 0x7c2d12, 0.3, 0.16);
+    this.gLabel = textSprite('g', { color: '#7c2d12', size: 30 });
+    this.gLabel.material.sizeAttenuation = true;
+    this.gLabel.scale.set((0.62 * this.gLabel.scale.x) / this.gLabel.scale.y, 0.62, 1);
+    this.gizmo.add(this.gArrow, this.gLabel);
+  }
+
   renderGizmo() {
-    const size = 124;
+    const size = 150;
     const w = this.container.clientWidth || 800;
     const dir = new THREE.Vector3().subVectors(this.camera.position, this.controls.target).normalize();
     this.gizmoCam.position.copy(dir.multiplyScalar(4));
     this.gizmoCam.up.copy(this.camera.up);
     this.gizmoCam.lookAt(0, 0, 0);
+    if (this.gArrow) {
+      // beside the axes, to the right on screen, whatever the view
+      this.gizmoCam.updateMatrixWorld();
+      const right = new THREE.Vector3().setFromMatrixColumn(this.gizmoCam.matrixWorld, 0);
+      this.gArrow.position.copy(right).multiplyScalar(1.75).addScaledVector(this.gDir, -0.55);
+      this.gLabel.position.copy(this.gArrow.position).addScaledVector(this.gDir, 1.4);
+    }
     const r = this.renderer;
     r.autoClear = false;
     r.clearDepth();
@@ -408,7 +447,7 @@ export class StructureScene {
     const c = box.getCenter(new THREE.Vector3());
     const size = box.getSize(new THREE.Vector3());
     const r = Math.max(size.length() / 2, 1);
-    const dist = (r / Math.sin(THREE.MathUtils.degToRad(this.camera.fov / 2))) * 1.02;
+    const dist = (r / Math.sin(THREE.MathUtils.degToRad(this.camera.fov / 2))) * 1.15;
     const dirs = { iso: [-0.9, -0.55, 0.45], front: [0, -1, 0.0001], side: [1, 0, 0.0001], top: [0.0001, -0.0001, 1] };
     const d = new THREE.Vector3(...(dirs[view] || dirs.iso)).normalize();
     this.camera.up.set(0, 0, 1);

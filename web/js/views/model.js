@@ -99,7 +99,8 @@ async function mount(root, ctx) {
     ['mast', 'antenna', 'cable'].map((g) => [el('span', { class: 'swatch', style: { background: `#${GROUP_STYLE[g].color.toString(16).padStart(6, '0')}` } }), el('span', {}, GROUP_STYLE[g].label)]),
     el('span', { class: 'swatch', style: { background: '#7c3aed', height: '10px', width: '10px', borderRadius: '50%', marginTop: '3px' } }), el('span', {}, 'Lumped masses'),
     el('span', { style: { color: '#f59e0b', fontSize: '15px', lineHeight: '1' } }, '★'), el('span', {}, 'Universal joint'),
-    el('span', { class: 'swatch', style: { background: 'repeating-linear-gradient(90deg,#64748b 0 5px,transparent 5px 8px)' } }), el('span', {}, 'Undeformed'));
+    el('span', { class: 'swatch', style: { background: 'repeating-linear-gradient(90deg,#64748b 0 5px,transparent 5px 8px)' } }), el('span', {}, 'Undeformed'),
+    el('span', { style: { color: '#7c2d12', fontWeight: '700', lineHeight: '1' } }, 'g'), el('span', {}, 'Gravity (corner axes)'));
   const vpCard = el('section', { class: 'card viewport-card' }, viewport, titleBox, viewBtns, legend, factBar);
   root.append(el('div', { class: 'split' }, controls, vpCard));
 
