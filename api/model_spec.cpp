@@ -21,7 +21,7 @@ ModelSpec parse_lab(const json& m, const std::string& path) {
   const std::string p = path + ".overrides";
   reject_unknown_keys(o, p, {"mast_elements", "antenna_elements_per_tube", "cable_elements", "hub_angle_deg", "gravity",
                              "joint_x", "joint_y", "joint_z", "joint_placement", "cable_length", "mast_preload",
-                             "eigen_solver", "geometric_stiffness"});
+                             "eigen_solver", "geometric_stiffness", "gravity_moment"});
   LabParams& L = spec.lab;
   L = lab_defaults();
   L.mast_elements = get_int(o, "mast_elements", p, L.mast_elements, 1, 200);
@@ -41,6 +41,8 @@ ModelSpec parse_lab(const json& m, const std::string& path) {
   const std::string preload = get_choice(o, "mast_preload", p, "uniform", {"uniform", "distributed"});
   spec.system.mast_preload = preload == "uniform" ? MastPreload::UniformWeight : MastPreload::Distributed;
   spec.system.geometric_stiffness = get_bool(o, "geometric_stiffness", p, true);
+  const std::string gm = get_choice(o, "gravity_moment", p, "deformed", {"deformed", "rigid"});
+  spec.system.rigid_first_moment_in_stiffness = gm == "rigid";
   const std::string method = get_choice(o, "eigen_solver", p, "auto", {"auto", "shift-invert", "dense"});
   spec.eigen_method = method == "dense" ? EigenMethod::Dense : method == "shift-invert" ? EigenMethod::ShiftInvert : EigenMethod::Auto;
   spec.normalized = {{"preset", "lab"},
@@ -57,6 +59,7 @@ ModelSpec parse_lab(const json& m, const std::string& path) {
                        {"joint_placement", placement_name(spec.joint_placement)},
                        {"mast_preload", preload_name(spec.system.mast_preload)},
                        {"geometric_stiffness", spec.system.geometric_stiffness},
+                       {"gravity_moment", gm},
                        {"eigen_solver", method_name(spec.eigen_method)}}}};
   return spec;
 }

@@ -4,11 +4,15 @@ namespace scole::api {
 
 JobKind selftest_job_kind();  // kinds/selftest.cpp
 JobKind modes_job_kind();     // kinds/modes.cpp
+JobKind stability_job_kind();          // kinds/stability.cpp
+JobKind joint_placement_job_kind();    // kinds/stability.cpp
 
 std::vector<JobKind> builtin_job_kinds() {
   std::vector<JobKind> kinds;
   // Each kind lives in its own file under api/kinds/ and is appended here.
   kinds.push_back(modes_job_kind());
+  kinds.push_back(stability_job_kind());
+  kinds.push_back(joint_placement_job_kind());
   kinds.push_back(selftest_job_kind());
   return kinds;
 }

@@ -244,7 +244,8 @@ Matrix3d FloatingSystem::rotational_stiffness(const StaticState& st) const {
   if (!has_body()) return Matrix3d::Zero();
   const Vector3d g_b = st.orientation.transpose() * structure_.gravity;
   // Eq. 13b: K_bb = S~_B [C0 g~] (follower holding moment), K_bq = [C0 g~] Phi-bar.
-  const Matrix3d Kbb = -skew(st.first_moment) * skew(g_b);
+  const Vector3d S = opt_.rigid_first_moment_in_stiffness ? S0_ : st.first_moment;
+  const Matrix3d Kbb = -skew(S) * skew(g_b);
   if (P_.cols() == 0) return Kbb;
   const AppendageSolution a = solve_appendage(g_b);
   const Eigen::MatrixXd Kbq = skew(g_b) * (phibar_ * P_);
@@ -332,7 +333,8 @@ LinearSystem FloatingSystem::linearize(const StaticState& st) const {
 
     // Stiffness: Eq. 13b about this state, plus the appendage's elastic + geometric stiffness.
     const AppendageSolution a = solve_appendage(g_b);
-    const Matrix3d Kbb = -skew(st.first_moment) * skew(g_b);
+    const Vector3d S = opt_.rigid_first_moment_in_stiffness ? S0_ : st.first_moment;
+    const Matrix3d Kbb = -skew(S) * skew(g_b);
     const Eigen::MatrixXd Kbq = skew(g_b) * (phibar_ * P_);
     add_block(tk, L.offset_rotation(), L.offset_rotation(), Kbb);
     add_block(tk, L.offset_rotation(), L.offset_elastic(), Kbq);

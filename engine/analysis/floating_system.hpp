@@ -25,6 +25,9 @@ struct SystemOptions {
   std::string rigid_master_tag = "mast_tip";
   bool geometric_stiffness = true;         // axial preload stress stiffening
   bool second_order_static = true;         // include the preload in the static deflection
+  // First moment used in the rigid-body gravity stiffness S~_B [C0 g~] (Eq. 13b): the deformed
+  // one (consistent Hessian; default) or the undeformed one (a reading of the paper's Fig. 10).
+  bool rigid_first_moment_in_stiffness = false;
 };
 
 // Static equilibrium (Eq. 13) at a body orientation.

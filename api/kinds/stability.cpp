@@ -1,0 +1,195 @@
+// Job kinds "stability" (Figs. 9, 10) and "joint-placement" (Eq. 13 reversed).
+#include <cmath>
+
+#include "api/errors.hpp"
+#include "api/job_kind.hpp"
+#include "api/model_spec.hpp"
+#include "api/validate.hpp"
+#include "engine/analysis/stability.hpp"
+#include "engine/model/lab_data.hpp"
+
+namespace scole::api {
+
+namespace {
+
+constexpr int kMaxAngles = 3601;
+
+json v3(const Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+// The lab model with the joint where the params put it.
+LabCaseModel lab_with_joint(const ModelSpec& model, const json& p) {
+  LabParams L = model.lab;
+  JointPlacement placement = model.joint_placement;
+  if (p.contains("joint_z") && !p.at("joint_z").is_null()) {
+    const double z = p.at("joint_z").get<double>();
+    if (p.at("joint_reference").get<std::string>() == "model-mass-center") {
+      // Same height above this model's deformed mass centre as z is above the paper's.
+      const Vector3d mc = true_mass_center(L, model.system);
+      L.joint_x = mc.x();
+      L.joint_y = mc.y();
+      L.joint_z = mc.z() + (z - lab::kTrueMassCenter.z());
+    } else {
+      L.joint_x = lab::kUniversalJoint.x();
+      L.joint_y = lab::kUniversalJoint.y();
+      L.joint_z = z;
+    }
+    placement = JointPlacement::Table3;
+  }
+  return build_lab_case(LabCase::Actual, L, model.system, 0.0, placement);
+}
+
+json normalize_stability(const json& spec) {
+  const ModelSpec model = parse_model(spec.contains("model") ? spec.at("model") : json());
+  if (!model.is_lab) throw invalid_field("model", "stability sweeps apply to the lab preset (a suspended structure)");
+  const json empty = json::object();
+  const json& p = spec.contains("params") ? require_object(spec.at("params"), "params") : empty;
+  reject_unknown_keys(p, "params", {"joint_z", "joint_reference", "roll_from_deg", "roll_to_deg", "step_deg", "count", "bending", "axis"});
+  json out = {{"roll_from_deg", get_number(p, "roll_from_deg", "params", -90, {-180, 180})},
+              {"roll_to_deg", get_number(p, "roll_to_deg", "params", 90, {-180, 180})},
+              {"step_deg", get_number(p, "step_deg", "params", 1, {0, 90, true})},
+              {"count", get_int(p, "count", "params", 3, 1, 3)},
+              {"bending", get_bool(p, "bending", "params", true)},
+              {"axis", get_choice(p, "axis", "params", "roll", {"roll", "pitch"})},
+              {"joint_reference", get_choice(p, "joint_reference", "params", "absolute", {"absolute", "model-mass-center"})}};
+  out["joint_z"] = p.contains("joint_z") ? json(get_number(p, "joint_z", "params", 0, {0.3, 2.0})) : json(nullptr);
+  if (out["roll_to_deg"].get<double>() < out["roll_from_deg"].get<double>())
+    throw invalid_field("params.roll_to_deg", "must be >= roll_from_deg");
+  const double n = (out["roll_to_deg"].get<double>() - out["roll_from_deg"].get<double>()) / out["step_deg"].get<double>() + 1;
+  if (n > kMaxAngles) throw invalid_field("params.step_deg", "too many angles (at most " + std::to_string(kMaxAngles) + ")");
+  return {{"kind", "stability"}, {"model", model.normalized}, {"params", out}};
+}
+
+json run_stability(const json& spec, const ProgressFn& progress) {
+  const ModelSpec model = parse_model(spec.at("model"));
+  const json& p = spec.at("params");
+  const LabCaseModel lc = lab_with_joint(model, p);
+  const FloatingSystem fs(lc.structure, lc.options);
+  StabilityOptions o;
+  o.roll_from_deg = p.at("roll_from_deg");
+  o.roll_to_deg = p.at("roll_to_deg");
+  o.step_deg = p.at("step_deg");
+  o.count = p.at("count");
+  o.bending = p.at("bending");
+  o.axis = p.at("axis") == "pitch" ? Vector3d::UnitY() : Vector3d::UnitX();
+  const StabilityResult r = stability_sweep(fs, o, progress);
+  json roll = json::array(), eig = json::array(), bend = json::array(), stable = json::array(), hold = json::array();
+  for (const auto& pt : r.points) {
+    roll.push_back(pt.roll_deg);
+    eig.push_back(pt.eigenvalues);
+    bend.push_back({pt.bending_hz[0], pt.bending_hz[1]});
+    stable.push_back(pt.stable);
+    hold.push_back(v3(pt.holding_moment));
+  }
+  json ranges = json::array();
+  for (const auto& [a, b] : r.stable_ranges_deg) ranges.push_back({a, b});
+  const JointProposal jp = place_joint(fs, Matrix3d::Identity(), 0.0);
+  return {{"roll_deg", roll}, {"eigenvalues", eig}, {"bending_hz", bend}, {"stable", stable},
+          {"stable_ranges_deg", ranges}, {"holding_moment", hold}, {"joint", v3(fs.joint())},
+          {"joint_z", fs.joint().z()}, {"axis", p.at("axis")},
+          {"critical_joint_z_at_0_deg", jp.mass_center.z() + jp.critical_margin},
+          {"units", {{"eigenvalues", "rad^2/s^2 (quasi-static reduction onto the shuttle rotations)"},
+                     {"bending_hz", "Hz"}, {"holding_moment", "ft lb, body axes"}, {"joint", "ft, body axes"}}}};
+}
+
+json normalize_placement(const json& spec) {
+  const ModelSpec model = parse_model(spec.contains("model") ? spec.at("model") : json());
+  if (!model.is_lab) throw invalid_field("model", "joint placement applies to the lab preset");
+  const json empty = json::object();
+  const json& p = spec.contains("params") ? require_object(spec.at("params"), "params") : empty;
+  reject_unknown_keys(p, "params", {"roll_deg", "pitch_deg", "margin_ft", "stable_from_deg", "stable_to_deg"});
+  json out = {{"roll_deg", get_number(p, "roll_deg", "params", 0, {-90, 90})},
+              {"pitch_deg", get_number(p, "pitch_deg", "params", 0, {-90, 90})},
+              {"margin_ft", get_number(p, "margin_ft", "params", 0.01193408, {0, 5})}};
+  out["stable_from_deg"] = p.contains("stable_from_deg") ? json(get_number(p, "stable_from_deg", "params", 0, {-90, 0})) : json(nullptr);
+  out["stable_to_deg"] = p.contains("stable_to_deg") ? json(get_number(p, "stable_to_deg", "params", 0, {0, 90})) : json(nullptr);
+  if (out["stable_from_deg"].is_null() != out["stable_to_deg"].is_null())
+    throw invalid_field("params.stable_to_deg", "give both stable_from_deg and stable_to_deg, or neither");
+  return {{"kind", "joint-placement"}, {"model", model.normalized}, {"params", out}};
+}
+
+json run_placement(const json& spec, const ProgressFn& progress) {
+  const ModelSpec model = parse_model(spec.at("model"));
+  const json& p = spec.at("params");
+  const LabCaseModel lc = build_lab_case(LabCase::Actual, model.lab, model.system, 0.0, JointPlacement::Table3);
+  const FloatingSystem fs(lc.structure, lc.options);
+  const Matrix3d R = (Eigen::AngleAxisd(deg2rad(p.at("roll_deg").get<double>()), Vector3d::UnitX()) *
+                      Eigen::AngleAxisd(deg2rad(p.at("pitch_deg").get<double>()), Vector3d::UnitY()))
+                         .toRotationMatrix();
+  report_progress(progress, 0.1, "equilibrium");
+  const JointProposal jp = place_joint(fs, R, p.at("margin_ft").get<double>());
+  json out = {{"joint", v3(jp.joint)}, {"mass_center", v3(jp.mass_center)}, {"gravity_direction", v3(jp.gravity_direction)},
+              {"critical_margin_ft", jp.critical_margin}, {"margin_ft", jp.margin},
+              {"units", {{"joint", "ft, body axes"}, {"margin_ft", "ft above the deformed mass centre"}}}};
+  if (!p.at("stable_from_deg").is_null()) {
+    // Lowest joint height (above the horizontal mass centre) stable over the requested roll range:
+    // bisection on z with a 1-degree sweep at each trial.
+    const double a = p.at("stable_from_deg"), b = p.at("stable_to_deg");
+    auto stable_over = [&](double z) {
+      LabParams L = model.lab;
+      L.joint_x = jp.mass_center.x();
+      L.joint_y = jp.mass_center.y();
+      L.joint_z = z;
+      const LabCaseModel m = build_lab_case(LabCase::Actual, L, model.system, 0.0, JointPlacement::Table3);
+      const FloatingSystem f(m.structure, m.options);
+      StabilityOptions o;
+      o.roll_from_deg = a;
+      o.roll_to_deg = b;
+      o.step_deg = 1.0;
+      o.bending = false;
+      for (const auto& pt : stability_sweep(f, o).points)
+        if (!pt.stable) return false;
+      return true;
+    };
+    double lo = jp.mass_center.z(), hi = jp.mass_center.z() + 0.05;
+    int grow = 0;
+    while (!stable_over(hi) && grow++ < 8) hi += 2 * (hi - lo);
+    if (!stable_over(hi)) throw ApiError(422, "infeasible", "no joint height up to " + std::to_string(hi) + " ft is stable over that range", "params.stable_to_deg");
+    for (int it = 0; it < 30 && hi - lo > 1e-6; ++it) {
+      report_progress(progress, 0.2 + 0.8 * it / 30.0, "bisection on the joint height");
+      const double mid = 0.5 * (lo + hi);
+      (stable_over(mid) ? hi : lo) = mid;
+    }
+    out["joint_z_for_range"] = hi;
+    out["stable_range_deg"] = {a, b};
+  }
+  return out;
+}
+
+}  // namespace
+
+JobKind stability_job_kind() {
+  JobKind k;
+  k.name = "stability";
+  k.summary = "Lowest eigenvalues and first two bending frequencies vs roll angle; stable ranges (Figs. 9, 10)";
+  k.normalize = normalize_stability;
+  k.run = run_stability;
+  k.params_schema = {{"type", "object"},
+                     {"properties",
+                      {{"joint_z", {{"type", "number"}, {"description", "z_B, ft above O (paper: 0.490662, 0.493662)"}}},
+                       {"joint_reference", {{"type", "string"}, {"enum", {"absolute", "model-mass-center"}}, {"default", "absolute"}}},
+                       {"roll_from_deg", {{"type", "number"}, {"default", -90}}},
+                       {"roll_to_deg", {{"type", "number"}, {"default", 90}}},
+                       {"step_deg", {{"type", "number"}, {"default", 1}}},
+                       {"count", {{"type", "integer"}, {"minimum", 1}, {"maximum", 3}, {"default", 3}}},
+                       {"bending", {{"type", "boolean"}, {"default", true}}},
+                       {"axis", {{"type", "string"}, {"enum", {"roll", "pitch"}}, {"default", "roll"}}}}}};
+  return k;
+}
+
+JobKind joint_placement_job_kind() {
+  JobKind k;
+  k.name = "joint-placement";
+  k.summary = "Universal-joint location for a desired stable equilibrium orientation or roll range (Eq. 13 reversed)";
+  k.normalize = normalize_placement;
+  k.run = run_placement;
+  k.params_schema = {{"type", "object"},
+                     {"properties",
+                      {{"roll_deg", {{"type", "number"}, {"default", 0}}},
+                       {"pitch_deg", {{"type", "number"}, {"default", 0}}},
+                       {"margin_ft", {{"type", "number"}, {"default", 0.01193408}}},
+                       {"stable_from_deg", {{"type", "number"}}},
+                       {"stable_to_deg", {{"type", "number"}}}}}};
+  return k;
+}
+
+}  // namespace scole::api

@@ -1,0 +1,160 @@
+// Stability of the suspended structure: a rigid pendulum in closed form, symmetry, the
+// paper's Fig. 10 ranges, and joint placement.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "engine/analysis/lab_cases.hpp"
+#include "engine/analysis/stability.hpp"
+#include "engine/model/lab_data.hpp"
+
+using namespace scole;
+
+namespace {
+
+// A rigid body hanging from a joint B at the origin, its mass centre at `c`.
+Structure rigid_pendulum(const Vector3d& c, double mass, const Matrix3d& inertia_cm) {
+  Structure s;
+  s.nodes = {{0, 0, 0}};
+  RigidBody b;
+  b.mass = mass;
+  b.mass_center = c;
+  b.inertia_about_center = inertia_cm;
+  b.reference_point = Vector3d::Zero();
+  s.body = b;
+  s.gravity = {0, 0, -32.174};
+  return s;
+}
+
+Matrix3d inertia_about(const Matrix3d& Icm, double m, const Vector3d& r) {
+  return Icm + m * (r.squaredNorm() * Matrix3d::Identity() - r * r.transpose());
+}
+
+}  // namespace
+
+TEST(RigidPendulum, EigenvaluesAreMgdOverIAndSignFollowsTheJoint) {
+  const Matrix3d Icm = Vector3d(60, 80, 90).asDiagonal();
+  for (double d : {0.01, -0.01}) {  // mass centre below (stable) or above (unstable) the joint
+    const Vector3d c(0, 0, -d);
+    FloatingSystem fs(rigid_pendulum(c, 23.884, Icm), SystemOptions{});
+    const auto lam = rotational_eigenvalues(fs, fs.solve_held(Matrix3d::Identity()));
+    const Matrix3d IB = inertia_about(Icm, 23.884, c);
+    const double k = 23.884 * 32.174 * d;
+    std::vector<double> expected = {0.0, k / IB(0, 0), k / IB(1, 1)};
+    std::sort(expected.begin(), expected.end());
+    ASSERT_EQ(lam.size(), 3u);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(lam[i], expected[i], 1e-9);
+  }
+}
+
+TEST(RigidPendulum, HeldAtAnAngleTheStiffnessFollowsCosine) {
+  // Held by a shuttle-fixed moment at roll theta: eigenvalues {0, mgd cos(theta)/I ...}, so the
+  // stability boundary of a rigid pendulum is |theta| = 90 deg.
+  const Matrix3d Icm = Vector3d(70, 70, 90).asDiagonal();
+  const Vector3d c(0, 0, -0.02);
+  FloatingSystem fs(rigid_pendulum(c, 20.0, Icm), SystemOptions{});
+  StabilityOptions o;
+  o.roll_from_deg = -120;
+  o.roll_to_deg = 120;
+  o.step_deg = 5;
+  o.bending = false;
+  const StabilityResult r = stability_sweep(fs, o);
+  ASSERT_EQ(r.stable_ranges_deg.size(), 1u);
+  EXPECT_NEAR(r.stable_ranges_deg[0].first, -90, 1e-9);
+  EXPECT_NEAR(r.stable_ranges_deg[0].second, 90, 1e-9);
+  // Held rigid-body stiffness mgd cos(theta) about the swing axis.
+  const StaticState st = fs.solve_held(Eigen::AngleAxisd(deg2rad(30.0), Vector3d::UnitX()).toRotationMatrix());
+  EXPECT_NEAR(fs.rotational_stiffness(st)(0, 0), 20.0 * 32.174 * 0.02 * std::cos(deg2rad(30.0)), 1e-9);
+  EXPECT_NEAR(st.holding_moment.x(), 20.0 * 32.174 * 0.02 * std::sin(deg2rad(30.0)), 1e-9);
+}
+
+TEST(LabStability, QuasiStaticEigenvaluesMatchTheFullModesAtEquilibrium) {
+  const LabCaseModel m = build_lab_case(LabCase::Actual, lab_defaults(), SystemOptions{}, 0, JointPlacement::Table3);
+  FloatingSystem fs(m.structure, m.options);
+  const StaticState st = fs.solve_free();
+  const auto lam = rotational_eigenvalues(fs, st);
+  ModalOptions mo;
+  mo.eigen.count = 3;
+  const ModalResult r = modal_analysis(fs, mo);
+  EXPECT_NEAR(lam[0], 0.0, 1e-9);
+  for (int i = 1; i < 3; ++i) EXPECT_NEAR(lam[i], r.modes[i].eigenvalue, 0.01 * r.modes[i].eigenvalue);
+}
+
+TEST(LabStability, SymmetricStructureGivesSymmetricSweep) {
+  // Hub straight ahead of the mast (+x): the structure is symmetric about x_O z_O, so a
+  // roll sweep (about x_O) is symmetric.
+  LabParams p = lab_defaults();
+  p.hub_angle_deg = 0.0;
+  p.joint_y = lab::kUniversalJoint.y();
+  const LabCaseModel m = build_lab_case(LabCase::Actual, p, SystemOptions{}, 0, JointPlacement::AboveTrueMassCenter);
+  // Symmetric about y = y_mast only if the mast sits at the joint's y; place both on y = 0.
+  Structure s = m.structure;
+  const double dy = s.nodes[s.node_tags.at("mast_base")].y();
+  for (auto& n : s.nodes) n.y() -= dy;
+  s.body->reference_point.y() = 0;
+  s.body->mass_center.y() = 0;
+  s.body->inertia_about_center(0, 1) = s.body->inertia_about_center(1, 0) = 0;
+  s.body->inertia_about_center(1, 2) = s.body->inertia_about_center(2, 1) = 0;
+  FloatingSystem fs(s, m.options);
+  StabilityOptions o;
+  o.roll_from_deg = -60;
+  o.roll_to_deg = 60;
+  o.step_deg = 30;
+  const StabilityResult r = stability_sweep(fs, o);
+  const size_t n = r.points.size();
+  for (size_t i = 0; i < n / 2; ++i) {
+    for (size_t k = 0; k < 3; ++k)
+      EXPECT_NEAR(r.points[i].eigenvalues[k], r.points[n - 1 - i].eigenvalues[k], 1e-7 + 1e-6 * std::abs(r.points[i].eigenvalues[k]));
+    EXPECT_NEAR(r.points[i].bending_hz[0], r.points[n - 1 - i].bending_hz[0], 1e-6);
+  }
+}
+
+TEST(LabStability, PaperFig10RangesWithThePapersReading) {
+  // The paper's reading (docs/stability.md): undeformed first moment in S~_B [C0 g~] and z_B
+  // measured from the model's own true mass centre. Paper: z_B2 stable for -35 < roll < 20;
+  // z_B1 unstable at 0. Tolerance 15 deg on each end (ours: -45, 33).
+  SystemOptions so;
+  so.rigid_first_moment_in_stiffness = true;
+  const Vector3d mc = true_mass_center(lab_defaults(), so);
+  auto sweep = [&](double zB) {
+    LabParams p = lab_defaults();
+    p.joint_x = mc.x();
+    p.joint_y = mc.y();
+    p.joint_z = mc.z() + (zB - lab::kTrueMassCenter.z());
+    const LabCaseModel m = build_lab_case(LabCase::Actual, p, so, 0, JointPlacement::Table3);
+    FloatingSystem fs(m.structure, m.options);
+    StabilityOptions o;
+    o.roll_from_deg = -90;
+    o.roll_to_deg = 90;
+    o.step_deg = 1;
+    o.bending = false;
+    return stability_sweep(fs, o);
+  };
+  const StabilityResult b2 = sweep(0.493662);
+  ASSERT_EQ(b2.stable_ranges_deg.size(), 1u);
+  EXPECT_NEAR(b2.stable_ranges_deg[0].first, -35, 15);
+  EXPECT_NEAR(b2.stable_ranges_deg[0].second, 20, 15);
+  const StabilityResult b1 = sweep(0.490662);
+  EXPECT_FALSE(b1.points[90].stable);  // roll 0
+  const StabilityResult b3 = sweep(0.497);
+  EXPECT_LT(b3.stable_ranges_deg[0].first, b2.stable_ranges_deg[0].first);
+  EXPECT_GT(b3.stable_ranges_deg[0].second, b2.stable_ranges_deg[0].second);
+}
+
+TEST(JointPlacement, ProposedJointMakesTheOrientationAStableEquilibrium) {
+  const LabCaseModel m = build_lab_case(LabCase::Actual, lab_defaults(), SystemOptions{}, 0, JointPlacement::Table3);
+  FloatingSystem fs(m.structure, m.options);
+  const Matrix3d R = Eigen::AngleAxisd(deg2rad(10.0), Vector3d::UnitX()).toRotationMatrix();
+  const JointProposal jp = place_joint(fs, R, 0.012);
+  LabParams p = lab_defaults();
+  p.joint_x = jp.joint.x();
+  p.joint_y = jp.joint.y();
+  p.joint_z = jp.joint.z();
+  const LabCaseModel m2 = build_lab_case(LabCase::Actual, p, SystemOptions{}, 0, JointPlacement::Table3);
+  FloatingSystem fs2(m2.structure, m2.options);
+  const StaticState st = fs2.solve_held(R);
+  EXPECT_LT(st.holding_moment.norm(), 1e-8);                 // an equilibrium ...
+  EXPECT_GT(rotational_eigenvalues(fs2, st)[1], 0.0);        // ... and a stable one
+  EXPECT_GT(jp.critical_margin, 0.0);
+  EXPECT_LT(jp.critical_margin, 0.012);
+}
