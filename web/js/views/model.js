@@ -116,7 +116,24 @@ async function mount(root, ctx) {
       clear(viewport, errorNotice(ctx, new Error(`the 3D library failed to load (${e.message}); run \`npm ci\` in web/`)));
     }
   }
+  // deep link: #/model?case=cantilever&roll=180&mode=6 (mode: 1-based index or "static")
+  const q = new URLSearchParams(location.hash.split('?')[1] || '');
+  if (CASES.some((c) => c.value === q.get('case'))) caseSel.value = q.get('case');
+  roll.disabled = caseSel.value !== 'cantilever';
+  rollPresets.hidden = roll.disabled;
+  if (q.has('roll') && Number.isFinite(Number(q.get('roll')))) roll.value = q.get('roll');
+  if (q.has('count') && Number.isFinite(Number(q.get('count')))) count.value = q.get('count');
+  state.wantMode = q.get('mode');
   if (ctx.hasKind('modes')) compute();
+}
+
+function writeLink() {
+  const s = state;
+  const q = new URLSearchParams({ case: s.caseSel.value });
+  if (s.caseSel.value === 'cantilever') q.set('roll', s.roll.value);
+  if (s.count.value !== '20') q.set('count', s.count.value);
+  if (s.selected !== null && s.selected !== undefined) q.set('mode', s.selected === 'static' ? 'static' : String(s.selected + 1));
+  history.replaceState(null, '', `#/model?${q}`);
 }
 
 function remount(ctx) {
@@ -207,7 +224,11 @@ function showResult(result) {
   // default selection: first elastic mode (first with f > 0.5 Hz), as in the paper's Fig. 5
   let def = modes.findIndex((m) => m.frequency_hz > 0.5);
   if (def < 0) def = 0;
-  select(modes.length ? def : (st ? 'static' : null));
+  const want = s.wantMode;
+  s.wantMode = null;
+  if (want === 'static' && st) def = 'static';
+  else if (want && Number(want) >= 1 && Number(want) <= modes.length) def = Number(want) - 1;
+  select(modes.length || def === 'static' ? def : (st ? 'static' : null));
 }
 
 // Enter/Space selects a row; arrow keys move through the list.
@@ -229,6 +250,7 @@ function keyNav(e, which) {
 function select(which) {
   const s = state;
   s.selected = which;
+  if (which !== null) writeLink();
   for (const tr of s.modeTable.querySelectorAll('tr')) tr.classList.toggle('selected', tr.dataset.mode === String(which));
   const r = s.result;
   const big = s.titleBox.querySelector('.big');
