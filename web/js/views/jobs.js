@@ -123,7 +123,7 @@ function paramsText(spec) {
   const parts = keys.map((k) => `${k} ${typeof p[k] === 'number' ? fmt(p[k], 7) : p[k]}${PARAM_UNITS[k] || ''}`);
   if (spec.model?.preset && spec.model.preset !== 'lab') parts.unshift(`model ${spec.model.preset}`);
   const text = parts.join(' · ');
-  return text.length > 80 ? `${text.slice(0, 78)}…` : text || '—';
+  return text.length > 120 ? `${text.slice(0, 118)}…` : text || "—";
 }
 
 async function cancel(j, btn) {
