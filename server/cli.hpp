@@ -14,6 +14,7 @@ struct Command {
 
 Command add_serve_command(CLI::App& parent);  // cli_serve.cpp
 Command add_run_command(CLI::App& parent);    // cli_run.cpp
+Command add_validate_command(CLI::App& parent);  // cli_validate.cpp
 
 // Exit codes shared by the subcommands.
 inline constexpr int kExitOk = 0;

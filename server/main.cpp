@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   const std::vector<Adder> adders = {
       scole::cli::add_serve_command,
       scole::cli::add_run_command,
+      scole::cli::add_validate_command,
   };
   std::vector<scole::cli::Command> commands;
   for (Adder add : adders) commands.push_back(add(app));

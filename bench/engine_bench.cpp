@@ -1,0 +1,46 @@
+// Where the time goes in the engine: the full "actual" case (assembly, static solve,
+// eigensolution, 20 modes), the eigen step alone by method, and a 181-angle stability sweep.
+#include <benchmark/benchmark.h>
+
+#include "engine/analysis/lab_cases.hpp"
+#include "engine/analysis/stability.hpp"
+
+using namespace scole;
+
+static void ActualCase20Modes(benchmark::State& state) {
+  for (auto _ : state) {
+    const LabCaseModel m = build_lab_case(LabCase::Actual, lab_defaults(), SystemOptions{}, 0, JointPlacement::AboveTrueMassCenter);
+    FloatingSystem fs(m.structure, m.options);
+    ModalOptions o = m.modal;
+    o.eigen.count = 20;
+    benchmark::DoNotOptimize(modal_analysis(fs, o));
+  }
+}
+BENCHMARK(ActualCase20Modes)->Unit(benchmark::kMillisecond);
+
+static void EigenStep(benchmark::State& state) {
+  const LabCaseModel m = build_lab_case(LabCase::Actual, lab_defaults(), SystemOptions{}, 0, JointPlacement::AboveTrueMassCenter);
+  FloatingSystem fs(m.structure, m.options);
+  const LinearSystem lin = fs.linearize(fs.solve_free());
+  const SparseMatrix Ks = SparseMatrix(0.5 * (lin.K + SparseMatrix(lin.K.transpose())));
+  EigenOptions o;
+  o.count = 20;
+  o.method = state.range(0) ? EigenMethod::Dense : EigenMethod::ShiftInvert;
+  for (auto _ : state) benchmark::DoNotOptimize(lowest_modes(Ks, lin.M, o));
+  state.SetLabel(state.range(0) ? "dense" : "shift-invert");
+}
+BENCHMARK(EigenStep)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+static void StabilitySweep181(benchmark::State& state) {
+  LabParams p = lab_defaults();
+  p.joint_z = 0.493662;
+  const LabCaseModel m = build_lab_case(LabCase::Actual, p, SystemOptions{}, 0, JointPlacement::Table3);
+  FloatingSystem fs(m.structure, m.options);
+  StabilityOptions o;
+  o.bending = state.range(0) != 0;
+  for (auto _ : state) benchmark::DoNotOptimize(stability_sweep(fs, o));
+  state.SetLabel(o.bending ? "with bending frequencies" : "eigenvalues only");
+}
+BENCHMARK(StabilitySweep181)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();
