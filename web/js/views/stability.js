@@ -32,6 +32,15 @@ async function mount(root, ctx) {
   const to = el('input', { type: 'number', id: 'roll-to', value: '90', step: '1' });
   const step = el('input', { type: 'number', id: 'roll-step', value: '2', step: '0.5', min: '0.1' });
   const count = el('input', { type: 'number', id: 'eig-count', value: '3', step: '1', min: '1', max: '3' });
+  // The engine offers two readings of the gravity moment (docs/stability.md); the paper's
+  // needs the rigid first moment and z_B measured from this model's own mass centre.
+  const schema = ctx.kindInfo('stability')?.params_schema?.properties || {};
+  const reading = el('select', { id: 'stability-reading', 'aria-label': 'Reading' },
+    el('option', { value: 'deformed' }, 'Deformed first moment (engine default)'),
+    el('option', { value: 'paper' }, 'Paper\'s reading (rigid first moment)'));
+  const readingField = el('div', { class: 'field', hidden: !schema.joint_reference },
+    el('label', { for: 'stability-reading' }, 'Gravity moment'), reading,
+    el('span', { class: 'hint' }, 'Default: the first moment includes the static deflection at each angle. Paper\'s reading: rigid first moment, z_B measured from this model\'s mass centre as the paper\'s is from its own.'));
   const runBtn = el('button', { class: 'btn primary', id: 'stability-run', onclick: () => runAll() }, 'Run sweep');
   const csvBtn = el('button', { class: 'btn', onclick: () => exportCsv() }, 'Download CSV');
   const jobs = el('div', { id: 'stability-jobs' });
@@ -49,18 +58,19 @@ async function mount(root, ctx) {
       el('div', { class: 'row' },
         el('div', { class: 'field' }, el('label', { for: 'roll-step' }, 'Step (deg)'), step),
         el('div', { class: 'field' }, el('label', { for: 'eig-count' }, 'Eigenvalues'), count)),
+      readingField,
       el('div', { class: 'row' }, runBtn, csvBtn), jobs, msg),
     el('div', { class: 'card-body' }, el('h3', { style: { marginBottom: '6px' } }, 'Stable roll ranges'),
       el('table', { class: 'data', id: 'stable-ranges' }, el('thead', {}, el('tr', {}, el('th', { class: 'l' }, 'z_B (ft)'), el('th', { class: 'l' }, 'Ours'), el('th', { class: 'l' }, 'Paper'))), summary)));
   const fig10 = el('div', { class: 'grid-2', id: 'fig10' });
-  const fig9 = plotCard('Fig. 9 · First two bending frequencies vs roll angle', 'scole-fig9-bending-vs-roll', { subtitle: 'Shaded: stable range of the first z_B.' });
+  const fig9 = plotCard('Fig. 9 · First two bending frequencies vs roll angle', 'scole-fig9-bending-vs-roll', { subtitle: 'Shaded: stable range of the laboratory\'s z_B.' });
   fig9.plot.id = 'fig9-plot';
   const plots = el('div', { style: { display: 'flex', flexDirection: 'column', gap: '16px' } },
     el('div', { class: 'card card-body', style: { padding: '10px 16px' } }, el('h3', {}, 'Fig. 10 · Lowest eigenvalues vs roll angle'),
       el('p', { class: 'small muted' }, 'One panel per joint height. Green bands: stable ranges (no negative eigenvalue). Dotted line: λ = 0.')),
     fig10, fig9.card);
   root.append(el('div', { class: 'split' }, controls, plots));
-  Object.assign(state, { chips, zbInput, from, to, step, count, runBtn, jobs, msg, summary, fig10, fig9 });
+  Object.assign(state, { reading, chips, zbInput, from, to, step, count, runBtn, jobs, msg, summary, fig10, fig9 });
   renderChips();
   renderPlots();
 }
@@ -101,12 +111,15 @@ async function runAll() {
   clear(s.msg);
   clear(s.jobs);
   s.results = new Map();
+  s.readingUsed = s.reading.value;
   renderPlots();
   const runs = s.heights.map((z) => {
     const panel = jobPanel(ctx, { label: `z_B = ${fmt(z, 7)} ft` });
     s.jobs.append(panel.node);
     panel.start();
-    const spec = { kind: 'stability', params: { joint_z: z, ...p } };
+    const spec = s.reading.value === 'paper'
+      ? { kind: 'stability', model: { preset: 'lab', overrides: { gravity_moment: 'rigid' } }, params: { joint_z: z, ...p, joint_reference: 'model-mass-center' } }
+      : { kind: 'stability', params: { joint_z: z, ...p } };
     return ctx.runCached(spec, { onUpdate: (j) => s.alive && panel.update(j), onSubmitted: (id) => panel.submitted(id) })
       .then(({ result }) => {
         if (!s.alive) return;
@@ -140,7 +153,7 @@ function renderPlots() {
   const paperRange = s.paper.zB2_stable_roll_range_deg;
   entries.forEach(([z, r], idx) => {
     const letter = String.fromCharCode(97 + idx);
-    const card = plotCard(`${letter}) z_B = ${fmt(z, 7)} ft`, `scole-fig10${letter}-eigenvalues-zB-${z}`, { subtitle: `Stable: ${fmtRanges(r.stable_ranges_deg)}` });
+    const card = plotCard(`${letter}) z_B = ${fmt(z, 7)} ft`, `scole-fig10${letter}-eigenvalues-zB-${z}`, { subtitle: `Stable: ${fmtRanges(r.stable_ranges_deg)}${s.readingUsed === 'paper' ? ' · paper\'s reading' : ''}` });
     card.plot.classList.add('fig10-plot');
     s.fig10.append(card.card);
     const n = Math.max(0, ...(r.eigenvalues || []).map((e) => e.length));
@@ -169,7 +182,10 @@ function renderPlots() {
   });
   purge(s.fig9.plot);
   clear(s.fig9.plot);
-  linePlot(s.fig9.plot, { traces, shapes: bands(entries[0][1].stable_ranges_deg), x: { label: 'Roll angle θ', unit: 'deg' }, y: { label: 'Bending frequency', unit: 'Hz' }, filename: 'scole-fig9' });
+  // shade the laboratory's joint height (z_B2) when it was swept, else the first one
+  const lab = entries.find(([z]) => Math.abs(z - s.paper.zB2) < 1e-9) || entries[0];
+  s.fig9.card.querySelector('.card-head p').textContent = `Shaded: stable range for z_B = ${fmt(lab[0], 7)} ft${lab === entries[0] && Math.abs(lab[0] - s.paper.zB2) > 1e-9 ? '' : ' (the laboratory\'s)'}.`;
+  linePlot(s.fig9.plot, { traces, shapes: bands(lab[1].stable_ranges_deg), x: { label: 'Roll angle θ', unit: 'deg' }, y: { label: 'Bending frequency', unit: 'Hz' }, filename: 'scole-fig9' });
 }
 
 function exportCsv() {
