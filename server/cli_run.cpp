@@ -22,7 +22,7 @@ struct RunOptions {
 };
 
 int fail(int code, const nlohmann::json& body) {
-  std::cerr << body.dump() << "\n";
+  std::cerr << body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   return code;
 }
 
@@ -40,7 +40,7 @@ int run(const RunOptions& o) {
   nlohmann::json spec, normalized;
   try {
     spec = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
     return fail(kExitUsage, api::error_body("invalid_json", std::string("the spec is not valid JSON: ") + e.what()));
   }
   try {
@@ -63,7 +63,9 @@ int run(const RunOptions& o) {
     std::cout << (o.compact ? result.dump() : result.dump(2)) << "\n";
     return kExitOk;
   } catch (const api::ApiError& e) {
-    return fail(e.http_status < 500 ? kExitUsage : kExitFailure, api::error_body(e));
+    // The spec's fault (400, invalid_*) is a usage error; a failed computation is not.
+    const bool bad_input = e.http_status == 400 || e.code.rfind("invalid_", 0) == 0;
+    return fail(bad_input ? kExitUsage : kExitFailure, api::error_body(e));
   } catch (const InputError& e) {
     return fail(kExitUsage, api::error_body("invalid_input", e.what(), e.field));
   } catch (const NumericalError& e) {

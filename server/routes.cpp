@@ -25,9 +25,12 @@ using api::ApiError;
 
 namespace {
 
+// Invalid UTF-8 (e.g. echoed from a bad request) is replaced, never a dump() exception.
+std::string dump(const json& j) { return j.dump(-1, ' ', false, json::error_handler_t::replace); }
+
 void send_json(httplib::Response& res, int status, const json& body) {
   res.status = status;
-  res.set_content(body.dump(), "application/json");
+  res.set_content(dump(body), "application/json");
 }
 
 std::optional<std::string> query(const httplib::Request& req, const char* name) {
@@ -132,7 +135,7 @@ void submit(Service& s, const httplib::Request& req, httplib::Response& res) {
   json spec;
   try {
     spec = json::parse(req.body);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e400
     throw ApiError(400, "invalid_json", std::string("the body is not valid JSON: ") + e.what());
   }
   json normalized;

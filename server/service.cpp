@@ -3,6 +3,10 @@
 #include <httplib.h>
 #include <spdlog/spdlog.h>
 
+#include <sys/socket.h>
+
+#include <cerrno>
+#include <cstring>
 #include <map>
 #include <set>
 #include <thread>
@@ -45,7 +49,8 @@ bool constant_time_equal(const std::string& a, const std::string& b) {
 void send_error(httplib::Response& res, int status, const std::string& code, const std::string& message,
                 const std::string& field = {}) {
   res.status = status;
-  res.set_content(api::error_body(code, message, field).dump(), "application/json");
+  res.set_content(api::error_body(code, message, field).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace),
+                  "application/json");
 }
 
 const char* default_code(int status) {
@@ -106,6 +111,16 @@ int Service::start() {
   const int threads = config_.http_threads;
   http_->new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
   http_->set_payload_max_length(config_.max_body_bytes);
+  // httplib's default also sets SO_REUSEPORT, which lets a second server bind the same port
+  // silently; keep only SO_REUSEADDR so "port in use" is an error. Remember the socket:
+  // httplib 0.11 listens with a backlog of 5, which drops connections under a burst of
+  // clients (ListenOverflows), so the backlog is raised after binding.
+  auto listen_fd = std::make_shared<int>(-1);
+  http_->set_socket_options([listen_fd](socket_t sock) {
+    int yes = 1;
+    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, reinterpret_cast<const void*>(&yes), sizeof yes);
+    *listen_fd = sock;
+  });
   http_->set_keep_alive_timeout(5);
   http_->set_read_timeout(10);
   http_->set_write_timeout(30);
@@ -114,6 +129,8 @@ int Service::start() {
   const int port = config_.port == 0 ? http_->bind_to_any_port(config_.host)
                                      : (http_->bind_to_port(config_.host, config_.port) ? config_.port : -1);
   if (port < 0) throw std::runtime_error("cannot listen on " + config_.host + ":" + std::to_string(config_.port));
+  if (*listen_fd >= 0 && ::listen(*listen_fd, 1024) != 0)
+    spdlog::warn("cannot raise the listen backlog: {}", std::strerror(errno));
   port_ = port;
   workers_->start(config_.workers);
   started_ = true;

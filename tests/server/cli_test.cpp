@@ -21,10 +21,10 @@ std::string slurp(const std::string& path) {
 
 struct CliTest : ::testing::Test {
   TempDir dir;
-  CliRun scole(const std::string& args, const std::string& stdin_text = "") {
+  CliRun scole(const std::string& args, const std::string& stdin_text = "", const std::string& prefix = "") {
     const std::string in = dir.file("stdin"), out = dir.file("stdout"), err = dir.file("stderr");
     write_file(in, stdin_text);
-    const std::string cmd = std::string("'") + SCOLE_EXE + "' " + args + " <'" + in + "' >'" + out + "' 2>'" + err + "'";
+    const std::string cmd = prefix + "'" + SCOLE_EXE + "' " + args + " <'" + in + "' >'" + out + "' 2>'" + err + "'";
     const int st = std::system(cmd.c_str());
     CliRun r;
     r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
@@ -91,13 +91,15 @@ TEST_F(CliTest, RunWithABadSpecExits2WithAJsonError) {
 TEST_F(CliTest, RunWithAFailingComputationExits1) {
   const CliRun r = scole("run -", R"({"kind":"selftest","params":{"steps":1,"step_ms":0,"fail":true}})");
   EXPECT_EQ(r.code, 1);
-  EXPECT_EQ(json::parse(r.err)["error"]["code"], "numerical_error");
+  // api::run_spec reports engine NumericalErrors as 422 numerical_failure.
+  EXPECT_EQ(json::parse(r.err)["error"]["code"], "numerical_failure");
   EXPECT_TRUE(r.out.empty());
 }
 
 TEST_F(CliTest, ServeFailsCleanlyWhenThePortIsTaken) {
   RunningService svc(config_in(dir));
-  const CliRun r = scole("serve --port " + std::to_string(svc.port) + " --db '" + dir.file("other.db") + "'");
+  // `timeout` so that a wrongly successful bind cannot hang the test.
+  const CliRun r = scole("serve --port " + std::to_string(svc.port) + " --db '" + dir.file("other.db") + "'", "", "timeout 10 ");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("cannot"), std::string::npos) << r.err;
 }

@@ -14,10 +14,11 @@ TEST(Concurrency, ManyClientsSubmittingAtOnceLoseNoJob) {
   auto cfg = config_in(dir, 2);
   cfg.http_threads = 32;
   RunningService svc(cfg);
-  constexpr int kClients = 16, kPerClient = 25;
+  constexpr int kClients = 32, kPerClient = 20;
   std::mutex m;
   std::vector<std::string> ids;
-  std::atomic<int> rejected{0};
+  std::vector<int> rejections;  // HTTP status, -1 = no response
+  std::atomic<int> rejected{0}, failing_submitted{0};
   std::vector<std::thread> clients;
   const auto t0 = std::chrono::steady_clock::now();
   for (int t = 0; t < kClients; ++t)
@@ -25,13 +26,17 @@ TEST(Concurrency, ManyClientsSubmittingAtOnceLoseNoJob) {
       auto c = svc.client();
       for (int i = 0; i < kPerClient; ++i) {
         // Distinct specs (no cache hits), a mix of succeeding and failing jobs.
-        json spec = selftest_spec(1 + (t * kPerClient + i) % 3, 0, i % 10 == 9);
+        const bool fail = i % 10 == 9;
+        json spec = selftest_spec(1 + (t * kPerClient + i) % 3, 0, fail);
         int st = 0;
         const std::string id = submit(c, spec, false, &st);
         if (id.empty()) {
           ++rejected;
+          std::lock_guard lock(m);
+          rejections.push_back(st);
           continue;
         }
+        if (fail) ++failing_submitted;
         std::lock_guard lock(m);
         ids.push_back(id);
         // Poll a little while others submit.
@@ -40,7 +45,7 @@ TEST(Concurrency, ManyClientsSubmittingAtOnceLoseNoJob) {
     });
   for (auto& th : clients) th.join();
   const double submit_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_EQ(rejected.load(), 0);
+  EXPECT_EQ(rejected.load(), 0) << "first rejection status: " << (rejections.empty() ? 0 : rejections[0]);
   ASSERT_EQ(ids.size(), static_cast<size_t>(kClients * kPerClient));
   EXPECT_EQ(std::set<std::string>(ids.begin(), ids.end()).size(), ids.size()) << "duplicate ids";
 
@@ -55,7 +60,7 @@ TEST(Concurrency, ManyClientsSubmittingAtOnceLoseNoJob) {
   const json list = body_json(c.Get("/api/jobs?limit=1"));
   EXPECT_EQ(list["total"], kClients * kPerClient);
   EXPECT_EQ(other, 0);
-  EXPECT_EQ(failed, kClients * kPerClient / 10);
+  EXPECT_EQ(failed, failing_submitted.load());
   std::cout << "[ figures ] concurrency: " << kClients << " clients submitted " << ids.size() << " jobs in " << submit_s
             << " s; completed " << succeeded + failed << " (" << succeeded << " succeeded, " << failed
             << " failed on purpose), lost " << ids.size() - succeeded - failed << ", total " << total_s << " s\n";

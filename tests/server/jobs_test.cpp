@@ -72,7 +72,7 @@ TEST_F(JobsTest, ResultOfUnknownJobIs404AndOfFailedJobIs409) {
   const std::string id = submit(c, selftest_spec(1, 0, true));
   const json j = wait_for(c, id);
   EXPECT_EQ(j["status"], "failed");
-  EXPECT_EQ(j["error"]["code"], "numerical_error");
+  EXPECT_EQ(j["error"]["code"], "numerical_failure");
   EXPECT_NE(j["error"]["message"].get<std::string>().find("failure requested"), std::string::npos);
   expect_error(c.Get(("/api/jobs/" + id + "/result").c_str()), 409, "job_failed");
 }

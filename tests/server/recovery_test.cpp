@@ -56,7 +56,7 @@ TEST(Recovery, KillNineLosesNoAcceptedJob) {
   const std::string db = dir.file("scole.db");
   const std::string log = dir.file("server.log");
   std::vector<std::string> accepted;
-  int submitted = 0, refused_or_cut = 0;
+  int submitted = 0, refused_or_cut = 0;  // refused_or_cut: submissions without a 202
   constexpr int kRounds = 3;
   int seq = 0;
   for (int round = 0; round < kRounds; ++round) {
@@ -68,15 +68,20 @@ TEST(Recovery, KillNineLosesNoAcceptedJob) {
       c.set_read_timeout(2);
       while (!stop) {
         int st = 0;
-        json spec = selftest_spec(3, 20);
-        spec["params"]["steps"] = 1 + (seq++ % 50);  // distinct-ish, no cache
+        // Short jobs (5-25 ms) so that some are queued, some running, some done at the kill.
+        json spec = selftest_spec(1 + seq % 5, 5);
+        spec["params"]["step_ms"] = 1 + (seq++ / 5) % 10;  // distinct specs: no cache hits
         const std::string id = submit(c, spec, false, &st);
-        std::lock_guard lock(m);
-        ++submitted;
-        if (id.empty())
-          ++refused_or_cut;
-        else
-          accepted.push_back(id);
+        {
+          std::lock_guard lock(m);
+          ++submitted;
+          if (!id.empty()) accepted.push_back(id);
+        }
+        if (id.empty()) {
+          ++refused_or_cut;  // the server is gone (killed mid-request or before it)
+          break;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(3));
       }
     });
     // Let jobs be queued, running and finished, then kill -9 in the middle of it all.
@@ -115,7 +120,7 @@ TEST(Recovery, KillNineLosesNoAcceptedJob) {
   EXPECT_GT(accepted.size(), 20u);
   EXPECT_EQ(lost, 0);
   std::cout << "[ figures ] kill -9: " << kRounds << " kills; " << submitted << " submissions, " << accepted.size()
-            << " accepted (202), " << refused_or_cut << " cut off by the kill; after restart " << succeeded
+            << " accepted (202), " << refused_or_cut << " cut off by a kill; after restart " << succeeded
             << " succeeded (" << retried << " restarted after a kill), " << failed << " failed, " << lost
             << " lost\n";
 }

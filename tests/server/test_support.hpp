@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 #include <sys/wait.h>
 #include <fcntl.h>
+#include <sys/prctl.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -113,7 +114,7 @@ inline json selftest_spec(int steps, int step_ms, bool fail = false) {
 // POST /api/jobs; returns the job id (empty on failure).
 inline std::string submit(httplib::Client& c, const json& spec, bool cache = false, int* status = nullptr) {
   auto r = c.Post(cache ? "/api/jobs" : "/api/jobs?cache=false", spec.dump(), "application/json");
-  if (status) *status = r ? r->status : -1;
+  if (status) *status = r ? r->status : -100 - static_cast<int>(r.error());  // -100 - httplib::Error
   if (!r || (r->status != 202 && r->status != 200)) return {};
   return body_json(r).value("id", "");
 }
@@ -151,6 +152,7 @@ struct ChildServer {
     const char* workers_arg = w.c_str();
     pid = fork();
     if (pid == 0) {
+      prctl(PR_SET_PDEATHSIG, SIGKILL);  // never outlive the test
       dup2(out[1], STDOUT_FILENO);
       close(out[0]);
       close(out[1]);
