@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <charconv>
+#include <filesystem>
 #include <mutex>
 #include <set>
 #include <sstream>
@@ -110,7 +111,7 @@ void health(Service& s, const httplib::Request&, httplib::Response& res) {
   send_json(res, 200,
             {{"status", "ok"},
              {"version", SCOLE_VERSION},
-             {"database", s.store().path()},
+             {"database", std::filesystem::absolute(s.store().path()).string()},
              {"database_ok", db_ok},
              {"schema_version", s.store().schema_version()},
              {"workers", s.worker_count()},

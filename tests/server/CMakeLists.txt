@@ -7,4 +7,4 @@ add_dependencies(server_tests scole)
 
 # No Docker engine runs here: check statically that the Dockerfile installs exactly
 # scripts/debian-packages.txt and that its runtime stage has what `scole serve` needs.
-add_test(NAME dockerfile_check COMMAND bash ${SCOLE_SOURCE_DIR}/scripts/check-dockerfile.sh ${SCOLE_SOURCE_DIR})
+add_test(NAME dockerfile_check COMMAND bash ${SCOLE_SOURCE_DIR}/scripts/check-dockerfile.sh ${SCOLE_SOURCE_DIR} $<TARGET_FILE:scole>)
