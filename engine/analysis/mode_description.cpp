@@ -45,7 +45,7 @@ std::string describe_mode(const FloatingSystem& system, const LinearSystem& lin,
   // Rigid-body mode: little kinetic energy in the appendage's relative motion or the cable.
   const double ke = x.dot(lin.M * x);
   const double ke_elastic = x.dot(lin.M_elastic * x) / ke, ke_cable = x.dot(lin.M_ground * x) / ke;
-  if (ke_cable > 0.5) {
+  if (body && ke_cable > 0.5) {  // without a body the ground part is the whole structure
     double ax = 0, lat = 0;
     for (const Element& e : mesh.elements)
       if (e.group == "cable") {
