@@ -21,7 +21,7 @@ ModelSpec parse_lab(const json& m, const std::string& path) {
   const std::string p = path + ".overrides";
   reject_unknown_keys(o, p, {"mast_elements", "antenna_elements_per_tube", "cable_elements", "hub_angle_deg", "gravity",
                              "joint_x", "joint_y", "joint_z", "joint_placement", "cable_length", "mast_preload",
-                             "eigen_solver", "geometric_stiffness", "gravity_moment"});
+                             "eigen_solver", "geometric_stiffness", "gravity_moment", "mast_length"});
   LabParams& L = spec.lab;
   L = lab_defaults();
   L.mast_elements = get_int(o, "mast_elements", p, L.mast_elements, 1, 200);
@@ -30,18 +30,20 @@ ModelSpec parse_lab(const json& m, const std::string& path) {
   L.hub_angle_deg = get_number(o, "hub_angle_deg", p, L.hub_angle_deg, {-360, 360});
   L.gravity = get_number(o, "gravity", p, L.gravity, {0, 1000});
   L.cable_length = get_number(o, "cable_length", p, L.cable_length, {0.5, 1000});
+  L.mast_length = get_number(o, "mast_length", p, L.mast_length, {0.5, 100});
   L.joint_x = get_number(o, "joint_x", p, L.joint_x, {-10, 10});
   L.joint_y = get_number(o, "joint_y", p, L.joint_y, {-10, 10});
   L.joint_z = get_number(o, "joint_z", p, L.joint_z, {-0.3, 10});
   // An explicit joint position means the joint is where the user says.
   const bool explicit_joint = o.contains("joint_x") || o.contains("joint_y") || o.contains("joint_z");
-  const std::string placement = get_choice(o, "joint_placement", p, explicit_joint ? "table3" : "above-true-mass-center",
+  (void)explicit_joint;
+  const std::string placement = get_choice(o, "joint_placement", p, "table3",
                                            {"table3", "above-true-mass-center"});
   spec.joint_placement = placement == "table3" ? JointPlacement::Table3 : JointPlacement::AboveTrueMassCenter;
   const std::string preload = get_choice(o, "mast_preload", p, "uniform", {"uniform", "distributed"});
   spec.system.mast_preload = preload == "uniform" ? MastPreload::UniformWeight : MastPreload::Distributed;
   spec.system.geometric_stiffness = get_bool(o, "geometric_stiffness", p, true);
-  const std::string gm = get_choice(o, "gravity_moment", p, "deformed", {"deformed", "rigid"});
+  const std::string gm = get_choice(o, "gravity_moment", p, "rigid", {"rigid", "deformed"});
   spec.system.rigid_first_moment_in_stiffness = gm == "rigid";
   const std::string method = get_choice(o, "eigen_solver", p, "auto", {"auto", "shift-invert", "dense"});
   spec.eigen_method = method == "dense" ? EigenMethod::Dense : method == "shift-invert" ? EigenMethod::ShiftInvert : EigenMethod::Auto;
@@ -53,6 +55,7 @@ ModelSpec parse_lab(const json& m, const std::string& path) {
                        {"hub_angle_deg", L.hub_angle_deg},
                        {"gravity", L.gravity},
                        {"cable_length", L.cable_length},
+                       {"mast_length", L.mast_length},
                        {"joint_x", L.joint_x},
                        {"joint_y", L.joint_y},
                        {"joint_z", L.joint_z},

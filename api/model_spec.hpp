@@ -11,7 +11,7 @@ struct ModelSpec {
   bool is_lab = true;
   LabParams lab;
   SystemOptions system;
-  JointPlacement joint_placement = JointPlacement::AboveTrueMassCenter;
+  JointPlacement joint_placement = JointPlacement::Table3;
   EigenMethod eigen_method = EigenMethod::Auto;
   Structure custom;              // when !is_lab
   nlohmann::json normalized;     // the model with every default written out

@@ -240,12 +240,23 @@ StaticState FloatingSystem::solve_held(const Matrix3d& R) const {
   return st;
 }
 
-Matrix3d FloatingSystem::rotational_stiffness(const StaticState& st) const {
+Matrix3d FloatingSystem::rigid_body_gravity_stiffness(const StaticState& st, const Vector3d& g_b, bool consistent) const {
+  // Eq. 13b: S~_B [C0 g~]. With the paper's S_B (Eq. 10f, nominal positions) only its component
+  // along gravity is kept: the lateral part adds a rank-one, non-conservative yaw coupling that
+  // leaves this block's eigenvalues {0, S.g, S.g} unchanged but breaks the symmetry.
+  Vector3d S = st.first_moment;
+  if (opt_.rigid_first_moment_in_stiffness && !consistent) {
+    const Vector3d gh = g_b.normalized();
+    S = S0_.dot(gh) * gh + (st.first_moment - st.first_moment.dot(gh) * gh);
+  }
+  return -skew(S) * skew(g_b);
+}
+
+Matrix3d FloatingSystem::rotational_stiffness(const StaticState& st, bool consistent) const {
   if (!has_body()) return Matrix3d::Zero();
   const Vector3d g_b = st.orientation.transpose() * structure_.gravity;
   // Eq. 13b: K_bb = S~_B [C0 g~] (follower holding moment), K_bq = [C0 g~] Phi-bar.
-  const Vector3d S = opt_.rigid_first_moment_in_stiffness ? S0_ : st.first_moment;
-  const Matrix3d Kbb = -skew(S) * skew(g_b);
+  const Matrix3d Kbb = rigid_body_gravity_stiffness(st, g_b, consistent);
   if (P_.cols() == 0) return Kbb;
   const AppendageSolution a = solve_appendage(g_b);
   const Eigen::MatrixXd Kbq = skew(g_b) * (phibar_ * P_);
@@ -275,7 +286,7 @@ StaticState FloatingSystem::solve_free(const Matrix3d& start, int max_iterations
     Eigen::Matrix<double, 3, 2> U;
     U.col(0) = gh.unitOrthogonal();
     U.col(1) = gh.cross(U.col(0));
-    const Matrix3d K = rotational_stiffness(st);
+    const Matrix3d K = rotational_stiffness(st, /*consistent=*/true);
     const Eigen::Matrix2d K2 = U.transpose() * K * U;
     // Gravity moment = -holding moment; step so that K * dbeta = gravity moment.
     const Eigen::Vector2d y = K2.fullPivLu().solve(U.transpose() * (-st.holding_moment));
@@ -333,8 +344,7 @@ LinearSystem FloatingSystem::linearize(const StaticState& st) const {
 
     // Stiffness: Eq. 13b about this state, plus the appendage's elastic + geometric stiffness.
     const AppendageSolution a = solve_appendage(g_b);
-    const Vector3d S = opt_.rigid_first_moment_in_stiffness ? S0_ : st.first_moment;
-    const Matrix3d Kbb = -skew(S) * skew(g_b);
+    const Matrix3d Kbb = rigid_body_gravity_stiffness(st, g_b);
     const Eigen::MatrixXd Kbq = skew(g_b) * (phibar_ * P_);
     add_block(tk, L.offset_rotation(), L.offset_rotation(), Kbb);
     add_block(tk, L.offset_rotation(), L.offset_elastic(), Kbq);

@@ -25,9 +25,9 @@ struct SystemOptions {
   std::string rigid_master_tag = "mast_tip";
   bool geometric_stiffness = true;         // axial preload stress stiffening
   bool second_order_static = true;         // include the preload in the static deflection
-  // First moment used in the rigid-body gravity stiffness S~_B [C0 g~] (Eq. 13b): the deformed
-  // one (consistent Hessian; default) or the undeformed one (a reading of the paper's Fig. 10).
-  bool rigid_first_moment_in_stiffness = false;
+  // First moment in the rigid-body gravity stiffness S~_B [C0 g~] (Eq. 13b): undeformed, as the
+  // paper defines S_B (Eq. 10f, nominal positions; default), or including the static deflection.
+  bool rigid_first_moment_in_stiffness = true;
 };
 
 // Static equilibrium (Eq. 13) at a body orientation.
@@ -71,7 +71,8 @@ class FloatingSystem {
 
   LinearSystem linearize(const StaticState& st) const;
   // Condensed 3x3 static stiffness of the rotations (Eq. 13b with q condensed out).
-  Matrix3d rotational_stiffness(const StaticState& st) const;
+  // `consistent` uses the deformed first moment whatever the option (the exact Newton tangent).
+  Matrix3d rotational_stiffness(const StaticState& st, bool consistent = false) const;
 
   // Nodal displacements [ux uy uz rx ry rz] of every mesh node for a vector x of the
   // linear system, in body axes at the static orientation.
@@ -93,6 +94,7 @@ class FloatingSystem {
   AppendageSolution solve_appendage(const Vector3d& g_body) const;
   void solve_ground(StaticState& st) const;
   Vector3d first_moment(const Eigen::VectorXd& d_app) const;
+  Matrix3d rigid_body_gravity_stiffness(const StaticState& st, const Vector3d& g_b, bool consistent = false) const;
   // Applies the MastPreload option to the element axial forces of `set`; `carried_mass`
   // is the mass the preload group holds up under the UniformWeight option.
   std::vector<double> preload(const NodeSet& set, const std::vector<double>& axial_from_solution, const Vector3d& g,

@@ -4,6 +4,8 @@
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
+#include <future>
+#include <thread>
 
 #include "engine/analysis/eigen_solver.hpp"
 #include "engine/common/errors.hpp"
@@ -12,32 +14,29 @@ namespace scole {
 
 namespace {
 
-// Guyan reduction onto the three rotations of the block (beta, q) of the linear system.
+// Guyan reduction onto the three rotations of the block (beta, q) of the linear system:
+// q = T_q beta with T_q = -K_qq^-1 K_qb; K_red = K_bb + K_bq T_q, M_red = T^T M T.
 void reduced_rotation(const LinearSystem& lin, Matrix3d& K_red, Matrix3d& M_red) {
   const int r0 = lin.offset_rotation(), q0 = lin.offset_elastic(), nq = lin.n_elastic;
-  const Eigen::MatrixXd K(lin.K), M(lin.M);  // small enough for the lab model; see bench/
-  const Eigen::MatrixXd Kqq = K.block(q0, q0, nq, nq), Kqb = K.block(q0, r0, nq, 3);
-  Eigen::MatrixXd T(3 + nq, 3);
-  T.topRows(3).setIdentity();
-  T.bottomRows(nq) = -Kqq.ldlt().solve(Kqb);
-  std::vector<int> idx;
-  for (int i = 0; i < 3; ++i) idx.push_back(r0 + i);
-  for (int i = 0; i < nq; ++i) idx.push_back(q0 + i);
-  Eigen::MatrixXd Kb(3 + nq, 3 + nq), Mb(3 + nq, 3 + nq);
-  for (int i = 0; i < 3 + nq; ++i)
-    for (int j = 0; j < 3 + nq; ++j) {
-      Kb(i, j) = K(idx[i], idx[j]);
-      Mb(i, j) = M(idx[i], idx[j]);
-    }
-  K_red = T.transpose() * Kb * T;
-  M_red = T.transpose() * Mb * T;
+  const SparseMatrix Kqq = lin.K.block(q0, q0, nq, nq), Mqq = lin.M.block(q0, q0, nq, nq);
+  const Eigen::MatrixXd Kqb = lin.K.block(q0, r0, nq, 3), Kbq = lin.K.block(r0, q0, 3, nq);
+  const Eigen::MatrixXd Mqb = lin.M.block(q0, r0, nq, 3);
+  const Matrix3d Kbb = Eigen::MatrixXd(lin.K.block(r0, r0, 3, 3)), Mbb = Eigen::MatrixXd(lin.M.block(r0, r0, 3, 3));
+  Eigen::SimplicialLDLT<SparseMatrix> ldlt(Kqq);
+  if (ldlt.info() != Eigen::Success) throw NumericalError("singular appendage stiffness in the stability reduction");
+  const Eigen::MatrixXd Tq = -ldlt.solve(Kqb);
+  K_red = Kbb + Kbq * Tq;
+  M_red = Mbb + Mqb.transpose() * Tq + Tq.transpose() * Mqb + Tq.transpose() * (Mqq * Tq);
 }
 
 }  // namespace
 
 std::vector<double> rotational_eigenvalues(const FloatingSystem& fs, const StaticState& st) {
   if (!fs.has_body()) return {};
-  const LinearSystem lin = fs.linearize(st);
+  return rotational_eigenvalues(fs.linearize(st));
+}
+
+std::vector<double> rotational_eigenvalues(const LinearSystem& lin) {
   Matrix3d K, M;
   reduced_rotation(lin, K, M);
   Eigen::EigenSolver<Matrix3d> es(M.inverse() * K);
@@ -53,14 +52,16 @@ StabilityResult stability_sweep(const FloatingSystem& fs, const StabilityOptions
   StabilityResult out;
   const int n = static_cast<int>(std::floor((opt.roll_to_deg - opt.roll_from_deg) / opt.step_deg + 1e-9)) + 1;
   const Vector3d axis = opt.axis.normalized();
-  for (int i = 0; i < n; ++i) {
-    report_progress(progress, double(i) / n, "roll sweep");
+  // One angle is independent of the others (the FloatingSystem is read-only), so batches of
+  // angles run on all cores; progress and cancellation are checked between batches.
+  auto one_angle = [&](int i) {
     StabilityPoint p;
     p.roll_deg = opt.roll_from_deg + i * opt.step_deg;
     const Matrix3d R = Eigen::AngleAxisd(deg2rad(p.roll_deg), axis).toRotationMatrix();
     const StaticState st = fs.solve_held(R);
     p.holding_moment = st.holding_moment;
-    std::vector<double> lam = rotational_eigenvalues(fs, st);
+    const LinearSystem lin = fs.linearize(st);
+    std::vector<double> lam = rotational_eigenvalues(lin);
     const double scale = std::max({1e-12, std::abs(lam.front()), std::abs(lam.back())});
     for (double& l : lam)
       if (std::abs(l) < 1e-9 * scale) l = 0.0;
@@ -69,7 +70,6 @@ StabilityResult stability_sweep(const FloatingSystem& fs, const StabilityOptions
     p.eigenvalues = lam;
     if (opt.bending) {
       // Fig. 9: the two lowest modes dominated by the appendage's elastic motion.
-      const LinearSystem lin = fs.linearize(st);
       const SparseMatrix Ks = SparseMatrix(0.5 * (lin.K + SparseMatrix(lin.K.transpose())));
       EigenOptions eo;
       eo.count = 10;
@@ -85,7 +85,15 @@ StabilityResult stability_sweep(const FloatingSystem& fs, const StabilityOptions
         }
       }
     }
-    out.points.push_back(std::move(p));
+    return p;
+  };
+  out.points.resize(n);
+  const int threads = std::max(1u, std::thread::hardware_concurrency());
+  for (int b = 0; b < n; b += 2 * threads) {
+    report_progress(progress, double(b) / n, "roll sweep");
+    std::vector<std::future<StabilityPoint>> batch;
+    for (int i = b; i < std::min(n, b + 2 * threads); ++i) batch.push_back(std::async(std::launch::async, one_angle, i));
+    for (int i = b; i < std::min(n, b + 2 * threads); ++i) out.points[i] = batch[i - b].get();
   }
   for (size_t i = 0; i < out.points.size();) {
     if (!out.points[i].stable) {
@@ -108,19 +116,18 @@ JointProposal place_joint(const FloatingSystem& fs, const Matrix3d& R, double ma
   jp.mass_center = fs.joint() + st.first_moment / fs.floating_mass();
   const Vector3d g_b = R.transpose() * fs.gravity();
   jp.gravity_direction = g_b.normalized();
-  // K_red(t) = t m |g| I - C on the plane normal to g (C: the flexible softening, independent
-  // of where B is); the joint is safe when t exceeds the largest eigenvalue of C / (m |g|).
+  // On the plane normal to g the condensed stiffness is (S_B . g) I - C, C the flexible softening
+  // (independent of where B is); raising B by d adds m |g| d to S_B . g. So the joint is critical
+  // where the smallest eigenvalue reaches zero.
   const Matrix3d K = fs.rotational_stiffness(st);
-  // C = K_bq K_qq^-1 K_qb, recovered from the condensed stiffness.
-  SystemOptions probe;
-  (void)probe;
-  const Matrix3d Kbb = -Eigen::Matrix3d(skew(st.first_moment) * skew(g_b));
-  const Matrix3d C = Kbb - K;
   Eigen::Matrix<double, 3, 2> U;
   U.col(0) = jp.gravity_direction.unitOrthogonal();
   U.col(1) = jp.gravity_direction.cross(U.col(0));
-  const Eigen::Matrix2d C2 = U.transpose() * (0.5 * (C + C.transpose())) * U;
-  jp.critical_margin = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(C2).eigenvalues().maxCoeff() / (fs.floating_mass() * g_b.norm());
+  const Eigen::Matrix2d K2 = U.transpose() * (0.5 * (K + K.transpose())) * U;
+  const double lam_min = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(K2).eigenvalues().minCoeff();
+  const double mg = fs.floating_mass() * g_b.norm();
+  const Vector3d critical_joint = fs.joint() + (lam_min / mg) * jp.gravity_direction;  // moved down by lam_min/mg
+  jp.critical_margin = (critical_joint - jp.mass_center).dot(-jp.gravity_direction);
   jp.margin = std::max(margin, jp.critical_margin + min_excess);
   jp.joint = jp.mass_center - jp.margin * jp.gravity_direction;
   return jp;

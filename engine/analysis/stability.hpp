@@ -32,6 +32,7 @@ struct StabilityResult {
 // condensed out, M_red the matching reduced inertia. Eigenvalues of M_red^-1 K_red, ascending
 // by real part (one is the free yaw about the cable, zero up to round-off).
 std::vector<double> rotational_eigenvalues(const FloatingSystem& fs, const StaticState& st);
+std::vector<double> rotational_eigenvalues(const LinearSystem& lin);
 
 StabilityResult stability_sweep(const FloatingSystem& fs, const StabilityOptions& opt, const ProgressFn& progress = {});
 

@@ -15,6 +15,7 @@ LabParams lab_defaults() {
   p.joint_z = lab::kUniversalJoint.z();
   p.gravity = lab::kStandardGravity;
   p.cable_length = lab::kCableLength;
+  p.mast_length = mast_length_from_table3(p);
   return p;
 }
 
@@ -26,7 +27,7 @@ Matrix3d point_inertia(double m, const Vector3d& r) { return m * (r.squaredNorm(
 // model and by the plate-inertia recovery.
 void add_appendage(Structure& s, const LabParams& p) {
   const Vector3d base = lab::kMastAttachment;
-  const Vector3d tip = base - Vector3d(0, 0, lab::kMastLength);
+  const Vector3d tip = base - Vector3d(0, 0, p.mast_length);
   const double a = deg2rad(p.hub_angle_deg);
   const Vector3d hub = tip + lab::kAntennaTube * Vector3d(std::cos(a), std::sin(a), 0);
   const int i0 = static_cast<int>(s.nodes.size());
@@ -73,6 +74,31 @@ MassProps appendage_mass_props(const LabParams& p, const Vector3d& P) {
 }
 
 }  // namespace
+
+double mast_length_from_table3(const LabParams& params) {
+  // z first moment of the whole structure about O, as a function of the mast length L:
+  // shuttle masses + mast (m' L at its midpoint) + antenna and lumped masses at the tip.
+  double shuttle = 0;
+  for (const auto& pm : lab::kShuttleMasses) shuttle += pm.mass * pm.z;
+  const double mast_m = lab::kMast.mass_per_length;
+  const double tip_m = 12 * lab::kAntennaTube * lab::kAntenna.mass_per_length + lab::kTipMass + lab::kHubMass;
+  const double z0 = lab::kMastAttachment.z();
+  auto first_moment = [&](double L) {
+    const double total = lab::kPlateMass + 2 * lab::kShuttleMasses[0].mass + lab::kShuttleMasses[2].mass + mast_m * L + tip_m;
+    return (shuttle + mast_m * L * (z0 - L / 2) + tip_m * (z0 - L)) / total;
+  };
+  (void)params;
+  // Solve first_moment(L) = Table 3 z by Newton (smooth, monotone near 10 ft).
+  double L = lab::kMastLength;
+  for (int it = 0; it < 50; ++it) {
+    const double h = 1e-6, f = first_moment(L) - lab::kRigidMassCenter.z();
+    const double df = (first_moment(L + h) - first_moment(L - h)) / (2 * h);
+    const double step = f / df;
+    L -= step;
+    if (std::abs(step) < 1e-13) break;
+  }
+  return L;
+}
 
 Structure build_lab_structure(const LabParams& p) {
   Structure s;

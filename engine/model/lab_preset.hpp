@@ -13,10 +13,9 @@ enum class MastPreload {
 };
 
 struct LabParams {
-  // The paper's Fig. 3 mesh is not printed; its actuator node numbers (4..14) fit a mast of
-  // 4 elements and one element per antenna tube, which also reproduces its frequencies best.
-  int mast_elements = 4;
-  int antenna_elements_per_tube = 1;
+  // Converged mesh (frequencies change < 0.1 % on refinement); the paper's Fig. 3 is not printed.
+  int mast_elements = 10;
+  int antenna_elements_per_tube = 4;
   int cable_elements = 12;
   double hub_angle_deg = 60.0;   // direction mast tip -> hub, from +x_O toward +y_O
   double gravity = 32.174;       // ft/s^2, along -Z
@@ -24,9 +23,16 @@ struct LabParams {
   bool include_cable = true;
   bool cable_massless = false;
   double cable_length = 11.0;
+  // Clamped (free) length of the mast below the Table 3 attachment point. Default: derived
+  // so that the rigid-body mass centre z equals Table 3's (9.955 ft; the text says a 10-ft tube).
+  double mast_length = 10.0;
 };
 
 LabParams lab_defaults();
+
+// The mast length that puts the rigid-body mass centre at Table 3's z (the appendage's mass
+// kept, its antenna plane raised): the z first moment is linear in the length.
+double mast_length_from_table3(const LabParams& p);
 
 // Builds the structure in the body frame x_O y_O z_O (origin: shuttle plate mass centre).
 // The plate inertia is recovered from the paper's I_B minus every other part about B.

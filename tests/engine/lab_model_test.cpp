@@ -22,7 +22,7 @@ const double kRigidAntenna[7] = {0.95781737, 1.02304393, 2.91078995, 4.77249201,
 const double kCant0[9] = {0.90329379, 0.92231250, 2.85838001, 4.11631152, 7.18829155, 11.8569533, 14.5078152, 29.4282394, 31.9410827};
 const double kCant180[9] = {0.74059481, 0.74130235, 2.84157907, 4.06401370, 7.03295933, 11.6900310, 14.3982264, 29.2763643, 31.7363829};
 
-ModalResult run_case(LabCase c, int count, double roll = 0, JointPlacement jp = JointPlacement::AboveTrueMassCenter) {
+ModalResult run_case(LabCase c, int count, double roll = 0, JointPlacement jp = JointPlacement::Table3) {
   const LabCaseModel m = build_lab_case(c, lab_defaults(), SystemOptions{}, roll, jp);
   FloatingSystem fs(m.structure, m.options);
   ModalOptions opt = m.modal;
@@ -56,8 +56,8 @@ TEST(LabModel, InertiaAboutTheJointEqualsIB) {
 }
 
 TEST(LabModel, RigidMassCenterNearTable3) {
-  // Tolerance 0.001 ft: our z is 0.00053 ft below Table 3 (the appendage's first moment
-  // from the stated geometry is 0.6% larger than the table implies; docs/model.md).
+  // The mast length is derived from Table 3's z (docs/model.md); x and y follow from the hub
+  // direction. Tolerance 2e-5 ft.
   FloatingSystem fs(build_lab_structure(lab_defaults()), SystemOptions{});
   StaticState st;
   LabParams p = lab_defaults();
@@ -65,20 +65,20 @@ TEST(LabModel, RigidMassCenterNearTable3) {
   FloatingSystem fs0(build_lab_structure(p), SystemOptions{});
   st = fs0.solve_held(Matrix3d::Identity());
   const Vector3d mc = fs0.joint() + st.first_moment / fs0.floating_mass();
-  EXPECT_LT((mc - lab::kRigidMassCenter).cwiseAbs().maxCoeff(), 1e-3);
-  EXPECT_LT(std::abs(mc.x() - lab::kRigidMassCenter.x()), 1e-5);
+  EXPECT_LT((mc - lab::kRigidMassCenter).cwiseAbs().maxCoeff(), 2e-5);
+  EXPECT_NEAR(lab_defaults().mast_length, 9.955, 0.001);
 }
 
 TEST(LabModel, StaticDeflectionMovesTheMassCenterLikeTable3) {
   // Table 3: true minus rigid mass centre = (-0.000706, -0.001223, -0.000442) ft. Each
-  // component within 10% (ours: about 4.5%, 1.6%, 1%).
+  // component within 5% (ours: 3%, 1.4%, 0.1%).
   LabParams p = lab_defaults();
   const Vector3d deformed = true_mass_center(p, SystemOptions{});
   p.gravity = 0;
   FloatingSystem fs0(build_lab_structure(p), SystemOptions{});
   const Vector3d rigid = fs0.joint() + fs0.solve_held(Matrix3d::Identity()).first_moment / fs0.floating_mass();
   const Vector3d shift = deformed - rigid, paper = lab::kTrueMassCenter - lab::kRigidMassCenter;
-  for (int i = 0; i < 3; ++i) EXPECT_NEAR(shift(i), paper(i), 0.10 * std::abs(paper(i))) << "component " << i;
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(shift(i), paper(i), 0.05 * std::abs(paper(i))) << "component " << i;
 }
 
 TEST(LabModel, NewtonFindsTheEquilibriumWithTheTable3Joint) {
@@ -98,14 +98,13 @@ TEST(Table4, ActualCase) {
   const ModalResult r = run_case(LabCase::Actual, 20);
   ASSERT_EQ(r.modes.size(), 20u);
   EXPECT_LT(std::abs(r.modes[0].frequency_hz), 1e-4);  // yaw: exactly free
-  // Modes 2-3 are the net of large opposite gravity terms: 15% (ours about 5%).
-  EXPECT_LT(rel(r.modes[1].frequency_hz, kActual[1]), 0.15);
-  EXPECT_LT(rel(r.modes[2].frequency_hz, kActual[2]), 0.15);
+  // Modes 2-3 are the net of large opposite gravity terms: 3% (ours +1.7%, -0.4%).
+  EXPECT_LT(rel(r.modes[1].frequency_hz, kActual[1]), 0.03);
+  EXPECT_LT(rel(r.modes[2].frequency_hz, kActual[2]), 0.03);
   for (int k = 3; k < 20; ++k) {
-    // 2% for modes 6-7 (first bending, sensitive to the preload), 1.5% for the cable-string
-    // modes 12, 13, 16, 17 (ours 1.25% low, see docs/validation.md), 1% for the rest.
+    // 1.5% for the cable-string modes 12, 13, 16, 17 (ours 1.25% low: docs/model.md), 1% else.
     const bool cable = (k == 11 || k == 12 || k == 15 || k == 16);
-    const double tol = (k == 5 || k == 6) ? 0.02 : cable ? 0.015 : 0.01;
+    const double tol = cable ? 0.015 : 0.01;
     EXPECT_LT(rel(r.modes[k].frequency_hz, kActual[k]), tol) << "mode " << k + 1 << ": " << r.modes[k].frequency_hz;
   }
 }
@@ -116,16 +115,17 @@ TEST(Table4, MasslessCableDropsTheCableModes) {
   const double paper[12] = {0.0, 0.02661800, 0.03335345, 0.27550803, 0.27551848, 1.02136222,
                             1.09275532, 2.86993909, 4.14100682, 7.21203514, 11.8892693, 14.5271319};
   EXPECT_LT(std::abs(r.modes[0].frequency_hz), 1e-4);
+  EXPECT_LT(rel(r.modes[1].frequency_hz, paper[1]), 0.03);
+  EXPECT_LT(rel(r.modes[2].frequency_hz, paper[2]), 0.03);
   for (int k = 3; k < 12; ++k) {
-    const double tol = (k == 5 || k == 6) ? 0.02 : 0.01;
-    EXPECT_LT(rel(r.modes[k].frequency_hz, paper[k]), tol) << "mode " << k + 1;
+    EXPECT_LT(rel(r.modes[k].frequency_hz, paper[k]), 0.01) << "mode " << k + 1;
   }
 }
 
-TEST(Table4, ZeroGravityHasSixRigidModesAndElasticWithinOnePercent) {
+TEST(Table4, ZeroGravityHasSixRigidModesAndElasticWithinHalfAPercent) {
   const ModalResult r = run_case(LabCase::ZeroGravity, 16);
   for (int k = 0; k < 6; ++k) EXPECT_LT(std::abs(r.modes[k].frequency_hz), 1e-4) << "mode " << k + 1;
-  for (int k = 0; k < 10; ++k) EXPECT_LT(rel(r.modes[6 + k].frequency_hz, kZeroG[k]), 0.01) << "elastic mode " << k + 1;
+  for (int k = 0; k < 10; ++k) EXPECT_LT(rel(r.modes[6 + k].frequency_hz, kZeroG[k]), 0.005) << "elastic mode " << k + 1;
 }
 
 TEST(Table4, RigidAntennaWithinOnePercent) {
@@ -135,12 +135,12 @@ TEST(Table4, RigidAntennaWithinOnePercent) {
 }
 
 TEST(Table5, CantileverAtZeroAndOneEightyDegrees) {
-  // 1.5%: every entry is within 1% except mode 3 at 180 deg (1.1% low).
+  // 1%: every entry (ours within 0.4% but mode 3 at 180 deg, 0.8% low).
   const ModalResult r0 = run_case(LabCase::Cantilever, 9, 0);
   const ModalResult r180 = run_case(LabCase::Cantilever, 9, 180);
   for (int k = 0; k < 9; ++k) {
-    EXPECT_LT(rel(r0.modes[k].frequency_hz, kCant0[k]), 0.015) << "0 deg mode " << k + 1;
-    EXPECT_LT(rel(r180.modes[k].frequency_hz, kCant180[k]), 0.015) << "180 deg mode " << k + 1;
+    EXPECT_LT(rel(r0.modes[k].frequency_hz, kCant0[k]), 0.01) << "0 deg mode " << k + 1;
+    EXPECT_LT(rel(r180.modes[k].frequency_hz, kCant180[k]), 0.01) << "180 deg mode " << k + 1;
   }
   // Gravity splits the first bending pair: hanging is stiffer than standing.
   EXPECT_GT(r0.modes[0].frequency_hz, 1.15 * r180.modes[0].frequency_hz);
