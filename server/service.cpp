@@ -228,7 +228,7 @@ void Service::install_routes() {
       send_error(res, 404, "not_found", "no API route " + req.method + " " + req.path + " (see /api/openapi.json)");
       return;
     }
-    if (!static_files_->serve(req.path, res))
+    if (!static_files_->serve(req, res))
       send_error(res, 404, "not_found", "no such file: " + req.path);
   });
 

@@ -5,6 +5,7 @@
 #include <string>
 
 namespace httplib {
+struct Request;
 struct Response;
 }
 
@@ -17,6 +18,9 @@ class StaticFiles {
   const std::filesystem::path& root() const { return root_; }
   // Fills `res` with the file for a URL path ("/js/app.js"); false if there is none.
   bool serve(const std::string& url_path, httplib::Response& res) const;
+  // As above for a request: answers 304 when If-None-Match matches the file's ETag, and keeps
+  // large files to gzip (see the .cpp).
+  bool serve(const httplib::Request& req, httplib::Response& res) const;
 
  private:
   std::filesystem::path root_;  // canonical, empty if the folder is missing
