@@ -211,3 +211,28 @@ TEST_F(ServerTest, MissingWebFolderStillServesTheApi) {
 }
 
 }  // namespace
+
+TEST_F(ServerTest, StaticFilesCarryAnETagAndRepeatLoadsGet304) {
+  auto c = svc->client();
+  auto r = c.Get("/js/app.js");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200);
+  const std::string etag = r->get_header_value("ETag");
+  ASSERT_FALSE(etag.empty());
+  auto again = c.Get("/js/app.js", {{"If-None-Match", etag}});
+  ASSERT_TRUE(again);
+  EXPECT_EQ(again->status, 304);
+  EXPECT_TRUE(again->body.empty());
+  auto stale = c.Get("/js/app.js", {{"If-None-Match", "\"other\""}});
+  ASSERT_TRUE(stale);
+  EXPECT_EQ(stale->status, 200);
+}
+
+TEST_F(ServerTest, LargeStaticFilesAreGzippedNotBrotli) {
+  write_file(dir.path / "web" / "big.js", std::string(400 * 1024, 'x'));
+  auto c = svc->client();
+  auto r = c.Get("/big.js", {{"Accept-Encoding", "br, gzip"}});
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_EQ(r->get_header_value("Content-Encoding"), "gzip");
+}
