@@ -92,7 +92,7 @@ async function waitHealthy(base, proc, ms = 20000) {
 // ---- start the server
 mkdirSync(artifacts, { recursive: true });
 // screenshots of an earlier run would pass for this run's: remove ours first
-for (const n of ['model-mode', 'model-static', 'model-cantilever', 'model-no-physics', 'tables', 'stability', 'stability-paper-reading', 'jobs', 'offline'])
+for (const n of ['model-mode', 'model-static', 'model-cantilever', 'model-no-physics', 'tables', 'stability', 'stability-deformed-reading', 'jobs', 'offline'])
   rmSync(join(artifacts, `${n}.png`), { force: true });
 const tmp = mkdtempSync(join(tmpdir(), 'scole-browser-'));
 let server = null;
@@ -254,18 +254,18 @@ await check('stability view: sweep through the UI, Fig. 10 and Fig. 9 plotted', 
   await shot('stability', { fullPage: true });
 }, { skipIf: hasStability ? '' : 'the server has no "stability" kind yet' });
 
-await check('stability view: the paper\'s reading of the gravity moment', async () => {
+await check('stability view: the deformed reading of the gravity moment', async () => {
   assert(await page.isVisible('#stability-reading'), 'no reading selector');
-  await page.selectOption('#stability-reading', 'paper');
+  await page.selectOption('#stability-reading', 'deformed');
   await page.click('#stability-run');
   await page.waitForFunction(() => {
     const plots = [...document.querySelectorAll('.fig10-plot, #fig9-plot')];
-    return document.querySelector('.fig10-plot') && /paper's reading/.test(document.querySelector('#fig10').textContent) &&
+    return document.querySelector('.fig10-plot') && /deformed S_B/.test(document.querySelector('#fig10').textContent) &&
       plots.every((p) => Number(p.dataset.points) > 0) && !document.querySelector('#stability-run').disabled;
   }, null, { timeout: 90000 });
   const err = await page.$('#stability-view-errors .notice.error, .view-stability .notice.error');
   assert(!err, `error shown: ${err && (await err.textContent())}`);
-  await shot('stability-paper-reading', { fullPage: true });
+  await shot('stability-deformed-reading', { fullPage: true });
 }, { skipIf: hasStability ? '' : 'the server has no "stability" kind yet' });
 
 await check('jobs view: list, CSV and JSON download, cancel', async () => {

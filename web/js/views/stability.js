@@ -32,15 +32,15 @@ async function mount(root, ctx) {
   const to = el('input', { type: 'number', id: 'roll-to', value: '90', step: '1' });
   const step = el('input', { type: 'number', id: 'roll-step', value: '2', step: '0.5', min: '0.1' });
   const count = el('input', { type: 'number', id: 'eig-count', value: '3', step: '1', min: '1', max: '3' });
-  // The engine offers two readings of the gravity moment (docs/stability.md); the paper's
-  // needs the rigid first moment and z_B measured from this model's own mass centre.
+  // The engine offers two readings of the gravity moment (docs/stability.md): the paper's S_B
+  // (Eq. 10f, nominal positions; the engine default) and the deformed one.
   const schema = ctx.kindInfo('stability')?.params_schema?.properties || {};
   const reading = el('select', { id: 'stability-reading', 'aria-label': 'Reading' },
-    el('option', { value: 'deformed' }, 'Deformed first moment (engine default)'),
-    el('option', { value: 'paper' }, 'Paper\'s reading (rigid first moment)'));
+    el('option', { value: 'paper' }, 'Paper\'s S_B, Eq. 10f (engine default)'),
+    el('option', { value: 'deformed' }, 'Deformed first moment (consistent alternative)'));
   const readingField = el('div', { class: 'field', hidden: !schema.joint_reference },
     el('label', { for: 'stability-reading' }, 'Gravity moment'), reading,
-    el('span', { class: 'hint' }, 'Default: the first moment includes the static deflection at each angle. Paper\'s reading: rigid first moment, z_B measured from this model\'s mass centre as the paper\'s is from its own.'));
+    el('span', { class: 'hint' }, 'Default: S_B from the nominal positions, as the paper defines it (Eq. 10f). Alternative: S_B includes the static deflection at each angle, which keeps the held structure stable far wider.'));
   const runBtn = el('button', { class: 'btn primary', id: 'stability-run', onclick: () => runAll() }, 'Run sweep');
   const csvBtn = el('button', { class: 'btn', onclick: () => exportCsv() }, 'Download CSV');
   const jobs = el('div', { id: 'stability-jobs' });
@@ -117,8 +117,8 @@ async function runAll() {
     const panel = jobPanel(ctx, { label: `z_B = ${fmt(z, 7)} ft` });
     s.jobs.append(panel.node);
     panel.start();
-    const spec = s.reading.value === 'paper'
-      ? { kind: 'stability', model: { preset: 'lab', overrides: { gravity_moment: 'rigid' } }, params: { joint_z: z, ...p, joint_reference: 'model-mass-center' } }
+    const spec = s.reading.value === 'deformed'
+      ? { kind: 'stability', model: { preset: 'lab', overrides: { gravity_moment: 'deformed' } }, params: { joint_z: z, ...p } }
       : { kind: 'stability', params: { joint_z: z, ...p } };
     return ctx.runCached(spec, { onUpdate: (j) => s.alive && panel.update(j), onSubmitted: (id) => panel.submitted(id) })
       .then(({ result }) => {
@@ -153,7 +153,7 @@ function renderPlots() {
   const paperRange = s.paper.zB2_stable_roll_range_deg;
   entries.forEach(([z, r], idx) => {
     const letter = String.fromCharCode(97 + idx);
-    const card = plotCard(`${letter}) z_B = ${fmt(z, 7)} ft`, `scole-fig10${letter}-eigenvalues-zB-${z}`, { subtitle: `Stable: ${fmtRanges(r.stable_ranges_deg)}${s.readingUsed === 'paper' ? ' · paper\'s reading' : ''}` });
+    const card = plotCard(`${letter}) z_B = ${fmt(z, 7)} ft`, `scole-fig10${letter}-eigenvalues-zB-${z}`, { subtitle: `Stable: ${fmtRanges(r.stable_ranges_deg)}${s.readingUsed === 'deformed' ? ' · deformed S_B' : ''}` });
     card.plot.classList.add('fig10-plot');
     s.fig10.append(card.card);
     const n = Math.max(0, ...(r.eigenvalues || []).map((e) => e.length));
