@@ -1,5 +1,6 @@
 #include "engine/analysis/eigen_solver.hpp"
 
+#include <Eigen/SparseCholesky>
 #include <Eigen/SparseLU>
 #include <Spectra/MatOp/SparseSymMatProd.h>
 #include <Spectra/MatOp/SymShiftInvert.h>
@@ -25,16 +26,41 @@ EigenResult dense_modes(const SparseMatrix& K, const SparseMatrix& M, int count)
   return r;
 }
 
+// (K - sigma M)^-1 by a sparse LDL^T factorisation: K - sigma M is symmetric, and positive
+// definite for a stable structure with sigma below its lowest eigenvalue. About twice as fast
+// as Spectra's built-in SymShiftInvert, which uses a general sparse LU.
+class LdltShiftInvert {
+ public:
+  using Scalar = double;
+  LdltShiftInvert(const SparseMatrix& K, const SparseMatrix& M) : K_(K), M_(M) {}
+  Eigen::Index rows() const { return K_.rows(); }
+  Eigen::Index cols() const { return K_.cols(); }
+  void set_shift(double sigma) {
+    ldlt_.compute(SparseMatrix(K_ - sigma * M_));
+    if (ldlt_.info() != Eigen::Success) throw NumericalError("shift-invert: K - sigma M is singular");
+  }
+  void perform_op(const double* x_in, double* y_out) const {
+    Eigen::Map<const Eigen::VectorXd> x(x_in, K_.rows());
+    Eigen::Map<Eigen::VectorXd> y(y_out, K_.rows());
+    y = ldlt_.solve(x);
+  }
+
+ private:
+  const SparseMatrix& K_;
+  const SparseMatrix& M_;
+  Eigen::SimplicialLDLT<SparseMatrix> ldlt_;
+};
+
 EigenResult shift_invert_modes(const SparseMatrix& K, const SparseMatrix& M, int count, double shift) {
-  using Op = Spectra::SymShiftInvert<double, Eigen::Sparse, Eigen::Sparse>;
+  using Op = LdltShiftInvert;
   using BOp = Spectra::SparseSymMatProd<double>;
   Op op(K, M);
   BOp bop(M);
   const int n = static_cast<int>(K.rows());
-  const int ncv = std::min(n, std::max(2 * count + 1, count + 20));
+  const int ncv = std::min(n, std::max(count + 10, 2 * count));
   Spectra::SymGEigsShiftSolver<Op, BOp, Spectra::GEigsMode::ShiftInvert> solver(op, bop, count, ncv, shift);
   solver.init();
-  solver.compute(Spectra::SortRule::LargestMagn, 1000, 1e-12);
+  solver.compute(Spectra::SortRule::LargestMagn, 1000, 1e-11);
   if (solver.info() != Spectra::CompInfo::Successful) throw NumericalError("shift-invert eigensolver did not converge");
   EigenResult r;
   Eigen::VectorXd lam = solver.eigenvalues();

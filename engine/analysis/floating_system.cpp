@@ -154,6 +154,20 @@ FloatingSystem::FloatingSystem(const Structure& s, const SystemOptions& opt) : s
   const Vector3d B = body.reference_point;
   rigidA_ = rigid_field(mesh_, app_, B);
   phibar_ = rigidA_.leftCols(3).transpose() * MA_;  // 3 x nA
+  K0qq_ = SparseMatrix(P_.transpose() * KA_ * P_);
+  Mqq_ = SparseMatrix(P_.transpose() * MA_ * P_);
+  MP_ = Eigen::MatrixXd(P_.transpose() * MA_);
+  phibarP_ = phibar_ * P_;
+  gravity_basis_ = MP_ * rigidA_.leftCols(3);
+  if (P_.cols() > 0) {
+    K0qq_ldlt_ = std::make_shared<Eigen::SimplicialLDLT<SparseMatrix>>(K0qq_);
+    if (K0qq_ldlt_->info() != Eigen::Success) throw NumericalError("singular stiffness in the appendage (a mechanism?)");
+  }
+  for (int e : app_.elements) {
+    const Element& el = mesh_.elements[e];
+    const Matrix12d T = beam_transformation(beam_local_axes(mesh_.nodes[el.a], mesh_.nodes[el.b]));
+    unit_geometric_.push_back(T.transpose() * beam_local_geometric(el.section, mesh_.length(el), 1.0) * T);
+  }
   Eigen::VectorXd rho = Eigen::VectorXd::Zero(app_.dofs());
   for (size_t i = 0; i < app_.nodes.size(); ++i) rho.segment<3>(6 * i) = mesh_.nodes[app_.nodes[i]] - B;
   appendage_mass_ = (rigidA_.leftCols(3).transpose() * (MA_ * rigidA_.leftCols(3)))(0, 0);
@@ -187,21 +201,32 @@ std::vector<double> FloatingSystem::preload(const NodeSet& set, const std::vecto
 
 FloatingSystem::AppendageSolution FloatingSystem::solve_appendage(const Vector3d& g_body) const {
   AppendageSolution out;
-  const SparseMatrix K0 = SparseMatrix(P_.transpose() * KA_ * P_);
   if (P_.cols() == 0) {
     out.d = Eigen::VectorXd::Zero(app_.dofs());
     out.axial.assign(app_.elements.size(), 0.0);
-    out.K_qq = K0;
+    out.K_qq = K0qq_;
     return out;
   }
-  const Eigen::VectorXd f = P_.transpose() * (MA_ * (rigidA_.leftCols(3) * g_body));
-  Eigen::VectorXd d = P_ * solve_spd(K0, f, "the appendage");
+  const Eigen::VectorXd f = gravity_basis_ * g_body;
+  Eigen::VectorXd d = P_ * K0qq_ldlt_->solve(f);
   out.axial = preload(app_, element_axial_forces(mesh_, app_, d, g_body), g_body, appendage_mass_);
+  out.K_qq = K0qq_;
   if (opt_.geometric_stiffness) {
-    out.K_qq = K0 + SparseMatrix(P_.transpose() * assemble_geometric(mesh_, app_, out.axial) * P_);
+    Triplets t;
+    t.reserve(unit_geometric_.size() * 144);
+    for (size_t k = 0; k < unit_geometric_.size(); ++k) {
+      const Element& el = mesh_.elements[app_.elements[k]];
+      const int base[2] = {6 * app_.local_of[el.a], 6 * app_.local_of[el.b]};
+      for (int i = 0; i < 12; ++i)
+        for (int j = 0; j < 12; ++j) {
+          const double v = out.axial[k] * unit_geometric_[k](i, j);
+          if (v != 0.0) t.emplace_back(base[i / 6] + i % 6, base[j / 6] + j % 6, v);
+        }
+    }
+    SparseMatrix KG(app_.dofs(), app_.dofs());
+    KG.setFromTriplets(t.begin(), t.end());
+    out.K_qq += SparseMatrix(P_.transpose() * KG * P_);
     if (opt_.second_order_static) d = P_ * solve_spd(out.K_qq, f, "the preloaded appendage");
-  } else {
-    out.K_qq = K0;
   }
   out.d = d;
   return out;
@@ -233,11 +258,18 @@ StaticState FloatingSystem::solve_held(const Matrix3d& R) const {
   if (!has_body()) return st;
   const Vector3d g_b = R.transpose() * structure_.gravity;
   AppendageSolution a = solve_appendage(g_b);
+  st.appendage_stiffness = std::make_shared<const SparseMatrix>(a.K_qq);
   st.appendage = a.d;
   st.appendage_axial = a.axial;
   st.first_moment = first_moment(a.d);
   st.holding_moment = -st.first_moment.cross(g_b);  // Eq. 13: S_B x C0 g + M = 0
   return st;
+}
+
+const SparseMatrix& FloatingSystem::appendage_stiffness(const StaticState& st, SparseMatrix& storage) const {
+  if (st.appendage_stiffness) return *st.appendage_stiffness;
+  storage = solve_appendage(st.orientation.transpose() * structure_.gravity).K_qq;
+  return storage;
 }
 
 Matrix3d FloatingSystem::rigid_body_gravity_stiffness(const StaticState& st, const Vector3d& g_b, bool consistent) const {
@@ -258,9 +290,10 @@ Matrix3d FloatingSystem::rotational_stiffness(const StaticState& st, bool consis
   // Eq. 13b: K_bb = S~_B [C0 g~] (follower holding moment), K_bq = [C0 g~] Phi-bar.
   const Matrix3d Kbb = rigid_body_gravity_stiffness(st, g_b, consistent);
   if (P_.cols() == 0) return Kbb;
-  const AppendageSolution a = solve_appendage(g_b);
-  const Eigen::MatrixXd Kbq = skew(g_b) * (phibar_ * P_);
-  Eigen::SimplicialLDLT<SparseMatrix> ldlt(a.K_qq);
+  SparseMatrix storage;
+  const SparseMatrix& Kqq = appendage_stiffness(st, storage);
+  const Eigen::MatrixXd Kbq = skew(g_b) * phibarP_;
+  Eigen::SimplicialLDLT<SparseMatrix> ldlt(Kqq);
   if (ldlt.info() != Eigen::Success) throw NumericalError("singular appendage stiffness");
   const Eigen::MatrixXd X = ldlt.solve(Eigen::MatrixXd(Kbq.transpose()));  // K_qq^-1 K_qb (K_qb = K_bq^T)
   return Kbb - Kbq * X;
@@ -333,24 +366,25 @@ LinearSystem FloatingSystem::linearize(const StaticState& st) const {
     H.block<3, 3>(0, 0) = R0.transpose();
     const Eigen::MatrixXd G = rigidA_ * H;  // d_A = G r + P q
     const Eigen::MatrixXd MAG = MA_ * G;
-    const Eigen::MatrixXd MP = Eigen::MatrixXd(P_.transpose() * MA_);  // nq x nA
+    const Eigen::MatrixXd& MP = MP_;  // nq x nA
     add_block_mapped(tm, rdofs, rdofs, H.transpose() * body_mass6_ * H + G.transpose() * MAG);
     const Eigen::MatrixXd Mrq = (MP * G).transpose();
     add_block_mapped(tm, rdofs, qdofs, Mrq);
     add_block_mapped(tm, qdofs, rdofs, Mrq.transpose());
-    const SparseMatrix Mqq = SparseMatrix(P_.transpose() * MA_ * P_);
+    const SparseMatrix& Mqq = Mqq_;
     add_sparse(tm, L.offset_elastic(), L.offset_elastic(), Mqq);
     add_sparse(tme, L.offset_elastic(), L.offset_elastic(), Mqq);
 
     // Stiffness: Eq. 13b about this state, plus the appendage's elastic + geometric stiffness.
-    const AppendageSolution a = solve_appendage(g_b);
+    SparseMatrix storage;
+    const SparseMatrix& Kqq = appendage_stiffness(st, storage);
     const Matrix3d Kbb = rigid_body_gravity_stiffness(st, g_b);
-    const Eigen::MatrixXd Kbq = skew(g_b) * (phibar_ * P_);
+    const Eigen::MatrixXd Kbq = skew(g_b) * phibarP_;
     add_block(tk, L.offset_rotation(), L.offset_rotation(), Kbb);
     add_block(tk, L.offset_rotation(), L.offset_elastic(), Kbq);
     add_block(tk, L.offset_elastic(), L.offset_rotation(), Kbq.transpose());
-    add_sparse(tk, L.offset_elastic(), L.offset_elastic(), a.K_qq);
-    add_sparse(tka, L.offset_elastic(), L.offset_elastic(), a.K_qq);
+    add_sparse(tk, L.offset_elastic(), L.offset_elastic(), Kqq);
+    add_sparse(tka, L.offset_elastic(), L.offset_elastic(), Kqq);
   }
   L.K.resize(n, n);
   L.M.resize(n, n);

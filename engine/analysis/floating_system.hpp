@@ -6,6 +6,8 @@
 // Gravity enters through the orientation C0 of the body frame (Eqs. 11, 13): the static
 // deflection, the axial preloads (geometric stiffness) and the rigid-body terms
 // S~_B [C0 g~] and [C0 g~] Phi-bar. Without a rigid body the structure is a plain FE model.
+#include <Eigen/SparseCholesky>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -40,6 +42,8 @@ struct StaticState {
   Vector3d holding_moment = Vector3d::Zero();  // moment about B needed to hold it (body), ft lb
   int iterations = 0;
   bool converged = true;
+  // P^T (K_A + K_G) P at this state, kept so the tangent and the linearisation reuse it.
+  std::shared_ptr<const SparseMatrix> appendage_stiffness;
 };
 
 // The linearised equations M x'' + K x = 0 about a static state, with the maps back to nodes.
@@ -92,6 +96,7 @@ class FloatingSystem {
     SparseMatrix K_qq;  // P^T (K_A + K_G) P
   };
   AppendageSolution solve_appendage(const Vector3d& g_body) const;
+  const SparseMatrix& appendage_stiffness(const StaticState& st, SparseMatrix& storage) const;
   void solve_ground(StaticState& st) const;
   Vector3d first_moment(const Eigen::VectorXd& d_app) const;
   Matrix3d rigid_body_gravity_stiffness(const StaticState& st, const Vector3d& g_b, bool consistent = false) const;
@@ -110,6 +115,13 @@ class FloatingSystem {
   SparseMatrix KA_, MA_, KC_, MC_;     // appendage (body axes) and ground (inertial) matrices
   Eigen::MatrixXd phibar_;             // 3 x nA: Phi-bar, first moment of a displacement (Eq. 10a)
   Eigen::MatrixXd rigidA_;             // nA x 6: rigid field of the appendage about B
+  // Constant pieces in q coordinates, computed once (the static solve and every linearisation
+  // reuse them): P^T K_A P and its factorisation, P^T M_A P, P^T M_A, Phi-bar P, the gravity load
+  // basis P^T M_A E (f_q = basis * C0 g), and each element's unit-preload geometric stiffness.
+  SparseMatrix K0qq_, Mqq_;
+  std::shared_ptr<Eigen::SimplicialLDLT<SparseMatrix>> K0qq_ldlt_;
+  Eigen::MatrixXd MP_, phibarP_, gravity_basis_;
+  std::vector<Matrix12d> unit_geometric_;  // per appendage element, global axes, N = 1 lb
   Vector3d S0_ = Vector3d::Zero();     // undeformed first moment about B (body + appendage)
   double floating_mass_ = 0;
   Eigen::Matrix<double, 6, 6> body_mass6_ = Eigen::Matrix<double, 6, 6>::Zero();  // shuttle about B
