@@ -6,6 +6,7 @@ JobKind selftest_job_kind();  // kinds/selftest.cpp
 JobKind modes_job_kind();     // kinds/modes.cpp
 JobKind stability_job_kind();          // kinds/stability.cpp
 JobKind joint_placement_job_kind();    // kinds/stability.cpp
+JobKind equilibrium_job_kind();        // kinds/equilibrium.cpp
 
 std::vector<JobKind> builtin_job_kinds() {
   std::vector<JobKind> kinds;
@@ -13,6 +14,7 @@ std::vector<JobKind> builtin_job_kinds() {
   kinds.push_back(modes_job_kind());
   kinds.push_back(stability_job_kind());
   kinds.push_back(joint_placement_job_kind());
+  kinds.push_back(equilibrium_job_kind());
   kinds.push_back(selftest_job_kind());
   return kinds;
 }
