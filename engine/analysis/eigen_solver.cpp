@@ -91,18 +91,7 @@ EigenResult lowest_modes(const SparseMatrix& K, const SparseMatrix& M, const Eig
   // Reduced matrices (Guyan): K* = Krr - Krc Kcc^-1 Kcr, M* = Mrr (massless c).
   SparseMatrix Kr, Mr;
   Eigen::MatrixXd recover;  // x_c = recover * x_r
-  auto sub = [](const SparseMatrix& A, const std::vector<int>& rows, const std::vector<int>& cols) {
-    std::vector<int> pr(A.rows(), -1), pc(A.cols(), -1);
-    for (size_t i = 0; i < rows.size(); ++i) pr[rows[i]] = static_cast<int>(i);
-    for (size_t i = 0; i < cols.size(); ++i) pc[cols[i]] = static_cast<int>(i);
-    std::vector<Eigen::Triplet<double>> t;
-    for (int k = 0; k < A.outerSize(); ++k)
-      for (SparseMatrix::InnerIterator it(A, k); it; ++it)
-        if (pr[it.row()] >= 0 && pc[it.col()] >= 0) t.emplace_back(pr[it.row()], pc[it.col()], it.value());
-    SparseMatrix B(rows.size(), cols.size());
-    B.setFromTriplets(t.begin(), t.end());
-    return B;
-  };
+  const auto& sub = submatrix;
   if (cond.empty()) {
     Kr = K;
     Mr = M;

@@ -15,18 +15,7 @@ namespace {
 
 using Triplets = std::vector<Eigen::Triplet<double>>;
 
-SparseMatrix select(const SparseMatrix& A, const std::vector<int>& idx) {
-  // A(idx, idx) for a symmetric-pattern sparse matrix.
-  std::vector<int> pos(A.rows(), -1);
-  for (size_t i = 0; i < idx.size(); ++i) pos[idx[i]] = static_cast<int>(i);
-  Triplets t;
-  for (int k = 0; k < A.outerSize(); ++k)
-    for (SparseMatrix::InnerIterator it(A, k); it; ++it)
-      if (pos[it.row()] >= 0 && pos[it.col()] >= 0) t.emplace_back(pos[it.row()], pos[it.col()], it.value());
-  SparseMatrix B(idx.size(), idx.size());
-  B.setFromTriplets(t.begin(), t.end());
-  return B;
-}
+SparseMatrix select(const SparseMatrix& A, const std::vector<int>& idx) { return submatrix(A, idx, idx); }
 
 void add_block(Triplets& t, int r0, int c0, const Eigen::MatrixXd& B) {
   for (int j = 0; j < B.cols(); ++j)

@@ -33,6 +33,17 @@ GroupEnergy element_energies(const Mesh& mesh, const std::vector<NodalVector>& s
   return g;
 }
 
+// Axial if the cable's nodes move mostly along it (vertical), else bending.
+std::string cable_mode_name(const Mesh& mesh, const std::vector<NodalVector>& shape) {
+  double ax = 0, lat = 0;
+  for (const Element& e : mesh.elements)
+    if (e.group == "cable") {
+      ax += std::pow(shape[e.b](2), 2);
+      lat += std::pow(shape[e.b](0), 2) + std::pow(shape[e.b](1), 2);
+    }
+  return ax > lat ? "cable axial" : "cable bending";
+}
+
 }  // namespace
 
 std::string describe_mode(const FloatingSystem& system, const LinearSystem& lin, const Eigen::VectorXd& x,
@@ -46,13 +57,7 @@ std::string describe_mode(const FloatingSystem& system, const LinearSystem& lin,
   const double ke = x.dot(lin.M * x);
   const double ke_elastic = x.dot(lin.M_elastic * x) / ke, ke_cable = x.dot(lin.M_ground * x) / ke;
   if (body && ke_cable > 0.5) {  // without a body the ground part is the whole structure
-    double ax = 0, lat = 0;
-    for (const Element& e : mesh.elements)
-      if (e.group == "cable") {
-        ax += std::pow(shape[e.b](2), 2);
-        lat += std::pow(shape[e.b](0), 2) + std::pow(shape[e.b](1), 2);
-      }
-    return ax > lat ? "cable axial" : "cable bending";
+    return cable_mode_name(mesh, shape);
   }
   if (body && (lam < 1e-9 || (ke_elastic < 0.25 && ke_cable < 0.25))) {
     const int r0 = lin.offset_rotation();
@@ -89,14 +94,7 @@ std::string describe_mode(const FloatingSystem& system, const LinearSystem& lin,
   };
   const double cable = group("cable"), mast = group("mast"), antenna = group("antenna");
   if (cable > 0.5 * ge.total) {
-    // Axial if the cable nodes move mostly along the cable.
-    double ax = 0, lat = 0;
-    for (const Element& e : mesh.elements)
-      if (e.group == "cable") {
-        ax += std::pow(shape[e.b](2), 2);
-        lat += std::pow(shape[e.b](0), 2) + std::pow(shape[e.b](1), 2);
-      }
-    return ax > lat ? "cable axial" : "cable bending";
+    return cable_mode_name(mesh, shape);
   }
   const double mast_torsion = ge.torsion.count("mast") ? ge.torsion.at("mast") : 0.0;
   std::string what;

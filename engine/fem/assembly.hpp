@@ -19,6 +19,9 @@ struct NodeSet {
 
 NodeSet make_node_set(const Mesh& mesh, const std::vector<int>& nodes);
 
+// A(rows, cols) as a new sparse matrix.
+SparseMatrix submatrix(const SparseMatrix& A, const std::vector<int>& rows, const std::vector<int>& cols);
+
 SparseMatrix assemble_stiffness(const Mesh& mesh, const NodeSet& set);
 // Consistent element mass plus lumped nodal masses. `with_element_mass(e)` lets a
 // case drop a member group's mass (the massless cable).
