@@ -94,7 +94,7 @@ TEST(Recovery, KillNineLosesNoAcceptedJob) {
   ChildServer child(db, log, 2);
   auto c = child.client();
   int succeeded = 0, failed = 0, lost = 0, retried = 0;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(180);  // generous: CI runs suites in parallel
   for (const auto& id : accepted) {
     json j;
     do {

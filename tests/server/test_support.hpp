@@ -158,8 +158,10 @@ struct ChildServer {
       close(out[1]);
       const int fd = open(log_path, O_WRONLY | O_CREAT | O_APPEND, 0644);
       if (fd >= 0) dup2(fd, STDERR_FILENO);
+      // --max-attempts above the kill -9 test's 3 kills: a job running at every kill must still be
+      // re-queued (the retry limit itself is tested in the db suite).
       execl(SCOLE_EXE, SCOLE_EXE, "serve", "--port", "0", "--db", db_path, "--workers", workers_arg, "--log-level",
-            "info", static_cast<char*>(nullptr));
+            "info", "--max-attempts", "10", static_cast<char*>(nullptr));
       _exit(127);
     }
     close(out[1]);
