@@ -2,6 +2,7 @@
 // paper's Fig. 10 ranges, and joint placement.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/analysis/lab_cases.hpp"
@@ -175,4 +176,25 @@ TEST(JointPlacement, ProposedJointMakesTheOrientationAStableEquilibrium) {
   EXPECT_GT(rotational_eigenvalues(fs2, st)[1], 0.0);        // ... and a stable one
   EXPECT_GT(jp.critical_margin, 0.0);
   EXPECT_LT(jp.critical_margin, 0.012);
+}
+
+TEST(LabStability, SweepReportsProgressAndStopsWhenAsked) {
+  const LabCaseModel m = build_lab_case(LabCase::Actual, lab_defaults(), SystemOptions{}, 0, JointPlacement::Table3);
+  FloatingSystem fs(m.structure, m.options);
+  StabilityOptions o;
+  o.roll_from_deg = -30;
+  o.roll_to_deg = 30;
+  o.step_deg = 1;
+  o.bending = false;
+  std::vector<double> seen;
+  stability_sweep(fs, o, [&](double f, std::string_view) {
+    seen.push_back(f);
+    return true;
+  });
+  ASSERT_GE(seen.size(), 3u);
+  EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
+  EXPECT_DOUBLE_EQ(seen.back(), 1.0);
+  int calls = 0;
+  EXPECT_THROW(stability_sweep(fs, o, [&](double, std::string_view) { return ++calls < 2; }), Cancelled);
+  EXPECT_EQ(calls, 2);
 }
