@@ -98,7 +98,7 @@ TEST(Table4, ActualCase) {
   const ModalResult r = run_case(LabCase::Actual, 20);
   ASSERT_EQ(r.modes.size(), 20u);
   EXPECT_LT(std::abs(r.modes[0].frequency_hz), 1e-4);  // yaw: exactly free
-  // Modes 2-3 are the net of large opposite gravity terms: 3% (ours +1.7%, -0.4%).
+  // Modes 2-3 are the net of large opposite gravity terms: 3% (ours +0.3%, -0.05%).
   EXPECT_LT(rel(r.modes[1].frequency_hz, kActual[1]), 0.03);
   EXPECT_LT(rel(r.modes[2].frequency_hz, kActual[2]), 0.03);
   for (int k = 3; k < 20; ++k) {
