@@ -4,8 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
-#include <cstdio>
-#include <cstdlib>
 
 #include "engine/common/errors.hpp"
 
@@ -298,7 +296,6 @@ StaticState FloatingSystem::solve_free(const Matrix3d& start, int max_iterations
   for (int it = 0; it <= max_iterations; ++it) {
     st = solve_held(R);
     st.iterations = it;
-    if (std::getenv("SCOLE_DEBUG_NEWTON")) std::fprintf(stderr, "newton %d |M|=%.3e\n", it, st.holding_moment.norm());
     if (st.holding_moment.norm() < tol) {
       st.converged = true;
       return st;
