@@ -4,7 +4,9 @@ namespace scole::api {
 
 using nlohmann::json;
 
-static json v3(const Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+json vec3_json(const Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+static json v3(const Vector3d& v) { return vec3_json(v); }
 
 void write_geometry(json& out, const FloatingSystem& system) {
   const Mesh& mesh = system.mesh();

@@ -8,6 +8,7 @@
 
 namespace scole::api {
 
+nlohmann::json vec3_json(const Vector3d& v);
 void write_geometry(nlohmann::json& out, const FloatingSystem& system);
 nlohmann::json nodal_json(const std::vector<NodalVector>& v);
 // Rigid motion of the shuttle frame in a nodal shape vector: {"translation":[..],"rotation":[..]} of B.

@@ -34,9 +34,6 @@ ModelSpec parse_lab(const json& m, const std::string& path) {
   L.joint_x = get_number(o, "joint_x", p, L.joint_x, {-10, 10});
   L.joint_y = get_number(o, "joint_y", p, L.joint_y, {-10, 10});
   L.joint_z = get_number(o, "joint_z", p, L.joint_z, {-0.3, 10});
-  // An explicit joint position means the joint is where the user says.
-  const bool explicit_joint = o.contains("joint_x") || o.contains("joint_y") || o.contains("joint_z");
-  (void)explicit_joint;
   const std::string placement = get_choice(o, "joint_placement", p, "table3",
                                            {"table3", "above-true-mass-center"});
   spec.joint_placement = placement == "table3" ? JointPlacement::Table3 : JointPlacement::AboveTrueMassCenter;

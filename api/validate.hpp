@@ -83,6 +83,10 @@ inline std::string get_choice(const json& obj, const char* key, const std::strin
   throw invalid_field(p, "must be one of: " + list);
 }
 
-inline json vec3_json(double x, double y, double z) { return json::array({x, y, z}); }
+// The spec's "params" object, or an empty one when it is absent.
+inline const json& params_of(const json& spec) {
+  static const json empty = json::object();
+  return spec.contains("params") ? require_object(spec.at("params"), "params") : empty;
+}
 
 }  // namespace scole::api

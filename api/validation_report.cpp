@@ -43,7 +43,6 @@ double tol_table4(int mode) {
   return 0.01;
 }
 
-std::string tol_text(double t) { return fmt("%.1f %%", t * 100); }
 
 }  // namespace
 
@@ -96,12 +95,6 @@ std::string validation_report_markdown() {
            << " | " << fmt("%+.6f ft", st["true_mass_center"][i].get<double>() - paper_mc[i].get<double>()) << " |\n";
       md << "\n";
     }
-  }
-
-  // Static deflection signature and rigid mass centre (Table 3).
-  {
-    const json rigid = run({{"kind", "modes"}, {"params", {{"case", "zero-gravity"}, {"count", 6}, {"include_shapes", false}}}});
-    (void)rigid;
   }
 
   // Table 5.

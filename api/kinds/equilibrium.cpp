@@ -10,13 +10,12 @@ namespace scole::api {
 
 namespace {
 
-json v3(const Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+const auto& v3 = vec3_json;
 
 json normalize_equilibrium(const json& spec) {
   const ModelSpec model = parse_model(spec.contains("model") ? spec.at("model") : json());
   if (!model.is_lab) throw invalid_field("model", "equilibrium applies to the lab preset (a suspended structure)");
-  const json empty = json::object();
-  const json& p = spec.contains("params") ? require_object(spec.at("params"), "params") : empty;
+  const json& p = params_of(spec);
   reject_unknown_keys(p, "params", {"roll_deg", "pitch_deg", "axis", "angle_deg", "free"});
   json out = {{"free", get_bool(p, "free", "params", false)}};
   if (p.contains("axis") || p.contains("angle_deg")) {
@@ -46,9 +45,7 @@ json run_equilibrium(const json& spec, const ProgressFn& progress) {
     const Vector3d u(p["axis"][0].get<double>(), p["axis"][1].get<double>(), p["axis"][2].get<double>());
     R = Eigen::AngleAxisd(deg2rad(p["angle_deg"].get<double>()), u).toRotationMatrix();
   } else {
-    R = (Eigen::AngleAxisd(deg2rad(p["roll_deg"].get<double>()), Vector3d::UnitX()) *
-         Eigen::AngleAxisd(deg2rad(p["pitch_deg"].get<double>()), Vector3d::UnitY()))
-            .toRotationMatrix();
+    R = roll_pitch_orientation(p["roll_deg"].get<double>(), p["pitch_deg"].get<double>());
   }
   report_progress(progress, 0.1, "static equilibrium");
   const StaticState st = p["free"].get<bool>() ? fs.solve_free(R) : fs.solve_held(R);

@@ -7,6 +7,7 @@
 #include "api/model_spec.hpp"
 #include "api/validate.hpp"
 #include "engine/common/errors.hpp"
+#include "engine/model/lab_data.hpp"
 
 namespace scole::api {
 
@@ -16,8 +17,7 @@ constexpr int kMaxModes = 200;
 
 json normalize_modes(const json& spec) {
   const ModelSpec model = parse_model(spec.contains("model") ? spec.at("model") : json());
-  const json empty = json::object();
-  const json& p = spec.contains("params") ? require_object(spec.at("params"), "params") : empty;
+  const json& p = params_of(spec);
   reject_unknown_keys(p, "params", {"case", "roll_deg", "count", "include_shapes"});
   const std::string c = get_choice(p, "case", "params", "actual",
                                    {"actual", "massless-cable", "zero-gravity", "rigid-antenna", "cantilever"});
@@ -79,15 +79,15 @@ json run_modes(const json& spec, const ProgressFn& progress) {
              {"orientation_deg", {rad2deg(tilt.x()), rad2deg(tilt.y()), rad2deg(tilt.z())}},
              {"holding_moment", {r.static_state.holding_moment.x(), r.static_state.holding_moment.y(), r.static_state.holding_moment.z()}}};
   if (system.has_body() && system.gravity().norm() > 0) {
-    st["true_mass_center"] = {r.mass_center.x(), r.mass_center.y(), r.mass_center.z()};
-    st["paper_true_mass_center"] = {-0.15456184, 0.010386841, 0.48172838};
+    st["true_mass_center"] = vec3_json(r.mass_center);
+    st["paper_true_mass_center"] = vec3_json(lab::kTrueMassCenter);
   }
   double max_defl = 0;
   for (const auto& d : r.deflection) max_defl = std::max(max_defl, d.head<3>().norm());
   st["max_deflection"] = max_defl;
   out["static"] = st;
   out["solver"] = {{"eigen", r.method == EigenMethod::Dense ? "dense" : "shift-invert"}, {"stiffness_asymmetry", r.asymmetry},
-                   {"dofs", system.linearize(r.static_state).size()}};
+                   {"dofs", r.dofs}};
   out["timing_ms"] = {{"assembly", r.assembly_ms}, {"static", r.static_ms}, {"eigen", r.eigen_ms}, {"total", r.total_ms}};
   return out;
 }

@@ -2,6 +2,7 @@
 #include <cmath>
 
 #include "api/errors.hpp"
+#include "api/geometry_json.hpp"
 #include "api/job_kind.hpp"
 #include "api/model_spec.hpp"
 #include "api/validate.hpp"
@@ -14,7 +15,7 @@ namespace {
 
 constexpr int kMaxAngles = 3601;
 
-json v3(const Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+const auto& v3 = vec3_json;
 
 // The lab model with the joint where the params put it.
 LabCaseModel lab_with_joint(const ModelSpec& model, const json& p) {
@@ -41,8 +42,7 @@ LabCaseModel lab_with_joint(const ModelSpec& model, const json& p) {
 json normalize_stability(const json& spec) {
   const ModelSpec model = parse_model(spec.contains("model") ? spec.at("model") : json());
   if (!model.is_lab) throw invalid_field("model", "stability sweeps apply to the lab preset (a suspended structure)");
-  const json empty = json::object();
-  const json& p = spec.contains("params") ? require_object(spec.at("params"), "params") : empty;
+  const json& p = params_of(spec);
   reject_unknown_keys(p, "params", {"joint_z", "joint_reference", "roll_from_deg", "roll_to_deg", "step_deg", "count", "bending", "axis"});
   json out = {{"roll_from_deg", get_number(p, "roll_from_deg", "params", -90, {-180, 180})},
               {"roll_to_deg", get_number(p, "roll_to_deg", "params", 90, {-180, 180})},
@@ -94,8 +94,7 @@ json run_stability(const json& spec, const ProgressFn& progress) {
 json normalize_placement(const json& spec) {
   const ModelSpec model = parse_model(spec.contains("model") ? spec.at("model") : json());
   if (!model.is_lab) throw invalid_field("model", "joint placement applies to the lab preset");
-  const json empty = json::object();
-  const json& p = spec.contains("params") ? require_object(spec.at("params"), "params") : empty;
+  const json& p = params_of(spec);
   reject_unknown_keys(p, "params", {"roll_deg", "pitch_deg", "margin_ft", "stable_from_deg", "stable_to_deg"});
   json out = {{"roll_deg", get_number(p, "roll_deg", "params", 0, {-90, 90})},
               {"pitch_deg", get_number(p, "pitch_deg", "params", 0, {-90, 90})},
@@ -112,9 +111,7 @@ json run_placement(const json& spec, const ProgressFn& progress) {
   const json& p = spec.at("params");
   const LabCaseModel lc = build_lab_case(LabCase::Actual, model.lab, model.system, 0.0, JointPlacement::Table3);
   const FloatingSystem fs(lc.structure, lc.options);
-  const Matrix3d R = (Eigen::AngleAxisd(deg2rad(p.at("roll_deg").get<double>()), Vector3d::UnitX()) *
-                      Eigen::AngleAxisd(deg2rad(p.at("pitch_deg").get<double>()), Vector3d::UnitY()))
-                         .toRotationMatrix();
+  const Matrix3d R = roll_pitch_orientation(p.at("roll_deg").get<double>(), p.at("pitch_deg").get<double>());
   report_progress(progress, 0.1, "equilibrium");
   const JointProposal jp = place_joint(fs, R, p.at("margin_ft").get<double>());
   json out = {{"joint", v3(jp.joint)}, {"mass_center", v3(jp.mass_center)}, {"gravity_direction", v3(jp.gravity_direction)},

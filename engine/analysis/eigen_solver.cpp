@@ -91,17 +91,16 @@ EigenResult lowest_modes(const SparseMatrix& K, const SparseMatrix& M, const Eig
   // Reduced matrices (Guyan): K* = Krr - Krc Kcc^-1 Kcr, M* = Mrr (massless c).
   SparseMatrix Kr, Mr;
   Eigen::MatrixXd recover;  // x_c = recover * x_r
-  const auto& sub = submatrix;
   if (cond.empty()) {
     Kr = K;
     Mr = M;
   } else {
-    const SparseMatrix Kcc = sub(K, cond, cond), Kcr = sub(K, cond, keep);
+    const SparseMatrix Kcc = submatrix(K, cond, cond), Kcr = submatrix(K, cond, keep);
     Eigen::SparseLU<SparseMatrix> lu(Kcc);
     if (lu.info() != Eigen::Success) throw NumericalError("massless DOFs have a singular stiffness");
     recover = -lu.solve(Eigen::MatrixXd(Kcr));
-    Kr = sub(K, keep, keep) + SparseMatrix((Eigen::MatrixXd(Kcr).transpose() * recover).sparseView(1e-300, 1));
-    Mr = sub(M, keep, keep);
+    Kr = submatrix(K, keep, keep) + SparseMatrix((Eigen::MatrixXd(Kcr).transpose() * recover).sparseView(1e-300, 1));
+    Mr = submatrix(M, keep, keep);
   }
 
   const int nr = static_cast<int>(Kr.rows());

@@ -13,8 +13,6 @@ namespace {
 
 using Triplets = std::vector<Eigen::Triplet<double>>;
 
-SparseMatrix select(const SparseMatrix& A, const std::vector<int>& idx) { return submatrix(A, idx, idx); }
-
 void add_block(Triplets& t, int r0, int c0, const Eigen::MatrixXd& B) {
   for (int j = 0; j < B.cols(); ++j)
     for (int i = 0; i < B.rows(); ++i)
@@ -231,7 +229,7 @@ void FloatingSystem::solve_ground(StaticState& st) const {
     throw InputError("supports", "a structure under gravity needs at least one support");
   Eigen::VectorXd ff(gnd_free_.size());
   for (size_t i = 0; i < gnd_free_.size(); ++i) ff(i) = f(gnd_free_[i]);
-  const Eigen::VectorXd x = solve_spd(select(KC_, gnd_free_), ff, "the supported members");
+  const Eigen::VectorXd x = solve_spd(submatrix(KC_, gnd_free_, gnd_free_), ff, "the supported members");
   for (size_t i = 0; i < gnd_free_.size(); ++i) st.ground(gnd_free_[i]) = x(i);
   st.ground_axial = preload(gnd_, element_axial_forces(mesh_, gnd_, st.ground, g), g, ground_mass_);
 }
@@ -331,7 +329,7 @@ LinearSystem FloatingSystem::linearize(const StaticState& st) const {
   // Ground (cable): elastic + preload geometric stiffness, consistent mass.
   SparseMatrix Kc = KC_;
   if (opt_.geometric_stiffness && !gnd_.elements.empty()) Kc += assemble_geometric(mesh_, gnd_, st.ground_axial);
-  const SparseMatrix Kcf = select(Kc, gnd_free_), Mcf = select(MC_, gnd_free_);
+  const SparseMatrix Kcf = submatrix(Kc, gnd_free_, gnd_free_), Mcf = submatrix(MC_, gnd_free_, gnd_free_);
   add_sparse(tk, 0, 0, Kcf);
   add_sparse(tkg, 0, 0, Kcf);
   add_sparse(tm, 0, 0, Mcf);

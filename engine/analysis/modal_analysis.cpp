@@ -32,6 +32,7 @@ ModalResult modal_analysis(const FloatingSystem& system, const ModalOptions& opt
   report_progress(progress, 0.3, "assembly");
   t = std::chrono::steady_clock::now();
   const LinearSystem lin = system.linearize(out.static_state);
+  out.dofs = lin.size();
   SparseMatrix Ks = SparseMatrix(0.5 * (lin.K + SparseMatrix(lin.K.transpose())));
   const double knorm = lin.K.norm();
   out.asymmetry = knorm > 0 ? (lin.K - SparseMatrix(lin.K.transpose())).norm() / knorm : 0.0;

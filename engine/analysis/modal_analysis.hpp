@@ -31,6 +31,7 @@ struct ModalResult {
   StaticState static_state;
   std::vector<NodalVector> deflection;  // static elastic deflection per mesh node
   Vector3d mass_center = Vector3d::Zero();  // deformed floating part, body frame (absolute)
+  int dofs = 0;                         // size of the linear system
   double asymmetry = 0;                 // |K - K^T| / |K| before symmetrising
   EigenMethod method = EigenMethod::Dense;
   double assembly_ms = 0, static_ms = 0, eigen_ms = 0, total_ms = 0;

@@ -74,8 +74,7 @@ StabilityResult stability_sweep(const FloatingSystem& fs, const StabilityOptions
       EigenOptions eo;
       eo.count = 10;
       eo.shift = -1.0;
-      std::vector<int> condense;  // none: the lab cable has mass
-      const EigenResult er = lowest_modes(Ks, lin.M, eo, condense);
+      const EigenResult er = lowest_modes(Ks, lin.M, eo);
       int found = 0;
       for (int k = 0; k < er.eigenvalues.size() && found < 2; ++k) {
         const Eigen::VectorXd x = er.vectors.col(k);

@@ -27,4 +27,10 @@ inline constexpr double kPi = 3.14159265358979323846;
 inline double deg2rad(double d) { return d * kPi / 180.0; }
 inline double rad2deg(double r) { return r * 180.0 / kPi; }
 
+// Body orientation after a roll about x_O then a pitch about the rolled y_O (degrees).
+inline Matrix3d roll_pitch_orientation(double roll_deg, double pitch_deg) {
+  return (Eigen::AngleAxisd(deg2rad(roll_deg), Vector3d::UnitX()) * Eigen::AngleAxisd(deg2rad(pitch_deg), Vector3d::UnitY()))
+      .toRotationMatrix();
+}
+
 }  // namespace scole

@@ -15,7 +15,7 @@ LabParams lab_defaults() {
   p.joint_z = lab::kUniversalJoint.z();
   p.gravity = lab::kStandardGravity;
   p.cable_length = lab::kCableLength;
-  p.mast_length = mast_length_from_table3(p);
+  p.mast_length = mast_length_from_table3();
   return p;
 }
 
@@ -75,7 +75,7 @@ MassProps appendage_mass_props(const LabParams& p, const Vector3d& P) {
 
 }  // namespace
 
-double mast_length_from_table3(const LabParams& params) {
+double mast_length_from_table3() {
   // z first moment of the whole structure about O, as a function of the mast length L:
   // shuttle masses + mast (m' L at its midpoint) + antenna and lumped masses at the tip.
   double shuttle = 0;
@@ -87,7 +87,6 @@ double mast_length_from_table3(const LabParams& params) {
     const double total = lab::kPlateMass + 2 * lab::kShuttleMasses[0].mass + lab::kShuttleMasses[2].mass + mast_m * L + tip_m;
     return (shuttle + mast_m * L * (z0 - L / 2) + tip_m * (z0 - L)) / total;
   };
-  (void)params;
   // Solve first_moment(L) = Table 3 z by Newton (smooth, monotone near 10 ft).
   double L = lab::kMastLength;
   for (int it = 0; it < 50; ++it) {

@@ -32,7 +32,7 @@ LabParams lab_defaults();
 
 // The mast length that puts the rigid-body mass centre at Table 3's z (the appendage's mass
 // kept, its antenna plane raised): the z first moment is linear in the length.
-double mast_length_from_table3(const LabParams& p);
+double mast_length_from_table3();
 
 // Builds the structure in the body frame x_O y_O z_O (origin: shuttle plate mass centre).
 // The plate inertia is recovered from the paper's I_B minus every other part about B.
