@@ -153,8 +153,7 @@ FloatingSystem::FloatingSystem(const Structure& s, const SystemOptions& opt) : s
     const Matrix12d T = beam_transformation(beam_local_axes(mesh_.nodes[el.a], mesh_.nodes[el.b]));
     unit_geometric_.push_back(T.transpose() * beam_local_geometric(el.section, mesh_.length(el), 1.0) * T);
   }
-  Eigen::VectorXd rho = Eigen::VectorXd::Zero(app_.dofs());
-  for (size_t i = 0; i < app_.nodes.size(); ++i) rho.segment<3>(6 * i) = mesh_.nodes[app_.nodes[i]] - B;
+  const Eigen::VectorXd rho = appendage_positions();
   appendage_mass_ = (rigidA_.leftCols(3).transpose() * (MA_ * rigidA_.leftCols(3)))(0, 0);
   const Vector3d c = body.mass_center - B;
   S0_ = body.mass * c + phibar_ * rho;
@@ -385,6 +384,29 @@ LinearSystem FloatingSystem::linearize(const StaticState& st) const {
   return L;
 }
 
+Eigen::VectorXd FloatingSystem::appendage_positions() const {
+  Eigen::VectorXd rho = Eigen::VectorXd::Zero(app_.dofs());
+  for (size_t i = 0; i < app_.nodes.size(); ++i) rho.segment<3>(6 * i) = mesh_.nodes[app_.nodes[i]] - joint();
+  return rho;
+}
+
+Eigen::MatrixXd FloatingSystem::joint_translation(const StaticState& st, const Eigen::MatrixXd& X) const {
+  const int ng = static_cast<int>(gnd_free_.size());
+  Eigen::MatrixXd u(3, X.cols());
+  for (int d = 0; d < 3; ++d) u.row(d) = structure_.joint ? X.row(joint_eta_[d]) : X.row(ng + d);
+  return st.orientation.transpose() * u;
+}
+
+Eigen::MatrixXd FloatingSystem::appendage_motion(const StaticState& st, const Eigen::MatrixXd& X,
+                                                 bool with_joint_translation) const {
+  const int ng = static_cast<int>(gnd_free_.size());
+  const int off_r = ng + (structure_.joint ? 0 : 3);
+  Eigen::MatrixXd r = Eigen::MatrixXd::Zero(6, X.cols());  // [u_B (body axes); beta]
+  if (with_joint_translation) r.topRows(3) = joint_translation(st, X);
+  r.bottomRows(3) = X.middleRows(off_r, 3);
+  return rigidA_ * r + P_ * X.middleRows(off_r + 3, P_.cols());
+}
+
 std::vector<Eigen::Matrix<double, 6, 1>> FloatingSystem::nodal_shape(const StaticState& st, const Eigen::VectorXd& x) const {
   using V6 = Eigen::Matrix<double, 6, 1>;
   std::vector<V6> out(mesh_.nodes.size(), V6::Zero());
@@ -397,16 +419,7 @@ std::vector<Eigen::Matrix<double, 6, 1>> FloatingSystem::nodal_shape(const Stati
     out[gnd_.nodes[i]].tail<3>() = Rt * eta.segment<3>(6 * i + 3);
   }
   if (!has_body()) return out;
-  Eigen::Matrix<double, 6, 1> r;
-  const int off_r = ng + ((structure_.joint) ? 0 : 3);
-  if (structure_.joint)
-    for (int d = 0; d < 3; ++d) r(d) = x(joint_eta_[d]);
-  else
-    r.head<3>() = x.segment<3>(ng);
-  r.tail<3>() = x.segment<3>(off_r);
-  Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Identity();
-  H.block<3, 3>(0, 0) = Rt;
-  const Eigen::VectorXd dA = rigidA_ * (H * r) + P_ * x.segment(off_r + 3, P_.cols());
+  const Eigen::VectorXd dA = appendage_motion(st, x);
   for (size_t i = 0; i < app_.nodes.size(); ++i) out[app_.nodes[i]] = dA.segment<6>(6 * i);
   return out;
 }

@@ -84,6 +84,18 @@ class FloatingSystem {
   // Static deflection per mesh node (body axes; the cable's too).
   std::vector<Eigen::Matrix<double, 6, 1>> nodal_deflection(const StaticState& st) const;
 
+  // For the rotating-frame terms of a maneuver (engine/sim): the appendage's consistent mass
+  // (body axes, appendage-set DOFs), its nodal positions relative to B (translations; rotations 0),
+  // the rigid field of the shuttle rotations, and the appendage's part of a set of x vectors.
+  const SparseMatrix& appendage_mass() const { return MA_; }
+  Eigen::VectorXd appendage_positions() const;
+  Eigen::MatrixXd appendage_rotation_field() const { return rigidA_.rightCols(3); }  // nA x 3: beta -> d_A
+  // d_A = rigid part + P q for each column of X; `with_joint_translation` = false leaves out u_B.
+  Eigen::MatrixXd appendage_motion(const StaticState& st, const Eigen::MatrixXd& X, bool with_joint_translation = true) const;
+
+  // The joint's translation u_B (body axes at st) for each column of X.
+  Eigen::MatrixXd joint_translation(const StaticState& st, const Eigen::MatrixXd& X) const;
+
   // Node sets (exposed for tests and reports).
   const NodeSet& appendage_set() const { return app_; }
   const NodeSet& ground_set() const { return gnd_; }

@@ -49,6 +49,8 @@ ModalResult modal_analysis(const FloatingSystem& system, const ModalOptions& opt
   const EigenResult er = lowest_modes(Ks, lin.M, opt.eigen, condense);
   out.eigen_ms = ms_since(t);
   out.method = er.method_used;
+  out.vectors = er.vectors;
+  out.eigenvalues = er.eigenvalues;
 
   report_progress(progress, 0.9, "mode shapes");
   for (int k = 0; k < er.eigenvalues.size(); ++k) {
@@ -56,7 +58,7 @@ ModalResult modal_analysis(const FloatingSystem& system, const ModalOptions& opt
     m.eigenvalue = er.eigenvalues(k);
     // Round-off zero: a rigid-body mode of a free or suspended structure.
     const double scale = std::max(1.0, std::abs(er.eigenvalues(er.eigenvalues.size() - 1)));
-    if (std::abs(m.eigenvalue) < 1e-10 * scale) m.eigenvalue = 0.0;
+    if (std::abs(m.eigenvalue) < 1e-10 * scale) m.eigenvalue = out.eigenvalues(k) = 0.0;
     m.frequency_hz = signed_frequency_hz(m.eigenvalue);
     m.stable = m.eigenvalue >= 0.0;
     const Eigen::VectorXd x = er.vectors.col(k);

@@ -28,6 +28,8 @@ struct ModalOptions {
 
 struct ModalResult {
   std::vector<Mode> modes;
+  Eigen::VectorXd eigenvalues;  // as in `modes`, (rad/s)^2
+  Eigen::MatrixXd vectors;      // the modes in x coordinates (Eq. 9a), X^T M X = I (Eq. 16)
   StaticState static_state;
   std::vector<NodalVector> deflection;  // static elastic deflection per mesh node
   Vector3d mass_center = Vector3d::Zero();  // deformed floating part, body frame (absolute)

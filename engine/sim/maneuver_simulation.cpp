@@ -1,0 +1,156 @@
+#include "engine/sim/maneuver_simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "engine/common/errors.hpp"
+#include "engine/control/modal_control.hpp"
+
+namespace scole {
+
+namespace {
+
+void validate(const QuasimodalModel& model, const ManeuverSimulationSpec& s) {
+  if (!(s.duration > 0) || !std::isfinite(s.duration)) throw InputError("params.duration_s", "must be a positive number");
+  if (!(s.output_dt > 0) || !std::isfinite(s.output_dt)) throw InputError("params.output_dt_s", "must be a positive number");
+  const FeedbackSpec& f = s.feedback;
+  if (f.controlled_modes < 0 || f.controlled_modes > model.size())
+    throw InputError("params.controlled_modes", "must be between 0 and the number of modes (" + std::to_string(model.size()) + ")");
+  if (f.rigid_body_modes < 0) throw InputError("params.rigid_body_modes", "must be >= 0");
+  if (f.schedule && f.law != FeedbackLaw::Natural)
+    throw InputError("params.gain_schedule", "the gain schedule lowers natural control's R: it needs control = natural");
+}
+
+// Per-mode gains for each level of the schedule (one level without a schedule).
+std::vector<std::vector<ModalGains>> design_gains(const QuasimodalModel& model, const ManeuverSimulationSpec& s) {
+  const FeedbackSpec& f = s.feedback;
+  const double a = s.plan.a, b = s.plan.b;
+  const int levels = f.schedule ? f.schedule->levels() : 1;
+  std::vector<std::vector<ModalGains>> out(levels);
+  for (int level = 0; level < levels; ++level) {
+    const double R = f.schedule ? f.schedule->R_of_level(level) : f.R;
+    for (int r = 0; r < f.controlled_modes; ++r) {
+      const double w2 = std::max(model.eigenvalues()(r), 0.0);
+      switch (f.law) {
+        case FeedbackLaw::Natural: {
+          const double q_r = (r < f.rigid_body_modes || w2 == 0.0) ? f.q : f.q * w2;
+          out[level].push_back(imsc_gains(w2, a, b, q_r, R));
+          break;
+        }
+        case FeedbackLaw::PolePlacement:
+          out[level].push_back(pole_placement_gains(w2, a, b, f.rho, std::sqrt(w2), f.gamma));
+          break;
+        case FeedbackLaw::UniformDamping: out[level].push_back(uniform_damping_gains(f.rho, a, b)); break;
+        case FeedbackLaw::None: break;
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+ManeuverHistory simulate_maneuver(const QuasimodalModel& model, const ManeuverSimulationSpec& spec,
+                                  const ProgressFn& progress) {
+  validate(model, spec);
+  const int k = model.size();
+  const Vector3d axis = model.axis();
+  const Matrix3d& IB = model.inertia_about_joint();
+  MinTimeManeuverSpec plan_spec = spec.plan;
+  plan_spec.inertia = axis.dot(IB * axis);
+  const MinTimeManeuver plan(plan_spec);
+  const double a = spec.plan.a, b = spec.plan.b;
+  const auto gains = design_gains(model, spec);
+  const FeedbackSpec& fb = spec.feedback;
+  const Eigen::VectorXd& lambda = model.eigenvalues();
+  const Eigen::MatrixXd Bm = model.moment_input();
+  const Vector3d g0 = model.gravity_body(0.0);
+
+  // The maneuver moment on the shuttle: Eq. 7 for the planned rigid motion, optionally with the
+  // rigid-body gravity torque offset (S_B x the change of C0 g).
+  auto maneuver_moment = [&](const ManeuverSample& m) -> Vector3d {
+    const Vector3d w = m.omega * axis, wd = m.alpha * axis;
+    Vector3d M = IB * wd + w.cross(IB * w);
+    if (spec.gravity_correction) M -= model.first_moment().cross(model.gravity_body(m.theta) - g0);
+    return M;
+  };
+  // State y = [u, u', f (actuator outputs), effort]; returns u'' and the commands f_c.
+  auto evaluate = [&](double t, const Eigen::VectorXd& y, Eigen::VectorXd& udd, Eigen::VectorXd& fc) {
+    const ManeuverSample m = plan.at(t);
+    const Vector3d w = m.omega * axis, wd = m.alpha * axis;
+    const auto u = y.head(k), v = y.segment(k, k), f = y.segment(2 * k, k);
+    const Eigen::VectorXd dFg = model.gravity_force_change(m.theta);
+    Eigen::VectorXd force = f + dFg;
+    if (spec.actuation == ManeuverActuation::Shuttle) force += model.inertial_force(w, wd) + Bm * maneuver_moment(m);
+    else if (spec.gravity_correction) force -= Bm * model.first_moment().cross(model.gravity_body(m.theta) - g0);
+    udd = force - lambda.cwiseProduct(u);
+    if (spec.time_varying_terms) udd -= model.gyroscopic(w) * v + model.stiffness_change(m.theta, w, wd) * u;
+    fc = Eigen::VectorXd::Zero(k);
+    if (spec.shape_control) fc -= (-a / b) * dFg;  // steady actuator output = -dFg
+    if (fb.law != FeedbackLaw::None) {
+      const auto& g = gains[fb.schedule ? fb.schedule->level_at(t) : 0];
+      for (int r = 0; r < fb.controlled_modes; ++r) fc(r) -= g[r].g1 * u(r) + g[r].g2 * v(r) + g[r].g3 * udd(r);
+    }
+  };
+  Eigen::VectorXd udd_s(k), fc_s(k);
+  auto rhs = [&](double t, const Eigen::VectorXd& y, Eigen::VectorXd& ydot) {
+    evaluate(t, y, udd_s, fc_s);
+    ydot.resize(y.size());
+    ydot.head(k) = y.segment(k, k);
+    ydot.segment(k, k) = udd_s;
+    ydot.segment(2 * k, k) = a * y.segment(2 * k, k) + b * fc_s;
+    ydot(3 * k) = y.segment(2 * k, k).squaredNorm();
+  };
+
+  // Restart the integrator where the inputs jump (bang-bang switches, the end of the maneuver,
+  // the schedule's start), and never step over a schedule sample.
+  std::vector<double> breaks = plan.switch_times();
+  breaks.push_back(plan.final_time());
+  if (fb.schedule) breaks.push_back(fb.schedule->t_start);
+  std::sort(breaks.begin(), breaks.end());
+  OdeOptions ode = spec.ode;
+  if (fb.schedule) ode.max_step = ode.max_step > 0 ? std::min(ode.max_step, fb.schedule->sample_dt) : fb.schedule->sample_dt;
+  OdeIntegrator ode_int(rhs, 0.0, Eigen::VectorXd::Zero(3 * k + 1), ode);
+
+  const int n = static_cast<int>(std::floor(spec.duration / spec.output_dt + 1e-9)) + 1;
+  ManeuverHistory h;
+  h.maneuver_end = plan.final_time();
+  h.modal_energy.resize(k, n);
+  h.u.resize(k, n);
+  h.hub_rotation.resize(3, n);
+  h.shuttle_moment.resize(3, n);
+  h.maneuver_moment.resize(3, n);
+  size_t next_break = 0;
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(3 * k + 1);
+  for (int i = 0; i < n; ++i) {
+    const double t = i * spec.output_dt;
+    while (next_break < breaks.size() && breaks[next_break] <= t) {
+      if (breaks[next_break] > ode_int.time()) {
+        const Eigen::VectorXd at_break = ode_int.advance_to(breaks[next_break]);
+        ode_int.reinit(at_break);
+      }
+      ++next_break;
+    }
+    if (t > ode_int.time()) y = ode_int.advance_to(t);
+    const ManeuverSample m = plan.at(t);
+    const auto u = y.head(k), v = y.segment(k, k), f = y.segment(2 * k, k);
+    h.t.push_back(t);
+    h.theta.push_back(m.theta);
+    h.modal_energy.col(i) = 0.5 * (v.cwiseAbs2() + lambda.cwiseProduct(u.cwiseAbs2()));
+    h.energy.push_back(h.modal_energy.col(i).sum());
+    h.u.col(i) = u;
+    h.hub_rotation.col(i) = model.hub_rotation() * u;
+    const Vector3d Mman = spec.actuation == ManeuverActuation::Shuttle ? maneuver_moment(m) : Vector3d::Zero();
+    h.maneuver_moment.col(i) = Mman;
+    h.shuttle_moment.col(i) = Mman + model.shuttle_moment_of_modal_force() * f;
+    h.modal_effort.push_back(y(3 * k));
+    if (fb.law == FeedbackLaw::Natural) h.R.push_back(fb.schedule ? fb.schedule->R_at(t) : fb.R);
+    report_progress(progress, static_cast<double>(i + 1) / n, "integrating");
+  }
+  for (const ModalGains& g : gains.back()) h.gains.push_back({g.g1, g.g2, g.g3});
+  h.stats = ode_int.stats();
+  return h;
+}
+
+}  // namespace scole

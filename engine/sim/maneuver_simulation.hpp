@@ -1,0 +1,66 @@
+#pragma once
+// The 20-deg roll maneuver of the laboratory structure (Sec. IX.D, Figs. 12-16): the
+// minimum-time rigid maneuver (Eq. 19 actuators) drives the quasimodal equations (Eq. 14),
+// with optional gravity correction, open-loop shape control and modal vibration control
+// (natural control / IMSC, pole placement, uniform damping; Eqs. 20-32), integrated by CVODE.
+#include <Eigen/Dense>
+#include <optional>
+#include <vector>
+
+#include "engine/common/progress.hpp"
+#include "engine/control/gain_schedule.hpp"
+#include "engine/maneuver/min_time.hpp"
+#include "engine/sim/ode_integrator.hpp"
+#include "engine/sim/quasimodal_model.hpp"
+
+namespace scole {
+
+enum class ManeuverActuation {
+  Shuttle,     // the maneuver moment (Eq. 7) acts on the shuttle only (the paper's Fig. 12 runs)
+  Distributed  // Eq. 12: forces proportional to the rigid rotation field cancel the inertial loads
+};
+
+enum class FeedbackLaw { None, Natural, PolePlacement, UniformDamping };
+
+struct FeedbackSpec {
+  FeedbackLaw law = FeedbackLaw::None;
+  int controlled_modes = 9;   // the lowest modes get feedback (the paper: nine)
+  int rigid_body_modes = 5;   // the lowest modes the paper calls rigid-body (the appendage moves rigidly)
+  // Natural control (Eq. 24): Q_r = diag(q_r, 1, 0), q_r = q w_r^2 for elastic modes, q for rigid-body ones.
+  double R = 0.01, q = 1.0;
+  std::optional<GainSchedule> schedule;  // Fig. 16: R lowered from t_start (natural control only)
+  double rho = -1.0;                      // pole placement / uniform damping decay rate, 1/s (< 0)
+  double gamma = -10.0;                   // pole placement: real pole, 1/s (< 0)
+};
+
+struct ManeuverSimulationSpec {
+  MinTimeManeuverSpec plan;        // angle, M_max, a, b, ...; the inertia is taken from the model
+  ManeuverActuation actuation = ManeuverActuation::Shuttle;
+  bool gravity_correction = false; // maneuver moments include the rigid-body gravity torque (Fig. 12a)
+  bool shape_control = false;      // open-loop distributed force opposing the change of gravity (Figs. 14, 15)
+  bool time_varying_terms = true;  // Gbar(t), Kbar(t) of Eq. 17 (off: the constant premaneuver model)
+  FeedbackSpec feedback;
+  double duration = 8.0;           // s
+  double output_dt = 0.02;         // s
+  OdeOptions ode;
+};
+
+struct ManeuverHistory {
+  std::vector<double> t, theta;            // s; commanded angle, rad
+  std::vector<double> energy;              // sum over modes of (u'^2 + lambda u^2)/2, ft lb
+  Eigen::MatrixXd modal_energy;            // modes x samples
+  Eigen::MatrixXd u;                       // modal coordinates, modes x samples
+  Eigen::MatrixXd hub_rotation;            // antenna hub rotation, body axes, rad; 3 x samples
+  Eigen::MatrixXd shuttle_moment;          // maneuver + the shuttle's share of the control force, ft lb
+  Eigen::MatrixXd maneuver_moment;         // maneuver moment alone (incl. gravity correction), ft lb
+  std::vector<double> modal_effort;        // cumulative integral of f_c^T f_c, (ft lb)^2 s in modal units
+  std::vector<double> R;                   // natural-control weight in force (empty without it)
+  std::vector<std::array<double, 3>> gains;  // per controlled mode at the end: g1, g2, g3
+  double maneuver_end = 0;                 // s
+  OdeStats stats;
+};
+
+ManeuverHistory simulate_maneuver(const QuasimodalModel& model, const ManeuverSimulationSpec& spec,
+                                  const ProgressFn& progress = {});
+
+}  // namespace scole

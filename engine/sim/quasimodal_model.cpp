@@ -1,0 +1,168 @@
+#include "engine/sim/quasimodal_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/common/errors.hpp"
+#include "engine/common/geometry.hpp"
+
+namespace scole {
+
+namespace {
+
+// Omega-hat of a 3x3 A on appendage-set vectors: A applied to each node's translation and
+// rotation block (exact for the translations; the beams' rotary inertia is negligible).
+Eigen::MatrixXd per_node(const Matrix3d& A, const Eigen::MatrixXd& Y) {
+  Eigen::MatrixXd out(Y.rows(), Y.cols());
+  for (int i = 0; i + 3 <= Y.rows(); i += 3) out.middleRows(i, 3) = A * Y.middleRows(i, 3);
+  return out;
+}
+
+// The shuttle as a rigid body about B: integrals over its mass of p~ A p~ and p~ A p, from the
+// second moment Pi = int p p^T dm (p relative to B), so no mass points are needed.
+struct RigidIntegrals {
+  Matrix3d Pi;
+  Matrix3d tilde_A_tilde(const Matrix3d& A) const {
+    Matrix3d s = Matrix3d::Zero();
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) s += Pi(i, j) * skew(Vector3d::Unit(i)) * A * skew(Vector3d::Unit(j));
+    return s;
+  }
+  Vector3d tilde_A_p(const Matrix3d& A) const {
+    Vector3d s = Vector3d::Zero();
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) s += Pi(i, j) * skew(Vector3d::Unit(i)) * A.col(j);
+    return s;
+  }
+};
+
+Vector3d translation_sum(const Eigen::VectorXd& v) {
+  Vector3d s = Vector3d::Zero();
+  for (int i = 0; i + 6 <= v.size(); i += 6) s += v.segment<3>(i);
+  return s;
+}
+
+}  // namespace
+
+QuasimodalModel::QuasimodalModel(const FloatingSystem& fs, const QuasimodalSetup& setup, const ProgressFn& progress)
+    : fs_(fs), axis_(setup.axis.normalized()) {
+  if (!fs.has_body()) throw InputError("model", "the maneuver needs the shuttle (a rigid body)");
+  if (!(setup.axis.norm() > 0)) throw InputError("params.axis", "the maneuver axis must be a nonzero vector");
+  report_progress(progress, 0.0, "premaneuver modes");
+  const ModalResult mr = modal_analysis(fs, setup.modal);
+  eq_ = mr.static_state;
+  X_ = mr.vectors;
+  lambda_ = mr.eigenvalues;
+  const LinearSystem lin0 = fs.linearize(eq_);
+  const int k = size(), off_rot = lin0.offset_rotation();
+  Xbeta_ = X_.middleRows(off_rot, 3);
+  I_B_ = Matrix3d(lin0.M.toDense().block(off_rot, off_rot, 3, 3));
+
+  // The shuttle about B, and the appendage's consistent mass and nodal positions.
+  const RigidBody& body = *fs.structure().body;
+  const Vector3d c = body.mass_center - fs.joint();
+  const Matrix3d Jc = body.inertia_about_center;
+  RigidIntegrals shuttle{body.mass * c * c.transpose() + 0.5 * Jc.trace() * Matrix3d::Identity() - Jc};
+  const SparseMatrix& MA = fs.appendage_mass();
+  const Eigen::VectorXd rho = fs.appendage_positions();
+  const Eigen::MatrixXd YA = fs.appendage_motion(eq_, X_, false);  // d_A relative to the moving frame
+  const Eigen::MatrixXd MAYA = MA * YA;
+  S_ = body.mass * c + translation_sum(MA * rho);
+
+  // Rigid-body integrals int T^T A T dm with T = -p~ (beta -> displacement) and the loads -int T^T A p dm.
+  auto body_matrix = [&](const Matrix3d& A) -> Eigen::MatrixXd { return -Xbeta_.transpose() * shuttle.tilde_A_tilde(A) * Xbeta_; };
+  auto body_load = [&](const Matrix3d& A) -> Eigen::VectorXd { return -Xbeta_.transpose() * shuttle.tilde_A_p(A); };
+  for (int i = 0; i < 3; ++i) {
+    const Matrix3d Ei = skew(Vector3d::Unit(i));
+    const Eigen::MatrixXd OYA = per_node(Ei, YA);
+    // Coriolis, Eq. 9d: M Omega + Omega M (skew-symmetric).
+    G_[i] = YA.transpose() * (MA * OYA) - OYA.transpose() * MAYA + body_matrix(2 * Ei);
+    K_euler_[i] = YA.transpose() * (MA * OYA) + body_matrix(Ei);                       // Eq. 9f, w0-dot terms
+    Q_euler_[i] = -YA.transpose() * (MA * per_node(Ei, rho)) + body_load(Ei);          // Eq. 11, tangential
+    for (int j = 0; j < 3; ++j) {
+      const Matrix3d Ej = skew(Vector3d::Unit(j));
+      const Eigen::MatrixXd OjYA = per_node(Ej, YA);
+      K_centrifugal_[3 * i + j] = -OYA.transpose() * (MA * OjYA) + body_matrix(Ei * Ej);  // Eq. 9e, w0^2 terms
+      Q_centrifugal_[3 * i + j] = -YA.transpose() * per_node(Ei, MA * per_node(Ej, rho)) + body_load(Ei * Ej);
+    }
+  }
+
+  // Gravity: modal force per unit body-axes gravity, f = X^T F_g = gravity_force_ * (C0 g).
+  gravity_force_.resize(k, 3);
+  for (int d = 0; d < 3; ++d) {
+    Eigen::VectorXd unit = Eigen::VectorXd::Zero(rho.size());
+    for (int i = d; i < unit.size(); i += 6) unit(i) = 1.0;
+    gravity_force_.col(d) = YA.transpose() * (MA * unit) + Xbeta_.transpose() * (skew(body.mass * c) * Vector3d::Unit(d));
+  }
+
+  // Outputs: the shuttle's share of the distributed force M X f (its rigid mass about B applied
+  // to the field X f), and the hub's rotation.
+  const Matrix3d JB = Jc + body.mass * (c.squaredNorm() * Matrix3d::Identity() - c * c.transpose());
+  shuttle_moment_ = body.mass * skew(c) * fs.joint_translation(eq_, X_) + JB * Xbeta_;
+  const auto hub = fs.structure().node_tags.find("hub");
+  hub_rotation_ = Eigen::MatrixXd::Zero(3, k);
+  if (hub != fs.structure().node_tags.end() && fs.appendage_set().local_of[hub->second] >= 0)
+    hub_rotation_ = fs.appendage_motion(eq_, X_).middleRows(6 * fs.appendage_set().local_of[hub->second] + 3, 3);
+
+  // Gravity stiffness vs angle (Eqs. 9e-9f: the C0 g terms and the geometric stiffness).
+  const double from = std::min(setup.theta_from, 0.0), to = std::max(setup.theta_to, 0.0);
+  if (!(setup.table_step > 0) || !std::isfinite(from) || !std::isfinite(to)) throw InputError("params", "bad angle range");
+  table_step_ = setup.table_step;
+  table_from_ = from;
+  const int n = std::max(2, static_cast<int>(std::ceil((to - from) / table_step_ - 1e-9)) + 1);
+  auto modal_stiffness = [&](double theta) {
+    const LinearSystem L = fs.linearize(fs.solve_held(orientation(theta)));
+    return Eigen::MatrixXd(X_.transpose() * (L.K * X_));
+  };
+  const Eigen::MatrixXd K0 = modal_stiffness(0.0);
+  gravity_stiffness_.reserve(n);
+  for (int i = 0; i < n; ++i) {
+    report_progress(progress, 0.1 + 0.9 * i / n, "gravity stiffness vs angle");
+    gravity_stiffness_.push_back(modal_stiffness(table_from_ + i * table_step_) - K0);
+  }
+}
+
+Eigen::VectorXd QuasimodalModel::frequencies_hz() const {
+  Eigen::VectorXd f(size());
+  for (int i = 0; i < size(); ++i) f(i) = std::copysign(std::sqrt(std::abs(lambda_(i))), lambda_(i)) / (2 * kPi);
+  return f;
+}
+
+Matrix3d QuasimodalModel::orientation(double theta) const {
+  return eq_.orientation * Eigen::AngleAxisd(theta, axis_).toRotationMatrix();
+}
+
+Vector3d QuasimodalModel::gravity_body(double theta) const { return orientation(theta).transpose() * fs_.gravity(); }
+
+Eigen::MatrixXd QuasimodalModel::gyroscopic(const Vector3d& w) const {
+  return w(0) * G_[0] + w(1) * G_[1] + w(2) * G_[2];
+}
+
+Eigen::MatrixXd QuasimodalModel::stiffness_change(double theta, const Vector3d& w, const Vector3d& wdot) const {
+  const double s = std::clamp((theta - table_from_) / table_step_, 0.0, double(gravity_stiffness_.size() - 1));
+  const int i = std::min(static_cast<int>(s), static_cast<int>(gravity_stiffness_.size()) - 2);
+  const double f = s - i;
+  Eigen::MatrixXd K = (1 - f) * gravity_stiffness_[i] + f * gravity_stiffness_[i + 1];
+  for (int a = 0; a < 3; ++a) {
+    if (wdot(a) != 0) K += wdot(a) * K_euler_[a];
+    for (int b = 0; b < 3; ++b)
+      if (w(a) * w(b) != 0) K += w(a) * w(b) * K_centrifugal_[3 * a + b];
+  }
+  return K;
+}
+
+Eigen::VectorXd QuasimodalModel::gravity_force_change(double theta) const {
+  return gravity_force_ * (gravity_body(theta) - gravity_body(0.0));
+}
+
+Eigen::VectorXd QuasimodalModel::inertial_force(const Vector3d& w, const Vector3d& wdot) const {
+  Eigen::VectorXd f = Eigen::VectorXd::Zero(size());
+  for (int a = 0; a < 3; ++a) {
+    if (wdot(a) != 0) f += wdot(a) * Q_euler_[a];
+    for (int b = 0; b < 3; ++b)
+      if (w(a) * w(b) != 0) f += w(a) * w(b) * Q_centrifugal_[3 * a + b];
+  }
+  return f;
+}
+
+}  // namespace scole

@@ -1,0 +1,82 @@
+#pragma once
+// The quasimodal equations of motion (Eqs. 14-18) of the suspended laboratory structure
+// during a single-axis maneuver, in the premaneuver modes X (Eq. 16: X^T M X = I):
+//   u'' + Gbar(w) u' + [Lambda + Kbar(theta, w, w')] u = f*(t)
+// x = X u is the perturbation from the premaneuver static equilibrium (Eq. 9a coordinates).
+// Time-varying terms (Eqs. 9d-9f, 11): with the body frame turned by theta about `axis`,
+//  - gravity: the stiffness K(theta) of the linearisation about the held static state at theta
+//    (geometric stiffness, S~_B [C0 g~], [C0 g~] Phi-bar), tabulated and interpolated, and the
+//    change of the gravity load X^T (F_g(theta) - F_g(0));
+//  - rotating frame: Coriolis (gyroscopic), centrifugal and Euler stiffness, and the tangential
+//    and centrifugal loads Q0, from the shuttle as a rigid body about B and the appendage's
+//    consistent mass. The joint translation stays in inertial axes (the cable is massless);
+//    its coupling with the frame's rotation is of second order and left out.
+#include <Eigen/Dense>
+#include <array>
+#include <vector>
+
+#include "engine/analysis/floating_system.hpp"
+#include "engine/analysis/modal_analysis.hpp"
+#include "engine/common/progress.hpp"
+
+namespace scole {
+
+struct QuasimodalSetup {
+  ModalOptions modal;                        // how the premaneuver modes are found (count: the paper keeps 12)
+  Vector3d axis = Vector3d::UnitX();         // maneuver axis, body frame (roll)
+  double theta_from = 0, theta_to = 0;       // rad: range of the gravity-stiffness table
+  double table_step = 0.5 * 3.14159265358979323846 / 180.0;  // rad
+};
+
+class QuasimodalModel {
+ public:
+  // `fs` must outlive the model. Solves the premaneuver equilibrium and modes itself.
+  QuasimodalModel(const FloatingSystem& fs, const QuasimodalSetup& setup, const ProgressFn& progress = {});
+
+  int size() const { return static_cast<int>(lambda_.size()); }
+  const Eigen::VectorXd& eigenvalues() const { return lambda_; }   // Lambda, (rad/s)^2
+  Eigen::VectorXd frequencies_hz() const;
+  const Eigen::MatrixXd& modes() const { return X_; }               // x coordinates
+  const StaticState& equilibrium() const { return eq_; }
+  const FloatingSystem& system() const { return fs_; }
+  Matrix3d orientation(double theta) const;  // body -> inertial at the maneuver angle
+  Vector3d gravity_body(double theta) const;  // C0 g in body axes
+  const Vector3d& axis() const { return axis_; }
+
+  // Rigid-body data for the maneuver (Eq. 7) and the gravity correction.
+  const Matrix3d& inertia_about_joint() const { return I_B_; }   // I_B of the floating part
+  const Vector3d& first_moment() const { return S_; }           // S_B (Eq. 10f), body axes
+
+  Eigen::MatrixXd gyroscopic(const Vector3d& w) const;                                      // Gbar, Eq. 17
+  Eigen::MatrixXd stiffness_change(double theta, const Vector3d& w, const Vector3d& wdot) const;  // Kbar, Eq. 17
+  Eigen::VectorXd gravity_force_change(double theta) const;                                 // part of Eq. 18
+  Eigen::VectorXd inertial_force(const Vector3d& w, const Vector3d& wdot) const;            // X^T Q0 (Eq. 11)
+
+  // Modal force of a moment (body axes) applied to the shuttle: X_beta^T M.
+  Eigen::MatrixXd moment_input() const { return Xbeta_.transpose(); }  // k x 3
+  // Moment on the shuttle of the distributed force M X f that produces modal forces f.
+  const Eigen::MatrixXd& shuttle_moment_of_modal_force() const { return shuttle_moment_; }  // 3 x k
+  // Rotation of the antenna hub (body axes, rad) per modal coordinate.
+  const Eigen::MatrixXd& hub_rotation() const { return hub_rotation_; }  // 3 x k
+
+ private:
+  const FloatingSystem& fs_;
+  Vector3d axis_;
+  StaticState eq_;
+  Eigen::MatrixXd X_, Xbeta_;
+  Eigen::VectorXd lambda_;
+  Matrix3d I_B_ = Matrix3d::Zero();
+  Vector3d S_ = Vector3d::Zero();
+  Eigen::MatrixXd gravity_force_;  // k x 3: modal force per unit body-axes gravity
+  Eigen::MatrixXd shuttle_moment_, hub_rotation_;
+  // Rotating-frame pieces, per basis vector e_i of w (and pair i, j): Eq. 9d-9f in modal form.
+  std::array<Eigen::MatrixXd, 3> G_, K_euler_;
+  std::array<Eigen::MatrixXd, 9> K_centrifugal_;
+  std::array<Eigen::VectorXd, 3> Q_euler_;
+  std::array<Eigen::VectorXd, 9> Q_centrifugal_;
+  // Gravity stiffness table: Kbar_g at theta_from + i * step.
+  double table_from_ = 0, table_step_ = 1;
+  std::vector<Eigen::MatrixXd> gravity_stiffness_;
+};
+
+}  // namespace scole
