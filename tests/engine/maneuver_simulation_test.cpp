@@ -1,0 +1,214 @@
+// The quasimodal model (Eqs. 14-18) and the paper's maneuver results (Sec. IX.D, Figs. 12-16).
+// Each physics claim of the paper becomes an assertion with its tolerance stated beside it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <memory>
+
+#include "engine/analysis/lab_cases.hpp"
+#include "engine/common/errors.hpp"
+#include "engine/sim/maneuver_simulation.hpp"
+
+namespace scole {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+// The lab model (massless cable, as the paper simulates it) and its quasimodal form, built once.
+struct Lab {
+  LabCaseModel lc = build_lab_case(LabCase::MasslessCable, lab_defaults(), SystemOptions{});
+  FloatingSystem fs{lc.structure, lc.options};
+  std::unique_ptr<QuasimodalModel> model;
+  Lab() {
+    QuasimodalSetup qs;
+    qs.modal = lc.modal;
+    qs.modal.eigen.count = 12;
+    qs.theta_to = 20 * kDeg;
+    model = std::make_unique<QuasimodalModel>(fs, qs);
+  }
+  int rotation_offset() const { return fs.linearize(model->equilibrium()).offset_rotation(); }
+  Vector3d rotation_error(const ManeuverHistory& h, int i) const {
+    return model->modes().middleRows(rotation_offset(), 3) * h.u.col(i);
+  }
+};
+const Lab& lab() {
+  static const Lab l;
+  return l;
+}
+
+ManeuverSimulationSpec roll20() {
+  ManeuverSimulationSpec s;
+  s.plan.angle_rad = 20 * kDeg;
+  s.duration = 8.0;
+  return s;
+}
+
+double peak(const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); }
+
+int at_time(const ManeuverHistory& h, double t) { return static_cast<int>(std::lround(t / (h.t[1] - h.t[0]))); }
+
+TEST(QuasimodalModel, KeepsTheMasslessCableModesAndTheInertiaAboutTheJoint) {
+  const QuasimodalModel& m = *lab().model;
+  ASSERT_EQ(m.size(), 12);
+  EXPECT_NEAR(m.frequencies_hz()(5), 1.02136222, 0.01 * 1.02136222);  // Table 4, massless cable, mode 6
+  EXPECT_NEAR(m.frequencies_hz()(6), 1.09275532, 0.01 * 1.09275532);  // mode 7
+  EXPECT_NEAR(m.inertia_about_joint()(0, 0), 65.9409, 1e-3);          // I_B (Sec. IX.A)
+  EXPECT_NEAR(m.inertia_about_joint()(0, 2), 7.4305, 1e-3);
+}
+
+TEST(QuasimodalModel, GyroscopicMatrixIsSkewAndCentrifugalStiffnessSoftens) {
+  const QuasimodalModel& m = *lab().model;
+  const Vector3d w(0.2, -0.1, 0.05);
+  const Eigen::MatrixXd G = m.gyroscopic(w);
+  EXPECT_GT(G.norm(), 0.0);
+  EXPECT_LT((G + G.transpose()).norm(), 1e-12 * G.norm());  // Eq. 9d: G = -G^T
+  const Eigen::MatrixXd Kc = m.stiffness_change(0.0, w, Vector3d::Zero());
+  EXPECT_LT((Kc - Kc.transpose()).norm(), 1e-12 * Kc.norm());
+  // omega0^2 terms (Eq. 9e): -Omega^T M Omega, negative semidefinite (centrifugal softening).
+  EXPECT_LT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (Kc + Kc.transpose())).eigenvalues().maxCoeff(), 1e-12);
+}
+
+TEST(QuasimodalModel, GravityTermsVanishAtTheStartAndGrowWithTheAngle) {
+  const QuasimodalModel& m = *lab().model;
+  EXPECT_LT(m.gravity_force_change(0.0).norm(), 1e-12);
+  EXPECT_LT(m.stiffness_change(0.0, Vector3d::Zero(), Vector3d::Zero()).norm(), 1e-9);
+  const double f10 = m.gravity_force_change(10 * kDeg).norm(), f20 = m.gravity_force_change(20 * kDeg).norm();
+  EXPECT_GT(f20, 1.8 * f10);  // ~ 2 sin(10 deg) vs 2 sin(5 deg) for small angles
+  // The modal gravity force on the rotation coordinates is S_B x (C0 g) (Eq. 11b): project back
+  // through the rotations' modal participation and compare with the rigid first moment.
+  const Vector3d dg = m.gravity_body(20 * kDeg) - m.gravity_body(0);
+  const Vector3d rigid_moment = m.first_moment().cross(dg);
+  EXPECT_GT(rigid_moment.norm(), 1.0);  // ft lb: a few ft lb at 20 deg (m g e sin 20)
+}
+
+TEST(ManeuverSimulation, AYawAboutTheCableWithDistributedForcesExcitesNothing) {
+  // Sec. X: "a maneuver about the axis of the cable obviates the problem of combating gravity";
+  // with Eq. 12's distributed forces the inertial loads cancel too, so the structure stays still.
+  QuasimodalSetup qs;
+  qs.modal = lab().lc.modal;
+  qs.modal.eigen.count = 12;
+  qs.axis = Vector3d::UnitZ();
+  qs.theta_to = 20 * kDeg;
+  const QuasimodalModel yaw(lab().fs, qs);
+  ManeuverSimulationSpec s = roll20();
+  s.actuation = ManeuverActuation::Distributed;
+  const ManeuverHistory h = simulate_maneuver(yaw, s);
+  const ManeuverHistory roll = simulate_maneuver(*lab().model, roll20());
+  // Not exactly zero: the equilibrium is tilted by ~0.1 deg, so gravity turns a little in the body.
+  EXPECT_LT(peak(h.energy), 1e-4 * peak(roll.energy));
+}
+
+TEST(ManeuverSimulation, UncorrectedRollMainlyExcitesModeSevenWithLittleRigidError) {
+  // Fig. 13a: "The mode mainly excited is the second flexible mode, mode 7"; Fig. 12b: little
+  // rigid-body error during the maneuver.
+  const ManeuverHistory h = simulate_maneuver(*lab().model, roll20());
+  Eigen::Index mode;
+  h.modal_energy.rowwise().maxCoeff().maxCoeff(&mode);
+  EXPECT_EQ(mode + 1, 7);
+  EXPECT_LT(std::abs(lab().rotation_error(h, at_time(h, h.maneuver_end)).x()), 2 * kDeg);
+  std::cout << "[ figures ] uncorrected 20-deg roll: maneuver ends " << h.maneuver_end << " s (paper 4.77), peak energy "
+            << peak(h.energy) << " ft lb, dominant mode " << mode + 1 << "\n";
+}
+
+TEST(ManeuverSimulation, RigidGravityCorrectionOvercompensatesByTheOrderOfTheAngle) {
+  // Fig. 12a: the rigid assumption over-compensates gravity: errors of the order of the angle.
+  ManeuverSimulationSpec s = roll20();
+  s.gravity_correction = true;
+  const ManeuverHistory h = simulate_maneuver(*lab().model, s);
+  const double err = lab().rotation_error(h, static_cast<int>(h.t.size()) - 1).x();
+  EXPECT_GT(std::abs(err), 10 * kDeg);
+  std::cout << "[ figures ] rigid gravity correction: roll error at 8 s " << err / kDeg << " deg\n";
+}
+
+TEST(ManeuverSimulation, NaturalControlLowersThePeakAndTheSteadyEnergy) {
+  // Fig. 13b vs 13a.
+  const ManeuverHistory none = simulate_maneuver(*lab().model, roll20());
+  ManeuverSimulationSpec s = roll20();
+  s.feedback.law = FeedbackLaw::Natural;
+  const ManeuverHistory nat = simulate_maneuver(*lab().model, s);
+  EXPECT_LT(peak(nat.energy), peak(none.energy));
+  EXPECT_LT(nat.energy.back(), 0.7 * none.energy.back());
+  EXPECT_GT(nat.modal_effort.back(), 0.0);
+  ASSERT_EQ(nat.gains.size(), 9u);
+}
+
+TEST(ManeuverSimulation, ShapeControlNeedsASteadyShuttleMomentNearThePapers) {
+  // Fig. 14b: "A steady-state moment of about -26 ft lb at the shuttle". The paper's distributed
+  // actuator model is not given; we accept 30 % (ours: the shuttle's share of M X f, 12 modes).
+  ManeuverSimulationSpec s = roll20();
+  s.shape_control = true;
+  const ManeuverHistory h = simulate_maneuver(*lab().model, s);
+  const double m_end = h.shuttle_moment(0, h.t.size() - 1);
+  EXPECT_NEAR(m_end, -26.0, 0.3 * 26.0);
+  // "the magnitude of the shape control moment dwarfs the maneuver moment" (5 ft lb).
+  EXPECT_GT(std::abs(m_end), 3 * 5.0);
+  std::cout << "[ figures ] shape control: steady shuttle moment " << m_end << " ft lb (paper about -26)\n";
+}
+
+TEST(ManeuverSimulation, ShapeAndNaturalControlNullifyTheVibration) {
+  // Fig. 15: "The antenna rotations are virtually nullified soon after the end of the maneuver."
+  ManeuverSimulationSpec s = roll20();
+  s.shape_control = true;
+  s.feedback.law = FeedbackLaw::Natural;
+  const ManeuverHistory both = simulate_maneuver(*lab().model, s);
+  const ManeuverHistory none = simulate_maneuver(*lab().model, roll20());
+  EXPECT_LT(both.energy.back(), 1e-3 * none.energy.back());
+  EXPECT_LT(std::abs(both.hub_rotation(0, both.t.size() - 1)), 0.01 * std::abs(none.hub_rotation(0, none.t.size() - 1)));
+}
+
+TEST(ManeuverSimulation, GainScheduleHalvesTheErrorWithinTwoSeconds) {
+  // Fig. 16: R lowered 10 % per sample from 0.01 to 0.0005 from t = 5 s; "the steady-state error
+  // is reduced by more than one-half within 2 s". Error: the hub's x_O rotation.
+  ManeuverSimulationSpec s = roll20();
+  s.shape_control = true;
+  s.feedback.law = FeedbackLaw::Natural;
+  ManeuverSimulationSpec sched = s;
+  sched.feedback.schedule = GainSchedule{};
+  const ManeuverHistory fixed = simulate_maneuver(*lab().model, s);
+  const ManeuverHistory h = simulate_maneuver(*lab().model, sched);
+  const double e5 = std::abs(h.hub_rotation(0, at_time(h, 5.0))), e7 = std::abs(h.hub_rotation(0, at_time(h, 7.0)));
+  EXPECT_LT(e7, 0.5 * e5);
+  EXPECT_LT(e7, std::abs(fixed.hub_rotation(0, at_time(fixed, 7.0))));
+  EXPECT_NEAR(h.R.back(), 0.0005, 1e-12);
+  EXPECT_GT(h.modal_effort.back(), fixed.modal_effort.back());  // Fig. 16b: more effort
+  std::cout << "[ figures ] gain schedule: hub x rotation 5 s " << e5 << " rad, 7 s " << e7 << " rad (ratio " << e7 / e5 << ")\n";
+}
+
+TEST(ManeuverSimulation, PolePlacementAndUniformDampingAlsoSuppressTheVibration) {
+  const ManeuverHistory none = simulate_maneuver(*lab().model, roll20());
+  for (FeedbackLaw law : {FeedbackLaw::PolePlacement, FeedbackLaw::UniformDamping}) {
+    ManeuverSimulationSpec s = roll20();
+    s.feedback.law = law;
+    s.feedback.rho = -1.0;
+    const ManeuverHistory h = simulate_maneuver(*lab().model, s);
+    EXPECT_LT(h.energy.back(), 0.5 * none.energy.back()) << static_cast<int>(law);
+  }
+}
+
+TEST(ManeuverSimulation, TimeVaryingTermsChangeTheResponseAndRunsAreDeterministic) {
+  ManeuverSimulationSpec s = roll20();
+  const ManeuverHistory a = simulate_maneuver(*lab().model, s);
+  const ManeuverHistory b = simulate_maneuver(*lab().model, s);
+  EXPECT_EQ(a.energy, b.energy);
+  s.time_varying_terms = false;
+  const ManeuverHistory c = simulate_maneuver(*lab().model, s);
+  EXPECT_GT(std::abs(c.energy.back() - a.energy.back()), 1e-4 * a.energy.back());
+}
+
+TEST(ManeuverSimulation, BadSpecsNameTheField) {
+  ManeuverSimulationSpec s = roll20();
+  s.duration = -1;
+  try {
+    simulate_maneuver(*lab().model, s);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field, "params.duration_s");
+  }
+  s = roll20();
+  s.feedback.controlled_modes = 13;
+  EXPECT_THROW(simulate_maneuver(*lab().model, s), InputError);
+}
+
+}  // namespace
+}  // namespace scole
