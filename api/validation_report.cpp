@@ -130,6 +130,8 @@ std::string validation_report_markdown() {
        << " (paper: between z_B1 and z_B2, since z_B1 is unstable there). See docs/stability.md.\n\n";
   }
 
+  md << maneuver_validation_markdown();
+
   // Closed-form checks.
   md << "## Closed-form checks\n\n| check | closed form | ours | difference |\n|---|---|---|---|\n";
   const double L = 10.0, EI = 1648.0, m = 0.01391, EA = 3.9714e6, GJ = 1263.0, Ixx = 8.302e-4;

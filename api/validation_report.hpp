@@ -5,4 +5,6 @@
 
 namespace scole::api {
 std::string validation_report_markdown();
+// The maneuver and control section (api/validation_maneuver.cpp).
+std::string maneuver_validation_markdown();
 }  // namespace scole::api

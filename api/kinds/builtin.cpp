@@ -7,6 +7,8 @@ JobKind modes_job_kind();     // kinds/modes.cpp
 JobKind stability_job_kind();          // kinds/stability.cpp
 JobKind joint_placement_job_kind();    // kinds/stability.cpp
 JobKind equilibrium_job_kind();        // kinds/equilibrium.cpp
+JobKind maneuver_plan_job_kind();      // kinds/maneuver.cpp
+JobKind maneuver_job_kind();           // kinds/maneuver.cpp
 
 std::vector<JobKind> builtin_job_kinds() {
   std::vector<JobKind> kinds;
@@ -15,6 +17,8 @@ std::vector<JobKind> builtin_job_kinds() {
   kinds.push_back(stability_job_kind());
   kinds.push_back(joint_placement_job_kind());
   kinds.push_back(equilibrium_job_kind());
+  kinds.push_back(maneuver_plan_job_kind());
+  kinds.push_back(maneuver_job_kind());
   kinds.push_back(selftest_job_kind());
   return kinds;
 }

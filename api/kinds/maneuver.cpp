@@ -1,0 +1,327 @@
+// Job kinds "maneuver-plan" (the minimum-time rigid maneuver, Eq. 19, Fig. 11) and "maneuver"
+// (the quasimodal simulation with shape and vibration control, Eqs. 14-32, Figs. 12-16).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "api/errors.hpp"
+#include "api/geometry_json.hpp"
+#include "api/job_kind.hpp"
+#include "api/kinds/maneuver_params.hpp"
+#include "api/model_spec.hpp"
+#include "api/validate.hpp"
+#include "engine/model/lab_data.hpp"
+#include "engine/sim/maneuver_simulation.hpp"
+
+namespace scole::api {
+
+namespace {
+
+constexpr int kMaxPlanSamples = 5001, kMaxOutputSamples = 20001, kMaxSnapshots = 40, kMaxModes = 40;
+constexpr double kMaxDuration = 60.0;
+constexpr double kPaperManeuverEnd = 4.77, kPaperShapeMoment = -26.0;
+
+Vector3d axis_of(const json& p) { return p.at("axis") == "pitch" ? Vector3d::UnitY() : Vector3d::UnitX(); }
+
+json samples_json(const std::vector<ManeuverSample>& s) {
+  json t = json::array(), th = json::array(), w = json::array(), al = json::array(), m = json::array(), c = json::array();
+  for (const auto& x : s) {
+    t.push_back(x.t);
+    th.push_back(rad2deg(x.theta));
+    w.push_back(rad2deg(x.omega));
+    al.push_back(rad2deg(x.alpha));
+    m.push_back(x.moment);
+    c.push_back(x.command);
+  }
+  return {{"t_s", t}, {"theta_deg", th}, {"omega_deg_s", w}, {"alpha_deg_s2", al}, {"moment_ft_lb", m}, {"command_ft_lb", c}};
+}
+
+json normalize_plan(const json& spec) {
+  if (spec.contains("model") && !spec.at("model").is_null()) {
+    const ModelSpec model = parse_model(spec.at("model"));
+    if (!model.is_lab) throw invalid_field("model", "the maneuver plan applies to the lab preset");
+  }
+  const json& p = params_of(spec);
+  reject_unknown_keys(p, "params", {"angle_deg", "axis", "moment_max_ft_lb", "actuator_a", "actuator_b", "moment_bound",
+                                    "instantaneous_actuator", "sample_dt_s", "inertia_slug_ft2", "samples"});
+  json out;
+  normalize_plan_params(p, out);
+  out["samples"] = get_int(p, "samples", "params", 201, 2, kMaxPlanSamples);
+  const bool inertia_given = p.contains("inertia_slug_ft2") && !p.at("inertia_slug_ft2").is_null();
+  out["inertia_slug_ft2"] = inertia_given ? json(get_number(p, "inertia_slug_ft2", "params", 0, {0, 1e6, true})) : json(nullptr);
+  return {{"kind", "maneuver-plan"}, {"params", out}};
+}
+
+json run_plan(const json& spec, const ProgressFn& progress) {
+  const json& p = spec.at("params");
+  MinTimeManeuverSpec s = plan_spec(p);
+  const Vector3d axis = axis_of(p);
+  s.inertia = p.at("inertia_slug_ft2").is_null() ? axis.dot(lab::inertia_about_joint() * axis) : p.at("inertia_slug_ft2").get<double>();
+  report_progress(progress, 0.1, "switching times");
+  const MinTimeManeuver plan(s);
+  const int n = p.at("samples");
+  json out = {{"final_time_s", plan.final_time()}, {"switch_times_s", plan.switch_times()},
+              {"rigid_bang_bang_time_s", plan.rigid_bang_bang_time()}, {"command_level_ft_lb", plan.command_level()},
+              {"output_bound_ft_lb", plan.output_bound()}, {"inertia_slug_ft2", s.inertia},
+              {"paper", {{"final_time_s", kPaperManeuverEnd}}}, {"samples", samples_json(plan.sample(n))}};
+  const auto e = plan.terminal_error();
+  out["terminal_error"] = {{"angle_rad", e.angle}, {"rate_rad_s", e.rate}, {"moment_ft_lb", e.moment}};
+  if (s.sample_dt > 0) {  // Fig. 11 plots the continuous and the discrete switching together
+    MinTimeManeuverSpec c = s;
+    c.sample_dt = 0;
+    const MinTimeManeuver cont(c);
+    out["continuous"] = {{"final_time_s", cont.final_time()}, {"switch_times_s", cont.switch_times()},
+                         {"samples", samples_json(cont.sample(n))}};
+  }
+  out["units"] = {{"time", "s"}, {"angle", "deg"}, {"moment", "ft lb"}, {"inertia", "slug ft^2"}};
+  return out;
+}
+
+const std::vector<std::string> kControls = {"none", "natural", "pole-placement", "uniform-damping"};
+
+json normalize_maneuver(const json& spec) {
+  const ModelSpec model = parse_model(spec.contains("model") ? spec.at("model") : json());
+  if (!model.is_lab) throw invalid_field("model", "the maneuver simulation applies to the lab preset (a suspended structure)");
+  const json& p = params_of(spec);
+  reject_unknown_keys(p, "params", {"angle_deg", "axis", "moment_max_ft_lb", "actuator_a", "actuator_b", "moment_bound",
+                                    "instantaneous_actuator", "sample_dt_s", "maneuver_actuation", "gravity_correction",
+                                    "shape_control", "time_varying_terms", "control", "controlled_modes", "rigid_body_modes",
+                                    "R", "q", "decay_rate", "real_pole", "gain_schedule", "modes", "duration_s",
+                                    "output_dt_s", "snapshot_times_s"});
+  json out;
+  normalize_plan_params(p, out);
+  out["maneuver_actuation"] = get_choice(p, "maneuver_actuation", "params", "shuttle", {"shuttle", "distributed"});
+  out["gravity_correction"] = get_bool(p, "gravity_correction", "params", false);
+  out["shape_control"] = get_bool(p, "shape_control", "params", false);
+  out["time_varying_terms"] = get_bool(p, "time_varying_terms", "params", true);
+  out["control"] = get_choice(p, "control", "params", "none", {"none", "natural", "pole-placement", "uniform-damping"});
+  out["modes"] = get_int(p, "modes", "params", 12, 1, kMaxModes);
+  out["controlled_modes"] = get_int(p, "controlled_modes", "params", std::min(9, out["modes"].get<int>()), 0, out["modes"].get<int>());
+  out["rigid_body_modes"] = get_int(p, "rigid_body_modes", "params", 5, 0, kMaxModes);
+  out["R"] = get_number(p, "R", "params", 0.01, {0, 1e6, true});
+  out["q"] = get_number(p, "q", "params", 1.0, {0, 1e6, true});
+  out["decay_rate"] = get_number(p, "decay_rate", "params", -1.0, {-1000, 0});
+  if (out["decay_rate"].get<double>() == 0.0) throw invalid_field("params.decay_rate", "must be negative (1/s)");
+  out["real_pole"] = get_number(p, "real_pole", "params", -10.0, {-1000, 0});
+  if (out["real_pole"].get<double>() == 0.0) throw invalid_field("params.real_pole", "must be negative (1/s)");
+  out["gain_schedule"] = nullptr;
+  if (p.contains("gain_schedule") && !p.at("gain_schedule").is_null()) {
+    const json& g = require_object(p.at("gain_schedule"), "params.gain_schedule");
+    reject_unknown_keys(g, "params.gain_schedule", {"start_s", "R_to", "decrease", "sample_dt_s"});
+    if (out["control"] != "natural") throw invalid_field("params.gain_schedule", "lowers natural control's R: needs control = natural");
+    json gs = {{"start_s", get_number(g, "start_s", "params.gain_schedule", 5.0, {0, kMaxDuration})},
+               {"R_to", get_number(g, "R_to", "params.gain_schedule", 0.0005, {0, 1e6, true})},
+               {"decrease", get_number(g, "decrease", "params.gain_schedule", 0.1, {0, 1, true})},
+               {"sample_dt_s", get_number(g, "sample_dt_s", "params.gain_schedule", 0.01, {1e-4, 1})}};
+    if (gs["decrease"].get<double>() >= 1.0) throw invalid_field("params.gain_schedule.decrease", "must be below 1");
+    if (gs["R_to"].get<double>() > out["R"].get<double>()) throw invalid_field("params.gain_schedule.R_to", "must not exceed R");
+    out["gain_schedule"] = gs;
+  }
+  out["duration_s"] = get_number(p, "duration_s", "params", 8.0, {0, kMaxDuration, true});
+  out["output_dt_s"] = get_number(p, "output_dt_s", "params", 0.02, {1e-3, 1});
+  if (out["duration_s"].get<double>() / out["output_dt_s"].get<double>() + 1 > kMaxOutputSamples)
+    throw invalid_field("params.output_dt_s", "too many output samples (at most " + std::to_string(kMaxOutputSamples) + ")");
+  json snaps = json::array({0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0});
+  if (p.contains("snapshot_times_s")) {
+    const json& s = p.at("snapshot_times_s");
+    if (!s.is_array() || s.size() > kMaxSnapshots)
+      throw invalid_field("params.snapshot_times_s", "must be an array of at most " + std::to_string(kMaxSnapshots) + " times");
+    snaps = json::array();
+    for (size_t i = 0; i < s.size(); ++i) {
+      const std::string path = "params.snapshot_times_s[" + std::to_string(i) + "]";
+      const double t = number_value(s[i], path);
+      if (t < 0) throw invalid_field(path, "must be >= 0");
+      snaps.push_back(t);
+    }
+  }
+  json kept = json::array();
+  for (const auto& t : snaps)
+    if (t.get<double>() <= out["duration_s"].get<double>() + 1e-9) kept.push_back(t);
+  out["snapshot_times_s"] = kept;
+  return {{"kind", "maneuver"}, {"model", model.normalized}, {"params", out}};
+}
+
+json xyz_json(const Eigen::MatrixXd& m) {
+  json out;
+  const char* names[3] = {"x", "y", "z"};
+  for (int i = 0; i < 3; ++i) {
+    std::vector<double> v(m.cols());
+    for (int j = 0; j < m.cols(); ++j) v[j] = m(i, j);
+    out[names[i]] = v;
+  }
+  return out;
+}
+
+ManeuverSimulationSpec simulation_spec(const json& p) {
+  ManeuverSimulationSpec s;
+  s.plan = plan_spec(p);
+  s.actuation = p.at("maneuver_actuation") == "distributed" ? ManeuverActuation::Distributed : ManeuverActuation::Shuttle;
+  s.gravity_correction = p.at("gravity_correction");
+  s.shape_control = p.at("shape_control");
+  s.time_varying_terms = p.at("time_varying_terms");
+  const std::string c = p.at("control");
+  s.feedback.law = c == "natural"          ? FeedbackLaw::Natural
+                   : c == "pole-placement" ? FeedbackLaw::PolePlacement
+                   : c == "uniform-damping" ? FeedbackLaw::UniformDamping
+                                            : FeedbackLaw::None;
+  s.feedback.controlled_modes = c == "none" ? 0 : p.at("controlled_modes").get<int>();
+  s.feedback.rigid_body_modes = p.at("rigid_body_modes");
+  s.feedback.R = p.at("R");
+  s.feedback.q = p.at("q");
+  s.feedback.rho = p.at("decay_rate");
+  s.feedback.gamma = p.at("real_pole");
+  if (!p.at("gain_schedule").is_null()) {
+    const json& g = p.at("gain_schedule");
+    GainSchedule gs;
+    gs.t_start = g.at("start_s");
+    gs.R_from = s.feedback.R;
+    gs.R_to = g.at("R_to");
+    gs.decrease = g.at("decrease");
+    gs.sample_dt = g.at("sample_dt_s");
+    s.feedback.schedule = gs;
+  }
+  s.duration = p.at("duration_s");
+  s.output_dt = p.at("output_dt_s");
+  return s;
+}
+
+json run_maneuver(const json& spec, const ProgressFn& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const ModelSpec model = parse_model(spec.at("model"));
+  const json& p = spec.at("params");
+  // The paper neglects the cable's mass for the maneuver (Sec. IX.B): the mass matrix is constant.
+  const LabCaseModel lc = build_lab_case(LabCase::MasslessCable, model.lab, model.system, 0.0, model.joint_placement);
+  const FloatingSystem fs(lc.structure, lc.options);
+  QuasimodalSetup qs;
+  qs.modal = lc.modal;
+  qs.modal.eigen.count = p.at("modes");
+  qs.modal.eigen.method = model.eigen_method;
+  qs.axis = axis_of(p);
+  const double angle = deg2rad(p.at("angle_deg").get<double>());
+  qs.theta_from = std::min(0.0, angle);
+  qs.theta_to = std::max(0.0, angle);
+  auto sub = [&](double from, double to) {
+    return ProgressFn([=](double f, std::string_view stage) { return !progress || progress(from + (to - from) * f, stage); });
+  };
+  const QuasimodalModel qm(fs, qs, sub(0.0, 0.25));
+  const auto t1 = std::chrono::steady_clock::now();
+  const ManeuverSimulationSpec sim = simulation_spec(p);
+  const ManeuverHistory h = simulate_maneuver(qm, sim, sub(0.25, 0.98));
+  const auto t2 = std::chrono::steady_clock::now();
+
+  const int k = qm.size(), n = static_cast<int>(h.t.size());
+  json modal_energy = json::array();
+  for (int i = 0; i < n; ++i) modal_energy.push_back(std::vector<double>(h.modal_energy.col(i).data(), h.modal_energy.col(i).data() + k));
+  json theta = json::array();
+  for (double x : h.theta) theta.push_back(rad2deg(x));
+  json out = {{"time_s", h.t}, {"theta_deg", theta}, {"energy", h.energy}, {"modal_energy", modal_energy},
+              {"hub_rotation_rad", xyz_json(h.hub_rotation)}, {"shuttle_moment_ft_lb", xyz_json(h.shuttle_moment)},
+              {"maneuver_moment_ft_lb", xyz_json(h.maneuver_moment)}, {"modal_effort", h.modal_effort}};
+  if (!h.R.empty()) out["R"] = h.R;
+  const Eigen::VectorXd freqs = qm.frequencies_hz();
+  const std::vector<double> f(freqs.data(), freqs.data() + k);
+  out["modes"] = {{"frequencies_hz", f}, {"count", k}};
+  json gains = json::array();
+  for (const auto& g : h.gains) gains.push_back({{"g1", g[0]}, {"g2", g[1]}, {"g3", g[2]}});
+  out["gains"] = gains;
+  out["maneuver"] = {{"final_time_s", h.maneuver_end}, {"paper_final_time_s", kPaperManeuverEnd},
+                     {"inertia_slug_ft2", qs.axis.dot(qm.inertia_about_joint() * qs.axis)}};
+
+  // Summary figures: where the energy went, what is left at the end, the steady shuttle moment.
+  int peak_i = 0, dominant = 0;
+  for (int i = 0; i < n; ++i)
+    if (h.energy[i] > h.energy[peak_i]) peak_i = i;
+  h.modal_energy.col(peak_i).maxCoeff(&dominant);
+  const Eigen::Index rot_off = fs.linearize(qm.equilibrium()).offset_rotation();
+  const Vector3d beta_end = qm.modes().middleRows(rot_off, 3) * h.u.col(n - 1);
+  const int i_man = std::min(n - 1, static_cast<int>(std::round(h.maneuver_end / sim.output_dt)));
+  const Vector3d beta_man = qm.modes().middleRows(rot_off, 3) * h.u.col(i_man);
+  const int last_second = std::max(0, n - 1 - static_cast<int>(std::round(1.0 / sim.output_dt)));
+  double steady = 0;
+  for (int i = last_second; i < n; ++i) steady += h.shuttle_moment(0, i) / (n - last_second);
+  out["summary"] = {{"peak_energy", h.energy[peak_i]}, {"peak_energy_time_s", h.t[peak_i]}, {"dominant_mode", dominant + 1},
+                    {"final_energy", h.energy.back()}, {"rotation_error_deg_at_end", {rad2deg(beta_end.x()), rad2deg(beta_end.y()), rad2deg(beta_end.z())}},
+                    {"rotation_error_deg_at_maneuver_end", {rad2deg(beta_man.x()), rad2deg(beta_man.y()), rad2deg(beta_man.z())}},
+                    {"hub_rotation_x_rad_at_end", h.hub_rotation(0, n - 1)}, {"steady_shuttle_moment_x_ft_lb", steady},
+                    {"paper_shape_control_moment_ft_lb", kPaperShapeMoment}};
+
+  // Time-lapse (Fig. 12): the perturbation's nodal shape at the requested times (body axes).
+  json snaps = json::array();
+  for (const auto& ts : p.at("snapshot_times_s")) {
+    const int i = std::clamp(static_cast<int>(std::round(ts.get<double>() / sim.output_dt)), 0, n - 1);
+    const Eigen::VectorXd x = qm.modes() * h.u.col(i);
+    snaps.push_back({{"t_s", h.t[i]}, {"theta_deg", rad2deg(h.theta[i])}, {"shape", nodal_json(fs.nodal_shape(qm.equilibrium(), x))}});
+  }
+  out["snapshots"] = snaps;
+  out["static_deflection"] = nodal_json(fs.nodal_deflection(qm.equilibrium()));
+  write_geometry(out, fs);
+  out["solver"] = {{"integrator", "CVODE Adams"}, {"steps", h.stats.steps}, {"rhs_evaluations", h.stats.rhs_evaluations}};
+  auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
+  out["timing_ms"] = {{"model", ms(t0, t1)}, {"integration", ms(t1, t2)}, {"total", ms(t0, std::chrono::steady_clock::now())}};
+  out["units"] = {{"time", "s"}, {"angle", "deg"}, {"energy", "ft lb (mass-normalised modes)"}, {"moment", "ft lb, body axes"},
+                  {"rotation", "rad, body axes, perturbation from the commanded attitude"}, {"modal_effort", "integral of |f|^2 dt, modal units"}};
+  report_progress(progress, 1.0, "done");
+  return out;
+}
+
+json maneuver_schema() {
+  json props = plan_params_schema();
+  props["maneuver_actuation"] = {{"type", "string"}, {"enum", {"shuttle", "distributed"}}, {"default", "shuttle"},
+                                 {"description", "shuttle: Eq. 7 moment on the shuttle only; distributed: Eq. 12 forces cancel the inertial loads"}};
+  props["gravity_correction"] = {{"type", "boolean"}, {"default", false}, {"description", "maneuver moments offset the rigid-body gravity torque (Fig. 12a)"}};
+  props["shape_control"] = {{"type", "boolean"}, {"default", false}, {"description", "open-loop distributed force opposing the change of gravity (Figs. 14, 15)"}};
+  props["time_varying_terms"] = {{"type", "boolean"}, {"default", true}, {"description", "Gbar(t), Kbar(t) of Eq. 17"}};
+  props["control"] = {{"type", "string"}, {"enum", kControls}, {"default", "none"}, {"description", "modal vibration control (Eqs. 20-32)"}};
+  props["modes"] = {{"type", "integer"}, {"minimum", 1}, {"maximum", kMaxModes}, {"default", 12}, {"description", "premaneuver modes simulated"}};
+  props["controlled_modes"] = {{"type", "integer"}, {"minimum", 0}, {"default", 9}, {"description", "the lowest modes under feedback"}};
+  props["rigid_body_modes"] = {{"type", "integer"}, {"minimum", 0}, {"default", 5}, {"description", "lowest modes weighted q (not q w^2) by natural control"}};
+  props["R"] = {{"type", "number"}, {"default", 0.01}, {"exclusiveMinimum", 0}, {"description", "natural control weight (Eq. 24a)"}};
+  props["q"] = {{"type", "number"}, {"default", 1.0}, {"exclusiveMinimum", 0}, {"description", "natural control: q_r = q w_r^2 (elastic), q (rigid-body)"}};
+  props["decay_rate"] = {{"type", "number"}, {"default", -1.0}, {"exclusiveMaximum", 0}, {"description", "rho of Eqs. 27, 32, 1/s"}};
+  props["real_pole"] = {{"type", "number"}, {"default", -10.0}, {"exclusiveMaximum", 0}, {"description", "gamma of Eq. 27 (pole placement), 1/s"}};
+  props["gain_schedule"] = {{"type", {"object", "null"}}, {"default", nullptr},
+                            {"description", "Fig. 16: {start_s 5, R_to 0.0005, decrease 0.1, sample_dt_s 0.01}; natural control only"}};
+  props["duration_s"] = {{"type", "number"}, {"default", 8}, {"exclusiveMinimum", 0}, {"maximum", kMaxDuration}};
+  props["output_dt_s"] = {{"type", "number"}, {"default", 0.02}, {"minimum", 0.001}, {"maximum", 1}};
+  props["snapshot_times_s"] = {{"type", "array"}, {"items", {{"type", "number"}}}, {"maxItems", kMaxSnapshots}, {"default", {0, 1, 2, 3, 4, 5, 6, 8}}};
+  json scen = json::array({
+      {{"name", "fig12a-rigid-gravity-correction"}, {"summary", "maneuver moments with the rigid-body gravity correction, no vibration control"}, {"params", {{"gravity_correction", true}}}},
+      {{"name", "fig12b-no-correction"}, {"summary", "maneuver without gravity correction, no vibration control (Fig. 13a)"}, {"params", json::object()}},
+      {{"name", "fig12c-natural-control"}, {"summary", "maneuver + natural control R = 0.01, q = 1, nine modes (Fig. 13b)"}, {"params", {{"control", "natural"}}}},
+      {{"name", "fig14-shape-control"}, {"summary", "maneuver + open-loop shape control, no vibration control"}, {"params", {{"shape_control", true}}}},
+      {{"name", "fig15-shape-and-natural"}, {"summary", "maneuver + shape + natural control (Figs. 12d, 15)"}, {"params", {{"shape_control", true}, {"control", "natural"}}}},
+      {{"name", "fig16-gain-schedule"}, {"summary", "shape + natural control, R lowered 10 % per sample from 0.01 to 0.0005 from t = 5 s"},
+       {"params", {{"shape_control", true}, {"control", "natural"}, {"gain_schedule", {{"start_s", 5.0}, {"R_to", 0.0005}, {"decrease", 0.1}, {"sample_dt_s", 0.01}}}}}},
+      {{"name", "uniform-damping"}, {"summary", "shape control + uniform damping (Eq. 32), rho = -1/s"}, {"params", {{"shape_control", true}, {"control", "uniform-damping"}}}},
+      {{"name", "pole-placement"}, {"summary", "shape control + pole placement (Eq. 29), rho = -1/s, gamma = -10/s"}, {"params", {{"shape_control", true}, {"control", "pole-placement"}}}}});
+  return {{"type", "object"}, {"properties", props}, {"x-scenarios", scen}};
+}
+
+}  // namespace
+
+JobKind maneuver_plan_job_kind() {
+  JobKind k;
+  k.name = "maneuver-plan";
+  k.summary = "Minimum-time single-axis rigid maneuver with first-order actuators (Eq. 19, Fig. 11)";
+  k.normalize = normalize_plan;
+  k.run = run_plan;
+  json props = plan_params_schema();
+  props["inertia_slug_ft2"] = {{"type", {"number", "null"}}, {"default", nullptr}, {"description", "moment of inertia about the axis; null: the paper's I_B"}};
+  props["samples"] = {{"type", "integer"}, {"minimum", 2}, {"maximum", kMaxPlanSamples}, {"default", 201}};
+  k.params_schema = {{"type", "object"}, {"properties", props},
+                     {"x-scenarios", json::array({{{"name", "fig11-20deg-roll"}, {"summary", "20-deg roll, M_max = 5 ft lb, a = -10, b = 1, continuous and 0.05 s sampling"},
+                                                   {"params", {{"sample_dt_s", 0.05}}}}})}};
+  return k;
+}
+
+JobKind maneuver_job_kind() {
+  JobKind k;
+  k.name = "maneuver";
+  k.summary = "20-deg roll of the laboratory structure: quasimodal equations with shape and vibration control (Figs. 12-16)";
+  k.normalize = normalize_maneuver;
+  k.run = run_maneuver;
+  k.params_schema = maneuver_schema();
+  return k;
+}
+
+}  // namespace scole::api
