@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "api/job_kind.hpp"
+#include "api/report_format.hpp"
 #include "api/validation_report.hpp"
 #include "engine/control/modal_control.hpp"
 #include "engine/control/riccati.hpp"
@@ -13,12 +14,6 @@
 namespace scole::api {
 
 namespace {
-
-std::string fmt(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
 
 json run(const json& params, const char* kind = "maneuver") { return run_spec(normalize_spec({{"kind", kind}, {"params", params}})); }
 

@@ -5,17 +5,12 @@
 #include <sstream>
 
 #include "api/job_kind.hpp"
+#include "api/report_format.hpp"
 #include "api/reference.hpp"
 
 namespace scole::api {
 
 namespace {
-
-std::string fmt(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
 
 json run(const json& spec) { return run_spec(normalize_spec(spec)); }
 
