@@ -55,6 +55,9 @@ std::string maneuver_validation_markdown() {
      << fmt("%.1f deg", none["summary"]["rotation_error_deg_at_end"][0].get<double>()) << ", swinging back, period ~30 s) | - |\n";
   const double e_none = none["energy"].back(), e_nat = natural["energy"].back(), e_both = both["energy"].back();
   md << "| energy at 8 s, natural control / none (Fig. 13b vs 13a) | reduced | " << fmt("%.3f", e_nat / e_none) << " | - |\n";
+  const json dec = run({{"control", "decentralized"}});
+  md << "| energy at 8 s, decentralized collocated control (Eq. 34, the paper's 19 listed actuators) / none | (robust, Ref. 13) | "
+     << fmt("%.3f", dec["energy"].back().get<double>() / e_none) << " | - |\n";
   const double m_shape = shape["summary"]["steady_shuttle_moment_x_ft_lb"];
   md << "| steady moment on the shuttle with shape control (Fig. 14b) | about -26 ft lb | " << fmt("%.1f ft lb", m_shape) << " | "
      << fmt("%+.0f %%", (m_shape / -26.0 - 1) * 100) << " |\n";

@@ -77,7 +77,7 @@ json run_plan(const json& spec, const ProgressFn& progress) {
   return out;
 }
 
-const std::vector<std::string> kControls = {"none", "natural", "pole-placement", "uniform-damping"};
+const std::vector<std::string> kControls = {"none", "natural", "pole-placement", "uniform-damping", "decentralized"};
 
 json normalize_maneuver(const json& spec) {
   const ModelSpec model = parse_model(spec.contains("model") ? spec.at("model") : json());
@@ -94,7 +94,7 @@ json normalize_maneuver(const json& spec) {
   out["gravity_correction"] = get_bool(p, "gravity_correction", "params", false);
   out["shape_control"] = get_bool(p, "shape_control", "params", false);
   out["time_varying_terms"] = get_bool(p, "time_varying_terms", "params", true);
-  out["control"] = get_choice(p, "control", "params", "none", {"none", "natural", "pole-placement", "uniform-damping"});
+  out["control"] = get_choice(p, "control", "params", "none", {"none", "natural", "pole-placement", "uniform-damping", "decentralized"});
   out["modes"] = get_int(p, "modes", "params", 12, 1, kMaxModes);
   out["controlled_modes"] = get_int(p, "controlled_modes", "params", std::min(9, out["modes"].get<int>()), 0, out["modes"].get<int>());
   out["rigid_body_modes"] = get_int(p, "rigid_body_modes", "params", 5, 0, kMaxModes);
@@ -163,8 +163,9 @@ ManeuverSimulationSpec simulation_spec(const json& p) {
   s.feedback.law = c == "natural"          ? FeedbackLaw::Natural
                    : c == "pole-placement" ? FeedbackLaw::PolePlacement
                    : c == "uniform-damping" ? FeedbackLaw::UniformDamping
+                   : c == "decentralized"   ? FeedbackLaw::Decentralized
                                             : FeedbackLaw::None;
-  s.feedback.controlled_modes = c == "none" ? 0 : p.at("controlled_modes").get<int>();
+  s.feedback.controlled_modes = (c == "none" || c == "decentralized") ? 0 : p.at("controlled_modes").get<int>();
   s.feedback.rigid_body_modes = p.at("rigid_body_modes");
   s.feedback.R = p.at("R");
   s.feedback.q = p.at("q");
@@ -271,7 +272,7 @@ json maneuver_schema() {
   props["gravity_correction"] = {{"type", "boolean"}, {"default", false}, {"description", "maneuver moments offset the rigid-body gravity torque (Fig. 12a)"}};
   props["shape_control"] = {{"type", "boolean"}, {"default", false}, {"description", "open-loop distributed force opposing the change of gravity (Figs. 14, 15)"}};
   props["time_varying_terms"] = {{"type", "boolean"}, {"default", true}, {"description", "Gbar(t), Kbar(t) of Eq. 17"}};
-  props["control"] = {{"type", "string"}, {"enum", kControls}, {"default", "none"}, {"description", "modal vibration control (Eqs. 20-32)"}};
+  props["control"] = {{"type", "string"}, {"enum", kControls}, {"default", "none"}, {"description", "vibration control: modal (Eqs. 20-32) or decentralized collocated with the paper's actuators (Eq. 34; its list names 19 of the 23 it mentions)"}};
   props["modes"] = {{"type", "integer"}, {"minimum", 1}, {"maximum", kMaxModes}, {"default", 12}, {"description", "premaneuver modes simulated"}};
   props["controlled_modes"] = {{"type", "integer"}, {"minimum", 0}, {"default", 9}, {"description", "the lowest modes under feedback"}};
   props["rigid_body_modes"] = {{"type", "integer"}, {"minimum", 0}, {"default", 5}, {"description", "lowest modes weighted q (not q w^2) by natural control"}};
@@ -293,6 +294,8 @@ json maneuver_schema() {
       {{"name", "fig16-gain-schedule"}, {"summary", "shape + natural control, R lowered 10 % per sample from 0.01 to 0.0005 from t = 5 s"},
        {"params", {{"shape_control", true}, {"control", "natural"}, {"gain_schedule", {{"start_s", 5.0}, {"R_to", 0.0005}, {"decrease", 0.1}, {"sample_dt_s", 0.01}}}}}},
       {{"name", "uniform-damping"}, {"summary", "shape control + uniform damping (Eq. 32), rho = -1/s"}, {"params", {{"shape_control", true}, {"control", "uniform-damping"}}}},
+      {{"name", "decentralized"}, {"summary", "shape control + decentralized collocated control (Eq. 34) with the paper's 19 listed actuators, rho = -1/s"},
+       {"params", {{"shape_control", true}, {"control", "decentralized"}}}},
       {{"name", "pole-placement"}, {"summary", "shape control + pole placement (Eq. 29), rho = -1/s, gamma = -10/s"}, {"params", {{"shape_control", true}, {"control", "pole-placement"}}}}});
   return {{"type", "object"}, {"properties", props}, {"x-scenarios", scen}};
 }

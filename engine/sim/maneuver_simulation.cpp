@@ -42,6 +42,7 @@ std::vector<std::vector<ModalGains>> design_gains(const QuasimodalModel& model, 
           out[level].push_back(pole_placement_gains(w2, a, b, f.rho, std::sqrt(w2), f.gamma));
           break;
         case FeedbackLaw::UniformDamping: out[level].push_back(uniform_damping_gains(f.rho, a, b)); break;
+        case FeedbackLaw::Decentralized:  // per actuator, not per mode (see simulate_maneuver)
         case FeedbackLaw::None: break;
       }
     }
@@ -66,6 +67,15 @@ ManeuverHistory simulate_maneuver(const QuasimodalModel& model, const ManeuverSi
   const Eigen::VectorXd& lambda = model.eigenvalues();
   const Eigen::MatrixXd Bm = model.moment_input();
   const Vector3d g0 = model.gravity_body(0.0);
+  // Decentralized control (Eq. 34): the actuators' outputs are extra states after the modal ones.
+  const bool decentralized = fb.law == FeedbackLaw::Decentralized;
+  const ActuatorInfluence act = decentralized ? actuator_influence(model, fb.actuators) : ActuatorInfluence{};
+  const int na = static_cast<int>(act.mass.size());
+  const ModalGains ud = decentralized ? uniform_damping_gains(fb.rho, a, b) : ModalGains{};
+  Eigen::MatrixXd joint_moments = Eigen::MatrixXd::Zero(3, na);
+  for (int j = 0; j < na; ++j)
+    if (fb.actuators[j].kind == Actuator::Kind::Moment && fb.actuators[j].location == "joint")
+      joint_moments(fb.actuators[j].direction, j) = 1.0;
 
   // The maneuver moment on the shuttle: Eq. 7 for the planned rigid motion, optionally with the
   // rigid-body gravity torque offset (S_B x the change of C0 g).
@@ -75,32 +85,45 @@ ManeuverHistory simulate_maneuver(const QuasimodalModel& model, const ManeuverSi
     if (spec.gravity_correction) M -= model.first_moment().cross(model.gravity_body(m.theta) - g0);
     return M;
   };
-  // State y = [u, u', f (actuator outputs), effort]; returns u'' and the commands f_c.
-  auto evaluate = [&](double t, const Eigen::VectorXd& y, Eigen::VectorXd& udd, Eigen::VectorXd& fc) {
+  // State y = [u, u', f (modal actuator outputs), F (discrete actuator outputs), effort];
+  // returns u'' and the commands f_c (modal) and F_c (discrete).
+  auto evaluate = [&](double t, const Eigen::VectorXd& y, Eigen::VectorXd& udd, Eigen::VectorXd& fc, Eigen::VectorXd& fc_act) {
     const ManeuverSample m = plan.at(t);
     const Vector3d w = m.omega * axis, wd = m.alpha * axis;
     const auto u = y.head(k), v = y.segment(k, k), f = y.segment(2 * k, k);
     const Eigen::VectorXd dFg = model.gravity_force_change(m.theta);
     Eigen::VectorXd force = f + dFg;
+    if (na > 0) force += act.modal * y.segment(3 * k, na);
     if (spec.actuation == ManeuverActuation::Shuttle) force += model.inertial_force(w, wd) + Bm * maneuver_moment(m);
     else if (spec.gravity_correction) force -= Bm * model.first_moment().cross(model.gravity_body(m.theta) - g0);
     udd = force - lambda.cwiseProduct(u);
     if (spec.time_varying_terms) udd -= model.gyroscopic(w) * v + model.stiffness_change(m.theta, w, wd) * u;
     fc = Eigen::VectorXd::Zero(k);
+    fc_act = Eigen::VectorXd::Zero(na);
     if (spec.shape_control) fc -= (-a / b) * dFg;  // steady actuator output = -dFg
-    if (fb.law != FeedbackLaw::None) {
+    if (decentralized) {  // Eq. 34, collocated: s = b_j^T X u, and its rates
+      const Eigen::VectorXd s = act.modal.transpose() * u, sd = act.modal.transpose() * v, sdd = act.modal.transpose() * udd;
+      fc_act = -act.mass.cwiseProduct(ud.g1 * s + ud.g2 * sd + ud.g3 * sdd);
+    } else if (fb.law != FeedbackLaw::None) {
       const auto& g = gains[fb.schedule ? fb.schedule->level_at(t) : 0];
       for (int r = 0; r < fb.controlled_modes; ++r) fc(r) -= g[r].g1 * u(r) + g[r].g2 * v(r) + g[r].g3 * udd(r);
     }
   };
-  Eigen::VectorXd udd_s(k), fc_s(k);
+  Eigen::VectorXd udd_s(k), fc_s(k), fca_s(na);
+  const int n_state = 3 * k + na + 1, i_effort = 3 * k + na;
+  auto control_force = [&](const Eigen::VectorXd& y) -> Eigen::VectorXd {
+    Eigen::VectorXd f = y.segment(2 * k, k);
+    if (na > 0) f += act.modal * y.segment(3 * k, na);
+    return f;
+  };
   auto rhs = [&](double t, const Eigen::VectorXd& y, Eigen::VectorXd& ydot) {
-    evaluate(t, y, udd_s, fc_s);
+    evaluate(t, y, udd_s, fc_s, fca_s);
     ydot.resize(y.size());
     ydot.head(k) = y.segment(k, k);
     ydot.segment(k, k) = udd_s;
     ydot.segment(2 * k, k) = a * y.segment(2 * k, k) + b * fc_s;
-    ydot(3 * k) = y.segment(2 * k, k).squaredNorm();
+    if (na > 0) ydot.segment(3 * k, na) = a * y.segment(3 * k, na) + b * fca_s;
+    ydot(i_effort) = control_force(y).squaredNorm();
   };
 
   // Restart the integrator where the inputs jump (bang-bang switches, the end of the maneuver,
@@ -111,7 +134,7 @@ ManeuverHistory simulate_maneuver(const QuasimodalModel& model, const ManeuverSi
   std::sort(breaks.begin(), breaks.end());
   OdeOptions ode = spec.ode;
   if (fb.schedule) ode.max_step = ode.max_step > 0 ? std::min(ode.max_step, fb.schedule->sample_dt) : fb.schedule->sample_dt;
-  OdeIntegrator ode_int(rhs, 0.0, Eigen::VectorXd::Zero(3 * k + 1), ode);
+  OdeIntegrator ode_int(rhs, 0.0, Eigen::VectorXd::Zero(n_state), ode);
 
   const int n = static_cast<int>(std::floor(spec.duration / spec.output_dt + 1e-9)) + 1;
   ManeuverHistory h;
@@ -122,7 +145,7 @@ ManeuverHistory simulate_maneuver(const QuasimodalModel& model, const ManeuverSi
   h.shuttle_moment.resize(3, n);
   h.maneuver_moment.resize(3, n);
   size_t next_break = 0;
-  Eigen::VectorXd y = Eigen::VectorXd::Zero(3 * k + 1);
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(n_state);
   for (int i = 0; i < n; ++i) {
     const double t = i * spec.output_dt;
     while (next_break < breaks.size() && breaks[next_break] <= t) {
@@ -144,7 +167,8 @@ ManeuverHistory simulate_maneuver(const QuasimodalModel& model, const ManeuverSi
     const Vector3d Mman = spec.actuation == ManeuverActuation::Shuttle ? maneuver_moment(m) : Vector3d::Zero();
     h.maneuver_moment.col(i) = Mman;
     h.shuttle_moment.col(i) = Mman + model.shuttle_moment_of_modal_force() * f;
-    h.modal_effort.push_back(y(3 * k));
+    if (na > 0) h.shuttle_moment.col(i) += joint_moments * y.segment(3 * k, na);
+    h.modal_effort.push_back(y(i_effort));
     if (fb.law == FeedbackLaw::Natural) h.R.push_back(fb.schedule ? fb.schedule->R_at(t) : fb.R);
     report_progress(progress, static_cast<double>(i + 1) / n, "integrating");
   }

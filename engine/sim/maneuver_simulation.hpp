@@ -10,6 +10,7 @@
 #include "engine/common/progress.hpp"
 #include "engine/control/gain_schedule.hpp"
 #include "engine/maneuver/min_time.hpp"
+#include "engine/sim/actuators.hpp"
 #include "engine/sim/ode_integrator.hpp"
 #include "engine/sim/quasimodal_model.hpp"
 
@@ -20,7 +21,13 @@ enum class ManeuverActuation {
   Distributed  // Eq. 12: forces proportional to the rigid rotation field cancel the inertial loads
 };
 
-enum class FeedbackLaw { None, Natural, PolePlacement, UniformDamping };
+enum class FeedbackLaw {
+  None,
+  Natural,         // IMSC, Eq. 24 (modal, distributed actuators and sensors)
+  PolePlacement,   // Eq. 29 (modal)
+  UniformDamping,  // Eq. 32 (modal, the same gains for every mode)
+  Decentralized    // Eq. 34: each collocated actuator/sensor pair on its own, Eq. 32's gains
+};
 
 struct FeedbackSpec {
   FeedbackLaw law = FeedbackLaw::None;
@@ -31,6 +38,7 @@ struct FeedbackSpec {
   std::optional<GainSchedule> schedule;  // Fig. 16: R lowered from t_start (natural control only)
   double rho = -1.0;                      // pole placement / uniform damping decay rate, 1/s (< 0)
   double gamma = -10.0;                   // pole placement: real pole, 1/s (< 0)
+  std::vector<Actuator> actuators = paper_actuators();  // decentralized control only
 };
 
 struct ManeuverSimulationSpec {
@@ -53,7 +61,7 @@ struct ManeuverHistory {
   Eigen::MatrixXd hub_rotation;            // antenna hub rotation, body axes, rad; 3 x samples
   Eigen::MatrixXd shuttle_moment;          // maneuver + the shuttle's share of the control force, ft lb
   Eigen::MatrixXd maneuver_moment;         // maneuver moment alone (incl. gravity correction), ft lb
-  std::vector<double> modal_effort;        // cumulative integral of f_c^T f_c, (ft lb)^2 s in modal units
+  std::vector<double> modal_effort;        // cumulative integral of |f|^2 dt, f the modal control force
   std::vector<double> R;                   // natural-control weight in force (empty without it)
   std::vector<std::array<double, 3>> gains;  // per controlled mode at the end: g1, g2, g3
   double maneuver_end = 0;                 // s

@@ -186,6 +186,24 @@ TEST(ManeuverSimulation, PolePlacementAndUniformDampingAlsoSuppressTheVibration)
   }
 }
 
+TEST(ManeuverSimulation, DecentralizedCollocatedControlWithThePapersActuators) {
+  // Eq. 34 with Eq. 32's gains at the actuator/sensor pairs of Sec. IX.D. The paper says 23 but
+  // its list names 6 + 2 + 9 + 2 = 19; we take the list.
+  const ActuatorInfluence act = actuator_influence(*lab().model, paper_actuators());
+  ASSERT_EQ(act.mass.size(), 19);
+  EXPECT_NEAR(act.mass(0), lab().fs.floating_mass(), 1e-9);  // joint thruster: the whole floating mass
+  EXPECT_NEAR(act.mass(3), 65.9409, 1e-3);                    // joint torquer x: I_B,xx
+  EXPECT_GT(act.mass(8), 0.0);                                // mast tip thruster: its tributary mass
+  const ManeuverHistory none = simulate_maneuver(*lab().model, roll20());
+  ManeuverSimulationSpec s = roll20();
+  s.feedback.law = FeedbackLaw::Decentralized;
+  const ManeuverHistory h = simulate_maneuver(*lab().model, s);
+  EXPECT_LT(h.energy.back(), 0.7 * none.energy.back());
+  EXPECT_LT(peak(h.energy), peak(none.energy));
+  s.feedback.actuators = {{Actuator::Kind::Force, "nowhere", 0}};
+  EXPECT_THROW(simulate_maneuver(*lab().model, s), InputError);
+}
+
 TEST(ManeuverSimulation, TimeVaryingTermsChangeTheResponseAndRunsAreDeterministic) {
   ManeuverSimulationSpec s = roll20();
   const ManeuverHistory a = simulate_maneuver(*lab().model, s);
