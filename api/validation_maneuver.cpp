@@ -17,9 +17,13 @@ namespace {
 
 json run(const json& params, const char* kind = "maneuver") { return run_spec(normalize_spec({{"kind", kind}, {"params", params}})); }
 
-double at(const json& series, const json& time, double t) {
-  const double dt = time[1].get<double>() - time[0].get<double>();
-  return series[static_cast<size_t>(std::lround(t / dt))].get<double>();
+// Mean of a series over [from, to] s.
+double mean(const json& series, const json& time, double from, double to) {
+  double s = 0;
+  int n = 0;
+  for (size_t i = 0; i < time.size(); ++i)
+    if (time[i].get<double>() >= from - 1e-9 && time[i].get<double>() <= to + 1e-9) s += series[i].get<double>(), ++n;
+  return s / n;
 }
 
 }  // namespace
@@ -53,20 +57,29 @@ std::string maneuver_validation_markdown() {
   md << "| roll error at the end of the maneuver, no correction (Fig. 12b) | little | "
      << fmt("%.2f deg", none["summary"]["rotation_error_deg_at_maneuver_end"][0].get<double>()) << " (8 s: "
      << fmt("%.1f deg", none["summary"]["rotation_error_deg_at_end"][0].get<double>()) << ", swinging back, period ~30 s) | - |\n";
-  const double e_none = none["energy"].back(), e_nat = natural["energy"].back(), e_both = both["energy"].back();
-  md << "| energy at 8 s, natural control / none (Fig. 13b vs 13a) | reduced | " << fmt("%.3f", e_nat / e_none) << " | - |\n";
+  // Vibration: the kinetic energy after the maneuver; the total energy (from the undeformed
+  // structure) also holds the static deflection, which only shape control removes.
+  auto vib = [&](const json& r) { return mean(r["kinetic_energy"], r["time_s"], 6.0, 8.0); };
+  const double k_none = vib(none);
+  md << "| vibration (mean kinetic energy 6-8 s), natural control / none (Fig. 13b vs 13a) | reduced | " << fmt("%.1e", vib(natural) / k_none) << " | - |\n";
+  md << "| total energy at 8 s, natural control / none (Fig. 13: steady level reduced) | reduced | "
+     << fmt("%.3f", natural["energy"].back().get<double>() / none["energy"].back().get<double>()) << " | - |\n";
   const json dec = run({{"control", "decentralized"}});
-  md << "| energy at 8 s, decentralized collocated control (Eq. 34, the paper's 19 listed actuators) / none | (robust, Ref. 13) | "
-     << fmt("%.3f", dec["energy"].back().get<double>() / e_none) << " | - |\n";
+  md << "| vibration, decentralized collocated control (Eq. 34, the paper's 19 listed actuators) / none | (robust, Ref. 13) | "
+     << fmt("%.1e", vib(dec) / k_none) << " | - |\n";
   const double m_shape = shape["summary"]["steady_shuttle_moment_x_ft_lb"];
   md << "| steady moment on the shuttle with shape control (Fig. 14b) | about -26 ft lb | " << fmt("%.1f ft lb", m_shape) << " | "
      << fmt("%+.0f %%", (m_shape / -26.0 - 1) * 100) << " |\n";
-  md << "| energy at 8 s, shape + natural control / none (Fig. 15a) | virtually nullified | " << fmt("%.1e", e_both / e_none) << " | - |\n";
-  const double h5 = std::abs(at(sched["hub_rotation_rad"]["x"], sched["time_s"], 5.0));
-  const double h7 = std::abs(at(sched["hub_rotation_rad"]["x"], sched["time_s"], 7.0));
-  const double f7 = std::abs(at(both["hub_rotation_rad"]["x"], both["time_s"], 7.0));
-  md << "| gain schedule: hub x_O rotation at 7 s / at 5 s (Fig. 16c) | below 0.5 | " << fmt("%.3f", h7 / h5) << " (without the schedule: "
-     << fmt("%.3f", f7 / std::abs(at(both["hub_rotation_rad"]["x"], both["time_s"], 5.0))) << ") | - |\n";
+  const json shape_pre = run({{"shape_control", true}, {"shape_reference", "premaneuver"}});
+  md << "| the same, holding only the premaneuver deflection (`shape_reference: premaneuver`) | - | "
+     << fmt("%.1f ft lb", shape_pre["summary"]["steady_shuttle_moment_x_ft_lb"].get<double>()) << " | - |\n";
+  md << "| total energy at 8 s, shape + natural control / none (Fig. 15a) | virtually nullified | "
+     << fmt("%.1e", both["energy"].back().get<double>() / none["energy"].back().get<double>()) << " | - |\n";
+  const json& t_s = sched["time_s"];
+  const double h5 = std::abs(mean(sched["hub_rotation_rad"]["x"], t_s, 4.5, 5.0)), h7 = std::abs(mean(sched["hub_rotation_rad"]["x"], t_s, 6.5, 7.0));
+  const double f5 = std::abs(mean(both["hub_rotation_rad"]["x"], both["time_s"], 4.5, 5.0)), f7 = std::abs(mean(both["hub_rotation_rad"]["x"], both["time_s"], 6.5, 7.0));
+  md << "| gain schedule: steady hub x_O rotation (mean 6.5-7 s / 4.5-5 s) (Fig. 16c) | below 0.5 | " << fmt("%.3f", h7 / h5)
+     << " (without the schedule: " << fmt("%.3f", f7 / f5) << ") | - |\n";
 
   // Closed-form control checks (Eqs. 22-32).
   md << "\n| control check | closed form | ours | difference |\n|---|---|---|---|\n";
@@ -92,8 +105,9 @@ std::string maneuver_validation_markdown() {
   md << "| uniform damping (Eq. 32): g1 = -a rho^2 / b, g2 = rho (2a + rho) / b, g3 = -2 rho / b, rho = -1 | 10, 21, 2 | "
      << fmt("%.6g", ud.g1) << ", " << fmt("%.6g", ud.g2) << ", " << fmt("%.6g", ud.g3) << " | - |\n";
   md << "\nThe paper's 4.77 s lies between our two readings of M_max; the actuator's sampling and Ref. 2's discrete implementation are not\n"
-     << "given. The shape-control moment is the shuttle's share of the distributed modal force M X f over 12 modes; the paper's\n"
-     << "actuator distribution is not given.\n\n";
+     << "given. The shape-control moment is the shuttle's share of the distributed modal force M X f over 12 modes (total structural\n"
+     << "shape control); the paper's actuator distribution is not given. Energies are measured from the undeformed structure (the\n"
+     << "paper's x includes the static deflection), so they start at the premaneuver static deflection's energy.\n\n";
   return md.str();
 }
 

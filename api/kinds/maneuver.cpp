@@ -85,7 +85,7 @@ json normalize_maneuver(const json& spec) {
   const json& p = params_of(spec);
   reject_unknown_keys(p, "params", {"angle_deg", "axis", "moment_max_ft_lb", "actuator_a", "actuator_b", "moment_bound",
                                     "instantaneous_actuator", "sample_dt_s", "maneuver_actuation", "gravity_correction",
-                                    "shape_control", "time_varying_terms", "control", "controlled_modes", "rigid_body_modes",
+                                    "shape_control", "shape_reference", "time_varying_terms", "control", "controlled_modes", "rigid_body_modes",
                                     "R", "q", "decay_rate", "real_pole", "gain_schedule", "modes", "duration_s",
                                     "output_dt_s", "snapshot_times_s"});
   json out;
@@ -93,6 +93,7 @@ json normalize_maneuver(const json& spec) {
   out["maneuver_actuation"] = get_choice(p, "maneuver_actuation", "params", "shuttle", {"shuttle", "distributed"});
   out["gravity_correction"] = get_bool(p, "gravity_correction", "params", false);
   out["shape_control"] = get_bool(p, "shape_control", "params", false);
+  out["shape_reference"] = get_choice(p, "shape_reference", "params", "undeformed", {"undeformed", "premaneuver"});
   out["time_varying_terms"] = get_bool(p, "time_varying_terms", "params", true);
   out["control"] = get_choice(p, "control", "params", "none", {"none", "natural", "pole-placement", "uniform-damping", "decentralized"});
   out["modes"] = get_int(p, "modes", "params", 12, 1, kMaxModes);
@@ -102,7 +103,7 @@ json normalize_maneuver(const json& spec) {
   out["q"] = get_number(p, "q", "params", 1.0, {0, 1e6, true});
   out["decay_rate"] = get_number(p, "decay_rate", "params", -1.0, {-1000, 0});
   if (out["decay_rate"].get<double>() == 0.0) throw invalid_field("params.decay_rate", "must be negative (1/s)");
-  out["real_pole"] = get_number(p, "real_pole", "params", -10.0, {-1000, 0});
+  out["real_pole"] = get_number(p, "real_pole", "params", -20.0, {-1000, 0});
   if (out["real_pole"].get<double>() == 0.0) throw invalid_field("params.real_pole", "must be negative (1/s)");
   out["gain_schedule"] = nullptr;
   if (p.contains("gain_schedule") && !p.at("gain_schedule").is_null()) {
@@ -158,6 +159,8 @@ ManeuverSimulationSpec simulation_spec(const json& p) {
   s.actuation = p.at("maneuver_actuation") == "distributed" ? ManeuverActuation::Distributed : ManeuverActuation::Shuttle;
   s.gravity_correction = p.at("gravity_correction");
   s.shape_control = p.at("shape_control");
+  s.shape_reference = p.at("shape_reference") == "premaneuver" ? ManeuverSimulationSpec::ShapeReference::Premaneuver
+                                                               : ManeuverSimulationSpec::ShapeReference::Undeformed;
   s.time_varying_terms = p.at("time_varying_terms");
   const std::string c = p.at("control");
   s.feedback.law = c == "natural"          ? FeedbackLaw::Natural
@@ -215,7 +218,7 @@ json run_maneuver(const json& spec, const ProgressFn& progress) {
   for (int i = 0; i < n; ++i) modal_energy.push_back(std::vector<double>(h.modal_energy.col(i).data(), h.modal_energy.col(i).data() + k));
   json theta = json::array();
   for (double x : h.theta) theta.push_back(rad2deg(x));
-  json out = {{"time_s", h.t}, {"theta_deg", theta}, {"energy", h.energy}, {"modal_energy", modal_energy},
+  json out = {{"time_s", h.t}, {"theta_deg", theta}, {"energy", h.energy}, {"kinetic_energy", h.kinetic_energy}, {"modal_energy", modal_energy},
               {"hub_rotation_rad", xyz_json(h.hub_rotation)}, {"shuttle_moment_ft_lb", xyz_json(h.shuttle_moment)},
               {"maneuver_moment_ft_lb", xyz_json(h.maneuver_moment)}, {"modal_effort", h.modal_effort}};
   if (!h.R.empty()) out["R"] = h.R;
@@ -250,7 +253,7 @@ json run_maneuver(const json& spec, const ProgressFn& progress) {
   json snaps = json::array();
   for (const auto& ts : p.at("snapshot_times_s")) {
     const int i = std::clamp(static_cast<int>(std::round(ts.get<double>() / sim.output_dt)), 0, n - 1);
-    const Eigen::VectorXd x = qm.modes() * h.u.col(i);
+    const Eigen::VectorXd x = qm.modes() * (h.u.col(i) - qm.static_deflection());  // from the premaneuver state
     snaps.push_back({{"t_s", h.t[i]}, {"theta_deg", rad2deg(h.theta[i])}, {"shape", nodal_json(fs.nodal_shape(qm.equilibrium(), x))}});
   }
   out["snapshots"] = snaps;
@@ -259,8 +262,8 @@ json run_maneuver(const json& spec, const ProgressFn& progress) {
   out["solver"] = {{"integrator", "CVODE Adams"}, {"steps", h.stats.steps}, {"rhs_evaluations", h.stats.rhs_evaluations}};
   auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
   out["timing_ms"] = {{"model", ms(t0, t1)}, {"integration", ms(t1, t2)}, {"total", ms(t0, std::chrono::steady_clock::now())}};
-  out["units"] = {{"time", "s"}, {"angle", "deg"}, {"energy", "ft lb (mass-normalised modes)"}, {"moment", "ft lb, body axes"},
-                  {"rotation", "rad, body axes, perturbation from the commanded attitude"}, {"modal_effort", "integral of |f|^2 dt, modal units"}};
+  out["units"] = {{"time", "s"}, {"angle", "deg"}, {"energy", "ft lb (mass-normalised modes; from the undeformed structure, so it starts at the static deflection's)"}, {"moment", "ft lb, body axes"},
+                  {"rotation", "rad, body axes, from the undeformed structure at the commanded attitude"}, {"modal_effort", "integral of |f|^2 dt, modal units"}};
   report_progress(progress, 1.0, "done");
   return out;
 }
@@ -271,6 +274,8 @@ json maneuver_schema() {
                                  {"description", "shuttle: Eq. 7 moment on the shuttle only; distributed: Eq. 12 forces cancel the inertial loads"}};
   props["gravity_correction"] = {{"type", "boolean"}, {"default", false}, {"description", "maneuver moments offset the rigid-body gravity torque (Fig. 12a)"}};
   props["shape_control"] = {{"type", "boolean"}, {"default", false}, {"description", "open-loop distributed force opposing the change of gravity (Figs. 14, 15)"}};
+  props["shape_reference"] = {{"type", "string"}, {"enum", {"undeformed", "premaneuver"}}, {"default", "undeformed"},
+                              {"description", "undeformed: total structural shape control (the whole gravity load cancelled); premaneuver: only its change, keeping the premaneuver deflection"}};
   props["time_varying_terms"] = {{"type", "boolean"}, {"default", true}, {"description", "Gbar(t), Kbar(t) of Eq. 17"}};
   props["control"] = {{"type", "string"}, {"enum", kControls}, {"default", "none"}, {"description", "vibration control: modal (Eqs. 20-32) or decentralized collocated with the paper's actuators (Eq. 34; its list names 19 of the 23 it mentions)"}};
   props["modes"] = {{"type", "integer"}, {"minimum", 1}, {"maximum", kMaxModes}, {"default", 12}, {"description", "premaneuver modes simulated"}};
@@ -279,7 +284,7 @@ json maneuver_schema() {
   props["R"] = {{"type", "number"}, {"default", 0.01}, {"exclusiveMinimum", 0}, {"description", "natural control weight (Eq. 24a)"}};
   props["q"] = {{"type", "number"}, {"default", 1.0}, {"exclusiveMinimum", 0}, {"description", "natural control: q_r = q w_r^2 (elastic), q (rigid-body)"}};
   props["decay_rate"] = {{"type", "number"}, {"default", -1.0}, {"exclusiveMaximum", 0}, {"description", "rho of Eqs. 27, 32, 1/s"}};
-  props["real_pole"] = {{"type", "number"}, {"default", -10.0}, {"exclusiveMaximum", 0}, {"description", "gamma of Eq. 27 (pole placement), 1/s"}};
+  props["real_pole"] = {{"type", "number"}, {"default", -20.0}, {"exclusiveMaximum", 0}, {"description", "gamma of Eq. 27 (pole placement), 1/s"}};
   props["gain_schedule"] = {{"type", {"object", "null"}}, {"default", nullptr},
                             {"description", "Fig. 16: {start_s 5, R_to 0.0005, decrease 0.1, sample_dt_s 0.01}; natural control only"}};
   props["duration_s"] = {{"type", "number"}, {"default", 8}, {"exclusiveMinimum", 0}, {"maximum", kMaxDuration}};
@@ -296,7 +301,7 @@ json maneuver_schema() {
       {{"name", "uniform-damping"}, {"summary", "shape control + uniform damping (Eq. 32), rho = -1/s"}, {"params", {{"shape_control", true}, {"control", "uniform-damping"}}}},
       {{"name", "decentralized"}, {"summary", "shape control + decentralized collocated control (Eq. 34) with the paper's 19 listed actuators, rho = -1/s"},
        {"params", {{"shape_control", true}, {"control", "decentralized"}}}},
-      {{"name", "pole-placement"}, {"summary", "shape control + pole placement (Eq. 29), rho = -1/s, gamma = -10/s"}, {"params", {{"shape_control", true}, {"control", "pole-placement"}}}}});
+      {{"name", "pole-placement"}, {"summary", "shape control + pole placement (Eq. 29), rho = -1/s, gamma = -20/s (faster than the actuator; gamma = a gives uniform damping)"}, {"params", {{"shape_control", true}, {"control", "pole-placement"}}}}});
   return {{"type", "object"}, {"properties", props}, {"x-scenarios", scen}};
 }
 

@@ -390,6 +390,15 @@ Eigen::VectorXd FloatingSystem::appendage_positions() const {
   return rho;
 }
 
+Eigen::VectorXd FloatingSystem::static_coordinates(const StaticState& st) const {
+  const LinearSystem shape = linearize(st);  // only for the block sizes
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(shape.size());
+  for (size_t i = 0; i < gnd_free_.size() && st.ground.size() > 0; ++i) x(i) = st.ground(gnd_free_[i]);
+  if (has_body() && st.appendage.size() > 0)  // P selects the free appendage DOFs (P^T P = I without rigid groups)
+    x.segment(shape.offset_elastic(), P_.cols()) = P_.transpose() * st.appendage;
+  return x;
+}
+
 Eigen::MatrixXd FloatingSystem::joint_translation(const StaticState& st, const Eigen::MatrixXd& X) const {
   const int ng = static_cast<int>(gnd_free_.size());
   Eigen::MatrixXd u(3, X.cols());

@@ -93,6 +93,9 @@ class FloatingSystem {
   // d_A = rigid part + P q for each column of X; `with_joint_translation` = false leaves out u_B.
   Eigen::MatrixXd appendage_motion(const StaticState& st, const Eigen::MatrixXd& X, bool with_joint_translation = true) const;
 
+  // The static state as an x vector (Eq. 9a): the cable's and the appendage's static deflection,
+  // beta = 0 (the body frame is the state's orientation).
+  Eigen::VectorXd static_coordinates(const StaticState& st) const;
   // The joint's translation u_B (body axes at st) for each column of X.
   Eigen::MatrixXd joint_translation(const StaticState& st, const Eigen::MatrixXd& X) const;
 

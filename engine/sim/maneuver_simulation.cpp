@@ -91,8 +91,11 @@ ManeuverHistory simulate_maneuver(const QuasimodalModel& model, const ManeuverSi
     const ManeuverSample m = plan.at(t);
     const Vector3d w = m.omega * axis, wd = m.alpha * axis;
     const auto u = y.head(k), v = y.segment(k, k), f = y.segment(2 * k, k);
+    // u is measured from the undeformed structure (Eq. 9a): the premaneuver static deflection
+    // u_st balances the gravity load at theta = 0, so the load is Lambda u_st + its change.
     const Eigen::VectorXd dFg = model.gravity_force_change(m.theta);
-    Eigen::VectorXd force = f + dFg;
+    const Eigen::VectorXd static_load = dFg + lambda.cwiseProduct(model.static_deflection());
+    Eigen::VectorXd force = f + static_load;
     if (na > 0) force += act.modal * y.segment(3 * k, na);
     if (spec.actuation == ManeuverActuation::Shuttle) force += model.inertial_force(w, wd) + Bm * maneuver_moment(m);
     else if (spec.gravity_correction) force -= Bm * model.first_moment().cross(model.gravity_body(m.theta) - g0);
@@ -100,7 +103,10 @@ ManeuverHistory simulate_maneuver(const QuasimodalModel& model, const ManeuverSi
     if (spec.time_varying_terms) udd -= model.gyroscopic(w) * v + model.stiffness_change(m.theta, w, wd) * u;
     fc = Eigen::VectorXd::Zero(k);
     fc_act = Eigen::VectorXd::Zero(na);
-    if (spec.shape_control) fc -= (-a / b) * dFg;  // steady actuator output = -dFg
+    if (spec.shape_control) {  // open loop; the command's steady output cancels the load
+      const bool whole = spec.shape_reference == ManeuverSimulationSpec::ShapeReference::Undeformed;
+      fc -= (-a / b) * (whole ? static_load : dFg);
+    }
     if (decentralized) {  // Eq. 34, collocated: s = b_j^T X u, and its rates
       const Eigen::VectorXd s = act.modal.transpose() * u, sd = act.modal.transpose() * v, sdd = act.modal.transpose() * udd;
       fc_act = -act.mass.cwiseProduct(ud.g1 * s + ud.g2 * sd + ud.g3 * sdd);
@@ -134,7 +140,9 @@ ManeuverHistory simulate_maneuver(const QuasimodalModel& model, const ManeuverSi
   std::sort(breaks.begin(), breaks.end());
   OdeOptions ode = spec.ode;
   if (fb.schedule) ode.max_step = ode.max_step > 0 ? std::min(ode.max_step, fb.schedule->sample_dt) : fb.schedule->sample_dt;
-  OdeIntegrator ode_int(rhs, 0.0, Eigen::VectorXd::Zero(n_state), ode);
+  Eigen::VectorXd y0 = Eigen::VectorXd::Zero(n_state);
+  y0.head(k) = model.static_deflection();  // the premaneuver static equilibrium
+  OdeIntegrator ode_int(rhs, 0.0, y0, ode);
 
   const int n = static_cast<int>(std::floor(spec.duration / spec.output_dt + 1e-9)) + 1;
   ManeuverHistory h;
@@ -145,7 +153,7 @@ ManeuverHistory simulate_maneuver(const QuasimodalModel& model, const ManeuverSi
   h.shuttle_moment.resize(3, n);
   h.maneuver_moment.resize(3, n);
   size_t next_break = 0;
-  Eigen::VectorXd y = Eigen::VectorXd::Zero(n_state);
+  Eigen::VectorXd y = y0;
   for (int i = 0; i < n; ++i) {
     const double t = i * spec.output_dt;
     while (next_break < breaks.size() && breaks[next_break] <= t) {
@@ -162,6 +170,7 @@ ManeuverHistory simulate_maneuver(const QuasimodalModel& model, const ManeuverSi
     h.theta.push_back(m.theta);
     h.modal_energy.col(i) = 0.5 * (v.cwiseAbs2() + lambda.cwiseProduct(u.cwiseAbs2()));
     h.energy.push_back(h.modal_energy.col(i).sum());
+    h.kinetic_energy.push_back(0.5 * v.squaredNorm());
     h.u.col(i) = u;
     h.hub_rotation.col(i) = model.hub_rotation() * u;
     const Vector3d Mman = spec.actuation == ManeuverActuation::Shuttle ? maneuver_moment(m) : Vector3d::Zero();

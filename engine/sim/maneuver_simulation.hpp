@@ -37,7 +37,7 @@ struct FeedbackSpec {
   double R = 0.01, q = 1.0;
   std::optional<GainSchedule> schedule;  // Fig. 16: R lowered from t_start (natural control only)
   double rho = -1.0;                      // pole placement / uniform damping decay rate, 1/s (< 0)
-  double gamma = -10.0;                   // pole placement: real pole, 1/s (< 0)
+  double gamma = -20.0;                   // pole placement: real pole, 1/s (< 0; gamma = a is uniform damping)
   std::vector<Actuator> actuators = paper_actuators();  // decentralized control only
 };
 
@@ -45,7 +45,11 @@ struct ManeuverSimulationSpec {
   MinTimeManeuverSpec plan;        // angle, M_max, a, b, ...; the inertia is taken from the model
   ManeuverActuation actuation = ManeuverActuation::Shuttle;
   bool gravity_correction = false; // maneuver moments include the rigid-body gravity torque (Fig. 12a)
-  bool shape_control = false;      // open-loop distributed force opposing the change of gravity (Figs. 14, 15)
+  bool shape_control = false;      // open-loop distributed force opposing gravity (Figs. 14, 15)
+  // What shape control keeps: the undeformed structure (the paper's "total structural shape
+  // control": the whole gravity load cancelled, so the premaneuver static deflection is driven
+  // out too) or the premaneuver static configuration (only the change of the load cancelled).
+  enum class ShapeReference { Undeformed, Premaneuver } shape_reference = ShapeReference::Undeformed;
   bool time_varying_terms = true;  // Gbar(t), Kbar(t) of Eq. 17 (off: the constant premaneuver model)
   FeedbackSpec feedback;
   double duration = 8.0;           // s
@@ -55,10 +59,11 @@ struct ManeuverSimulationSpec {
 
 struct ManeuverHistory {
   std::vector<double> t, theta;            // s; commanded angle, rad
-  std::vector<double> energy;              // sum over modes of (u'^2 + lambda u^2)/2, ft lb
+  std::vector<double> energy;              // sum over modes of (u'^2 + lambda u^2)/2, ft lb (u from the undeformed structure)
+  std::vector<double> kinetic_energy;      // |u'|^2 / 2, the vibration's share, ft lb
   Eigen::MatrixXd modal_energy;            // modes x samples
-  Eigen::MatrixXd u;                       // modal coordinates, modes x samples
-  Eigen::MatrixXd hub_rotation;            // antenna hub rotation, body axes, rad; 3 x samples
+  Eigen::MatrixXd u;                       // modal coordinates from the undeformed structure, modes x samples
+  Eigen::MatrixXd hub_rotation;            // antenna hub rotation from the undeformed, body axes, rad; 3 x samples
   Eigen::MatrixXd shuttle_moment;          // maneuver + the shuttle's share of the control force, ft lb
   Eigen::MatrixXd maneuver_moment;         // maneuver moment alone (incl. gravity correction), ft lb
   std::vector<double> modal_effort;        // cumulative integral of |f|^2 dt, f the modal control force

@@ -57,6 +57,7 @@ QuasimodalModel::QuasimodalModel(const FloatingSystem& fs, const QuasimodalSetup
   const int k = size(), off_rot = lin0.offset_rotation();
   Xbeta_ = X_.middleRows(off_rot, 3);
   I_B_ = Matrix3d(lin0.M.toDense().block(off_rot, off_rot, 3, 3));
+  u_static_ = X_.transpose() * (lin0.M * fs.static_coordinates(eq_));
 
   // The shuttle about B, and the appendage's consistent mass and nodal positions.
   const RigidBody& body = *fs.structure().body;

@@ -45,11 +45,14 @@ class QuasimodalModel {
 
   // Rigid-body data for the maneuver (Eq. 7) and the gravity correction.
   const Matrix3d& inertia_about_joint() const { return I_B_; }   // I_B of the floating part
+  // The premaneuver static deflection in modal coordinates, X^T M x_ST (x_ST from the undeformed
+  // structure): the initial state, since the paper's x includes the static deflection (Eq. 9a).
+  const Eigen::VectorXd& static_deflection() const { return u_static_; }
   const Vector3d& first_moment() const { return S_; }           // S_B (Eq. 10f), body axes
 
   Eigen::MatrixXd gyroscopic(const Vector3d& w) const;                                      // Gbar, Eq. 17
   Eigen::MatrixXd stiffness_change(double theta, const Vector3d& w, const Vector3d& wdot) const;  // Kbar, Eq. 17
-  Eigen::VectorXd gravity_force_change(double theta) const;                                 // part of Eq. 18
+  Eigen::VectorXd gravity_force_change(double theta) const;  // X^T (F_g(theta) - F_g(0)), part of Eq. 18
   Eigen::VectorXd inertial_force(const Vector3d& w, const Vector3d& wdot) const;            // X^T Q0 (Eq. 11)
 
   // Modal force of a moment (body axes) applied to the shuttle: X_beta^T M.
@@ -64,7 +67,7 @@ class QuasimodalModel {
   Vector3d axis_;
   StaticState eq_;
   Eigen::MatrixXd X_, Xbeta_;
-  Eigen::VectorXd lambda_;
+  Eigen::VectorXd lambda_, u_static_;
   Matrix3d I_B_ = Matrix3d::Zero();
   Vector3d S_ = Vector3d::Zero();
   Eigen::MatrixXd gravity_force_;  // k x 3: modal force per unit body-axes gravity

@@ -46,6 +46,22 @@ ManeuverSimulationSpec roll20() {
 
 double peak(const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); }
 
+// Mean of a history over [from, to] s (steady values, free of the residual vibration).
+template <typename Series>
+double mean_over(const ManeuverHistory& h, const Series& x, double from, double to) {
+  double s = 0;
+  int n = 0;
+  for (size_t i = 0; i < h.t.size(); ++i)
+    if (h.t[i] >= from - 1e-9 && h.t[i] <= to + 1e-9) s += x(i), ++n;
+  return s / n;
+}
+double mean_hub_x(const ManeuverHistory& h, double from, double to) {
+  return mean_over(h, [&](size_t i) { return h.hub_rotation(0, i); }, from, to);
+}
+double mean_kinetic(const ManeuverHistory& h, double from, double to) {
+  return mean_over(h, [&](size_t i) { return h.kinetic_energy[i]; }, from, to);
+}
+
 int at_time(const ManeuverHistory& h, double t) { return static_cast<int>(std::lround(t / (h.t[1] - h.t[0]))); }
 
 TEST(QuasimodalModel, KeepsTheMasslessCableModesAndTheInertiaAboutTheJoint) {
@@ -95,8 +111,13 @@ TEST(ManeuverSimulation, AYawAboutTheCableWithDistributedForcesExcitesNothing) {
   s.actuation = ManeuverActuation::Distributed;
   const ManeuverHistory h = simulate_maneuver(yaw, s);
   const ManeuverHistory roll = simulate_maneuver(*lab().model, roll20());
-  // Not exactly zero: the equilibrium is tilted by ~0.1 deg, so gravity turns a little in the body.
-  EXPECT_LT(peak(h.energy), 1e-4 * peak(roll.energy));
+  // The energy (from the undeformed structure) starts at the static deflection's and stays near
+  // it. Not exactly: Eq. 12's forces act on the nominal shape, so the centrifugal load on the
+  // static deflection is left, and the equilibrium's 0.1-deg tilt turns gravity a little.
+  double drift = 0;
+  for (double e : h.energy) drift = std::max(drift, std::abs(e - h.energy[0]));
+  EXPECT_LT(drift, 0.02 * (peak(roll.energy) - roll.energy[0]));
+  EXPECT_LT(peak(h.kinetic_energy), 1e-3 * peak(roll.kinetic_energy));
 }
 
 TEST(ManeuverSimulation, UncorrectedRollMainlyExcitesModeSevenWithLittleRigidError) {
@@ -134,13 +155,18 @@ TEST(ManeuverSimulation, NaturalControlLowersThePeakAndTheSteadyEnergy) {
 }
 
 TEST(ManeuverSimulation, ShapeControlNeedsASteadyShuttleMomentNearThePapers) {
-  // Fig. 14b: "A steady-state moment of about -26 ft lb at the shuttle". The paper's distributed
-  // actuator model is not given; we accept 30 % (ours: the shuttle's share of M X f, 12 modes).
+  // Fig. 14b: "A steady-state moment of about -26 ft lb at the shuttle". Total structural shape
+  // control (the default reference: undeformed); we accept 10 % (ours: the shuttle's share of
+  // the distributed force M X f over 12 modes; the paper's actuator distribution is not given).
   ManeuverSimulationSpec s = roll20();
   s.shape_control = true;
   const ManeuverHistory h = simulate_maneuver(*lab().model, s);
   const double m_end = h.shuttle_moment(0, h.t.size() - 1);
-  EXPECT_NEAR(m_end, -26.0, 0.3 * 26.0);
+  EXPECT_NEAR(m_end, -26.0, 0.1 * 26.0);
+  // Holding only the premaneuver deflection needs less: the shuttle's own gravity torque change.
+  s.shape_reference = ManeuverSimulationSpec::ShapeReference::Premaneuver;
+  const ManeuverHistory pre = simulate_maneuver(*lab().model, s);
+  EXPECT_LT(std::abs(pre.shuttle_moment(0, pre.t.size() - 1)), std::abs(m_end));
   // "the magnitude of the shape control moment dwarfs the maneuver moment" (5 ft lb).
   EXPECT_GT(std::abs(m_end), 3 * 5.0);
   std::cout << "[ figures ] shape control: steady shuttle moment " << m_end << " ft lb (paper about -26)\n";
@@ -167,22 +193,26 @@ TEST(ManeuverSimulation, GainScheduleHalvesTheErrorWithinTwoSeconds) {
   sched.feedback.schedule = GainSchedule{};
   const ManeuverHistory fixed = simulate_maneuver(*lab().model, s);
   const ManeuverHistory h = simulate_maneuver(*lab().model, sched);
-  const double e5 = std::abs(h.hub_rotation(0, at_time(h, 5.0))), e7 = std::abs(h.hub_rotation(0, at_time(h, 7.0)));
+  // Steady error: the mean over half a second, before the schedule starts and 2 s later.
+  const double e5 = std::abs(mean_hub_x(h, 4.5, 5.0)), e7 = std::abs(mean_hub_x(h, 6.5, 7.0));
   EXPECT_LT(e7, 0.5 * e5);
-  EXPECT_LT(e7, std::abs(fixed.hub_rotation(0, at_time(fixed, 7.0))));
+  EXPECT_LT(e7, 0.5 * std::abs(mean_hub_x(fixed, 6.5, 7.0)));
   EXPECT_NEAR(h.R.back(), 0.0005, 1e-12);
   EXPECT_GT(h.modal_effort.back(), fixed.modal_effort.back());  // Fig. 16b: more effort
-  std::cout << "[ figures ] gain schedule: hub x rotation 5 s " << e5 << " rad, 7 s " << e7 << " rad (ratio " << e7 / e5 << ")\n";
+  std::cout << "[ figures ] gain schedule: mean hub x rotation 4.5-5 s " << e5 << " rad, 6.5-7 s " << e7 << " rad (ratio " << e7 / e5
+            << "; without the schedule " << std::abs(mean_hub_x(fixed, 6.5, 7.0)) / std::abs(mean_hub_x(fixed, 4.5, 5.0)) << ")\n";
 }
 
-TEST(ManeuverSimulation, PolePlacementAndUniformDampingAlsoSuppressTheVibration) {
+TEST(ManeuverSimulation, EveryFeedbackLawSuppressesTheVibration) {
+  // Vibration = the kinetic energy after the maneuver (the static deflection at 20 deg stays
+  // without shape control, so the total energy does not show it).
   const ManeuverHistory none = simulate_maneuver(*lab().model, roll20());
-  for (FeedbackLaw law : {FeedbackLaw::PolePlacement, FeedbackLaw::UniformDamping}) {
+  for (FeedbackLaw law : {FeedbackLaw::Natural, FeedbackLaw::PolePlacement, FeedbackLaw::UniformDamping, FeedbackLaw::Decentralized}) {
     ManeuverSimulationSpec s = roll20();
     s.feedback.law = law;
     s.feedback.rho = -1.0;
     const ManeuverHistory h = simulate_maneuver(*lab().model, s);
-    EXPECT_LT(h.energy.back(), 0.5 * none.energy.back()) << static_cast<int>(law);
+    EXPECT_LT(mean_kinetic(h, 6, 8), 0.01 * mean_kinetic(none, 6, 8)) << static_cast<int>(law);
   }
 }
 
@@ -198,8 +228,8 @@ TEST(ManeuverSimulation, DecentralizedCollocatedControlWithThePapersActuators) {
   ManeuverSimulationSpec s = roll20();
   s.feedback.law = FeedbackLaw::Decentralized;
   const ManeuverHistory h = simulate_maneuver(*lab().model, s);
-  EXPECT_LT(h.energy.back(), 0.7 * none.energy.back());
-  EXPECT_LT(peak(h.energy), peak(none.energy));
+  EXPECT_LT(mean_kinetic(h, 6, 8), 0.01 * mean_kinetic(none, 6, 8));
+  EXPECT_LT(peak(h.kinetic_energy), peak(none.kinetic_energy));
   s.feedback.actuators = {{Actuator::Kind::Force, "nowhere", 0}};
   EXPECT_THROW(simulate_maneuver(*lab().model, s), InputError);
 }
