@@ -16,6 +16,6 @@ add_test(NAME browser_dashboard
           --web ${SCOLE_WEB_DIR} --artifacts ${CMAKE_BINARY_DIR}/test-artifacts)
 set_tests_properties(browser_dashboard PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240 LABELS browser RUN_SERIAL TRUE)
 
-# The dashboard's pure modules (paper comparison, CSV export, mode descriptions).
+# The dashboard's pure modules (paper comparison, CSV export, mode descriptions, maneuver series).
 add_test(NAME web_unit COMMAND ${NODE_EXECUTABLE} --test ${SCOLE_WEB_DIR}/test/)
 set_tests_properties(web_unit PROPERTIES TIMEOUT 60 LABELS browser)

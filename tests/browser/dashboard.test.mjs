@@ -1,7 +1,8 @@
 // Browser test of the dashboard: starts the real `scole serve` on a free loopback port
 // with a temporary SQLite file, drives Debian's Chromium through playwright-core, loads
-// every view, runs a modes job and a stability sweep through the UI, checks the plots
-// hold data and the console stays clean, and keeps screenshots as artifacts.
+// every view, runs a modes job, a stability sweep, a maneuver plan and maneuver simulations
+// through the UI, checks the plots hold data and the console stays clean, and keeps
+// screenshots as artifacts.
 //
 //   node dashboard.test.mjs SCOLE_BINARY [--artifacts DIR] [--web DIR]
 //   node dashboard.test.mjs --mock            (against tests/browser/mock-server.mjs)
@@ -92,7 +93,7 @@ async function waitHealthy(base, proc, ms = 20000) {
 // ---- start the server
 mkdirSync(artifacts, { recursive: true });
 // screenshots of an earlier run would pass for this run's: remove ours first
-for (const n of ['model-mode', 'model-static', 'model-cantilever', 'model-no-physics', 'tables', 'stability', 'stability-deformed-reading', 'jobs', 'offline'])
+for (const n of ['model-mode', 'model-static', 'model-cantilever', 'model-no-physics', 'tables', 'stability', 'stability-deformed-reading', 'maneuver', 'maneuver-overlay', 'maneuver-plan', 'jobs', 'offline', 'offline-maneuver'])
   rmSync(join(artifacts, `${n}.png`), { force: true });
 const tmp = mkdtempSync(join(tmpdir(), 'scole-browser-'));
 let server = null;
@@ -135,6 +136,8 @@ const presets = await (await fetch(`${base}/api/presets`)).json();
 const kindList = (Array.isArray(presets) ? presets : presets.kinds || presets.presets || presets.job_kinds || Object.keys(presets)).map((k) => (typeof k === 'string' ? k : k.name || k.kind));
 const hasModes = kindList.includes('modes');
 const hasStability = kindList.includes('stability');
+const hasManeuver = kindList.includes('maneuver');
+const hasPlan = kindList.includes('maneuver-plan');
 log(`job kinds on the server: ${kindList.join(', ') || 'none'}`);
 
 // ---- browser
@@ -165,11 +168,11 @@ const shot = async (name, opts = {}) => {
 };
 const plotPoints = (sel) => page.$$eval(sel, (els) => els.map((e) => Number(e.dataset.points || 0)));
 
-await check('shell loads with four views and the server online', async () => {
+await check('shell loads with five views and the server online', async () => {
   await page.goto(`${base}/`, { waitUntil: 'load' });
   await page.waitForSelector('body[data-ready="true"]');
   const links = await page.$$eval('#nav a', (a) => a.map((x) => x.textContent));
-  assert(links.join(',') === 'Model,Tables,Stability,Jobs', `nav is ${links}`);
+  assert(links.join(',') === 'Model,Tables,Stability,Maneuver,Jobs', `nav is ${links}`);
   await page.waitForSelector('#server-status.online');
 });
 
@@ -268,6 +271,140 @@ await check('stability view: the deformed reading of the gravity moment', async 
   await shot('stability-deformed-reading', { fullPage: true });
 }, { skipIf: hasStability ? '' : 'the server has no "stability" kind yet' });
 
+// ---- Maneuver view: the plan (Fig. 11) and the simulation (Figs. 12-16)
+const axisTitles = (sel) => page.$$eval(`${sel} .g-xtitle, ${sel} .g-ytitle, ${sel} .g-y2title`, (e) => e.map((x) => x.textContent));
+const traceCount = (sel) => page.$eval(sel, (p) => Number(p.dataset.traces || 0));
+const maneuverErrors = async () => {
+  const err = await page.$('.view-maneuver .notice.error');
+  return err ? err.textContent() : '';
+};
+
+await check('maneuver view: minimum-time plan, Fig. 11 with discrete and continuous switching', async () => {
+  await page.goto(`${base}/#/maneuver`);
+  await page.waitForSelector('#plan-run');
+  await page.fill('#plan-dt', '0.05');
+  await page.fill('#plan-angle', '20');
+  await page.click('#plan-run');
+  await page.waitForFunction(() => {
+    const plots = [...document.querySelectorAll('.fig11-plot')];
+    return plots.length === 4 && plots.every((p) => Number(p.dataset.points) > 0) && !document.querySelector('#plan-run').disabled &&
+      document.querySelector('#plan-facts dd[data-fact="final"]');
+  }, null, { timeout: 30000 });
+  assert(!(await maneuverErrors()), `error shown: ${await maneuverErrors()}`);
+  for (const id of ['a', 'b', 'c']) {
+    const n = await traceCount(`#fig11${id}-plot`);
+    assert(n === 2, `Fig. 11${id} has ${n} traces (discrete and continuous switching expected)`);
+  }
+  const pts = await plotPoints('.fig11-plot');
+  assert(pts.every((p) => p >= 200), `Fig. 11 points: ${pts}`);
+  const paper = await page.textContent('#plan-facts dd[data-fact="paper"]');
+  assert(/4\.77 s/.test(paper), `paper final time shown as "${paper}"`);
+  const final = Number.parseFloat(await page.textContent('#plan-facts dd[data-fact="final"]'));
+  const rigid = Number.parseFloat(await page.textContent('#plan-facts dd[data-fact="rigid"]'));
+  assert(final > 0 && rigid > 0 && final > rigid, `final time ${final} s, rigid bang-bang ${rigid} s`);
+  const titles = await axisTitles('.fig11-plot');
+  assert(titles.length >= 9 && titles.every((t) => /\(.+\)/.test(t)), `axis titles without units: ${titles}`);
+  const section = await page.$('#plan-run');
+  const planSplit = await section.evaluateHandle((b) => b.closest('.split'));
+  await planSplit.asElement().screenshot({ path: join(artifacts, 'maneuver-plan.png') });
+  log(`screenshot ${join(artifacts, 'maneuver-plan.png')}`);
+}, { skipIf: hasPlan ? '' : 'the server has no "maneuver-plan" kind yet' });
+
+await check('maneuver view: Fig. 15 scenario as a job, energy, hub rotation, moments, effort and summary', async () => {
+  await page.goto(`${base}/#/maneuver`);
+  await page.waitForSelector('#maneuver-scenario option[value="maneuver/fig15-shape-and-natural"]', { state: 'attached' });
+  await page.selectOption('#maneuver-scenario', 'maneuver/fig15-shape-and-natural');
+  assert(await page.inputValue('#maneuver-control') === 'natural', 'the scenario did not set natural control');
+  assert(await page.isChecked('#maneuver-shape'), 'the scenario did not set shape control');
+  const t = Date.now();
+  await page.click('#maneuver-run');
+  await page.waitForFunction(() => {
+    if (document.querySelector('#maneuver-msg .notice.error')) return true; // fail now, not at the timeout
+    const ids = ['maneuver-energy-plot', 'maneuver-hub-plot', 'maneuver-moment-plot', 'maneuver-effort-plot'];
+    return ids.every((id) => Number(document.getElementById(id)?.dataset.points) > 0) && !document.querySelector('#maneuver-run').disabled &&
+      document.querySelectorAll('#maneuver-runs .run-row').length === 1;
+  }, null, { timeout: 60000 });
+  assert(!(await maneuverErrors()), `error shown: ${await maneuverErrors()}`);
+  log(`maneuver job ran and plotted in ${Date.now() - t} ms`);
+  const pts = await plotPoints('#maneuver-energy-plot, #maneuver-hub-plot, #maneuver-effort-plot');
+  assert(pts.every((p) => p > 100), `plot points: ${pts}`);
+  assert(await traceCount('#maneuver-moment-plot') >= 3, 'shuttle moments x, y, z not all plotted');
+  const titles = await axisTitles('.view-maneuver .plot');
+  assert(titles.length >= 16 && titles.every((x) => /\(.+\)/.test(x)), `axis titles without units: ${titles}`);
+  // summary against the paper
+  const end = await page.$$eval('#maneuver-summary tr[data-key="end"] td', (td) => td.map((x) => x.textContent));
+  assert(end.length === 3 && /4\.77/.test(end[1]) && Number.parseFloat(end[2]) > 0, `maneuver end row: ${end}`);
+  const steady = await page.$$eval('#maneuver-summary tr[data-key="steady"] td', (td) => td.map((x) => x.textContent));
+  assert(/-26/.test(steady[1]) && Number.isFinite(Number.parseFloat(steady[2])), `steady moment row: ${steady}`);
+  assert(/mode \d+/.test(await page.textContent('#maneuver-summary tr[data-key="dominant"] td:last-child')), 'no dominant mode');
+  // log axis and per-mode energies
+  await page.check('#energy-log');
+  await page.waitForFunction(() => document.querySelector('#maneuver-energy-plot')._fullLayout?.yaxis?.type === 'log');
+  await page.check('#energy-modes');
+  await page.waitForFunction(() => Number(document.querySelector('#maneuver-energy-plot').dataset.traces) > 2);
+  const modes = await traceCount('#maneuver-energy-plot');
+  assert(modes >= 10, `only ${modes} energy traces with the modes on`);
+  // time-lapse on the 3D structure (Fig. 12)
+  if (await page.$('#maneuver-viewport canvas')) {
+    await page.$eval('#snap-index', (r) => { r.value = '3'; r.dispatchEvent(new Event('input')); });
+    await page.$eval('#maneuver-fact', (r) => { r.value = '40'; r.dispatchEvent(new Event('input')); });
+    const title = await page.textContent('#snap-title');
+    assert(/t = .* s · θ = /.test(title) && /FACT 40/.test(title), `time-lapse title "${title}"`);
+    await page.waitForTimeout(300);
+    const colours = await page.$eval('#maneuver-viewport canvas', (c) => {
+      const t = document.createElement('canvas'); t.width = 200; t.height = 150;
+      const g = t.getContext('2d'); g.drawImage(c, 0, 0, 200, 150);
+      const d = g.getImageData(0, 0, 200, 150).data; const set = new Set();
+      for (let i = 0; i < d.length; i += 4) set.add((d[i] >> 4) << 8 | (d[i + 1] >> 4) << 4 | d[i + 2] >> 4);
+      return set.size;
+    });
+    assert(colours > 30, `3D time-lapse looks blank (${colours} colours)`);
+  }
+  await page.uncheck('#energy-log');
+  await shot('maneuver', { fullPage: true });
+}, { skipIf: hasManeuver ? '' : 'the server has no "maneuver" kind yet' });
+
+await check('maneuver view: a second run overlaid (no control at all, Figs. 12b/13a)', async () => {
+  await page.uncheck('#energy-modes');
+  await page.selectOption('#maneuver-scenario', 'maneuver/fig12b-no-correction');
+  assert(await page.inputValue('#maneuver-control') === 'none' && !(await page.isChecked('#maneuver-shape')), 'Fig. 12b has neither vibration nor shape control');
+  await page.click('#maneuver-run');
+  await page.waitForFunction(() => document.querySelectorAll('#maneuver-runs .run-row').length === 2 || document.querySelector('#maneuver-msg .notice.error'), null, { timeout: 60000 });
+  assert(!(await maneuverErrors()), `error shown: ${await maneuverErrors()}`);
+  await page.waitForFunction(() => ['maneuver-energy-plot', 'maneuver-hub-plot', 'maneuver-effort-plot'].every((id) => document.getElementById(id).dataset.traces === '2'));
+  const cols = await page.$$eval('#maneuver-summary thead th', (th) => th.length);
+  assert(cols === 4, `summary has ${cols} columns (quantity, paper and two runs expected)`);
+  await page.check('#energy-log'); // the two energies differ by orders of magnitude
+  await page.waitForFunction(() => document.querySelector('#maneuver-energy-plot')._fullLayout?.yaxis?.type === 'log');
+  await shot('maneuver-overlay', { fullPage: true });
+  await page.uncheck('#energy-log');
+  // untick the first run: the overlays keep the second only
+  await page.uncheck('#maneuver-runs .run-row[data-run="1"] input');
+  await page.waitForFunction(() => document.getElementById('maneuver-energy-plot').dataset.traces === '1');
+  await page.check('#maneuver-runs .run-row[data-run="1"] input');
+}, { skipIf: hasManeuver ? '' : 'the server has no "maneuver" kind yet' });
+
+await check('maneuver view without the maneuver kinds: plain-words notice', async () => {
+  await page.goto(`${base}/#/maneuver`);
+  await page.waitForSelector('.view-maneuver .notice.warn');
+  const text = await page.textContent('.view-maneuver .notice.warn');
+  assert(/does not offer the "maneuver/.test(text), `notice: ${text}`);
+  await page.click('#maneuver-run');
+  await page.waitForSelector('.toast.error');
+  await page.click('.toast.error .toast-close');
+}, { skipIf: hasManeuver ? 'maneuver kinds present' : '' });
+
+await check('maneuver view: bad input refused in plain words before a job is sent', async () => {
+  await page.selectOption('#maneuver-scenario', 'maneuver/fig15-shape-and-natural');
+  await page.fill('#maneuver-R', '0');
+  await page.click('#maneuver-run');
+  await page.waitForSelector('.toast.error');
+  const text = await page.textContent('.toast.error');
+  assert(/R must be a positive number/.test(text), `toast: ${text}`);
+  await page.click('.toast.error .toast-close');
+  await page.fill('#maneuver-R', '0.01');
+}, { skipIf: hasManeuver ? '' : 'the server has no "maneuver" kind yet' });
+
 await check('jobs view: list, CSV and JSON download, cancel', async () => {
   await page.goto(`${base}/#/jobs`);
   await page.waitForSelector('#jobs-table tbody tr');
@@ -306,6 +443,22 @@ await check('server down: plain-words error, no hang, retry offered', async () =
   log(`offline error shown after ${Date.now() - t} ms`);
   await shot('offline');
 }, { skipIf: server ? '' : 'server not started by this test' });
+
+await check('server down: the maneuver view says so in plain words, no hang', async () => {
+  assert(server && server.exitCode !== null, 'needs the server stopped by the previous check');
+  await page.evaluate(() => { location.hash = '#/maneuver'; });
+  await page.waitForSelector('#maneuver-run');
+  await page.fill('#maneuver-duration', '7'); // a spec not in the page's cache
+  const t = Date.now();
+  await page.click('#maneuver-run');
+  await page.waitForSelector('#maneuver-msg .notice.error', { timeout: 12000 });
+  const text = await page.textContent('#maneuver-msg .notice.error');
+  assert(/Cannot reach the SCOLE server|did not answer/.test(text), `error text: ${text}`);
+  assert(await page.$('#maneuver-msg .notice.error button'), 'no Retry button');
+  assert(!(await page.isDisabled('#maneuver-run')), 'the Run button stayed disabled');
+  log(`maneuver offline error shown after ${Date.now() - t} ms`);
+  await shot('offline-maneuver');
+}, { skipIf: server && hasManeuver ? '' : 'server not started by this test, or no "maneuver" kind' });
 
 await context.close();
 rmSync(userData, { recursive: true, force: true });

@@ -1,5 +1,5 @@
-// Job results as CSV (pure: no DOM). Known kinds get a tidy table; anything else a
-// two-column path,value listing of every scalar in the result.
+// Job results as CSV (pure: no DOM). Known kinds (modes, stability, maneuver, maneuver-plan)
+// get a tidy table; anything else a two-column path,value listing of every scalar in the result.
 
 function cell(v) {
   if (v === null || v === undefined) return '';
@@ -41,6 +41,31 @@ function stabilityCsv(r) {
   return toCsvRows(rows);
 }
 
+// Maneuver simulation: one row per output time, modal energies last.
+function maneuverCsv(r) {
+  const t = r.time_s;
+  const xyz = (name, o) => ['x', 'y', 'z'].filter((a) => Array.isArray(o?.[a])).map((a) => [`${name}_${a}`, o[a]]);
+  const nm = Math.max(0, ...(r.modal_energy || []).map((e) => (Array.isArray(e) ? e.length : 0)));
+  const cols = [['theta_deg', r.theta_deg], ['energy_ft_lb', r.energy],
+    ...xyz('hub_rotation_rad', r.hub_rotation_rad), ...xyz('shuttle_moment_ft_lb', r.shuttle_moment_ft_lb),
+    ...xyz('maneuver_moment_ft_lb', r.maneuver_moment_ft_lb), ['modal_effort', r.modal_effort], ['R', r.R]].filter(([, v]) => Array.isArray(v));
+  const head = ['time_s', ...cols.map(([n]) => n)];
+  for (let k = 0; k < nm; k++) head.push(`mode_${k + 1}_energy_ft_lb`);
+  const rows = [head];
+  t.forEach((x, i) => rows.push([x, ...cols.map(([, v]) => v[i]), ...Array.from({ length: nm }, (_, k) => r.modal_energy?.[i]?.[k])]));
+  return toCsvRows(rows);
+}
+
+// Maneuver plan: the samples; the continuous-switching samples after them when sampled.
+function planCsv(r) {
+  const keys = ['t_s', 'theta_deg', 'omega_deg_s', 'alpha_deg_s2', 'moment_ft_lb', 'command_ft_lb'];
+  const rows = [['switching', ...keys]];
+  const add = (label, s) => (s?.t_s || []).forEach((_, i) => rows.push([label, ...keys.map((k) => s[k]?.[i])]));
+  add(r.continuous ? 'discrete' : 'continuous', r.samples);
+  if (r.continuous) add('continuous', r.continuous.samples);
+  return toCsvRows(rows);
+}
+
 function flatten(value, path, out) {
   if (Array.isArray(value)) value.forEach((v, i) => flatten(v, `${path}[${i}]`, out));
   else if (value && typeof value === 'object') for (const [k, v] of Object.entries(value)) flatten(v, path ? `${path}.${k}` : k, out);
@@ -52,6 +77,8 @@ export function resultToCsv(kind, result) {
   if (result && typeof result === 'object') {
     if ((kind === 'modes' || (!kind && result.frequencies_hz)) && (result.modes || result.frequencies_hz)) return modesCsv(result);
     if ((kind === 'stability' || (!kind && result.roll_deg)) && Array.isArray(result.roll_deg)) return stabilityCsv(result);
+    if (kind === 'maneuver' && Array.isArray(result.time_s)) return maneuverCsv(result);
+    if (kind === 'maneuver-plan' && Array.isArray(result.samples?.t_s)) return planCsv(result);
   }
   return toCsvRows([['path', 'value'], ...flatten(result, '', [])]);
 }

@@ -60,8 +60,13 @@ export function hline(y, { color = '#6b7280', dash = 'dot', xref = 'paper', yref
   return { type: 'line', xref, yref, x0: 0, x1: 1, y0: y, y1: y, line: { color, width: 1, dash } };
 }
 
-// Draws (or redraws) a line plot. x/y: {label, unit, ...extraAxisProps}.
-export async function linePlot(node, { traces, x, y, title, shapes = [], annotations = [], filename = 'scole-plot', legend = true, height }) {
+export function vline(x, { color = '#6b7280', dash = 'dash', xref = 'x', yref = 'paper' } = {}) {
+  return { type: 'line', xref, yref, x0: x, x1: x, y0: 0, y1: 1, line: { color, width: 1.2, dash } };
+}
+
+// Draws (or redraws) a line plot. x/y: {label, unit, extra}; y2 (optional): a second
+// y-axis on the right, for traces with yaxis: 'y2'.
+export async function linePlot(node, { traces, x, y, y2, title, shapes = [], annotations = [], filename = 'scole-plot', legend = true, height }) {
   const gen = (node._plotGen = (node._plotGen || 0) + 1);
   node.dataset.points = '0';
   if (!plotlyAvailable()) {
@@ -92,18 +97,17 @@ export async function linePlot(node, { traces, x, y, title, shapes = [], annotat
     height,
     autosize: true,
   };
+  if (y2) layout.yaxis2 = axis(y2, { overlaying: 'y', side: 'right', mirror: false, showgrid: false, ...y2.extra });
   const config = {
     responsive: true,
     displaylogo: false,
     modeBarButtonsToRemove: ['lasso2d', 'select2d'],
     toImageButtonOptions: { format: 'png', filename, scale: 2 },
   };
-  const styled = traces.map((t, i) => ({
-    type: 'scatter',
-    mode: 'lines',
-    ...t,
-    line: { width: 2, color: PALETTE[i % PALETTE.length], ...(t.line || {}) },
-  }));
+  const styled = traces.map((t, i) => {
+    const line = { width: 2, color: PALETTE[i % PALETTE.length], ...(t.line || {}) };
+    return { type: 'scatter', mode: 'lines', ...t, line, marker: { color: line.color, size: 5, ...(t.marker || {}) } };
+  });
   await window.Plotly.react(node, styled, layout, config);
   if (!node._scoleResize && typeof ResizeObserver !== 'undefined') {
     // Plotly's "responsive" follows the window only; follow the card as well.

@@ -273,6 +273,15 @@ export class StructureScene {
     if (!on) this.updateDeformed(1);
   }
 
+  // Rigid attitude of the whole drawing: `angle` rad about `axis` through `pivot` (ft), e.g.
+  // the maneuver's roll about x_O through the joint. 0 restores the nominal attitude.
+  setAttitude(angle = 0, axis = [1, 0, 0], pivot = [0, 0, 0]) {
+    const q = new THREE.Quaternion().setFromAxisAngle(new THREE.Vector3(...axis).normalize(), angle || 0);
+    const p = new THREE.Vector3(...pivot);
+    this.root.quaternion.copy(q);
+    this.root.position.copy(p).sub(p.clone().applyQuaternion(q));
+  }
+
   setCableVisible(on) {
     this.showCable = on;
     if (!this.instanced) return;

@@ -111,16 +111,20 @@ function row(j) {
       ] : null)));
 }
 
-const PARAM_ORDER = ['case', 'joint_z', 'roll_deg', 'roll_from_deg', 'roll_to_deg', 'step_deg', 'count', 'axis', 'steps', 'step_ms'];
-const PARAM_UNITS = { joint_z: ' ft', roll_deg: '°', roll_from_deg: '°', roll_to_deg: '°', step_deg: '°', step_ms: ' ms' };
+const PARAM_ORDER = ['case', 'joint_z', 'roll_deg', 'roll_from_deg', 'roll_to_deg', 'step_deg', 'count', 'control', 'angle_deg', 'sample_dt_s', 'duration_s', 'R', 'axis', 'steps', 'step_ms'];
+const PARAM_UNITS = { joint_z: ' ft', roll_deg: '°', roll_from_deg: '°', roll_to_deg: '°', step_deg: '°', step_ms: ' ms', angle_deg: '°', sample_dt_s: ' s', duration_s: ' s', moment_max_ft_lb: ' ft lb', output_dt_s: ' s' };
+const PARAM_FLAGS = ['shape_control', 'gravity_correction']; // booleans worth a word when on (the maneuver's)
 
-// The parameters that tell jobs apart, most telling first (booleans left to the tooltip).
+// The parameters that tell jobs apart, most telling first (most booleans left to the tooltip).
 function paramsText(spec) {
   if (!spec || typeof spec !== 'object') return '—';
   const p = spec.params || {};
   const keys = Object.keys(p).filter((k) => p[k] !== null && (typeof p[k] === 'number' || typeof p[k] === 'string'));
   keys.sort((a, b) => (PARAM_ORDER.indexOf(a) + 1 || 99) - (PARAM_ORDER.indexOf(b) + 1 || 99));
   const parts = keys.map((k) => `${k} ${typeof p[k] === 'number' ? fmt(p[k], 7) : p[k]}${PARAM_UNITS[k] || ''}`);
+  const flags = PARAM_FLAGS.filter((k) => p[k] === true);
+  if (p.gain_schedule && typeof p.gain_schedule === 'object') flags.push('gain_schedule');
+  if (flags.length) parts.splice(Math.min(parts.length, 1), 0, `+ ${flags.join(' + ')}`);
   if (spec.model?.preset && spec.model.preset !== 'lab') parts.unshift(`model ${spec.model.preset}`);
   const text = parts.join(' · ');
   return text.length > 120 ? `${text.slice(0, 118)}…` : text || "—";

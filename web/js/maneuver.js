@@ -1,0 +1,233 @@
+// Maneuver helpers (pure: no DOM, no Plotly, unit-tested in web/test/): the named
+// scenarios from /api/presets, the spec a form describes, and the series the Maneuver
+// view plots from the "maneuver-plan" (Fig. 11) and "maneuver" (Figs. 12-16) results.
+
+export const PAPER_FINAL_TIME_S = 4.77; // Sec. 5: the 20-deg maneuver ends at 4.77 s
+export const PAPER_SHAPE_MOMENT_FT_LB = -26; // Fig. 14b: steady shape-control moment on the shuttle
+export const DEFAULT_GAIN_SCHEDULE = { start_s: 5, R_to: 0.0005, decrease: 0.1, sample_dt_s: 0.01 }; // Fig. 16
+
+export const CONTROLS = [
+  { value: 'none', label: 'None (no vibration control)' },
+  { value: 'natural', label: 'Natural control (Eqs. 20-26)' },
+  { value: 'pole-placement', label: 'Pole placement (Eq. 29)' },
+  { value: 'uniform-damping', label: 'Uniform damping (Eq. 32)' },
+];
+
+const num = (x) => typeof x === 'number' && Number.isFinite(x);
+
+// "fig12c-natural-control" -> "Fig. 12c"; "uniform-damping" -> "Uniform damping"
+export function scenarioTitle(short) {
+  const m = /^fig(\d+)([a-z]?)(?:-|$)/i.exec(short || '');
+  if (m) return `Fig. ${m[1]}${m[2].toLowerCase()}`;
+  const t = String(short || '').replace(/[-_]+/g, ' ').trim();
+  return t ? t[0].toUpperCase() + t.slice(1) : '';
+}
+
+// Named scenarios of one job kind: [{name, short, title, summary, params}]. Reads the
+// top-level "scenarios" list of /api/presets, else the kind's params_schema["x-scenarios"].
+export function scenariosOf(presets, kind) {
+  const out = [];
+  const list = Array.isArray(presets?.scenarios) ? presets.scenarios : [];
+  for (const s of list) {
+    const k = s?.kind || s?.spec?.kind;
+    if (k !== kind || !s.name) continue;
+    const short = String(s.name).startsWith(`${kind}/`) ? String(s.name).slice(kind.length + 1) : String(s.name);
+    out.push({ name: String(s.name), short, title: scenarioTitle(short), summary: s.summary || '', params: { ...(s.spec?.params || s.params || {}) } });
+  }
+  if (out.length) return out;
+  const kinds = Array.isArray(presets?.kinds) ? presets.kinds : [];
+  const info = kinds.find((k) => (k?.name || k?.kind) === kind);
+  for (const s of info?.params_schema?.['x-scenarios'] || []) {
+    if (!s?.name) continue;
+    out.push({ name: `${kind}/${s.name}`, short: s.name, title: scenarioTitle(s.name), summary: s.summary || '', params: { ...(s.params || {}) } });
+  }
+  return out;
+}
+
+// The paper's words on a scenario (reference.maneuver.scenarios is keyed "fig12d_fig15" etc.).
+export function paperNote(reference, short) {
+  const notes = reference?.maneuver?.scenarios || {};
+  const m = /^(fig\d+[a-z]?)/i.exec(short || '');
+  if (!m) return '';
+  const tag = m[1].toLowerCase();
+  const key = Object.keys(notes).find((k) => k.toLowerCase().split('_').includes(tag));
+  return key ? String(notes[key]) : '';
+}
+
+// Defaults of a kind's params_schema: {name: default}
+export function schemaDefaults(schema) {
+  const out = {};
+  for (const [k, v] of Object.entries(schema?.properties || {})) if (v && 'default' in v) out[k] = v.default;
+  return out;
+}
+
+// The form's values -> the maneuver params. The scenario's other params (e.g. its own gain
+// schedule) are kept; the form's fields win. form: {control, shape_control, gravity_correction,
+// R, gain_schedule (bool), duration_s}
+export function simulationParams(scenarioParams = {}, form = {}) {
+  const p = { ...scenarioParams };
+  if (form.control !== undefined) p.control = form.control;
+  if (form.shape_control !== undefined) p.shape_control = !!form.shape_control;
+  if (form.gravity_correction !== undefined) p.gravity_correction = !!form.gravity_correction;
+  if (form.R !== undefined) p.R = form.R;
+  if (form.duration_s !== undefined) p.duration_s = form.duration_s;
+  if (form.gain_schedule !== undefined) {
+    const base = scenarioParams.gain_schedule && typeof scenarioParams.gain_schedule === 'object' ? scenarioParams.gain_schedule : DEFAULT_GAIN_SCHEDULE;
+    p.gain_schedule = form.gain_schedule ? { ...base } : null;
+  }
+  return p;
+}
+
+// A sentence for what is wrong with the params, or '' when the server should accept them.
+export function checkSimulationParams(p) {
+  if (p.R !== undefined && !(num(p.R) && p.R > 0)) return 'The natural-control weight R must be a positive number, e.g. 0.01.';
+  if (p.duration_s !== undefined && !(num(p.duration_s) && p.duration_s > 0 && p.duration_s <= 60)) return 'The duration must be a number of seconds above 0 and at most 60.';
+  if (p.gain_schedule) {
+    if ((p.control || 'none') !== 'natural') return 'The gain schedule lowers natural control\'s R: choose natural control, or turn the schedule off.';
+    const R = num(p.R) ? p.R : 0.01;
+    if (num(p.gain_schedule.R_to) && p.gain_schedule.R_to > R) return `The gain schedule lowers R to ${p.gain_schedule.R_to}; R must start at least that high.`;
+    if (num(p.gain_schedule.start_s) && num(p.duration_s) && p.gain_schedule.start_s >= p.duration_s) return `The gain schedule starts at ${p.gain_schedule.start_s} s, after the run ends (${p.duration_s} s).`;
+  }
+  return '';
+}
+
+export function checkPlanParams(p) {
+  if (!num(p.angle_deg) || p.angle_deg === 0 || Math.abs(p.angle_deg) > 90) return 'The maneuver angle must be a nonzero number of degrees between -90 and 90.';
+  if (!num(p.moment_max_ft_lb) || p.moment_max_ft_lb <= 0 || p.moment_max_ft_lb > 1000) return 'M_max must be a positive moment in ft lb (at most 1000).';
+  if (!num(p.actuator_a) || p.actuator_a >= 0) return 'The actuator pole a must be negative (1/s), e.g. -10.';
+  if (!num(p.actuator_b) || p.actuator_b === 0) return 'The actuator gain b must be a nonzero number (1/s), e.g. 1.';
+  if (!num(p.sample_dt_s) || p.sample_dt_s < 0 || p.sample_dt_s > 1) return 'The sampling time must be between 0 (continuous switching) and 1 s.';
+  return '';
+}
+
+// Short legend label of a run: "natural control + shape control", "no vibration control", ...
+export function runLabel(params = {}) {
+  const c = params.control || 'none';
+  const parts = [];
+  if (c === 'none') parts.push('no vibration control');
+  else if (c === 'natural') parts.push(`natural control${num(params.R) && params.R !== 0.01 ? ` R = ${params.R}` : ''}`);
+  else parts.push(c === 'pole-placement' ? 'pole placement' : 'uniform damping');
+  if (params.shape_control) parts.push('shape control');
+  if (params.gravity_correction) parts.push('gravity correction');
+  if (params.gain_schedule) parts.push('R scheduled');
+  if (params.maneuver_actuation === 'distributed') parts.push('distributed actuation');
+  if (params.time_varying_terms === false) parts.push('no time-varying terms');
+  if (num(params.duration_s) && params.duration_s !== 8) parts.push(`${params.duration_s} s`);
+  return parts.join(' + ');
+}
+
+// The engine's frequencies, trusted only up to modes.count.
+export function modeFrequencies(result) {
+  const m = result?.modes || {};
+  const f = Array.isArray(m.frequencies_hz) ? m.frequencies_hz : [];
+  const n = Number.isInteger(m.count) ? Math.min(m.count, f.length) : f.length;
+  return f.slice(0, n);
+}
+
+export function modeCount(result) {
+  const rows = result?.modal_energy || [];
+  const widest = rows.reduce((n, r) => Math.max(n, Array.isArray(r) ? r.length : 0), 0);
+  return Number.isInteger(result?.modes?.count) ? Math.min(result.modes.count, widest || result.modes.count) : widest;
+}
+
+// A log axis cannot show 0 or negative values: they become gaps.
+export const logSafe = (ys) => ys.map((y) => (num(y) && y > 0 ? y : null));
+
+// Energy vs time: the total, and optionally each mode's share. [{name, x, y, mode?}]
+export function energySeries(result, { perMode = false, log = false } = {}) {
+  const t = result?.time_s || [];
+  const fix = (ys) => (log ? logSafe(ys) : ys.map((y) => (num(y) ? y : null)));
+  const out = [{ name: 'total', x: t, y: fix(result?.energy || []) }];
+  if (perMode) {
+    const f = modeFrequencies(result);
+    const n = modeCount(result);
+    for (let k = 0; k < n; k++) {
+      const ys = (result.modal_energy || []).map((r) => (Array.isArray(r) ? r[k] : null));
+      out.push({ name: `mode ${k + 1}${num(f[k]) ? ` (${f[k].toFixed(3)} Hz)` : ''}`, mode: k + 1, x: t, y: fix(ys) });
+    }
+  }
+  return out;
+}
+
+// {x,y,z} time series -> [{name:'x', x: t, y}] for the components present.
+export function xyzSeries(obj, t, { prefix = '' } = {}) {
+  return ['x', 'y', 'z'].filter((a) => Array.isArray(obj?.[a])).map((a) => ({ name: `${prefix}${a}_O`, axis: a, x: t, y: obj[a] }));
+}
+
+// The moment the run settles on: mean of the last second of shuttle_moment x (the engine's
+// summary carries the same figure as steady_shuttle_moment_x_ft_lb).
+export function steadyMoment(result, seconds = 1) {
+  const t = result?.time_s || [], m = result?.shuttle_moment_ft_lb?.x || [];
+  if (!t.length || !m.length) return null;
+  const end = t[t.length - 1];
+  const ys = m.filter((_, i) => t[i] >= end - seconds - 1e-9 && num(m[i]));
+  return ys.length ? ys.reduce((a, b) => a + b, 0) / ys.length : null;
+}
+
+// Fig. 11: the three phase portraits and the moment history, discrete switching (the
+// result's samples) and continuous switching (result.continuous, only when sampled).
+export const PHASE_PLOTS = [
+  { id: 'a', title: 'a) Angular velocity vs angle', x: { key: 'theta_deg', label: 'Angle θ', unit: 'deg' }, y: { key: 'omega_deg_s', label: 'Angular velocity ω', unit: 'deg/s' } },
+  { id: 'b', title: 'b) Angular acceleration vs angle', x: { key: 'theta_deg', label: 'Angle θ', unit: 'deg' }, y: { key: 'alpha_deg_s2', label: 'Angular acceleration α', unit: 'deg/s²' } },
+  { id: 'c', title: 'c) Angular acceleration vs velocity', x: { key: 'omega_deg_s', label: 'Angular velocity ω', unit: 'deg/s' }, y: { key: 'alpha_deg_s2', label: 'Angular acceleration α', unit: 'deg/s²' } },
+];
+
+// -> {discrete: samples|null, continuous: samples|null}: "discrete" only when the plan was sampled.
+export function planCurves(plan) {
+  const s = plan?.samples || null;
+  const c = plan?.continuous?.samples || null;
+  if (c) return { discrete: s, continuous: c };
+  return { discrete: null, continuous: s };
+}
+
+export function phaseSeries(plan, spec) {
+  const { discrete, continuous } = planCurves(plan);
+  const out = [];
+  if (continuous) out.push({ name: 'continuous switching', kind: 'continuous', x: continuous[spec.x.key] || [], y: continuous[spec.y.key] || [] });
+  if (discrete) out.push({ name: 'discrete switching', kind: 'discrete', x: discrete[spec.x.key] || [], y: discrete[spec.y.key] || [] });
+  return out;
+}
+
+// The plan's headline numbers: [{label, value, unit, note}]
+export function planFacts(plan, reference) {
+  const paper = plan?.paper?.final_time_s ?? reference?.maneuver?.maneuver_ends_s ?? PAPER_FINAL_TIME_S;
+  const sampled = !!plan?.continuous;
+  const facts = [
+    { key: 'final', label: sampled ? 'Final time, discrete switching' : 'Final time', value: plan?.final_time_s, unit: 's' },
+  ];
+  if (sampled) facts.push({ key: 'final-continuous', label: 'Final time, continuous switching', value: plan.continuous.final_time_s, unit: 's' });
+  facts.push({ key: 'paper', label: 'Paper (Sec. 5)', value: paper, unit: 's' },
+    { key: 'rigid', label: 'Ideal rigid bang-bang (instant actuator)', value: plan?.rigid_bang_bang_time_s, unit: 's' });
+  if (num(plan?.final_time_s) && num(paper)) facts.push({ key: 'diff', label: 'Ours vs paper', value: (100 * (plan.final_time_s - paper)) / paper, unit: '%' });
+  return facts;
+}
+
+// Rows of the summary table for one run (paper value where the paper gives one).
+export function summaryRows(result, reference) {
+  const s = result?.summary || {};
+  const man = result?.maneuver || {};
+  const f = modeFrequencies(result);
+  const dom = s.dominant_mode;
+  const paperEnd = man.paper_final_time_s ?? reference?.maneuver?.maneuver_ends_s ?? PAPER_FINAL_TIME_S;
+  const paperMoment = s.paper_shape_control_moment_ft_lb ?? reference?.maneuver?.shape_control_steady_moment_ft_lb ?? PAPER_SHAPE_MOMENT_FT_LB;
+  const err = Array.isArray(s.rotation_error_deg_at_end) ? s.rotation_error_deg_at_end : null;
+  return [
+    { key: 'end', label: 'Maneuver ends', unit: 's', value: man.final_time_s, paper: paperEnd },
+    { key: 'dominant', label: 'Dominant mode at peak energy', unit: '', value: num(dom) ? `mode ${dom}${num(f[dom - 1]) ? ` (${f[dom - 1].toFixed(3)} Hz)` : ''}` : null, paper: 'mode 7 (Fig. 13a)' },
+    { key: 'peak', label: 'Peak energy', unit: 'ft lb', value: s.peak_energy, note: num(s.peak_energy_time_s) ? `at ${s.peak_energy_time_s} s` : '' },
+    { key: 'final-energy', label: 'Final energy', unit: 'ft lb', value: s.final_energy },
+    { key: 'steady', label: 'Steady shuttle moment about x_O', unit: 'ft lb', value: s.steady_shuttle_moment_x_ft_lb ?? steadyMoment(result), paper: paperMoment, note: 'paper: with shape control' },
+    { key: 'hub', label: 'Hub rotation about x_O at the end', unit: 'rad', value: s.hub_rotation_x_rad_at_end },
+    { key: 'error', label: 'Rotation error at the end (x, y, z)', unit: 'deg', value: err },
+  ];
+}
+
+// Time-lapse frame: index of the snapshot nearest to t (s).
+export function nearestSnapshot(snapshots, t) {
+  let best = -1, d = Infinity;
+  (snapshots || []).forEach((s, i) => {
+    const e = Math.abs((s?.t_s ?? Infinity) - t);
+    if (e < d) { d = e; best = i; }
+  });
+  return best;
+}

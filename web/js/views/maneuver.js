@@ -1,0 +1,582 @@
+// Maneuver view: the minimum-time rigid maneuver plan (the paper's Fig. 11) and the 20-deg
+// roll of the laboratory structure with shape and vibration control (Figs. 12-16): energy,
+// hub rotation, shuttle moments and control effort vs time, several runs overlaid, a summary
+// against the paper and a time-lapse of the perturbation on the 3D structure.
+import { el, clear, fmt, download } from '../dom.js';
+import { ensureMeta, kindMissing, jobPanel, errorNotice } from './common.js';
+import { linePlot, plotCard, hline, vline, purge, PALETTE } from '../plot.js';
+import { resultToCsv } from '../csv.js';
+import { webglAvailable } from '../style3d.js';
+import { peakTranslation } from '../modeshape.js';
+import {
+  CONTROLS, PHASE_PLOTS, PAPER_FINAL_TIME_S, scenariosOf, paperNote, schemaDefaults, simulationParams, checkSimulationParams,
+  checkPlanParams, runLabel, energySeries, xyzSeries, phaseSeries, planCurves, planFacts, summaryRows, nearestSnapshot,
+} from '../maneuver.js';
+
+const MAX_RUNS = 8;
+const MODE_COLORS = ['#0f766e', '#b45309', '#6d28d9', '#be123c', '#0369a1', '#4d7c0f', '#a21caf', '#c2410c', '#1d4ed8', '#15803d', '#9f1239', '#475569'];
+let state = null;
+
+const field = (id, label, input, hint) => el('div', { class: 'field' }, el('label', { for: id }, label), input, hint ? el('span', { class: 'hint' }, hint) : null);
+const check = (id, label, checked = false) => {
+  const box = el('input', { type: 'checkbox', id, checked });
+  return { box, node: el('label', { class: 'check', for: id }, box, el('span', {}, label)) };
+};
+
+async function mount(root, ctx) {
+  state = { ctx, root, alive: true, plots: [], runs: [], current: null, seq: 0, plan: null, planRun: 0, scene: null, timer: null, fact: 10 };
+  const s = state;
+  root.append(el('div', { class: 'view-head' },
+    el('div', {}, el('h2', {}, 'Maneuver'),
+      el('p', {}, 'A 20° roll of the laboratory structure about x_O in minimum time with first-order actuators (Eq. 19), then the appendage\'s response in the quasimodal equations (Eqs. 14-18): without vibration control, with natural control, pole placement or uniform damping, with or without the open-loop shape control that opposes the change of gravity.'))));
+  if (!(await ensureMeta(ctx, root, () => remount(ctx)))) return;
+  if (state !== s) return;
+  const ref = ctx.reference?.maneuver || {};
+  s.paperEnd = ref.maneuver_ends_s ?? PAPER_FINAL_TIME_S;
+
+  // ---- simulation controls
+  const simSchema = ctx.kindInfo('maneuver')?.params_schema;
+  s.simDefaults = schemaDefaults(simSchema);
+  s.scenarios = scenariosOf(ctx.presets, 'maneuver');
+  if (!s.scenarios.length) s.scenarios = [{ name: 'maneuver/default', short: 'default', title: 'Default', summary: 'the server\'s default maneuver', params: {} }];
+  const scenario = el('select', { id: 'maneuver-scenario', 'aria-label': 'Scenario' },
+    s.scenarios.map((sc) => el('option', { value: sc.name }, `${sc.title} · ${sc.summary || sc.short}`)));
+  const note = el('p', { class: 'hint small muted', id: 'maneuver-paper-note', style: { marginTop: '-4px', marginBottom: '12px', lineHeight: '1.4' } });
+  const control = el('select', { id: 'maneuver-control' }, CONTROLS.map((c) => el('option', { value: c.value }, c.label)));
+  const shape = check('maneuver-shape', 'Shape control (open-loop, opposes the change of gravity)');
+  const gravity = check('maneuver-gravity', 'Gravity correction of the maneuver moments (Fig. 12a)');
+  const schedule = check('maneuver-schedule', 'Gain schedule: R lowered 10 % per 0.01 s to 0.0005 from 5 s (Fig. 16)');
+  const R = el('input', { type: 'number', id: 'maneuver-R', step: '0.001', min: '0' });
+  const duration = el('input', { type: 'number', id: 'maneuver-duration', step: '1', min: '0.5', max: '60' });
+  const runBtn = el('button', { class: 'btn primary', id: 'maneuver-run', onclick: () => runSimulation() }, 'Run maneuver');
+  const job = jobPanel(ctx, { label: 'Maneuver simulation' });
+  const msg = el('div', { id: 'maneuver-msg' });
+  const runsBox = el('div', { id: 'maneuver-runs', class: 'runs' });
+  const simControls = el('section', { class: 'card' },
+    el('header', { class: 'card-head' }, el('h3', {}, 'Simulation (Figs. 12-16)')),
+    el('div', { class: 'card-body' },
+      ctx.hasKind('maneuver') ? null : kindMissing(ctx, 'maneuver'),
+      field('maneuver-scenario', 'Scenario', scenario), note,
+      field('maneuver-control', 'Vibration control', control),
+      shape.node, gravity.node, schedule.node,
+      el('div', { class: 'row' },
+        field('maneuver-R', 'R (Eq. 24a)', R),
+        field('maneuver-duration', 'Duration (s)', duration)),
+      el('div', { class: 'row' }, runBtn), job.node, msg),
+    el('div', { class: 'card-body', style: { borderTop: '1px solid var(--line)' } },
+      el('div', { class: 'row', style: { justifyContent: 'space-between', marginBottom: '6px' } },
+        el('h3', {}, 'Runs'),
+        el('button', { class: 'btn small ghost', onclick: () => { s.runs = []; s.current = null; renderRuns(); } }, 'Clear')),
+      el('p', { class: 'small muted', style: { marginBottom: '8px' } }, 'Ticked runs are overlaid on the energy, hub-rotation and effort plots; the selected one (bold) fills the moments, the summary and the 3D time-lapse.'),
+      runsBox,
+      el('div', { class: 'row', style: { marginTop: '10px' } },
+        el('button', { class: 'btn small', onclick: () => exportRun('csv') }, 'Download CSV'),
+        el('button', { class: 'btn small ghost', onclick: () => exportRun('json') }, 'Download JSON'))));
+
+  // ---- simulation plots
+  const energy = plotCard('Energy vs time (Figs. 13-16a)', 'scole-maneuver-energy', { subtitle: 'Total energy of the perturbation; per-mode shares of the selected run on request. Green dashed: maneuver end; purple dotted: the paper\'s 4.77 s.' });
+  energy.plot.id = 'maneuver-energy-plot';
+  const logBox = check('energy-log', 'log scale');
+  const modesBox = check('energy-modes', 'per-mode energies (selected run)');
+  energy.card.insertBefore(el('div', { class: 'row plot-options' }, logBox.node, modesBox.node), energy.plot);
+  logBox.box.addEventListener('change', () => renderRuns());
+  modesBox.box.addEventListener('change', () => renderRuns());
+  const hub = plotCard('Hub rotation about x_O vs time (Figs. 15b, 16c)', 'scole-maneuver-hub-rotation', { subtitle: 'Perturbation from the commanded attitude.' });
+  hub.plot.id = 'maneuver-hub-plot';
+  const moment = plotCard('Command moments on the shuttle vs time (Fig. 14b)', 'scole-maneuver-shuttle-moments', { subtitle: 'Selected run. Dashed: the rigid maneuver moment alone; dotted: the paper\'s steady −26 ft lb with shape control.' });
+  moment.plot.id = 'maneuver-moment-plot';
+  const effort = plotCard('Modal control effort vs time (Fig. 16b)', 'scole-maneuver-effort', { subtitle: 'Running integral of the squared modal control forces.' });
+  effort.plot.id = 'maneuver-effort-plot';
+  const summary = el('section', { class: 'card', id: 'maneuver-summary-card' });
+
+  // ---- time-lapse (Fig. 12)
+  const viewport = el('div', { class: 'viewport short', id: 'maneuver-viewport' });
+  const snapTitle = el('div', { class: 'overlay mode-title', id: 'snap-title' }, el('div', { class: 'big' }, 'Time-lapse (Fig. 12)'), el('div', { class: 'freq muted' }, 'Run a maneuver to see the structure roll.'));
+  const snapRange = el('input', { type: 'range', id: 'snap-index', min: '0', max: '0', step: '1', value: '0', 'aria-label': 'Snapshot' });
+  const playBtn = el('button', { class: 'btn small', id: 'snap-play', onclick: () => togglePlay() }, 'Play');
+  const factRange = el('input', { type: 'range', id: 'maneuver-fact', min: '0', max: '100', step: '1', value: String(s.fact), 'aria-label': 'FACT' });
+  const factOut = el('output', { for: 'maneuver-fact' }, String(s.fact));
+  snapRange.addEventListener('input', () => showSnapshot(Number(snapRange.value)));
+  factRange.addEventListener('input', () => {
+    s.fact = Number(factRange.value);
+    factOut.textContent = fmt(s.fact, 3);
+    showSnapshot(Number(snapRange.value));
+  });
+  const pngBtn = el('button', { class: 'btn small', title: 'Save the 3D view as a PNG image', onclick: () => {
+    if (!s.scene) return;
+    const a = el('a', { href: s.scene.pngDataUrl(), download: `scole-maneuver-t${s.snapT ?? 0}s.png` });
+    document.body.append(a); a.click(); a.remove();
+  } }, 'Export PNG');
+  const factHint = el('span', { class: 'small muted', id: 'maneuver-fact-hint' }, '× true perturbation');
+  const vpCard = el('section', { class: 'card viewport-card', id: 'maneuver-3d' }, viewport, snapTitle,
+    el('div', { class: 'overlay view-buttons' },
+      el('div', { class: 'seg' }, [['side', 'y–z (roll plane)'], ['iso', 'Iso'], ['front', 'x–z']].map(([v, t]) =>
+        el('button', { type: 'button', title: `View ${t}`, onclick: () => { s.view3d = v; s.scene?.fit(v); } }, t))),
+      pngBtn),
+    el('div', { class: 'overlay fact-bar' }, el('label', { for: 'snap-index' }, 'TIME'), snapRange, playBtn,
+      el('label', { for: 'maneuver-fact' }, 'FACT'), factRange, factOut, factHint));
+
+  root.append(el('div', { class: 'split' }, simControls,
+    el('div', { class: 'stack' }, el('div', { class: 'grid-2' }, energy.card, hub.card, moment.card, effort.card), summary, vpCard)));
+
+  // ---- plan (Fig. 11)
+  const planSchema = ctx.kindInfo('maneuver-plan')?.params_schema;
+  const planScenario = scenariosOf(ctx.presets, 'maneuver-plan')[0];
+  const pd = { ...schemaDefaults(planSchema), ...(planScenario?.params || {}) };
+  const num = (id, v, step) => el('input', { type: 'number', id, value: String(v ?? ''), step });
+  const angle = num('plan-angle', pd.angle_deg ?? 20, '1');
+  const mmax = num('plan-mmax', pd.moment_max_ft_lb ?? 5, '0.5');
+  const pa = num('plan-a', pd.actuator_a ?? -10, '1');
+  const pb = num('plan-b', pd.actuator_b ?? 1, '0.1');
+  const dt = num('plan-dt', pd.sample_dt_s ?? 0.05, '0.01');
+  const bound = el('select', { id: 'plan-bound' },
+    el('option', { value: 'steady-output' }, 'steady actuator output ≤ M_max'),
+    el('option', { value: 'command' }, 'command |F_c| ≤ M_max'));
+  bound.value = pd.moment_bound || 'steady-output';
+  const planBtn = el('button', { class: 'btn primary', id: 'plan-run', onclick: () => runPlan() }, 'Plan maneuver');
+  const planJob = jobPanel(ctx, { label: 'Minimum-time plan' });
+  const planMsg = el('div', { id: 'plan-msg' });
+  const facts = el('div', { id: 'plan-facts' });
+  const planControls = el('section', { class: 'card' },
+    el('header', { class: 'card-head' }, el('h3', {}, 'Minimum-time plan (Fig. 11)')),
+    el('div', { class: 'card-body' },
+      ctx.hasKind('maneuver-plan') ? null : kindMissing(ctx, 'maneuver-plan'),
+      el('div', { class: 'row' }, field('plan-angle', 'Angle (deg)', angle), field('plan-mmax', 'M_max (ft lb)', mmax)),
+      el('div', { class: 'row' }, field('plan-a', 'Actuator a (1/s)', pa), field('plan-b', 'Actuator b (1/s)', pb)),
+      field('plan-bound', 'Moment bound', bound),
+      field('plan-dt', 'Sampling time (s)', dt, '0 = continuous switching; > 0: switches on multiples of it, plotted against the continuous solution.'),
+      el('div', { class: 'row' }, planBtn,
+        el('button', { class: 'btn small ghost', onclick: () => (s.plan ? download('scole-maneuver-plan.csv', resultToCsv('maneuver-plan', s.plan), 'text/csv') : ctx.toast('Plan a maneuver first.', 'info')) }, 'Download CSV')),
+      planJob.node, planMsg, facts));
+  const planCards = PHASE_PLOTS.map((p) => {
+    const c = plotCard(`Fig. 11${p.title}`, `scole-fig11${p.id}`);
+    c.plot.id = `fig11${p.id}-plot`;
+    c.plot.classList.add('fig11-plot');
+    return c;
+  });
+  const planMoment = plotCard('Fig. 11 · Actuator moment and command vs time', 'scole-fig11-moment', { subtitle: 'Moment F (Eq. 19) on the left axis, command F_c on the right.' });
+  planMoment.plot.id = 'fig11d-plot';
+  planMoment.plot.classList.add('fig11-plot');
+  root.append(el('div', { class: 'split' }, planControls, el('div', { class: 'grid-2' }, ...planCards.map((c) => c.card), planMoment.card)));
+
+  Object.assign(s, { scenario, note, control, shape: shape.box, gravity: gravity.box, schedule: schedule.box, R, duration, runBtn, job, msg, runsBox,
+    logBox: logBox.box, modesBox: modesBox.box, energy, hub, moment, effort, summary, viewport, snapTitle, snapRange, playBtn, factRange, factOut, factHint,
+    angle, mmax, pa, pb, dt, bound, planBtn, planJob, planMsg, facts, planCards, planMoment });
+  s.plots = [energy.plot, hub.plot, moment.plot, effort.plot, ...planCards.map((c) => c.plot), planMoment.plot];
+
+  scenario.addEventListener('change', () => fillForm());
+  control.addEventListener('change', () => syncForm());
+  // deep link: #/maneuver?scenario=fig15-shape-and-natural
+  const q = new URLSearchParams(location.hash.split('?')[1] || '');
+  const want = q.get('scenario');
+  const pick = s.scenarios.find((sc) => sc.short === want || sc.name === want) || s.scenarios.find((sc) => /fig15/.test(sc.short)) || s.scenarios[0];
+  scenario.value = pick.name;
+  fillForm();
+  renderRuns();
+  renderPlan();
+
+  if (webglAvailable()) {
+    try {
+      const mod = await import('../scene3d.js');
+      if (state !== s) return;
+      s.scene = new mod.StructureScene(viewport);
+      if (s.current) showCurrent3d();
+    } catch (e) {
+      clear(viewport, errorNotice(ctx, new Error(`the 3D library failed to load (${e.message}); run \`npm ci\` in web/`)));
+    }
+  } else {
+    clear(viewport, el('div', { class: 'empty' }, 'This browser cannot draw 3D graphics (WebGL is off or unsupported). The plots still work.'));
+  }
+  if (ctx.hasKind('maneuver-plan')) runPlan();
+}
+
+function remount(ctx) {
+  const root = state?.root;
+  if (!root) return;
+  unmount();
+  root.replaceChildren();
+  mount(root, ctx);
+}
+
+function selectedScenario() {
+  const s = state;
+  return s.scenarios.find((sc) => sc.name === s.scenario.value) || s.scenarios[0];
+}
+
+// The form shows the scenario's values (the kind's defaults where the scenario is silent).
+function fillForm() {
+  const s = state;
+  const sc = selectedScenario();
+  const d = { ...s.simDefaults, ...sc.params };
+  s.control.value = CONTROLS.some((c) => c.value === d.control) ? d.control : 'none';
+  s.shape.checked = !!d.shape_control;
+  s.gravity.checked = !!d.gravity_correction;
+  s.schedule.checked = !!d.gain_schedule;
+  s.R.value = String(d.R ?? 0.01);
+  s.duration.value = String(d.duration_s ?? 8);
+  const paper = paperNote(s.ctx.reference, sc.short);
+  s.note.textContent = paper ? `Paper: ${paper}.` : '';
+  s.note.hidden = !paper;
+  syncForm();
+  const qs = new URLSearchParams({ scenario: sc.short });
+  history.replaceState(null, '', `#/maneuver?${qs}`);
+}
+
+function syncForm() {
+  const s = state;
+  const natural = s.control.value === 'natural';
+  s.R.disabled = !natural;
+  s.schedule.disabled = !natural;
+  if (!natural) s.schedule.checked = false;
+}
+
+function formParams() {
+  const s = state;
+  const natural = s.control.value === 'natural';
+  const sc = selectedScenario();
+  const form = {
+    control: s.control.value,
+    shape_control: s.shape.checked,
+    gravity_correction: s.gravity.checked,
+    gain_schedule: natural && s.schedule.checked,
+    duration_s: s.duration.value.trim() === '' ? NaN : Number(s.duration.value),
+  };
+  if (natural) form.R = s.R.value.trim() === '' ? NaN : Number(s.R.value);
+  const base = { ...sc.params };
+  if (!natural) delete base.R;
+  return simulationParams(base, form);
+}
+
+async function runSimulation() {
+  const s = state;
+  const { ctx } = s;
+  if (!ctx.hasKind('maneuver')) return ctx.toast('The server does not offer the "maneuver" computation yet.', 'error');
+  const params = formParams();
+  const problem = checkSimulationParams(params);
+  if (problem) return ctx.toast(problem, 'error');
+  const spec = { kind: 'maneuver', params };
+  const key = JSON.stringify(spec);
+  const had = s.runs.find((r) => r.key === key);
+  if (had) {
+    had.visible = true;
+    s.current = had;
+    renderRuns();
+    return ctx.toast('That run is already on the plots; it is now the selected one.', 'info', 3000);
+  }
+  const sc = selectedScenario();
+  s.runBtn.disabled = true;
+  clear(s.msg);
+  s.job.start(`Simulating: ${runLabel(params)}`);
+  try {
+    const { result } = await ctx.runCached(spec, { onUpdate: (j) => state === s && s.job.update(j), onSubmitted: (id) => s.job.submitted(id) });
+    if (state !== s) return;
+    addRun(spec, result, sc);
+  } catch (e) {
+    if (state !== s) return;
+    clear(s.msg, errorNotice(ctx, e, () => runSimulation()));
+  } finally {
+    if (state === s) {
+      s.job.done();
+      s.runBtn.disabled = false;
+    }
+  }
+}
+
+function addRun(spec, result, sc) {
+  const s = state;
+  const n = ++s.seq;
+  const used = new Set(s.runs.map((r) => r.color));
+  const color = PALETTE.find((c) => !used.has(c)) || PALETTE[n % PALETTE.length];
+  const run = { key: JSON.stringify(spec), n, spec, result, color, visible: true, label: runLabel(spec.params), scenario: sc.title };
+  s.runs.push(run);
+  while (s.runs.length > MAX_RUNS) s.runs.splice(s.runs.findIndex((r) => r !== run), 1);
+  s.current = run;
+  renderRuns();
+}
+
+const runName = (r) => `#${r.n} ${r.label}`;
+
+function renderRunList() {
+  const s = state;
+  if (!s.runs.length) {
+    clear(s.runsBox, el('p', { class: 'small muted' }, 'No runs yet. Pick a scenario and press Run maneuver.'));
+    return;
+  }
+  clear(s.runsBox, s.runs.map((r) => {
+    const box = el('input', { type: 'checkbox', checked: r.visible, 'aria-label': `Overlay run ${r.n}`, onchange: () => { r.visible = box.checked; renderRuns(); } });
+    return el('div', { class: `run-row${r === s.current ? ' current' : ''}`, dataset: { run: String(r.n) } },
+      box, el('span', { class: 'swatch', style: { background: r.color } }),
+      el('button', { class: 'run-name', title: `Select: ${runName(r)} (${r.scenario})`, onclick: () => { s.current = r; r.visible = true; renderRuns(); } },
+        runName(r), el('span', { class: 'muted' }, ` · ${r.scenario}`)),
+      el('button', { class: 'run-remove', 'aria-label': `Remove run ${r.n}`, title: 'Remove', onclick: () => {
+        s.runs = s.runs.filter((x) => x !== r);
+        if (s.current === r) s.current = s.runs[s.runs.length - 1] || null;
+        renderRuns();
+      } }, '×'));
+  }));
+}
+
+function emptyPlot(node, text) {
+  purge(node);
+  node.dataset.points = '0';
+  clear(node, el('div', { class: 'empty' }, text));
+}
+
+function endShapes(run, paperEnd) {
+  const shapes = [], annotations = [];
+  const end = run?.result?.maneuver?.final_time_s;
+  if (Number.isFinite(end)) {
+    shapes.push(vline(end, { color: '#059669' }));
+    annotations.push({ xref: 'x', yref: 'paper', x: end, y: 1, yanchor: 'bottom', xanchor: 'right', text: `ends ${fmt(end, 3)} s`, showarrow: false, font: { size: 11, color: '#047857' } });
+  }
+  if (Number.isFinite(paperEnd)) {
+    shapes.push(vline(paperEnd, { color: '#9333ea', dash: 'dot' }));
+    annotations.push({ xref: 'x', yref: 'paper', x: paperEnd, y: 1, yanchor: 'bottom', xanchor: 'left', text: `paper ${paperEnd} s`, showarrow: false, font: { size: 11, color: '#7e22ce' } });
+  }
+  return { shapes, annotations };
+}
+
+function renderRuns() {
+  const s = state;
+  renderRunList();
+  const shown = s.runs.filter((r) => r.visible);
+  const cur = s.current;
+  const none = 'Run a maneuver to plot it.';
+  if (!shown.length) {
+    for (const c of [s.energy, s.hub, s.effort]) emptyPlot(c.plot, s.runs.length ? 'Tick a run to show it.' : none);
+  }
+  const marks = endShapes(cur, s.paperEnd);
+  if (shown.length) {
+    // energy: every ticked run's total, the selected run's modes on request
+    const log = s.logBox.checked;
+    const traces = shown.map((r) => ({ ...energySeries(r.result, { log })[0], name: runName(r), line: { color: r.color, width: r === cur ? 2.6 : 1.8 } }));
+    if (s.modesBox.checked && cur) {
+      energySeries(cur.result, { perMode: true, log }).slice(1).forEach((m, k) => traces.push({
+        ...m, name: `#${cur.n} ${m.name}`, legendgroup: 'modes', line: { color: MODE_COLORS[k % MODE_COLORS.length], width: 1.1, dash: 'dot' },
+      }));
+    }
+    linePlot(s.energy.plot, { traces, ...marks, x: { label: 'Time t', unit: 's' }, y: { label: 'Energy', unit: 'ft lb', extra: log ? { type: 'log', exponentformat: 'power' } : {} }, filename: 'scole-maneuver-energy' });
+    linePlot(s.hub.plot, {
+      traces: shown.map((r) => ({ name: runName(r), x: r.result.time_s, y: r.result.hub_rotation_rad?.x || [], line: { color: r.color, width: r === cur ? 2.4 : 1.6 } })),
+      ...marks, shapes: [...marks.shapes, hline(0)], x: { label: 'Time t', unit: 's' }, y: { label: 'Hub rotation about x_O', unit: 'rad' }, filename: 'scole-maneuver-hub-rotation',
+    });
+    linePlot(s.effort.plot, {
+      traces: shown.map((r) => ({ name: runName(r), x: r.result.time_s, y: r.result.modal_effort || [], line: { color: r.color, width: r === cur ? 2.4 : 1.6 } })),
+      ...marks, x: { label: 'Time t', unit: 's' }, y: { label: 'Modal control effort ∫|f|² dt', unit: 'modal units' }, filename: 'scole-maneuver-effort',
+    });
+  }
+  if (!cur) {
+    emptyPlot(s.moment.plot, none);
+  } else {
+    const r = cur.result;
+    const comps = xyzSeries(r.shuttle_moment_ft_lb, r.time_s, { prefix: 'shuttle moment about ' });
+    const traces = comps.map((c, i) => ({ ...c, line: { color: PALETTE[i], width: 2 } }));
+    const mx = xyzSeries(r.maneuver_moment_ft_lb, r.time_s, { prefix: 'maneuver moment about ' })[0];
+    if (mx) traces.push({ ...mx, line: { color: '#6b7280', width: 1.4, dash: 'dash' } });
+    const shapes = [...marks.shapes, hline(0)];
+    const annotations = [...marks.annotations];
+    if (cur.spec.params.shape_control) {
+      const pm = r.summary?.paper_shape_control_moment_ft_lb ?? -26;
+      shapes.push(hline(pm, { color: '#9333ea', dash: 'dot' }));
+      annotations.push({ xref: 'paper', yref: 'y', x: 1, y: pm, xanchor: 'right', yanchor: 'top', text: `paper: ${pm} ft lb`, showarrow: false, font: { size: 11, color: '#7e22ce' } });
+    }
+    s.moment.card.querySelector('.card-head p').textContent = `${runName(cur)}. Dashed: the rigid maneuver moment alone${cur.spec.params.shape_control ? '; dotted: the paper\'s steady −26 ft lb with shape control' : ''}.`;
+    linePlot(s.moment.plot, { traces, shapes, annotations, x: { label: 'Time t', unit: 's' }, y: { label: 'Moment', unit: 'ft lb' }, filename: 'scole-maneuver-shuttle-moments' });
+  }
+  renderSummary();
+  showCurrent3d();
+}
+
+function cellText(v, unit) {
+  if (v === null || v === undefined) return '—';
+  if (Array.isArray(v)) return `${v.map((x) => fmt(x, 3)).join(', ')}${unit ? ` ${unit}` : ''}`;
+  if (typeof v === 'number') return `${fmt(v, 4)}${unit ? ` ${unit}` : ''}`;
+  return String(v);
+}
+
+function renderSummary() {
+  const s = state;
+  const runs = s.runs.filter((r) => r.visible || r === s.current);
+  const head = el('header', { class: 'card-head' }, el('div', {}, el('h3', {}, 'Summary against the paper'),
+    el('p', { class: 'small muted' }, 'The paper gives the maneuver end (4.77 s), the mode the uncontrolled maneuver mainly excites, and the steady shape-control moment (−26 ft lb).')));
+  if (!runs.length) {
+    clear(s.summary, head, el('div', { class: 'empty', id: 'maneuver-summary-empty' }, 'No runs yet.'));
+    return;
+  }
+  const rows = runs.map((r) => summaryRows(r.result, s.ctx.reference));
+  const body = el('tbody');
+  rows[0].forEach((row, i) => {
+    body.append(el('tr', { dataset: { key: row.key } },
+      el('td', { class: 'l' }, row.label),
+      el('td', { class: 'num muted' }, row.paper === undefined ? '—' : cellText(row.paper, row.unit)),
+      runs.map((r, k) => {
+        const x = rows[k][i];
+        return el('td', { class: 'num' }, cellText(x.value, x.unit), x.note && row.key === 'peak' ? el('span', { class: 'muted' }, ` ${x.note}`) : null);
+      })));
+  });
+  body.append(el('tr', {}, el('td', { class: 'l' }, 'Integration'), el('td', { class: 'num muted' }, '—'),
+    runs.map((r) => el('td', { class: 'num' }, `${r.result.solver?.steps ?? '—'} steps, ${fmt(r.result.timing_ms?.total, 3)} ms`))));
+  clear(s.summary, head, el('div', { class: 'table-wrap' }, el('table', { class: 'data', id: 'maneuver-summary' },
+    el('thead', {}, el('tr', {}, el('th', { class: 'l' }, 'Quantity'), el('th', {}, 'Paper'),
+      runs.map((r) => el('th', { title: runName(r), style: r === s.current ? { color: 'var(--brand)' } : {} }, el('span', { class: 'swatch', style: { background: r.color, marginRight: '6px' } }), `#${r.n}`)))),
+    body)));
+}
+
+// ---- time-lapse on the 3D structure
+function showCurrent3d() {
+  const s = state;
+  if (!s.scene) return;
+  const cur = s.current;
+  stopPlay();
+  if (!cur) {
+    s.shownRun = null;
+    s.snapRange.max = '0';
+    return;
+  }
+  const snaps = cur.result.snapshots || [];
+  if (s.shownRun !== cur) {
+    s.shownRun = cur;
+    s.scene.setModel(cur.result);
+    s.scene.setCableVisible(false); // the cable hangs from the ceiling; the structure rolls about the joint below it
+    s.scene.fit(s.view3d || 'side');
+    s.viewport.dataset.nodes = String((cur.result.nodes || []).length);
+    s.snapRange.max = String(Math.max(0, snaps.length - 1));
+    s.snapRange.value = String(Math.max(0, nearestSnapshot(snaps, 2))); // mid-maneuver
+  }
+  showSnapshot(Number(s.snapRange.value));
+}
+
+function showSnapshot(i) {
+  const s = state;
+  const cur = s.current;
+  if (!s.scene || !cur) return;
+  const snap = (cur.result.snapshots || [])[i];
+  const big = s.snapTitle.querySelector('.big');
+  const sub = s.snapTitle.querySelector('.freq');
+  if (!snap) {
+    big.textContent = 'Time-lapse (Fig. 12)';
+    sub.textContent = 'This run has no snapshots.';
+    return;
+  }
+  const axis = cur.spec.params.axis === 'pitch' ? [0, 1, 0] : [1, 0, 0];
+  const pivot = cur.result.shuttle?.joint || [0, 0, 0];
+  s.scene.setField(snap.shape, s.fact, { animate: false });
+  s.scene.setAttitude(((snap.theta_deg || 0) * Math.PI) / 180, axis, pivot);
+  s.snapT = snap.t_s;
+  const peak = peakTranslation(snap.shape);
+  big.textContent = `t = ${fmt(snap.t_s, 3)} s · θ = ${fmt(snap.theta_deg, 4)}°`;
+  sub.textContent = `${runName(cur)} · peak perturbation ${fmt(peak, 3)} ft · FACT ${fmt(s.fact, 3)}`;
+  s.snapTitle.dataset.t = String(snap.t_s);
+  s.factHint.textContent = `× true perturbation (peak ${fmt(peak, 3)} ft)`;
+}
+
+function togglePlay() {
+  const s = state;
+  if (s.timer) return stopPlay();
+  const n = Number(s.snapRange.max);
+  if (!s.scene || !s.current || n < 1) return;
+  s.playBtn.textContent = 'Pause';
+  s.timer = setInterval(() => {
+    if (state !== s) return;
+    const next = (Number(s.snapRange.value) + 1) % (n + 1);
+    s.snapRange.value = String(next);
+    showSnapshot(next);
+  }, 900);
+}
+
+function stopPlay() {
+  const s = state;
+  clearInterval(s.timer);
+  s.timer = null;
+  s.playBtn.textContent = 'Play';
+}
+
+function exportRun(format) {
+  const s = state;
+  const r = s.current;
+  if (!r) return s.ctx.toast('Run a maneuver first.', 'info');
+  const base = `scole-maneuver-${r.n}-${r.label.replace(/[^a-z0-9]+/gi, '-').replace(/-+$/, '')}`;
+  if (format === 'json') download(`${base}.json`, JSON.stringify(r.result, null, 1));
+  else download(`${base}.csv`, resultToCsv('maneuver', r.result), 'text/csv');
+}
+
+// ---- plan (Fig. 11)
+async function runPlan() {
+  const s = state;
+  const { ctx } = s;
+  if (!ctx.hasKind('maneuver-plan')) return ctx.toast('The server does not offer the "maneuver-plan" computation yet.', 'error');
+  const v = (input) => (input.value.trim() === '' ? NaN : Number(input.value));
+  const params = { angle_deg: v(s.angle), moment_max_ft_lb: v(s.mmax), actuator_a: v(s.pa), actuator_b: v(s.pb), moment_bound: s.bound.value, sample_dt_s: v(s.dt), samples: 201 };
+  const problem = checkPlanParams(params);
+  if (problem) return ctx.toast(problem, 'error');
+  const run = ++s.planRun;
+  s.planBtn.disabled = true;
+  clear(s.planMsg);
+  s.planJob.start(`Planning a ${params.angle_deg}° maneuver`);
+  try {
+    const { result } = await ctx.runCached({ kind: 'maneuver-plan', params }, { onUpdate: (j) => run === s.planRun && s.planJob.update(j), onSubmitted: (id) => s.planJob.submitted(id) });
+    if (state !== s || run !== s.planRun) return;
+    s.plan = result;
+    s.planParams = params;
+    renderPlan();
+  } catch (e) {
+    if (state !== s || run !== s.planRun) return;
+    clear(s.planMsg, errorNotice(ctx, e, () => runPlan()));
+  } finally {
+    if (state === s && run === s.planRun) {
+      s.planJob.done();
+      s.planBtn.disabled = false;
+    }
+  }
+}
+
+function renderPlan() {
+  const s = state;
+  const plan = s.plan;
+  if (!plan) {
+    for (const c of [...s.planCards, s.planMoment]) emptyPlot(c.plot, 'Plan a maneuver to plot it.');
+    clear(s.facts);
+    return;
+  }
+  const style = (t) => (t.kind === 'discrete'
+    ? { ...t, mode: 'markers', marker: { size: 5, symbol: 'circle-open' }, line: { color: '#dc2626' } }
+    : { ...t, line: { color: '#2563eb', width: 2 } });
+  PHASE_PLOTS.forEach((p, k) => {
+    linePlot(s.planCards[k].plot, { traces: phaseSeries(plan, p).map(style), shapes: [hline(0)], x: p.x, y: p.y, filename: `scole-fig11${p.id}` });
+  });
+  const { discrete, continuous } = planCurves(plan);
+  const traces = [];
+  if (continuous) {
+    traces.push({ name: 'moment F, continuous', x: continuous.t_s, y: continuous.moment_ft_lb, line: { color: '#2563eb' } });
+    traces.push({ name: 'command F_c, continuous', x: continuous.t_s, y: continuous.command_ft_lb, yaxis: 'y2', line: { color: '#93c5fd', width: 1.4, dash: 'dash', shape: 'hv' } });
+  }
+  if (discrete) {
+    traces.push({ name: 'moment F, discrete', x: discrete.t_s, y: discrete.moment_ft_lb, mode: 'markers', marker: { size: 5, symbol: 'circle-open' }, line: { color: '#dc2626' } });
+    traces.push({ name: 'command F_c, discrete', x: discrete.t_s, y: discrete.command_ft_lb, yaxis: 'y2', line: { color: '#fca5a5', width: 1.4, dash: 'dot', shape: 'hv' } });
+  }
+  const paper = plan.paper?.final_time_s ?? s.paperEnd;
+  const marks = endShapes({ result: { maneuver: { final_time_s: plan.final_time_s } } }, paper);
+  linePlot(s.planMoment.plot, { traces, ...marks, shapes: [...marks.shapes, hline(0)], x: { label: 'Time t', unit: 's' }, y: { label: 'Actuator moment F', unit: 'ft lb' }, y2: { label: 'Command F_c', unit: 'ft lb' }, filename: 'scole-fig11-moment' });
+  const te = plan.terminal_error || {};
+  const u = plan.units || {};
+  const facts = planFacts(plan, s.ctx.reference);
+  clear(s.facts, el('dl', { class: 'kv', style: { marginTop: '12px' } },
+    facts.map((f) => [el('dt', {}, f.label), el('dd', { dataset: { fact: f.key } }, f.key === 'diff' ? `${f.value > 0 ? '+' : ''}${fmt(f.value, 3)} %` : `${fmt(f.value, 4)} ${f.unit}`)]),
+    el('dt', {}, 'Switch times'), el('dd', {}, `${(plan.switch_times_s || []).map((t) => fmt(t, 4)).join(', ') || '—'} s`),
+    el('dt', {}, 'Command level F_c'), el('dd', {}, `±${fmt(plan.command_level_ft_lb, 4)} ${u.moment || 'ft lb'}`),
+    el('dt', {}, 'Output bound'), el('dd', {}, `±${fmt(plan.output_bound_ft_lb, 4)} ${u.moment || 'ft lb'}`),
+    el('dt', {}, 'Inertia I_B'), el('dd', {}, `${fmt(plan.inertia_slug_ft2, 6)} ${u.inertia || 'slug ft²'}`),
+    el('dt', {}, 'Terminal error'), el('dd', {}, `${fmt(((te.angle_rad ?? NaN) * 180) / Math.PI, 3)}°, ${fmt(((te.rate_rad_s ?? NaN) * 180) / Math.PI, 3)}°/s, ${fmt(te.moment_ft_lb, 3)} ft lb`)));
+}
+
+function unmount() {
+  if (!state) return;
+  const s = state;
+  s.alive = false;
+  clearInterval(s.timer);
+  for (const p of s.plots) purge(p);
+  s.scene?.dispose();
+  state = null;
+}
+
+export default { id: 'maneuver', title: 'Maneuver', mount, unmount };
