@@ -2,7 +2,7 @@
 // scenarios from /api/presets, the spec a form describes, and the series the Maneuver
 // view plots from the "maneuver-plan" (Fig. 11) and "maneuver" (Figs. 12-16) results.
 
-export const PAPER_FINAL_TIME_S = 4.77; // Sec. 5: the 20-deg maneuver ends at 4.77 s
+export const PAPER_FINAL_TIME_S = 4.77; // Sec. IX.D: the 20-deg maneuver ends at 4.77 s
 export const PAPER_SHAPE_MOMENT_FT_LB = -26; // Fig. 14b: steady shape-control moment on the shuttle
 export const DEFAULT_GAIN_SCHEDULE = { start_s: 5, R_to: 0.0005, decrease: 0.1, sample_dt_s: 0.01 }; // Fig. 16
 
@@ -11,6 +11,7 @@ export const CONTROLS = [
   { value: 'natural', label: 'Natural control (Eqs. 20-26)' },
   { value: 'pole-placement', label: 'Pole placement (Eq. 29)' },
   { value: 'uniform-damping', label: 'Uniform damping (Eq. 32)' },
+  { value: 'decentralized', label: 'Decentralized collocated (Eq. 34)' },
 ];
 
 const num = (x) => typeof x === 'number' && Number.isFinite(x);

@@ -28,7 +28,7 @@ async function mount(root, ctx) {
   const s = state;
   root.append(el('div', { class: 'view-head' },
     el('div', {}, el('h2', {}, 'Maneuver'),
-      el('p', {}, 'A 20° roll of the laboratory structure about x_O in minimum time with first-order actuators (Eq. 19), then the appendage\'s response in the quasimodal equations (Eqs. 14-18): without vibration control, with natural control, pole placement or uniform damping, with or without the open-loop shape control that opposes the change of gravity.'))));
+      el('p', {}, 'A 20° roll of the laboratory structure about x_O in minimum time with first-order actuators (Eq. 19), then the appendage\'s response in the quasimodal equations (Eqs. 14-18): without vibration control, with natural control, pole placement, uniform damping or decentralized collocated control (Eq. 34), with or without the open-loop shape control that opposes gravity (total structural shape control by default).'))));
   if (!(await ensureMeta(ctx, root, () => remount(ctx)))) return;
   if (state !== s) return;
   const ref = ctx.reference?.maneuver || {};
@@ -43,7 +43,7 @@ async function mount(root, ctx) {
     s.scenarios.map((sc) => el('option', { value: sc.name }, `${sc.title} · ${sc.summary || sc.short}`)));
   const note = el('p', { class: 'hint small muted', id: 'maneuver-paper-note', style: { marginTop: '-4px', marginBottom: '12px', lineHeight: '1.4' } });
   const control = el('select', { id: 'maneuver-control' }, CONTROLS.map((c) => el('option', { value: c.value }, c.label)));
-  const shape = check('maneuver-shape', 'Shape control (open-loop, opposes the change of gravity)');
+  const shape = check('maneuver-shape', 'Shape control (open-loop, opposes gravity)');
   const gravity = check('maneuver-gravity', 'Gravity correction of the maneuver moments (Fig. 12a)');
   const schedule = check('maneuver-schedule', 'Gain schedule: R lowered 10 % per 0.01 s to 0.0005 from 5 s (Fig. 16)');
   const R = el('input', { type: 'number', id: 'maneuver-R', step: '0.001', min: '0' });
@@ -74,14 +74,14 @@ async function mount(root, ctx) {
         el('button', { class: 'btn small ghost', onclick: () => exportRun('json') }, 'Download JSON'))));
 
   // ---- simulation plots
-  const energy = plotCard('Energy vs time (Figs. 13-16a)', 'scole-maneuver-energy', { subtitle: 'Total energy of the perturbation; per-mode shares of the selected run on request. Green dashed: maneuver end; purple dotted: the paper\'s 4.77 s.' });
+  const energy = plotCard('Energy vs time (Figs. 13-16a)', 'scole-maneuver-energy', { subtitle: 'Total energy, measured from the undeformed structure (it starts at the static deflection\'s); per-mode shares of the selected run on request. Green dashed: maneuver end; purple dotted: the paper\'s 4.77 s.' });
   energy.plot.id = 'maneuver-energy-plot';
   const logBox = check('energy-log', 'log scale');
   const modesBox = check('energy-modes', 'per-mode energies (selected run)');
   energy.card.insertBefore(el('div', { class: 'row plot-options' }, logBox.node, modesBox.node), energy.plot);
   logBox.box.addEventListener('change', () => renderRuns());
   modesBox.box.addEventListener('change', () => renderRuns());
-  const hub = plotCard('Hub rotation about x_O vs time (Figs. 15b, 16c)', 'scole-maneuver-hub-rotation', { subtitle: 'Perturbation from the commanded attitude.' });
+  const hub = plotCard('Hub rotation about x_O vs time (Figs. 15b, 16c)', 'scole-maneuver-hub-rotation', { subtitle: 'From the undeformed structure at the commanded attitude (the premaneuver static deflection included).' });
   hub.plot.id = 'maneuver-hub-plot';
   const moment = plotCard('Command moments on the shuttle vs time (Fig. 14b)', 'scole-maneuver-shuttle-moments', { subtitle: 'Selected run. Dashed: the rigid maneuver moment alone; dotted: the paper\'s steady −26 ft lb with shape control.' });
   moment.plot.id = 'maneuver-moment-plot';
