@@ -19,6 +19,7 @@ namespace {
 
 constexpr int kMaxPlanSamples = 5001, kMaxOutputSamples = 20001, kMaxSnapshots = 40, kMaxModes = 40;
 constexpr double kMaxDuration = 60.0;
+constexpr int kMaxScheduleLevels = 1000;
 constexpr double kPaperManeuverEnd = 4.77, kPaperShapeMoment = -26.0;
 
 Vector3d axis_of(const json& p) { return p.at("axis") == "pitch" ? Vector3d::UnitY() : Vector3d::UnitX(); }
@@ -116,6 +117,11 @@ json normalize_maneuver(const json& spec) {
                {"sample_dt_s", get_number(g, "sample_dt_s", "params.gain_schedule", 0.01, {1e-4, 1})}};
     if (gs["decrease"].get<double>() >= 1.0) throw invalid_field("params.gain_schedule.decrease", "must be below 1");
     if (gs["R_to"].get<double>() > out["R"].get<double>()) throw invalid_field("params.gain_schedule.R_to", "must not exceed R");
+    // Every level is a set of Riccati designs and a restart of the integrator: keep them few.
+    const double levels = std::ceil(std::log(gs["R_to"].get<double>() / out["R"].get<double>()) / std::log(1 - gs["decrease"].get<double>()) - 1e-9) + 1;
+    if (levels > kMaxScheduleLevels)
+      throw invalid_field("params.gain_schedule.decrease", "too many gain levels (" + std::to_string(static_cast<long>(levels)) +
+                                                               "; at most " + std::to_string(kMaxScheduleLevels) + ")");
     out["gain_schedule"] = gs;
   }
   out["duration_s"] = get_number(p, "duration_s", "params", 8.0, {0, kMaxDuration, true});
@@ -248,6 +254,14 @@ json run_maneuver(const json& spec, const ProgressFn& progress) {
                     {"rotation_error_deg_at_maneuver_end", {rad2deg(beta_man.x()), rad2deg(beta_man.y()), rad2deg(beta_man.z())}},
                     {"hub_rotation_x_rad_at_end", h.hub_rotation(0, n - 1)}, {"steady_shuttle_moment_x_ft_lb", steady},
                     {"paper_shape_control_moment_ft_lb", kPaperShapeMoment}};
+  // The perturbation equations are linear: say so when the result leaves their range.
+  double max_rotation = 0;
+  for (int i = 0; i < n; ++i) max_rotation = std::max(max_rotation, (qm.modes().middleRows(rot_off, 3) * h.u.col(i)).norm());
+  json warnings = json::array();
+  if (max_rotation > deg2rad(10.0))
+    warnings.push_back("the rigid-body perturbation reaches " + std::to_string(static_cast<int>(std::round(rad2deg(max_rotation)))) +
+                       " deg: beyond the first-order (small-perturbation) range of Eqs. 8-18");
+  out["summary"]["warnings"] = warnings;
 
   // Time-lapse (Fig. 12): the perturbation's nodal shape at the requested times (body axes).
   json snaps = json::array();

@@ -66,10 +66,11 @@ MatrixXd solve_care(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, con
   if (schur.info() != Eigen::Success) throw NumericalError("Riccati: Schur decomposition of the Hamiltonian failed");
   MatrixXcd T = schur.matrixT(), U = schur.matrixU();
   // Hamiltonian eigenvalues come in pairs (s, -s); a pair on the imaginary axis means no
-  // stabilizing solution. sqrt(eps) because a defective axis pair splits by O(sqrt(eps)).
-  const double axis_tol = std::sqrt(kEps) * h_norm;
+  // stabilizing solution. The test is relative to each eigenvalue (sqrt(eps): a defective axis
+  // pair splits by O(sqrt(eps))) plus round-off of the whole matrix: a tolerance scaled by |H|
+  // alone rejected well-posed modal problems whose |H| is dominated by a w^2 or 1/R (|H| ~ 1e8).
   for (Index j = 0; j < 2 * n; ++j)
-    if (std::abs(T(j, j).real()) <= axis_tol)
+    if (std::abs(T(j, j).real()) <= 1e3 * kEps * h_norm + std::sqrt(kEps) * std::abs(T(j, j)))
       throw NumericalError("Riccati: Hamiltonian eigenvalue on the imaginary axis (a mode that is uncontrollable "
                            "or unobserved by Q lies on the axis); no stabilizing solution");
   Index stable = 0;

@@ -26,20 +26,23 @@ void validate(const QuasimodalModel& model, const ManeuverSimulationSpec& s) {
 std::vector<std::vector<ModalGains>> design_gains(const QuasimodalModel& model, const ManeuverSimulationSpec& s) {
   const FeedbackSpec& f = s.feedback;
   const double a = s.plan.a, b = s.plan.b;
-  const int levels = f.schedule ? f.schedule->levels() : 1;
+  // Only the levels reached before the end of the simulation are designed.
+  const int levels = f.schedule ? std::min(f.schedule->levels(), f.schedule->level_at(s.duration) + 1) : 1;
   std::vector<std::vector<ModalGains>> out(levels);
   for (int level = 0; level < levels; ++level) {
     const double R = f.schedule ? f.schedule->R_of_level(level) : f.R;
     for (int r = 0; r < f.controlled_modes; ++r) {
-      const double w2 = std::max(model.eigenvalues()(r), 0.0);
+      // The signed eigenvalue: an unstable premaneuver mode (joint below the mass centre) gets
+      // a design for the plant it is.
+      const double w2 = model.eigenvalues()(r);
       switch (f.law) {
         case FeedbackLaw::Natural: {
-          const double q_r = (r < f.rigid_body_modes || w2 == 0.0) ? f.q : f.q * w2;
+          const double q_r = (r < f.rigid_body_modes || w2 <= 0.0) ? f.q : f.q * w2;
           out[level].push_back(imsc_gains(w2, a, b, q_r, R));
           break;
         }
         case FeedbackLaw::PolePlacement:
-          out[level].push_back(pole_placement_gains(w2, a, b, f.rho, std::sqrt(w2), f.gamma));
+          out[level].push_back(pole_placement_gains(w2, a, b, f.rho, std::sqrt(std::max(w2, 0.0)), f.gamma));
           break;
         case FeedbackLaw::UniformDamping: out[level].push_back(uniform_damping_gains(f.rho, a, b)); break;
         case FeedbackLaw::Decentralized:  // per actuator, not per mode (see simulate_maneuver)
@@ -100,7 +103,16 @@ ManeuverHistory simulate_maneuver(const QuasimodalModel& model, const ManeuverSi
     if (spec.actuation == ManeuverActuation::Shuttle) force += model.inertial_force(w, wd) + Bm * maneuver_moment(m);
     else if (spec.gravity_correction) force -= Bm * model.first_moment().cross(model.gravity_body(m.theta) - g0);
     udd = force - lambda.cwiseProduct(u);
-    if (spec.time_varying_terms) udd -= model.gyroscopic(w) * v + model.stiffness_change(m.theta, w, wd) * u;
+    if (spec.time_varying_terms) {
+      // With Eq. 12's body-fixed distributed forces the inertial load's geometric stiffness is
+      // cancelled too; a moment on the shuttle is body-fixed (a follower).
+      const bool shuttle = spec.actuation == ManeuverActuation::Shuttle;
+      udd -= model.gyroscopic(w) * v + model.stiffness_change(m.theta, w, wd, shuttle) * u;
+      const Vector3d M_shuttle = shuttle ? maneuver_moment(m)
+                                 : spec.gravity_correction ? Vector3d(-model.first_moment().cross(model.gravity_body(m.theta) - g0))
+                                                           : Vector3d::Zero();
+      udd -= model.follower_moment_stiffness(M_shuttle) * u;
+    }
     fc = Eigen::VectorXd::Zero(k);
     fc_act = Eigen::VectorXd::Zero(na);
     if (spec.shape_control) {  // open loop; the command's steady output cancels the load
@@ -132,14 +144,16 @@ ManeuverHistory simulate_maneuver(const QuasimodalModel& model, const ManeuverSi
     ydot(i_effort) = control_force(y).squaredNorm();
   };
 
-  // Restart the integrator where the inputs jump (bang-bang switches, the end of the maneuver,
-  // the schedule's start), and never step over a schedule sample.
+  // Restart the integrator where the inputs jump: the bang-bang switches, the end of the
+  // maneuver and every change of the scheduled gains; CVODE never steps past the next one.
   std::vector<double> breaks = plan.switch_times();
   breaks.push_back(plan.final_time());
-  if (fb.schedule) breaks.push_back(fb.schedule->t_start);
+  if (fb.schedule)
+    for (int level = 1; level < static_cast<int>(gains.size()); ++level)
+      breaks.push_back(fb.schedule->t_start + (level - 1) * fb.schedule->sample_dt);
   std::sort(breaks.begin(), breaks.end());
-  OdeOptions ode = spec.ode;
-  if (fb.schedule) ode.max_step = ode.max_step > 0 ? std::min(ode.max_step, fb.schedule->sample_dt) : fb.schedule->sample_dt;
+  breaks.erase(std::remove_if(breaks.begin(), breaks.end(), [&](double t) { return !(t > 0 && t < spec.duration); }), breaks.end());
+  const OdeOptions& ode = spec.ode;
   Eigen::VectorXd y0 = Eigen::VectorXd::Zero(n_state);
   y0.head(k) = model.static_deflection();  // the premaneuver static equilibrium
   OdeIntegrator ode_int(rhs, 0.0, y0, ode);
@@ -154,16 +168,19 @@ ManeuverHistory simulate_maneuver(const QuasimodalModel& model, const ManeuverSi
   h.maneuver_moment.resize(3, n);
   size_t next_break = 0;
   Eigen::VectorXd y = y0;
+  if (!breaks.empty()) ode_int.set_stop_time(breaks[0]);
   for (int i = 0; i < n; ++i) {
     const double t = i * spec.output_dt;
-    while (next_break < breaks.size() && breaks[next_break] <= t) {
+    while (next_break < breaks.size() && breaks[next_break] <= t + 1e-12) {
       if (breaks[next_break] > ode_int.time()) {
         const Eigen::VectorXd at_break = ode_int.advance_to(breaks[next_break]);
         ode_int.reinit(at_break);
       }
       ++next_break;
+      // CVODE keeps a reached stop time after a restart: always move it on (past the end at last).
+      ode_int.set_stop_time(next_break < breaks.size() ? breaks[next_break] : 2 * spec.duration + 1);
     }
-    if (t > ode_int.time()) y = ode_int.advance_to(t);
+    y = ode_int.advance_to(t);  // the current state when t is the restart time itself
     const ManeuverSample m = plan.at(t);
     const auto u = y.head(k), v = y.segment(k, k), f = y.segment(2 * k, k);
     h.t.push_back(t);

@@ -6,6 +6,8 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "engine/common/errors.hpp"
@@ -81,7 +83,8 @@ OdeIntegrator::~OdeIntegrator() = default;
 
 const Eigen::VectorXd& OdeIntegrator::advance_to(double t_out) {
   Impl& m = *impl_;
-  if (t_out <= t_) return y_;
+  // Times within round-off of the current one are the current one (CVODE refuses them).
+  if (t_out <= t_ + 1e-12 * std::max(1.0, std::abs(t_))) return y_;
   realtype t = t_;
   const int flag = CVode(m.cvode, t_out, m.y, &t, CV_NORMAL);
   if (flag < 0) {
@@ -95,15 +98,20 @@ const Eigen::VectorXd& OdeIntegrator::advance_to(double t_out) {
 
 void OdeIntegrator::reinit(const Eigen::VectorXd& y) {
   Impl& m = *impl_;
+  before_reinit_ = stats();
   y_ = y;
   Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(m.y), y.size()) = y;
   check(CVodeReInit(m.cvode, t_, m.y), "CVodeReInit");
 }
 
+void OdeIntegrator::set_stop_time(double t_stop) { check(CVodeSetStopTime(impl_->cvode, t_stop), "CVodeSetStopTime"); }
+
 OdeStats OdeIntegrator::stats() const {
   OdeStats s;
   CVodeGetNumSteps(impl_->cvode, &s.steps);
   CVodeGetNumRhsEvals(impl_->cvode, &s.rhs_evaluations);
+  s.steps += before_reinit_.steps;
+  s.rhs_evaluations += before_reinit_.rhs_evaluations;
   return s;
 }
 

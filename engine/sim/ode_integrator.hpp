@@ -35,6 +35,8 @@ class OdeIntegrator {
   const Eigen::VectorXd& advance_to(double t_out);
   // Restart at the current time with a changed state (e.g. after a discrete event).
   void reinit(const Eigen::VectorXd& y);
+  // CVODE will not step past t_stop (set it at the next discontinuity of the right-hand side).
+  void set_stop_time(double t_stop);
   double time() const { return t_; }
   OdeStats stats() const;
 
@@ -43,6 +45,7 @@ class OdeIntegrator {
   std::unique_ptr<Impl> impl_;
   double t_ = 0;
   Eigen::VectorXd y_;
+  OdeStats before_reinit_;  // CVodeReInit resets CVODE's counters
 };
 
 }  // namespace scole

@@ -18,23 +18,14 @@ Eigen::MatrixXd per_node(const Matrix3d& A, const Eigen::MatrixXd& Y) {
   return out;
 }
 
-// The shuttle as a rigid body about B: integrals over its mass of p~ A p~ and p~ A p, from the
-// second moment Pi = int p p^T dm (p relative to B), so no mass points are needed.
-struct RigidIntegrals {
-  Matrix3d Pi;
-  Matrix3d tilde_A_tilde(const Matrix3d& A) const {
-    Matrix3d s = Matrix3d::Zero();
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) s += Pi(i, j) * skew(Vector3d::Unit(i)) * A * skew(Vector3d::Unit(j));
-    return s;
-  }
-  Vector3d tilde_A_p(const Matrix3d& A) const {
-    Vector3d s = Vector3d::Zero();
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) s += Pi(i, j) * skew(Vector3d::Unit(i)) * A.col(j);
-    return s;
-  }
-};
+// The shuttle as a rigid body about B: int p~ A p dm from its second moment Pi = int p p^T dm
+// (p relative to B), so no mass points are needed.
+Vector3d rigid_tilde_A_p(const Matrix3d& Pi, const Matrix3d& A) {
+  Vector3d s = Vector3d::Zero();
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) s += Pi(i, j) * skew(Vector3d::Unit(i)) * A.col(j);
+  return s;
+}
 
 Vector3d translation_sum(const Eigen::VectorXd& v) {
   Vector3d s = Vector3d::Zero();
@@ -43,6 +34,17 @@ Vector3d translation_sum(const Eigen::VectorXd& v) {
 }
 
 }  // namespace
+
+Matrix3d rigid_body_rotation_matrix(const Matrix3d& Pi, const Matrix3d& A) {
+  Matrix3d s = Matrix3d::Zero();
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) s -= Pi(i, j) * skew(Vector3d::Unit(i)) * A * skew(Vector3d::Unit(j));
+  return s;
+}
+
+Matrix3d rigid_rotation_geometric_stiffness(const Matrix3d& Pi, const Matrix3d& A) {
+  return 0.5 * (A * Pi + Pi * A.transpose()) - (A * Pi).trace() * Matrix3d::Identity();
+}
 
 QuasimodalModel::QuasimodalModel(const FloatingSystem& fs, const QuasimodalSetup& setup, const ProgressFn& progress)
     : fs_(fs), axis_(setup.axis.normalized()) {
@@ -63,7 +65,7 @@ QuasimodalModel::QuasimodalModel(const FloatingSystem& fs, const QuasimodalSetup
   const RigidBody& body = *fs.structure().body;
   const Vector3d c = body.mass_center - fs.joint();
   const Matrix3d Jc = body.inertia_about_center;
-  RigidIntegrals shuttle{body.mass * c * c.transpose() + 0.5 * Jc.trace() * Matrix3d::Identity() - Jc};
+  const Matrix3d Pi_shuttle = body.mass * c * c.transpose() + 0.5 * Jc.trace() * Matrix3d::Identity() - Jc;
   const SparseMatrix& MA = fs.appendage_mass();
   const Eigen::VectorXd rho = fs.appendage_positions();
   const Eigen::MatrixXd YA = fs.appendage_motion(eq_, X_, false);  // d_A relative to the moving frame
@@ -71,10 +73,26 @@ QuasimodalModel::QuasimodalModel(const FloatingSystem& fs, const QuasimodalSetup
   S_ = body.mass * c + translation_sum(MA * rho);
 
   // Rigid-body integrals int T^T A T dm with T = -p~ (beta -> displacement) and the loads -int T^T A p dm.
-  auto body_matrix = [&](const Matrix3d& A) -> Eigen::MatrixXd { return -Xbeta_.transpose() * shuttle.tilde_A_tilde(A) * Xbeta_; };
-  auto body_load = [&](const Matrix3d& A) -> Eigen::VectorXd { return -Xbeta_.transpose() * shuttle.tilde_A_p(A); };
+  auto body_matrix = [&](const Matrix3d& A) -> Eigen::MatrixXd { return Xbeta_.transpose() * rigid_body_rotation_matrix(Pi_shuttle, A) * Xbeta_; };
+  auto body_load = [&](const Matrix3d& A) -> Eigen::VectorXd { return -Xbeta_.transpose() * rigid_tilde_A_p(Pi_shuttle, A); };
+  // Geometric stiffness of the inertial load -A p through the rotation's second-order kinematics
+  // (d^2 r / d beta^2 and d^2 r / d beta dq): beta-beta from the whole floating part's second
+  // moment, beta-q from the appendage's elastic displacement fields.
+  const Matrix3d Pi_all = 0.5 * I_B_.trace() * Matrix3d::Identity() - I_B_;
+  Eigen::MatrixXd Xq = X_;
+  Xq.middleRows(off_rot, 3).setZero();
+  const Eigen::MatrixXd YQ = fs.appendage_motion(eq_, Xq, false);  // elastic part only
+  auto geometric = [&](const Matrix3d& A) -> Eigen::MatrixXd {
+    Eigen::MatrixXd C(3, k);  // row i: int (e_i~ Phi)^T A p dm for each mode
+    for (int i = 0; i < 3; ++i) C.row(i) = -(YQ.transpose() * (MA * per_node(skew(Vector3d::Unit(i)) * A, rho))).transpose();
+    const Eigen::MatrixXd cross = Xbeta_.transpose() * C;
+    return Xbeta_.transpose() * rigid_rotation_geometric_stiffness(Pi_all, A) * Xbeta_ + cross + cross.transpose();
+  };
   for (int i = 0; i < 3; ++i) {
     const Matrix3d Ei = skew(Vector3d::Unit(i));
+    Kgeo_euler_[i] = geometric(Ei);
+    follower_[i] = Xbeta_.transpose() * (0.5 * Ei) * Xbeta_;
+    for (int j = 0; j < 3; ++j) Kgeo_centrifugal_[3 * i + j] = geometric(Ei * skew(Vector3d::Unit(j)));
     const Eigen::MatrixXd OYA = per_node(Ei, YA);
     // Coriolis, Eq. 9d: M Omega + Omega M (skew-symmetric).
     G_[i] = YA.transpose() * (MA * OYA) - OYA.transpose() * MAYA + body_matrix(2 * Ei);
@@ -139,15 +157,20 @@ Eigen::MatrixXd QuasimodalModel::gyroscopic(const Vector3d& w) const {
   return w(0) * G_[0] + w(1) * G_[1] + w(2) * G_[2];
 }
 
-Eigen::MatrixXd QuasimodalModel::stiffness_change(double theta, const Vector3d& w, const Vector3d& wdot) const {
+Eigen::MatrixXd QuasimodalModel::follower_moment_stiffness(const Vector3d& M) const {
+  return M(0) * follower_[0] + M(1) * follower_[1] + M(2) * follower_[2];
+}
+
+Eigen::MatrixXd QuasimodalModel::stiffness_change(double theta, const Vector3d& w, const Vector3d& wdot, bool inertial_geometric) const {
   const double s = std::clamp((theta - table_from_) / table_step_, 0.0, double(gravity_stiffness_.size() - 1));
   const int i = std::min(static_cast<int>(s), static_cast<int>(gravity_stiffness_.size()) - 2);
   const double f = s - i;
   Eigen::MatrixXd K = (1 - f) * gravity_stiffness_[i] + f * gravity_stiffness_[i + 1];
   for (int a = 0; a < 3; ++a) {
-    if (wdot(a) != 0) K += wdot(a) * K_euler_[a];
+    if (wdot(a) != 0) K += wdot(a) * (inertial_geometric ? Eigen::MatrixXd(K_euler_[a] + Kgeo_euler_[a]) : K_euler_[a]);
     for (int b = 0; b < 3; ++b)
-      if (w(a) * w(b) != 0) K += w(a) * w(b) * K_centrifugal_[3 * a + b];
+      if (w(a) * w(b) != 0)
+        K += w(a) * w(b) * (inertial_geometric ? Eigen::MatrixXd(K_centrifugal_[3 * a + b] + Kgeo_centrifugal_[3 * a + b]) : K_centrifugal_[3 * a + b]);
   }
   return K;
 }

@@ -9,8 +9,12 @@
 //    change of the gravity load X^T (F_g(theta) - F_g(0));
 //  - rotating frame: Coriolis (gyroscopic), centrifugal and Euler stiffness, and the tangential
 //    and centrifugal loads Q0, from the shuttle as a rigid body about B and the appendage's
-//    consistent mass. The joint translation stays in inertial axes (the cable is massless);
-//    its coupling with the frame's rotation is of second order and left out.
+//    consistent mass; plus the geometric stiffness of the inertial load through the rotation's
+//    second-order kinematics, and of the body-fixed maneuver moment (follower): with these the
+//    beta block equals Eqs. 9e-9f exactly (test). The joint translation stays in inertial axes
+//    (the cable is massless); its coupling with the frame's rotation is small here because
+//    |S_B| = 0.29 slug ft about B, and left out (docs/maneuver.md).
+//  - `rigid_rotation_geometric_stiffness` is exposed for that test.
 #include <Eigen/Dense>
 #include <array>
 #include <vector>
@@ -27,6 +31,15 @@ struct QuasimodalSetup {
   double theta_from = 0, theta_to = 0;       // rad: range of the gravity-stiffness table
   double table_step = 0.5 * 3.14159265358979323846 / 180.0;  // rad
 };
+
+// For a rigid body of second moment Pi about B rotating by beta (displacement -p~ beta):
+// int T^T A T dm = -int p~ A p~ dm. With A = 2 w0~ it is the gyroscopic block, with
+// A = w0-dot~ + w0~^2 the stiffness of the inertial field's gradient.
+Matrix3d rigid_body_rotation_matrix(const Matrix3d& Pi, const Matrix3d& A);
+// Geometric stiffness of the body-force field -A p (per unit mass; A = w0-dot~ + w0~^2) acting
+// through a rigid rotation's second-order kinematics, for a body of second moment Pi about B:
+// 1/2 (A Pi + Pi A^T) - tr(A Pi) I.
+Matrix3d rigid_rotation_geometric_stiffness(const Matrix3d& Pi, const Matrix3d& A);
 
 class QuasimodalModel {
  public:
@@ -51,7 +64,11 @@ class QuasimodalModel {
   const Vector3d& first_moment() const { return S_; }           // S_B (Eq. 10f), body axes
 
   Eigen::MatrixXd gyroscopic(const Vector3d& w) const;                                      // Gbar, Eq. 17
-  Eigen::MatrixXd stiffness_change(double theta, const Vector3d& w, const Vector3d& wdot) const;  // Kbar, Eq. 17
+  // Kbar of Eq. 17. `inertial_geometric`: include the geometric stiffness of the inertial load
+  // (off when Eq. 12's body-fixed distributed forces cancel that load, and with it this term).
+  Eigen::MatrixXd stiffness_change(double theta, const Vector3d& w, const Vector3d& wdot, bool inertial_geometric = true) const;
+  // Geometric stiffness of a body-fixed (follower) moment M on the shuttle: X_beta^T (M~ / 2) X_beta.
+  Eigen::MatrixXd follower_moment_stiffness(const Vector3d& M) const;
   Eigen::VectorXd gravity_force_change(double theta) const;  // X^T (F_g(theta) - F_g(0)), part of Eq. 18
   Eigen::VectorXd inertial_force(const Vector3d& w, const Vector3d& wdot) const;            // X^T Q0 (Eq. 11)
 
@@ -75,6 +92,8 @@ class QuasimodalModel {
   // Rotating-frame pieces, per basis vector e_i of w (and pair i, j): Eq. 9d-9f in modal form.
   std::array<Eigen::MatrixXd, 3> G_, K_euler_;
   std::array<Eigen::MatrixXd, 9> K_centrifugal_;
+  std::array<Eigen::MatrixXd, 3> Kgeo_euler_, follower_;
+  std::array<Eigen::MatrixXd, 9> Kgeo_centrifugal_;
   std::array<Eigen::VectorXd, 3> Q_euler_;
   std::array<Eigen::VectorXd, 9> Q_centrifugal_;
   // Gravity stiffness table: Kbar_g at theta_from + i * step.

@@ -68,6 +68,7 @@ TEST(ManeuverKind, BadParamsNameTheField) {
   EXPECT_EQ(rejected_field(m({{"gain_schedule", {{"start_s", 5}}}})), "params.gain_schedule");  // needs natural control
   EXPECT_EQ(rejected_field(m({{"control", "natural"}, {"gain_schedule", {{"R_to", 1}}}})), "params.gain_schedule.R_to");
   EXPECT_EQ(rejected_field(m({{"controlled_modes", 13}})), "params.controlled_modes");
+  EXPECT_EQ(rejected_field(m({{"control", "natural"}, {"gain_schedule", {{"decrease", 1e-5}}}})), "params.gain_schedule.decrease");  // 3e5 levels
   EXPECT_EQ(rejected_field(m({{"snapshot_times_s", {1, -2}}})), "params.snapshot_times_s[1]");
   EXPECT_EQ(rejected_field(m({{"decay_rate", 1}})), "params.decay_rate");
   // A custom structure (here an incomplete one) is refused: the maneuver needs the suspended lab model.

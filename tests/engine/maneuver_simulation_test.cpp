@@ -79,10 +79,32 @@ TEST(QuasimodalModel, GyroscopicMatrixIsSkewAndCentrifugalStiffnessSoftens) {
   const Eigen::MatrixXd G = m.gyroscopic(w);
   EXPECT_GT(G.norm(), 0.0);
   EXPECT_LT((G + G.transpose()).norm(), 1e-12 * G.norm());  // Eq. 9d: G = -G^T
-  const Eigen::MatrixXd Kc = m.stiffness_change(0.0, w, Vector3d::Zero());
+  const Eigen::MatrixXd Kc = m.stiffness_change(0.0, w, Vector3d::Zero(), false);  // the field's gradient only
   EXPECT_LT((Kc - Kc.transpose()).norm(), 1e-12 * Kc.norm());
   // omega0^2 terms (Eq. 9e): -Omega^T M Omega, negative semidefinite (centrifugal softening).
   EXPECT_LT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (Kc + Kc.transpose())).eigenvalues().maxCoeff(), 1e-12);
+}
+
+TEST(QuasimodalModel, RigidRotationBlockIsTheLinearisedEulerEquationOfTheRotatingBody) {
+  // For a rigid body our pieces (the inertial field's gradient, its geometric stiffness through
+  // the rotation's second-order kinematics, the follower maneuver moment) must add up to the
+  // paper's beta-beta blocks of Eqs. 9d-9f. The paper's tilde is minus our skew().
+  Matrix3d I;
+  I << 65.9409, -0.006082, 7.4305, -0.006082, 89.0227, 2.1118, 7.4305, 2.1118, 87.515;  // I_B
+  const Matrix3d Pi = 0.5 * I.trace() * Matrix3d::Identity() - I;
+  for (const auto& [w, wd] : {std::pair{Vector3d(0.15, 0.02, -0.03), Vector3d(0.07, -0.01, 0.02)},
+                              std::pair{Vector3d(0.3, 0, 0), Vector3d(-0.08, 0, 0)}}) {
+    const Matrix3d W = skew(w), Wd = skew(wd), A = Wd + W * W;
+    const Vector3d M0 = I * wd + w.cross(I * w);  // Eq. 7
+    const Matrix3d ours = rigid_body_rotation_matrix(Pi, A) + rigid_rotation_geometric_stiffness(Pi, A) + 0.5 * skew(M0);
+    const Matrix3d Wp = -W, Wdp = -Wd, IWp = -skew(I * w);
+    const Matrix3d paper_K = Wp * I * Wp + I * Wdp.transpose() + IWp * Wp.transpose();  // Eqs. 9e + 9f
+    EXPECT_LT((ours - paper_K).norm(), 1e-12 * paper_K.norm());
+    const Matrix3d paper_G = I * Wp.transpose() + Wp.transpose() * I + IWp;  // Eq. 9d
+    EXPECT_LT((rigid_body_rotation_matrix(Pi, 2 * W) - paper_G).norm(), 1e-12 * paper_G.norm());
+    // Without the geometric and follower terms it would not match.
+    EXPECT_GT((rigid_body_rotation_matrix(Pi, A) - paper_K).norm(), 0.1 * paper_K.norm());
+  }
 }
 
 TEST(QuasimodalModel, GravityTermsVanishAtTheStartAndGrowWithTheAngle) {
@@ -242,6 +264,23 @@ TEST(ManeuverSimulation, TimeVaryingTermsChangeTheResponseAndRunsAreDeterministi
   s.time_varying_terms = false;
   const ManeuverHistory c = simulate_maneuver(*lab().model, s);
   EXPECT_GT(std::abs(c.energy.back() - a.energy.back()), 1e-4 * a.energy.back());
+}
+
+TEST(ManeuverSimulation, AnOutputAtARestartTimeIsTheStateThere) {
+  // The schedule starts at 5.00 s, an output time: that sample must be the state at 5.00 s,
+  // not a copy of the previous one; and a finer output grid must agree with it there.
+  ManeuverSimulationSpec s = roll20();
+  s.shape_control = true;
+  s.feedback.law = FeedbackLaw::Natural;
+  s.feedback.schedule = GainSchedule{};
+  s.duration = 5.1;
+  const ManeuverHistory h = simulate_maneuver(*lab().model, s);
+  const int i5 = at_time(h, 5.0);
+  EXPECT_NE(h.energy[i5], h.energy[i5 - 1]);
+  s.output_dt = 0.01;
+  const ManeuverHistory fine = simulate_maneuver(*lab().model, s);
+  EXPECT_NEAR(fine.hub_rotation(0, at_time(fine, 5.0)), h.hub_rotation(0, i5), 1e-7);
+  EXPECT_GT(h.stats.steps, 100);  // counted over every restart
 }
 
 TEST(ManeuverSimulation, BadSpecsNameTheField) {
