@@ -224,3 +224,27 @@ TEST_F(JobsTest, ResultsOverTheSizeLimitFail) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST_F(JobsTest, AManeuverJobRunsThroughTheQueueWithProgressAndParts) {
+  // The wave-2 kind through the same queue, store and routes as every other kind.
+  auto c = svc->client();
+  const json spec = {{"kind", "maneuver"}, {"params", {{"shape_control", true}, {"control", "natural"}, {"duration_s", 6}}}};
+  const std::string id = submit(c, spec);
+  ASSERT_FALSE(id.empty());
+  const json j = wait_for(c, id, 120);
+  ASSERT_EQ(j["status"], "succeeded") << j.dump();
+  EXPECT_DOUBLE_EQ(j["progress"].get<double>(), 1.0);
+  const json part = body_json(c.Get(("/api/jobs/" + id + "/result?fields=summary,maneuver").c_str()));
+  EXPECT_EQ(part.size(), 2u);
+  EXPECT_NEAR(part["maneuver"]["final_time_s"].get<double>(), 4.432, 0.01);
+  EXPECT_NEAR(part["summary"]["steady_shuttle_moment_x_ft_lb"].get<double>(), -26.0, 0.1 * 26.0);  // Fig. 14b
+  // Bad maneuver params never reach the queue.
+  auto r = c.Post("/api/jobs", json({{"kind", "maneuver"}, {"params", {{"control", "lqg"}}}}).dump(), "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 400);
+  EXPECT_EQ(json::parse(r->body)["error"]["field"], "params.control");
+}
+
+}  // namespace
