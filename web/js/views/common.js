@@ -3,6 +3,14 @@ import { el, clear, progressBar } from '../dom.js';
 
 // Ensures presets and reference are loaded; otherwise shows a plain-words notice with a
 // Retry button into `root` and returns false.
+// Re-mounts a view in place (e.g. retrying after the server came back).
+export function remountView(root, ctx, view) {
+  if (!root) return;
+  view.unmount();
+  root.replaceChildren();
+  view.mount(root, ctx);
+}
+
 export async function ensureMeta(ctx, root, retry) {
   if (ctx.presets && ctx.reference) return true;
   try {

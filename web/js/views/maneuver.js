@@ -3,7 +3,7 @@
 // hub rotation, shuttle moments and control effort vs time, several runs overlaid, a summary
 // against the paper and a time-lapse of the perturbation on the 3D structure.
 import { el, clear, fmt, download } from '../dom.js';
-import { ensureMeta, kindMissing, jobPanel, errorNotice } from './common.js';
+import { ensureMeta, kindMissing, jobPanel, errorNotice, remountView } from './common.js';
 import { linePlot, plotCard, hline, vline, purge, PALETTE } from '../plot.js';
 import { resultToCsv } from '../csv.js';
 import { webglAvailable } from '../style3d.js';
@@ -29,7 +29,7 @@ async function mount(root, ctx) {
   root.append(el('div', { class: 'view-head' },
     el('div', {}, el('h2', {}, 'Maneuver'),
       el('p', {}, 'A 20° roll of the laboratory structure about x_O in minimum time with first-order actuators (Eq. 19), then the appendage\'s response in the quasimodal equations (Eqs. 14-18): without vibration control, with natural control, pole placement, uniform damping or decentralized collocated control (Eq. 34), with or without the open-loop shape control that opposes gravity (total structural shape control by default).'))));
-  if (!(await ensureMeta(ctx, root, () => remount(ctx)))) return;
+  if (!(await ensureMeta(ctx, root, () => remountView(root, ctx, { mount, unmount })))) return;
   if (state !== s) return;
   const ref = ctx.reference?.maneuver || {};
   s.paperEnd = ref.maneuver_ends_s ?? PAPER_FINAL_TIME_S;
@@ -190,13 +190,6 @@ async function mount(root, ctx) {
   if (ctx.hasKind('maneuver-plan')) runPlan();
 }
 
-function remount(ctx) {
-  const root = state?.root;
-  if (!root) return;
-  unmount();
-  root.replaceChildren();
-  mount(root, ctx);
-}
 
 function selectedScenario() {
   const s = state;

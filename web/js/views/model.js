@@ -1,7 +1,7 @@
 // Model view: the structure in 3D, any eigenmode animated with the paper's FACT scale,
 // the static deflection on its own, and a case selector.
 import { el, clear, fmt, download } from '../dom.js';
-import { ensureMeta, kindMissing, jobPanel, errorNotice } from './common.js';
+import { ensureMeta, kindMissing, jobPanel, errorNotice, remountView } from './common.js';
 import { describeModes, peakTranslation } from '../modeshape.js';
 import { GROUP_STYLE, webglAvailable } from '../style3d.js';
 
@@ -27,7 +27,7 @@ async function mount(root, ctx) {
     el('div', {}, el('h2', {}, 'Model'),
       el('p', {}, 'The laboratory SCOLE in its static equilibrium: shuttle plate with its lumped masses, the 10 ft mast, the hexagonal antenna and the 11 ft cable to the universal joint (★). Pick a mode to animate it; FACT scales the deformation as in the paper\'s figures (undeformed shape dashed).')));
   root.append(head);
-  if (!(await ensureMeta(ctx, root, () => remount(ctx)))) return;
+  if (!(await ensureMeta(ctx, root, () => remountView(root, ctx, { mount, unmount })))) return;
   if (!ctx.hasKind('modes')) root.append(kindMissing(ctx, 'modes'));
 
   // ---- controls
@@ -136,13 +136,6 @@ function writeLink() {
   history.replaceState(null, '', `#/model?${q}`);
 }
 
-function remount(ctx) {
-  const root = state?.root;
-  if (!root) return;
-  unmount();
-  root.replaceChildren();
-  mount(root, ctx);
-}
 
 async function compute() {
   const s = state;

@@ -1,7 +1,7 @@
 // Stability view: lowest eigenvalues vs roll angle for joint heights z_B the user picks
 // (the paper's Fig. 10), first two bending frequencies vs roll (Fig. 9), stable ranges shaded.
 import { el, clear, fmt, download } from '../dom.js';
-import { ensureMeta, kindMissing, jobPanel, errorNotice } from './common.js';
+import { ensureMeta, kindMissing, jobPanel, errorNotice, remountView } from './common.js';
 import { linePlot, plotCard, bands, hline, purge, PALETTE } from '../plot.js';
 import { resultToCsv } from '../csv.js';
 
@@ -17,7 +17,7 @@ async function mount(root, ctx) {
   root.append(el('div', { class: 'view-head' },
     el('div', {}, el('h2', {}, 'Stability'),
       el('p', {}, 'Rolling the laboratory structure about x_O moves gravity relative to it. The configuration is stable while the static stiffness matrix stays positive semidefinite, i.e. no eigenvalue is negative. The joint height z_B (above the shuttle\'s mass centre O) is the critical parameter.'))));
-  if (!(await ensureMeta(ctx, root, () => remount(ctx)))) return;
+  if (!(await ensureMeta(ctx, root, () => remountView(root, ctx, { mount, unmount })))) return;
   if (!ctx.hasKind('stability')) root.append(kindMissing(ctx, 'stability'));
   const f10 = ctx.reference?.stability_fig10 || {};
   state.paper = f10;
@@ -75,12 +75,6 @@ async function mount(root, ctx) {
   renderPlots();
 }
 
-function remount(ctx) {
-  const root = state?.root;
-  unmount();
-  root.replaceChildren();
-  mount(root, ctx);
-}
 
 function renderChips() {
   const s = state;

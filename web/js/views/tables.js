@@ -1,7 +1,7 @@
 // Table view: the paper's Tables 4 and 5 beside the engine's frequencies (modes jobs),
 // with the difference and a highlight where it exceeds the tolerance.
 import { el, clear, fmt, download } from '../dom.js';
-import { ensureMeta, kindMissing, jobPanel, errorNotice } from './common.js';
+import { ensureMeta, kindMissing, jobPanel, errorNotice, remountView } from './common.js';
 import { TABLE4_COLUMNS, TABLE5_COLUMNS, compareColumn, summarize } from '../compare.js';
 import { toCsvRows } from '../csv.js';
 
@@ -17,7 +17,7 @@ async function mount(root, ctx) {
     el('div', { class: 'row' },
       el('button', { class: 'btn primary', id: 'tables-compute', onclick: () => computeAll(true) }, 'Recompute all'),
       el('button', { class: 'btn', id: 'tables-csv', onclick: () => exportCsv() }, 'Download CSV'))));
-  if (!(await ensureMeta(ctx, root, () => remount(ctx)))) return;
+  if (!(await ensureMeta(ctx, root, () => remountView(root, ctx, { mount, unmount })))) return;
   if (!ctx.hasKind('modes')) root.append(kindMissing(ctx, 'modes'));
   state.job = jobPanel(ctx, { label: 'Computing' });
   state.msg = el('div', {});
@@ -34,12 +34,6 @@ async function mount(root, ctx) {
   if (ctx.hasKind('modes')) computeAll(false);
 }
 
-function remount(ctx) {
-  const root = state?.root;
-  unmount();
-  root.replaceChildren();
-  mount(root, ctx);
-}
 
 async function computeAll(force) {
   const s = state;
