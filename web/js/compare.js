@@ -1,7 +1,9 @@
 // Paper-vs-engine comparison for Tables 4 and 5 (pure: no DOM, unit-tested in web/test/).
 //
-// Tolerances (issue 6): modes 1-3 of the actual and massless-cable columns 15%,
-// except mode 1 (absolute 0.001 Hz); modes 6-7 2%; every other entry 1%.
+// Tolerances: the ones the engine's tests assert and docs/validation.md states, so the
+// dashboard's highlighting and the validation report agree. Table 4: modes 2-3 (the suspended
+// rotations) of the actual and massless-cable columns 3 %; the cable-string modes 12, 13, 16,
+// 17 1.5 %; the zero-gravity column 0.5 %; every other entry (and Table 5) 1 %.
 // A paper entry of 0.0 Hz passes when |ours| < 0.001 Hz.
 
 export const ZERO_ABS_HZ = 0.001;
@@ -21,12 +23,12 @@ export const TABLE5_COLUMNS = [
 // Tolerance rule for one entry: {type:'abs'|'rel', value, text}
 export function toleranceFor(table, column, mode, paperValue) {
   if (paperValue === 0) return { type: 'abs', value: ZERO_ABS_HZ, text: '|f| < 0.001 Hz' };
-  if (table === 4 && (column === 'actual' || column === 'massless_cable') && mode <= 3) {
-    if (mode === 1) return { type: 'abs', value: ZERO_ABS_HZ, text: '±0.001 Hz' };
-    return { type: 'rel', value: 15, text: '15%' };
-  }
-  if (table === 4 && (mode === 6 || mode === 7)) return { type: 'rel', value: 2, text: '2%' };
-  return { type: 'rel', value: 1, text: '1%' };
+  const rel = (v) => ({ type: 'rel', value: v, text: `${v}%` });
+  if (table !== 4) return rel(1);
+  if (column === 'zero_gravity') return rel(0.5);
+  if ((column === 'actual' || column === 'massless_cable') && mode <= 3) return rel(3);
+  if ([12, 13, 16, 17].includes(mode)) return rel(1.5);
+  return rel(1);
 }
 
 // Pairs the engine's ascending frequencies with the paper's non-null entries by rank,

@@ -6,13 +6,15 @@ import { toleranceFor, matchByRank, compareColumn, compareEntry, summarize } fro
 const ref = JSON.parse(readFileSync(new URL('../../docs/reference/paper-values.json', import.meta.url)));
 const t4 = ref.table4_natural_frequencies_hz;
 
-test('tolerances follow the issue', () => {
+test('tolerances are the tests\' and docs/validation.md\'s', () => {
   assert.deepEqual(toleranceFor(4, 'actual', 1, 0), { type: 'abs', value: 0.001, text: '|f| < 0.001 Hz' });
-  assert.equal(toleranceFor(4, 'actual', 2, 0.0266).value, 15);
-  assert.equal(toleranceFor(4, 'massless_cable', 3, 0.0333).value, 15);
+  assert.equal(toleranceFor(4, 'actual', 2, 0.0266).value, 3);
+  assert.equal(toleranceFor(4, 'massless_cable', 3, 0.0333).value, 3);
   assert.equal(toleranceFor(4, 'actual', 4, 0.275).value, 1);
-  assert.equal(toleranceFor(4, 'zero_gravity', 6, 0.956).value, 2);
-  assert.equal(toleranceFor(4, 'rigid_antenna', 7, 1.02).value, 2);
+  assert.equal(toleranceFor(4, 'actual', 12, 11.99).value, 1.5);
+  assert.equal(toleranceFor(4, 'actual', 16, 23.99).value, 1.5);
+  assert.equal(toleranceFor(4, 'zero_gravity', 6, 0.956).value, 0.5);
+  assert.equal(toleranceFor(4, 'rigid_antenna', 7, 1.02).value, 1);
   assert.equal(toleranceFor(4, 'actual', 8, 2.87).value, 1);
   assert.equal(toleranceFor(5, 'roll_0_deg', 1, 0.903).value, 1);
 });
@@ -28,8 +30,9 @@ test('relative differences and limits', () => {
   assert.equal(e.status, 'pass');
   assert.ok(Math.abs(e.diffPct - 0.99) < 1e-9);
   assert.equal(compareEntry(4, 'actual', 8, 2.86993771, 2.86993771 * 1.011).status, 'fail');
-  assert.equal(compareEntry(4, 'actual', 2, 0.026618, 0.03).status, 'pass'); // 12.7 % < 15 %
-  assert.equal(compareEntry(4, 'actual', 6, 1.0, 0.975).status, 'fail'); // 2.5 % > 2 %
+  assert.equal(compareEntry(4, 'actual', 2, 0.026618, 0.0272).status, 'pass'); // 2.2 % < 3 %
+  assert.equal(compareEntry(4, 'actual', 2, 0.026618, 0.03).status, 'fail'); // 12.7 % > 3 %
+  assert.equal(compareEntry(4, 'actual', 6, 1.0, 0.985).status, 'fail'); // 1.5 % > 1 %
   assert.equal(compareEntry(4, 'actual', 6, 1.0, null).status, 'missing');
   assert.equal(compareEntry(4, 'massless_cable', 12, null, 12).status, 'none');
 });

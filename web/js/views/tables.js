@@ -29,7 +29,7 @@ async function mount(root, ctx) {
     el('div', { class: 'legend-line' },
       el('span', { class: 'key' }, el('span', { class: 'box', style: { background: 'var(--ok-soft)' } }), 'within tolerance'),
       el('span', { class: 'key' }, el('span', { class: 'box', style: { background: 'var(--bad-soft)' } }), 'outside tolerance'),
-      el('span', {}, 'Tolerances: modes 1–3 of actual and massless cable 15 % (mode 1: ±0.001 Hz); modes 6–7 2 %; all others 1 %; a paper value of 0.0 Hz passes when |ours| < 0.001 Hz.')));
+      el('span', {}, 'Tolerances (the tests\' and docs/validation.md\'s): Table 4 modes 2–3 of actual and massless cable 3 %, cable-string modes 12, 13, 16, 17 1.5 %, zero gravity 0.5 %, all others (and Table 5) 1 %; a paper value of 0.0 Hz passes when |ours| < 0.001 Hz.')));
   render();
   if (ctx.hasKind('modes')) computeAll(false);
 }
