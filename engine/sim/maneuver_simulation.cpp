@@ -82,11 +82,12 @@ ManeuverHistory simulate_maneuver(const QuasimodalModel& model, const ManeuverSi
 
   // The maneuver moment on the shuttle: Eq. 7 for the planned rigid motion, optionally with the
   // rigid-body gravity torque offset (S_B x the change of C0 g).
+  auto gravity_correction = [&](double theta) -> Vector3d {
+    return spec.gravity_correction ? Vector3d(-model.first_moment().cross(model.gravity_body(theta) - g0)) : Vector3d::Zero();
+  };
   auto maneuver_moment = [&](const ManeuverSample& m) -> Vector3d {
     const Vector3d w = m.omega * axis, wd = m.alpha * axis;
-    Vector3d M = IB * wd + w.cross(IB * w);
-    if (spec.gravity_correction) M -= model.first_moment().cross(model.gravity_body(m.theta) - g0);
-    return M;
+    return IB * wd + w.cross(IB * w) + gravity_correction(m.theta);
   };
   // State y = [u, u', f (modal actuator outputs), F (discrete actuator outputs), effort];
   // returns u'' and the commands f_c (modal) and F_c (discrete).
@@ -101,16 +102,14 @@ ManeuverHistory simulate_maneuver(const QuasimodalModel& model, const ManeuverSi
     Eigen::VectorXd force = f + static_load;
     if (na > 0) force += act.modal * y.segment(3 * k, na);
     if (spec.actuation == ManeuverActuation::Shuttle) force += model.inertial_force(w, wd) + Bm * maneuver_moment(m);
-    else if (spec.gravity_correction) force -= Bm * model.first_moment().cross(model.gravity_body(m.theta) - g0);
+    else force += Bm * gravity_correction(m.theta);
     udd = force - lambda.cwiseProduct(u);
     if (spec.time_varying_terms) {
       // With Eq. 12's body-fixed distributed forces the inertial load's geometric stiffness is
       // cancelled too; a moment on the shuttle is body-fixed (a follower).
       const bool shuttle = spec.actuation == ManeuverActuation::Shuttle;
       udd -= model.gyroscopic(w) * v + model.stiffness_change(m.theta, w, wd, shuttle) * u;
-      const Vector3d M_shuttle = shuttle ? maneuver_moment(m)
-                                 : spec.gravity_correction ? Vector3d(-model.first_moment().cross(model.gravity_body(m.theta) - g0))
-                                                           : Vector3d::Zero();
+      const Vector3d M_shuttle = shuttle ? maneuver_moment(m) : gravity_correction(m.theta);
       udd -= model.follower_moment_stiffness(M_shuttle) * u;
     }
     fc = Eigen::VectorXd::Zero(k);

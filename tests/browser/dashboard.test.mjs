@@ -159,6 +159,15 @@ let expectNetworkErrors = false;
 page.on('console', (m) => { if (m.type() === 'error' && !expectNetworkErrors) consoleErrors.push(m.text()); });
 page.on('pageerror', (e) => consoleErrors.push(`page error: ${e.message}`));
 page.on('requestfailed', (r) => { if (!expectNetworkErrors) consoleErrors.push(`request failed: ${r.url()} ${r.failure()?.errorText}`); });
+// Distinct (4-bit) colours on a canvas: a blank 3D view has a handful, a drawn structure many.
+const canvasColours = (selector) => page.$eval(selector, (c) => {
+    const t = document.createElement('canvas'); t.width = 200; t.height = 150;
+    const g = t.getContext('2d'); g.drawImage(c, 0, 0, 200, 150);
+    const d = g.getImageData(0, 0, 200, 150).data; const set = new Set();
+    for (let i = 0; i < d.length; i += 4) set.add((d[i] >> 4) << 8 | (d[i + 1] >> 4) << 4 | d[i + 2] >> 4);
+    return set.size;
+  });
+
 const shot = async (name, opts = {}) => {
   const p = join(artifacts, `${name}.png`);
   await page.evaluate(() => window.scrollTo(0, 0));
@@ -186,13 +195,7 @@ await check('model view: modes job, 3D structure drawn, mode animated with FACT'
   const title = await page.textContent('#mode-title');
   assert(/Hz/.test(title), `mode title "${title}" has no frequency`);
   // the canvas shows more than a blank background
-  const colours = await page.$eval('#model-viewport canvas', (c) => {
-    const t = document.createElement('canvas'); t.width = 200; t.height = 150;
-    const g = t.getContext('2d'); g.drawImage(c, 0, 0, 200, 150);
-    const d = g.getImageData(0, 0, 200, 150).data; const set = new Set();
-    for (let i = 0; i < d.length; i += 4) set.add((d[i] >> 4) << 8 | (d[i + 1] >> 4) << 4 | d[i + 2] >> 4);
-    return set.size;
-  });
+  const colours = await canvasColours('#model-viewport canvas');
   assert(colours > 30, `3D canvas looks blank (${colours} colours)`);
   await page.$eval('#fact', (r) => { r.value = '1.5'; r.dispatchEvent(new Event('input')); });
   assert((await page.textContent('#mode-title')).includes('FACT 1.5'), 'FACT change not shown');
@@ -351,13 +354,7 @@ await check('maneuver view: Fig. 15 scenario as a job, energy, hub rotation, mom
     const title = await page.textContent('#snap-title');
     assert(/t = .* s · θ = /.test(title) && /FACT 40/.test(title), `time-lapse title "${title}"`);
     await page.waitForTimeout(300);
-    const colours = await page.$eval('#maneuver-viewport canvas', (c) => {
-      const t = document.createElement('canvas'); t.width = 200; t.height = 150;
-      const g = t.getContext('2d'); g.drawImage(c, 0, 0, 200, 150);
-      const d = g.getImageData(0, 0, 200, 150).data; const set = new Set();
-      for (let i = 0; i < d.length; i += 4) set.add((d[i] >> 4) << 8 | (d[i + 1] >> 4) << 4 | d[i + 2] >> 4);
-      return set.size;
-    });
+    const colours = await canvasColours('#maneuver-viewport canvas');
     assert(colours > 30, `3D time-lapse looks blank (${colours} colours)`);
   }
   await page.uncheck('#energy-log');
