@@ -21,6 +21,7 @@ find_package(Eigen3 3.4 REQUIRED CONFIG)
 find_package(SUNDIALS 6.4 REQUIRED CONFIG)
 find_package(nlohmann_json 3.11 REQUIRED CONFIG)
 find_package(SQLite3 REQUIRED)
+find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 # Debian's cpp-httplib is a compiled library: its pkg-config Cflags carry the

@@ -99,7 +99,7 @@ json openapi_document(const std::vector<RouteDoc>& routes) {
     }
     if (responses.empty()) responses["200"] = {{"description", "OK"}};
     op["responses"] = responses;
-    if (r.mutating) op["security"] = json::array({{{"bearerAuth", json::array()}}, json::object()});
+    if (!r.public_route) op["security"] = json::array({{{"bearerAuth", json::array()}}, json::object()});
     paths[r.path][lower(r.method)] = op;
   }
   json schemas = {
@@ -139,7 +139,7 @@ json openapi_document(const std::vector<RouteDoc>& routes) {
              {{"bearerAuth",
                {{"type", "http"},
                 {"scheme", "bearer"},
-                {"description", "required on mutating routes only when the server was started with --token / SCOLE_TOKEN"}}}}}}}};
+                {"description", "required on every route but /api/health when the server was started with --token / SCOLE_TOKEN"}}}}}}}};
 }
 
 }  // namespace scole::api

@@ -18,7 +18,7 @@ struct RouteDoc {
   std::string method;   // "GET", "POST", "DELETE", ...
   std::string path;     // OpenAPI path, e.g. "/api/jobs/{id}"; "{id}" is a path parameter
   std::string summary;
-  bool mutating = false;                     // requires the API token when one is set
+  bool public_route = false;                 // answered without the API token (only /api/health)
   std::vector<QueryParamDoc> query;          // query parameters
   std::string request_schema;                // component schema name of the JSON body, or empty
   std::string response_schema;               // component schema name of the 2xx body, or empty

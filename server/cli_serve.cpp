@@ -1,10 +1,12 @@
 // `scole serve`: the REST API, the worker pool and the dashboard's static files.
 #include <pthread.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <atomic>
+#include <cstdlib>
 #include <iostream>
 #include <thread>
 
@@ -23,6 +25,11 @@ struct ServeOptions {
 };
 
 int serve(ServeOptions& o) {
+  // CLI11 ignores an empty environment variable; an empty SCOLE_TOKEN is a mistake, never "no auth".
+  if (const char* env = std::getenv("SCOLE_TOKEN"); env && !*env && o.cfg.token.empty()) {
+    std::cerr << "scole serve: SCOLE_TOKEN is set but empty: the token must not be empty (unset it to run without one)\n";
+    return kExitUsage;
+  }
   auto logger = spdlog::stderr_color_mt("scole");
   spdlog::set_default_logger(logger);
   spdlog::set_level(spdlog::level::from_str(o.log_level));
@@ -36,6 +43,18 @@ int serve(ServeOptions& o) {
   sigaddset(&set, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
   signal(SIGPIPE, SIG_IGN);
+
+  // Each open connection is a descriptor: take the hard limit, and keep the connection limit
+  // below it (with room for the database, the log and job processes).
+  rlimit nofile{};
+  if (getrlimit(RLIMIT_NOFILE, &nofile) == 0) {
+    nofile.rlim_cur = nofile.rlim_max;
+    setrlimit(RLIMIT_NOFILE, &nofile);
+    if (nofile.rlim_cur != RLIM_INFINITY && nofile.rlim_cur > 128 && o.cfg.max_connections > nofile.rlim_cur - 128) {
+      o.cfg.max_connections = static_cast<std::size_t>(nofile.rlim_cur - 128);
+      spdlog::warn("--max-connections lowered to {} (open-file limit {})", o.cfg.max_connections, nofile.rlim_cur);
+    }
+  }
 
   server::Service service(o.cfg);
   int port = -1;
@@ -73,14 +92,21 @@ Command add_serve_command(CLI::App& parent) {
   sub->add_option("--db", c.db_path, "SQLite database file (created if missing)")->capture_default_str();
   sub->add_option("--workers", c.workers, "Worker threads (default: hardware threads)")->check(CLI::Range(1, 256));
   sub->add_option("--web", c.web_dir, "Folder served at / (default: the source tree's web/)");
-  sub->add_option("--token", c.token, "API token required on POST/DELETE (Authorization: Bearer TOKEN)")->envname("SCOLE_TOKEN");
+  sub->add_option("--token", c.token, "API token required on every /api route but /api/health (Authorization: Bearer TOKEN)")
+      ->envname("SCOLE_TOKEN")
+      ->check([](const std::string& t) { return t.empty() ? std::string("the token must not be empty (omit --token to run without one)") : std::string(); });
+  sub->add_option("--allowed-host", c.allowed_hosts,
+                  "Host header name to accept besides localhost/127.0.0.1/::1 (repeatable; on a non-loopback bind, any Host is accepted unless this is given)");
   sub->add_option("--cors", c.cors_origin, "Allowed CORS origin, e.g. http://localhost:5173 (default: CORS off)");
   sub->add_option("--queue-size", c.queue_capacity, "Queued jobs before POST /api/jobs answers 503")->capture_default_str()->check(CLI::Range(1, 1000000));
   sub->add_option("--job-timeout", c.job_timeout_s, "Seconds a job may run (checked at progress points)")->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_option("--max-result-mb", o->max_result_mb, "Largest stored result, MiB")->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_option("--max-body-kb", o->max_body_kb, "Largest request body, KiB (more: 413)")->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_option("--max-attempts", c.max_attempts, "Starts of a job interrupted by crashes before it is failed")->capture_default_str()->check(CLI::Range(1, 100));
-  sub->add_option("--http-threads", c.http_threads, "HTTP connection threads")->capture_default_str()->check(CLI::Range(8, 1024));
+  sub->add_option("--http-threads", c.http_threads, "Threads handling complete HTTP requests (connections wait in an event loop)")->capture_default_str()->check(CLI::Range(1, 1024));
+  sub->add_option("--request-timeout", c.request_timeout_s, "Seconds a client has to send a whole request (headers and body); a trickle cannot extend it")->capture_default_str()->check(CLI::Range(0.1, 3600.0));
+  sub->add_option("--max-connections", c.max_connections, "Open client connections in total (the oldest one still waiting for its request is closed first)")->capture_default_str()->check(CLI::Range(16, 1000000));
+  sub->add_option("--max-connections-per-client", c.max_connections_per_client, "Open connections per client address")->capture_default_str()->check(CLI::Range(1, 1000000));
   sub->add_option("--log-level", o->log_level, "trace, debug, info, warn, error, off")
       ->capture_default_str()
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));

@@ -2,6 +2,7 @@
 // Settings of `scole serve`; the defaults are the documented limits (README, "Limits").
 #include <cstddef>
 #include <string>
+#include <vector>
 
 namespace scole::server {
 
@@ -11,14 +12,20 @@ struct ServiceConfig {
   std::string db_path = "scole.db";
   int workers = 0;                 // 0 = std::thread::hardware_concurrency()
   std::string web_dir;             // empty = SCOLE_DEFAULT_WEB_DIR
-  std::string token;               // non-empty: required on POST/DELETE
+  std::string token;               // non-empty: required on every /api route but /api/health
   std::string cors_origin;         // non-empty: Access-Control-Allow-Origin value
   std::size_t queue_capacity = 1000;               // queued jobs; more -> 503 queue_full
   double job_timeout_s = 600.0;                    // per job, checked at progress points
   std::size_t max_result_bytes = 64u << 20;        // serialized result
   std::size_t max_body_bytes = 1u << 20;           // request body; more -> 413
   int max_attempts = 3;                            // starts of one job before "interrupted"
-  int http_threads = 32;                           // > browser's 6-8 connections + API clients
+  int http_threads = 8;                            // handler threads; they only see complete requests
+  double request_timeout_s = 10.0;                 // a whole request (headers + body) must arrive within this
+  double keep_alive_timeout_s = 5.0;               // idle keep-alive connections closed after this
+  int keep_alive_max_requests = 1000;              // requests per connection
+  std::size_t max_connections = 10000;             // open client sockets (also bounded by RLIMIT_NOFILE)
+  std::size_t max_connections_per_client = 512;    // per remote address; the oldest waiting one is closed first
+  std::vector<std::string> allowed_hosts;          // Host header names accepted besides the loopback names
   double progress_persist_interval_s = 1.0;        // how often live progress is written to SQLite
 };
 

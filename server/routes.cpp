@@ -269,10 +269,10 @@ std::vector<Route> build_routes(Service& s) {
   auto openapi_text = std::make_shared<std::string>();
   auto openapi_once = std::make_shared<std::once_flag>();
   std::vector<Route> routes;
-  routes.push_back({{"GET", "/api/health", "Service health: version, database, schema version, workers, queue", false, {}, "", "Health",
+  routes.push_back({{"GET", "/api/health", "Service health: version, database, schema version, workers, queue", true, {}, "", "Health",
                      {{200, "healthy"}, {503, "database unavailable"}}},
                     bind(health)});
-  routes.push_back({{"POST", "/api/jobs", "Submit a job spec; validated, then queued", true,
+  routes.push_back({{"POST", "/api/jobs", "Submit a job spec; validated, then queued", false,
                      {qp("cache", "false: always compute, even if an identical spec has a stored result", {{"type", "boolean"}, {"default", true}})},
                      "JobSpec", "JobAccepted",
                      {{202, "queued"}, {200, "answered from the stored result of an identical spec"}, {400, "invalid spec"},
@@ -288,7 +288,7 @@ std::vector<Route> build_routes(Service& s) {
   routes.push_back({{"GET", "/api/jobs/{id}", "Job status, progress 0..1 with stage label, timestamps, error", false, {}, "", "Job",
                      {{200, "the job"}, {404, "unknown job"}}},
                     bind(get_job)});
-  routes.push_back({{"DELETE", "/api/jobs/{id}", "Cancel a job (a running job stops at its next progress point)", true, {}, "", "Job",
+  routes.push_back({{"DELETE", "/api/jobs/{id}", "Cancel a job (a running job stops at its next progress point)", false, {}, "", "Job",
                      {{200, "cancelled (it was queued)"}, {202, "cancel requested (it is running)"}, {401, "token required"},
                       {404, "unknown job"}, {409, "already finished"}}},
                     bind(cancel_job)});

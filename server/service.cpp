@@ -3,8 +3,6 @@
 #include <httplib.h>
 #include <spdlog/spdlog.h>
 
-#include <sys/socket.h>
-
 #include <cerrno>
 #include <cstring>
 #include <map>
@@ -13,7 +11,10 @@
 
 #include "api/errors.hpp"
 #include "db/job_store.hpp"
+#include "server/gzip.hpp"
+#include "server/http_front.hpp"
 #include "server/job_queue.hpp"
+#include "server/request_policy.hpp"
 #include "server/routes.hpp"
 #include "server/static_files.hpp"
 #include "server/workers.hpp"
@@ -37,13 +38,6 @@ std::string path_regex(const std::string& openapi_path) {
     }
   }
   return out;
-}
-
-bool constant_time_equal(const std::string& a, const std::string& b) {
-  if (a.size() != b.size() || b.empty()) return false;
-  unsigned char diff = 0;
-  for (size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i]);
-  return diff == 0;
 }
 
 void send_error(httplib::Response& res, int status, const std::string& code, const std::string& message,
@@ -75,11 +69,13 @@ const char* default_code(int status) {
 
 Service::Service(ServiceConfig config) : config_(std::move(config)) {
   if (config_.workers <= 0) config_.workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  if (config_.http_threads < 8) config_.http_threads = 8;
+  if (config_.http_threads < 1) config_.http_threads = 1;
   if (config_.web_dir.empty()) config_.web_dir = SCOLE_DEFAULT_WEB_DIR;
 }
 
 Service::~Service() { stop(); }
+
+HttpFrontStats Service::http_stats() const { return front_ ? front_->stats() : HttpFrontStats{}; }
 
 int Service::worker_count() const { return workers_ ? workers_->size() : 0; }
 
@@ -107,30 +103,24 @@ int Service::start() {
   else
     spdlog::warn("web folder '{}' not found: only /api is served", config_.web_dir);
 
-  http_ = std::make_unique<httplib::Server>();
-  const int threads = config_.http_threads;
-  http_->new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
-  http_->set_payload_max_length(config_.max_body_bytes);
-  // httplib's default also sets SO_REUSEPORT, which lets a second server bind the same port
-  // silently; keep only SO_REUSEADDR so "port in use" is an error. Remember the socket:
-  // httplib 0.11 listens with a backlog of 5, which drops connections under a burst of
-  // clients (ListenOverflows), so the backlog is raised after binding.
-  auto listen_fd = std::make_shared<int>(-1);
-  http_->set_socket_options([listen_fd](socket_t sock) {
-    int yes = 1;
-    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, reinterpret_cast<const void*>(&yes), sizeof yes);
-    *listen_fd = sock;
-  });
-  http_->set_keep_alive_timeout(5);
-  http_->set_read_timeout(10);
-  http_->set_write_timeout(30);
+  router_ = std::make_unique<Router>();
+  router_->set_payload_max_length(config_.max_body_bytes);
+  router_->set_keep_alive_timeout(static_cast<time_t>(config_.keep_alive_timeout_s));
+  router_->set_keep_alive_max_count(static_cast<size_t>(config_.keep_alive_max_requests));
   install_routes();
 
-  const int port = config_.port == 0 ? http_->bind_to_any_port(config_.host)
-                                     : (http_->bind_to_port(config_.host, config_.port) ? config_.port : -1);
-  if (port < 0) throw std::runtime_error("cannot listen on " + config_.host + ":" + std::to_string(config_.port));
-  if (*listen_fd >= 0 && ::listen(*listen_fd, 1024) != 0)
-    spdlog::warn("cannot raise the listen backlog: {}", std::strerror(errno));
+  HttpFrontOptions fo;
+  fo.host = config_.host;
+  fo.port = config_.port;
+  fo.handler_threads = config_.http_threads;
+  fo.max_body_bytes = config_.max_body_bytes;
+  fo.request_timeout_s = config_.request_timeout_s;
+  fo.keep_alive_timeout_s = config_.keep_alive_timeout_s;
+  fo.keep_alive_max_requests = config_.keep_alive_max_requests;
+  fo.max_connections = config_.max_connections;
+  fo.max_connections_per_client = config_.max_connections_per_client;
+  front_ = std::make_unique<HttpFront>(*router_, fo);
+  const int port = front_->bind();
   port_ = port;
   workers_->start(config_.workers);
   started_ = true;
@@ -143,11 +133,8 @@ bool Service::run() {
   {
     std::lock_guard lock(stop_mutex_);
     if (!started_ || stopped_) return false;
-    run_active_ = true;
   }
-  const bool ok = http_->listen_after_bind();
-  run_active_ = false;
-  return ok;
+  return front_->run();
 }
 
 void Service::stop() {
@@ -156,37 +143,45 @@ void Service::stop() {
     if (stopped_ || !started_) return;
     stopped_ = true;
   }
-  spdlog::info("stopping: no new requests; interrupting running jobs");
-  // httplib's stop() does nothing before the listen loop runs: wait for it (or for its end).
-  while (run_active_ && !http_->is_running()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  if (run_active_) http_->stop();
-  while (run_active_) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  spdlog::info("stopping: closing connections; interrupting running jobs");
+  front_->stop();  // every client socket is closed now, whatever its client does
   workers_->stop();
   spdlog::info("stopped");
 }
 
 void Service::install_routes() {
-  auto& svr = *http_;
+  auto& svr = *router_;
   auto routes = build_routes(*this);
-  const std::string token = config_.token;
+  // Every request passes the policy before routing: Host (DNS rebinding), Origin (cross-site
+  // requests), Content-Type of bodies, and the token (server/request_policy.hpp).
+  svr.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+    if (auto refusal = policy_.check(req)) {
+      if (refusal->status == 401) res.set_header("WWW-Authenticate", "Bearer");
+      send_error(res, refusal->status, refusal->code, refusal->message);
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
+  // httplib never compresses (the front moved Accept-Encoding aside): gzip here, at a fast level
+  // for dynamic bodies; static files bring their own cached gzip; a stored result its stored one.
+  svr.set_post_routing_handler([](const httplib::Request& req, httplib::Response& res) {
+    if (res.body.size() < 1024 || res.has_header("Content-Encoding") || req.has_header("Range")) return;
+    if (!is_compressible(res.get_header_value("Content-Type"))) return;
+    res.set_header("Vary", "Accept-Encoding");
+    if (!accepts_gzip(req.get_header_value(kAcceptEncodingHeader))) return;
+    res.body = gzip_compress(res.body, 1);
+    res.set_header("Content-Encoding", "gzip");
+    // httplib has already counted the uncompressed body by now.
+    res.headers.erase("Content-Length");
+    res.set_header("Content-Length", std::to_string(res.body.size()));
+  });
 
   std::map<std::string, std::set<std::string>> methods_by_path;
   for (auto& r : routes) {
     route_docs_.push_back(r.doc);
     methods_by_path[r.doc.path].insert(r.doc.method);
-    const bool mutating = r.doc.mutating;
-    auto handler = [h = r.handler, mutating, token](const httplib::Request& req, httplib::Response& res) {
+    auto handler = [h = r.handler](const httplib::Request& req, httplib::Response& res) {
       try {
-        if (mutating && !token.empty()) {
-          std::string given = req.get_header_value("X-Scole-Token");
-          const std::string auth = req.get_header_value("Authorization");
-          if (given.empty() && auth.rfind("Bearer ", 0) == 0) given = auth.substr(7);
-          if (!constant_time_equal(given, token)) {
-            res.set_header("WWW-Authenticate", "Bearer");
-            send_error(res, 401, "unauthorized", "this route needs the API token (Authorization: Bearer TOKEN)");
-            return;
-          }
-        }
         h(req, res);
       } catch (const api::ApiError& e) {
         send_error(res, e.http_status, e.code, e.what(), e.field);
@@ -206,6 +201,11 @@ void Service::install_routes() {
     else if (r.doc.method == "PUT") svr.Put(re, handler);
     else if (r.doc.method == "PATCH") svr.Patch(re, handler);
   }
+  std::vector<std::string> public_paths;
+  for (const auto& d : route_docs_)
+    if (d.public_route) public_paths.push_back(d.path);
+  policy_ = RequestPolicy(config_, public_paths);
+
   // Known path, other method: 405 with Allow.
   for (const auto& [path, methods] : methods_by_path) {
     std::string allow;

@@ -11,10 +11,9 @@
 
 #include "api/openapi.hpp"
 #include "server/config.hpp"
+#include "server/http_front.hpp"
+#include "server/request_policy.hpp"
 
-namespace httplib {
-class Server;
-}
 
 namespace scole::db {
 class JobStore;
@@ -44,6 +43,7 @@ class Service {
   void stop();
 
   int port() const { return port_; }
+  HttpFrontStats http_stats() const;
   const ServiceConfig& config() const { return config_; }
   const std::vector<api::RouteDoc>& route_docs() const { return route_docs_; }
   int worker_count() const;
@@ -63,15 +63,16 @@ class Service {
   std::unique_ptr<JobQueue> queue_;
   std::unique_ptr<WorkerPool> workers_;
   std::unique_ptr<StaticFiles> static_files_;
-  std::unique_ptr<httplib::Server> http_;
+  std::unique_ptr<Router> router_;     // httplib's routes and handlers
+  std::unique_ptr<HttpFront> front_;  // sockets, deadlines, limits (server/http_front.hpp)
   std::vector<api::RouteDoc> route_docs_;
+  RequestPolicy policy_;
   std::string web_root_;
   int port_ = -1;
   std::chrono::steady_clock::time_point started_at_;
   std::mutex stop_mutex_;
   bool stopped_ = false;
   bool started_ = false;
-  std::atomic<bool> run_active_{false};
 };
 
 }  // namespace scole::server

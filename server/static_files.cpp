@@ -2,9 +2,13 @@
 
 #include <httplib.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <fstream>
 #include <sstream>
+
+#include "server/gzip.hpp"
+#include "server/http_front.hpp"
 
 namespace scole::server {
 
@@ -36,88 +40,86 @@ std::string mime_type_for(const fs::path& p) {
   return "application/octet-stream";
 }
 
-namespace {
-// Resolves a URL path to a regular file inside root, or returns an empty path.
-fs::path resolve(const fs::path& root, const std::string& url_path) {
-  if (root.empty() || url_path.empty() || url_path[0] != '/') return {};
+const std::vector<std::string>& StaticFiles::dashboard_entries() {
+  static const std::vector<std::string> entries = {"index.html", "css", "js", "img", "vendor", "favicon.ico"};
+  return entries;
+}
+
+// Resolves a URL path to a regular dashboard file inside root, or returns an empty path.
+fs::path StaticFiles::resolve(const std::string& url_path) const {
+  if (root_.empty() || url_path.empty() || url_path[0] != '/') return {};
   if (url_path.find('\0') != std::string::npos || url_path.find('\\') != std::string::npos) return {};
   fs::path rel;
   std::stringstream parts(url_path.substr(1));
   std::string part;
   while (std::getline(parts, part, '/')) {
     if (part.empty() || part == ".") continue;
-    if (part == ".." || part[0] == '.') return {};
+    if (part == ".." || part[0] == '.') return {};  // no parent, no hidden files
     rel /= part;
   }
-  std::error_code ec;
-  fs::path target = root / rel;
-  if (fs::is_directory(target, ec)) target /= "index.html";
-  const fs::path real = fs::canonical(target, ec);
-  if (ec || !fs::is_regular_file(real, ec)) return {};
-  const std::string root_s = root.string() + "/";
-  if (real.string().compare(0, root_s.size(), root_s) != 0) return {};
-  return real;
-}
-
-constexpr std::uintmax_t kBrotliLimit = 256 * 1024;
-}  // namespace
-
-bool StaticFiles::serve(const httplib::Request& req, httplib::Response& res) const {
-  const fs::path real = resolve(root_, req.path);
-  if (real.empty()) return false;
-  std::error_code ec;
-  const auto size = fs::file_size(real, ec);
-  const auto mtime = fs::last_write_time(real, ec).time_since_epoch().count();
-  std::ostringstream tag;  // (an ostringstream: GCC 12 warns falsely on chained string +)
-  tag << '"' << size << '-' << mtime << '"';
-  const std::string etag = tag.str();
-  if (req.get_header_value("If-None-Match") == etag) {
-    res.status = 304;
-    res.set_header("ETag", etag);
-    res.set_header("Cache-Control", "no-cache");
-    return true;
-  }
-  // cpp-httplib 0.11 compresses every response with brotli when the client offers it, at a
-  // quality that takes seconds on multi-megabyte bundles (plotly: 8-16 s vs 0.3 s with gzip).
-  // The request is the library's to own, but its Accept-Encoding is only read for this choice.
-  if (size > kBrotliLimit && req.get_header_value("Accept-Encoding").find("br") != std::string::npos) {
-    auto& headers = const_cast<httplib::Request&>(req).headers;
-    headers.erase("Accept-Encoding");
-    headers.emplace("Accept-Encoding", "gzip");
-  }
-  if (!serve(req.path, res)) return false;
-  res.set_header("ETag", etag);
-  return true;
-}
-
-bool StaticFiles::serve(const std::string& url_path, httplib::Response& res) const {
-  if (root_.empty() || url_path.empty() || url_path[0] != '/') return false;
-  // Reject traversal and oddities before touching the file system.
-  if (url_path.find('\0') != std::string::npos || url_path.find('\\') != std::string::npos) return false;
-  fs::path rel;
-  std::stringstream parts(url_path.substr(1));
-  std::string part;
-  while (std::getline(parts, part, '/')) {
-    if (part.empty() || part == ".") continue;
-    if (part == ".." || part[0] == '.') return false;  // no parent, no hidden files
-    rel /= part;
+  if (!rel.empty()) {
+    const auto& entries = dashboard_entries();
+    if (std::find(entries.begin(), entries.end(), rel.begin()->string()) == entries.end()) return {};
   }
   std::error_code ec;
   fs::path target = root_ / rel;
   if (fs::is_directory(target, ec)) target /= "index.html";
   const fs::path real = fs::canonical(target, ec);
-  if (ec || !fs::is_regular_file(real, ec)) return false;
+  if (ec || !fs::is_regular_file(real, ec)) return {};
   // The resolved file (after symlinks) must still be inside the root.
   const std::string root_s = root_.string() + "/";
-  if (real.string().compare(0, root_s.size(), root_s) != 0) return false;
+  if (real.string().compare(0, root_s.size(), root_s) != 0) return {};
+  return real;
+}
+
+std::shared_ptr<const StaticFiles::Cached> StaticFiles::load(const fs::path& real) const {
+  std::error_code ec;
+  const auto size = fs::file_size(real, ec);
+  if (ec) return nullptr;
+  const auto mtime = fs::last_write_time(real, ec).time_since_epoch().count();
+  std::ostringstream tag;  // (an ostringstream: GCC 12 warns falsely on chained string +)
+  tag << '"' << size << '-' << mtime << '"';
+  const std::string etag = tag.str();
+  {
+    std::lock_guard lock(mutex_);
+    auto it = cache_.find(real.string());
+    if (it != cache_.end() && it->second->etag == etag) return it->second;
+  }
   std::ifstream in(real, std::ios::binary);
-  if (!in) return false;
+  if (!in) return nullptr;
   std::ostringstream body;
   body << in.rdbuf();
-  res.status = 200;
-  res.set_content(body.str(), mime_type_for(real).c_str());
+  auto c = std::make_shared<Cached>();
+  c->etag = etag;
+  c->mime = mime_type_for(real);
+  c->body = std::make_shared<const std::string>(body.str());
+  if (c->body->size() >= 1024 && is_compressible(c->mime))
+    c->gzip = std::make_shared<const std::string>(gzip_compress(*c->body, 6));
+  std::lock_guard lock(mutex_);
+  cache_[real.string()] = c;
+  return c;
+}
+
+bool StaticFiles::serve(const httplib::Request& req, httplib::Response& res) const {
+  const fs::path real = resolve(req.path);
+  if (real.empty()) return false;
+  const auto file = load(real);
+  if (!file) return false;
+  res.set_header("ETag", file->etag);
   res.set_header("Cache-Control", "no-cache");
   res.set_header("X-Content-Type-Options", "nosniff");
+  if (file->gzip) res.set_header("Vary", "Accept-Encoding");
+  if (req.get_header_value("If-None-Match") == file->etag) {
+    res.status = 304;
+    return true;
+  }
+  // The status stays unset: httplib makes it 200, or 206 for a (single) Range.
+  if (file->gzip && !req.has_header("Range") && accepts_gzip(req.get_header_value(kAcceptEncodingHeader))) {
+    res.set_content(*file->gzip, file->mime.c_str());
+    res.set_header("Content-Encoding", "gzip");
+  } else {
+    res.set_content(*file->body, file->mime.c_str());
+  }
   return true;
 }
 

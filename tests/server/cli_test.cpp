@@ -40,6 +40,15 @@ TEST_F(CliTest, VersionPrintsTheVersion) {
   EXPECT_NE(r.out.find(SCOLE_VERSION), std::string::npos) << r.out;
 }
 
+TEST_F(CliTest, AnEmptyTokenIsAnErrorNotAuthOff) {
+  // (timeout: were the check missing, the server would start and serve forever)
+  const CliRun r = scole("serve --port 0 --db '" + dir.file("t.db") + "' --token ''", "", "timeout 20 ");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("token must not be empty"), std::string::npos) << r.err;
+  const CliRun e = scole("serve --port 0 --db '" + dir.file("t.db") + "'", "", "SCOLE_TOKEN= timeout 20 ");
+  EXPECT_EQ(e.code, 2) << e.err;
+}
+
 TEST_F(CliTest, HelpGoesToStdoutWithExit0) {
   const CliRun r = scole("--help");
   EXPECT_EQ(r.code, 0);

@@ -161,7 +161,7 @@ TEST_F(ServerTest, LargeJsonIsGzippedWhenTheClientAcceptsIt) {
   EXPECT_NO_THROW(json::parse(r->body));
 }
 
-TEST_F(ServerTest, TokenIsRequiredOnMutatingRoutesOnlyWhenSet) {
+TEST_F(ServerTest, TokenIsRequiredOnEveryApiRouteButHealthWhenSet) {
   auto cfg = config_in(dir);
   cfg.token = "s3cret";
   start(cfg);
@@ -174,8 +174,10 @@ TEST_F(ServerTest, TokenIsRequiredOnMutatingRoutesOnlyWhenSet) {
   EXPECT_EQ(r->status, 202) << r->body;
   const std::string id = body_json(r)["id"];
   expect_error(c.Delete(("/api/jobs/" + id).c_str()), 401, "unauthorized");
-  // Reads stay open.
-  EXPECT_EQ(c.Get(("/api/jobs/" + id).c_str())->status, 200);
+  // Reads need it too (job ids, specs and results are private); health stays open for probes.
+  expect_error(c.Get(("/api/jobs/" + id).c_str()), 401, "unauthorized");
+  expect_error(c.Get("/api/jobs"), 401, "unauthorized");
+  EXPECT_EQ(c.Get(("/api/jobs/" + id).c_str(), {{"Authorization", "Bearer s3cret"}})->status, 200);
   EXPECT_EQ(c.Get("/api/health")->status, 200);
   r = c.Post("/api/jobs", {{"X-Scole-Token", "s3cret"}}, spec, "application/json");
   ASSERT_TRUE(r);
@@ -229,9 +231,9 @@ TEST_F(ServerTest, StaticFilesCarryAnETagAndRepeatLoadsGet304) {
 }
 
 TEST_F(ServerTest, LargeStaticFilesAreGzippedNotBrotli) {
-  write_file(dir.path / "web" / "big.js", std::string(400 * 1024, 'x'));
+  write_file(dir.path / "web" / "js" / "big.js", std::string(400 * 1024, 'x'));
   auto c = svc->client();
-  auto r = c.Get("/big.js", {{"Accept-Encoding", "br, gzip"}});
+  auto r = c.Get("/js/big.js", {{"Accept-Encoding", "br, gzip"}});
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 200);
   EXPECT_EQ(r->get_header_value("Content-Encoding"), "gzip");

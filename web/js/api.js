@@ -26,7 +26,39 @@ function describeStatus(status) {
   return 'the server refused the request';
 }
 
-export async function request(path, { method = 'GET', body, timeoutMs = DEFAULT_TIMEOUT_MS, signal, raw = false } = {}) {
+// A server started with --token wants it on every /api route but /api/health. The dashboard asks
+// once, keeps it for this browser tab (sessionStorage) and sends it as a Bearer token.
+const TOKEN_KEY = 'scole.apiToken';
+function storedToken() {
+  try {
+    return globalThis.sessionStorage?.getItem(TOKEN_KEY) || '';
+  } catch {
+    return '';
+  }
+}
+function askForToken() {
+  if (typeof globalThis.prompt !== 'function') return '';
+  const t = globalThis.prompt('This SCOLE server needs its API token (scole serve --token). Token:') || '';
+  try {
+    if (t) globalThis.sessionStorage?.setItem(TOKEN_KEY, t);
+  } catch {
+    /* storage unavailable: the token is used for this request only */
+  }
+  return t;
+}
+
+export async function request(path, opts = {}) {
+  try {
+    return await requestOnce(path, opts, storedToken());
+  } catch (e) {
+    if (!(e instanceof ApiError) || e.status !== 401 || opts.noTokenPrompt) throw e;
+    const token = askForToken();
+    if (!token) throw e;
+    return requestOnce(path, opts, token);
+  }
+}
+
+async function requestOnce(path, { method = 'GET', body, timeoutMs = DEFAULT_TIMEOUT_MS, signal, raw = false } = {}, token = '') {
   const ctl = new AbortController();
   const timer = setTimeout(() => ctl.abort('timeout'), timeoutMs);
   const onOuterAbort = () => ctl.abort('aborted');
@@ -38,7 +70,11 @@ export async function request(path, { method = 'GET', body, timeoutMs = DEFAULT_
   try {
     res = await fetch(path, {
       method,
-      headers: body !== undefined ? { 'Content-Type': 'application/json', Accept: 'application/json' } : { Accept: 'application/json' },
+      headers: {
+        Accept: 'application/json',
+        ...(body !== undefined ? { 'Content-Type': 'application/json' } : {}),
+        ...(token ? { Authorization: `Bearer ${token}` } : {}),
+      },
       body: body !== undefined ? JSON.stringify(body) : undefined,
       signal: ctl.signal,
       cache: 'no-store',

@@ -1,0 +1,371 @@
+// The HTTP front end (server/http_front.*) and the request policy (server/request_policy.*)
+// attacked the way issue 12 measured them: slow clients, trickles, shutdown under a trickle,
+// Expect with a huge body, compressed and chunked bodies, multi-range amplification, keep-alive
+// and pipelining, oversized headers, cross-site and rebinding requests, the token, and what the
+// web root serves.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <zlib.h>
+
+#include <future>
+
+#include "test_support.hpp"
+
+using namespace scole::test;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// A raw TCP client, for what httplib's client would never send.
+struct RawSocket {
+  int fd = -1;
+  explicit RawSocket(int port) {
+    fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<uint16_t>(port));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+      ::close(fd);
+      fd = -1;
+    }
+  }
+  ~RawSocket() {
+    if (fd >= 0) ::close(fd);
+  }
+  bool ok() const { return fd >= 0; }
+  bool send(const std::string& s) const { return ::send(fd, s.data(), s.size(), MSG_NOSIGNAL) == static_cast<ssize_t>(s.size()); }
+  // Reads until the peer closes, `until` appears in the data, or the deadline passes.
+  std::string read(double timeout_s, const std::string& until = "") const {
+    std::string got;
+    const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
+    while (Clock::now() < end) {
+      pollfd p{fd, POLLIN, 0};
+      if (::poll(&p, 1, 20) <= 0) continue;
+      char buf[65536];
+      const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
+      if (n <= 0) break;
+      got.append(buf, static_cast<size_t>(n));
+      if (!until.empty() && got.find(until) != std::string::npos) break;
+    }
+    return got;
+  }
+  // True once the peer has closed (recv returns 0 or an error) before the deadline.
+  bool closed_within(double timeout_s) const {
+    const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
+    while (Clock::now() < end) {
+      pollfd p{fd, POLLIN, 0};
+      if (::poll(&p, 1, 20) <= 0) continue;
+      char buf[4096];
+      const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
+      if (n <= 0) return true;
+    }
+    return false;
+  }
+};
+
+int status_of(const std::string& response) {
+  if (response.rfind("HTTP/1.1 ", 0) != 0 || response.size() < 12) return -1;
+  return std::stoi(response.substr(9, 3));
+}
+
+std::string gunzip(const std::string& in) {
+  z_stream z{};
+  inflateInit2(&z, 15 + 16);
+  std::string out;
+  char buf[65536];
+  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(in.data()));
+  z.avail_in = static_cast<uInt>(in.size());
+  int rc = Z_OK;
+  while (rc == Z_OK) {
+    z.next_out = reinterpret_cast<Bytef*>(buf);
+    z.avail_out = sizeof buf;
+    rc = inflate(&z, Z_NO_FLUSH);
+    out.append(buf, sizeof buf - z.avail_out);
+  }
+  inflateEnd(&z);
+  return rc == Z_STREAM_END ? out : std::string("<gunzip failed>");
+}
+
+struct HttpFrontTest : ::testing::Test {
+  TempDir dir;
+  std::unique_ptr<RunningService> svc;
+  std::string big_file;  // a 600 KB JavaScript file in the web root
+
+  void start(scole::server::ServiceConfig cfg) { svc = std::make_unique<RunningService>(cfg); }
+  scole::server::ServiceConfig config() {
+    auto cfg = config_in(dir);
+    big_file.clear();
+    for (int i = 0; big_file.size() < 600 * 1024; ++i) big_file += "var x" + std::to_string(i) + " = " + std::to_string(i * 7) + ";\n";
+    write_file(dir.path / "web" / "index.html", "<!doctype html><title>SCOLE</title>");
+    write_file(dir.path / "web" / "js" / "big.js", big_file);
+    write_file(dir.path / "web" / "package.json", "{\"name\":\"secret\"}");
+    write_file(dir.path / "web" / "README.md", "readme");
+    write_file(dir.path / "web" / "node_modules" / "x" / "index.js", "module");
+    write_file(dir.path / "web" / "test" / "a.test.mjs", "test");
+    return cfg;
+  }
+  bool health_ok() const {
+    auto c = svc->client();
+    auto r = c.Get("/api/health");
+    return r && r->status == 200;
+  }
+};
+
+TEST_F(HttpFrontTest, HealthAnswersWithAThousandSlowSocketsOpen) {
+  auto cfg = config();
+  cfg.max_connections_per_client = 5000;  // all 1000 stay open: they cost no thread
+  start(cfg);
+  std::vector<std::unique_ptr<RawSocket>> slow;
+  for (int i = 0; i < 1000; ++i) {
+    auto s = std::make_unique<RawSocket>(svc->port);
+    ASSERT_TRUE(s->ok()) << "connect " << i;
+    if (i % 2 == 0) s->send("GET /api/health HTTP/1.1\r\nHo");  // half a request; the rest send nothing
+    slow.push_back(std::move(s));
+  }
+  // Every probe gets its answer while the slow sockets are open (the client times out after 20 s).
+  for (int i = 0; i < 50; ++i) ASSERT_TRUE(health_ok()) << "probe " << i;
+  EXPECT_GE(svc->service->http_stats().open_connections, 1000u);
+}
+
+TEST_F(HttpFrontTest, ASlowFloodFromOneAddressEvictsItsOldestWaitingSockets) {
+  auto cfg = config();
+  cfg.max_connections_per_client = 64;
+  start(cfg);
+  std::vector<std::unique_ptr<RawSocket>> slow;
+  for (int i = 0; i < 200; ++i) slow.push_back(std::make_unique<RawSocket>(svc->port));
+  EXPECT_TRUE(slow.front()->closed_within(5)) << "the oldest waiting socket should have been closed";
+  EXPECT_TRUE(health_ok()) << "a new client from the same address must still be served";
+  EXPECT_GE(svc->service->http_stats().evicted, 100u);
+}
+
+TEST_F(HttpFrontTest, ATrickleCannotExtendTheRequestDeadline) {
+  auto cfg = config();
+  cfg.request_timeout_s = 1.0;
+  start(cfg);
+  RawSocket s(svc->port);
+  ASSERT_TRUE(s.ok());
+  const std::string req = "GET /api/health HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Padding: aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa\r\n";
+  std::string got;
+  // One byte every 100 ms would take 10 s; the server must answer 408 and close after about 1 s.
+  for (size_t i = 0; i < req.size(); ++i) {
+    if (!s.send(req.substr(i, 1))) break;
+    got += s.read(0.1);
+    if (!got.empty()) break;
+  }
+  got += s.read(3);
+  EXPECT_EQ(status_of(got), 408) << got;
+  EXPECT_NE(got.find("\"request_timeout\""), std::string::npos) << got;
+  EXPECT_TRUE(s.closed_within(5));
+}
+
+TEST_F(HttpFrontTest, StopFinishesPromptlyWhileAClientTrickles) {
+  start(config());
+  RawSocket s(svc->port);
+  ASSERT_TRUE(s.ok());
+  std::atomic<bool> done{false};
+  std::thread trickler([&] {
+    const std::string req = "POST /api/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: 100000\r\n\r\n";
+    for (size_t i = 0; i < req.size() && !done; ++i) {
+      s.send(req.substr(i, 1));
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+  });
+  auto stopped = std::async(std::launch::async, [&] { svc->stop(); });
+  EXPECT_EQ(stopped.wait_for(std::chrono::seconds(5)), std::future_status::ready) << "stop() hung on a trickling client";
+  done = true;
+  trickler.join();
+  stopped.wait();
+}
+
+TEST_F(HttpFrontTest, ExpectContinueWithAHugeBodyGets413NotContinue) {
+  start(config());
+  RawSocket s(svc->port);
+  s.send("POST /api/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
+         "Content-Length: 104857600\r\nExpect: 100-continue\r\n\r\n");
+  const std::string got = s.read(5, "}}");
+  EXPECT_EQ(status_of(got), 413) << got;
+  EXPECT_EQ(got.find("100 Continue"), std::string::npos) << got;
+  EXPECT_NE(got.find("payload_too_large"), std::string::npos);
+}
+
+TEST_F(HttpFrontTest, ExpectContinueWithinTheLimitIsAnswered) {
+  start(config());
+  RawSocket s(svc->port);
+  const std::string body = selftest_spec(1, 0).dump();
+  s.send("POST /api/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\nContent-Length: " +
+         std::to_string(body.size()) + "\r\nExpect: 100-continue\r\n\r\n");
+  const std::string interim = s.read(5, "\r\n\r\n");
+  EXPECT_EQ(interim.rfind("HTTP/1.1 100 Continue\r\n\r\n", 0), 0u) << interim;
+  s.send(body);
+  const std::string got = s.read(5, "}");
+  EXPECT_EQ(status_of(got), 202) << got;
+}
+
+TEST_F(HttpFrontTest, CompressedAndChunkedRequestBodiesAreRefused) {
+  start(config());
+  {
+    // A gzip bomb: 1 MB inflating to 1000 MiB used to be inflated before any check.
+    RawSocket s(svc->port);
+    s.send("POST /api/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
+           "Content-Encoding: gzip\r\nContent-Length: 4\r\n\r\nabcd");
+    const std::string got = s.read(5, "}}");
+    EXPECT_EQ(status_of(got), 415) << got;
+  }
+  {
+    RawSocket s(svc->port);
+    s.send("POST /api/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
+           "Transfer-Encoding: chunked\r\n\r\n4\r\nabcd\r\n0\r\n\r\n");
+    const std::string got = s.read(5, "}}");
+    EXPECT_EQ(status_of(got), 411) << got;
+  }
+  EXPECT_TRUE(health_ok());
+}
+
+TEST_F(HttpFrontTest, ManyRangesAreAnsweredWholeNotAmplified) {
+  start(config());
+  std::string ranges = "bytes=0-";
+  for (int i = 1; i < 400; ++i) ranges += ",0-";
+  auto c = svc->client();
+  auto r = c.Get("/js/big.js", {{"Range", ranges}});
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_EQ(r->body.size(), big_file.size());
+  // One range still works.
+  r = c.Get("/js/big.js", {{"Range", "bytes=10-19"}});
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 206);
+  EXPECT_EQ(r->body, big_file.substr(10, 10));
+}
+
+TEST_F(HttpFrontTest, KeepAliveAndPipelinedRequestsAreAnsweredInOrder) {
+  start(config());
+  RawSocket s(svc->port);
+  const std::string one = "GET /api/health HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
+  const std::string two = "GET /api/jobs/nope HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
+  s.send(one + two);  // pipelined in one write
+  std::string got = s.read(5, "job_not_found");
+  ASSERT_EQ(status_of(got), 200) << got;
+  EXPECT_NE(got.find("HTTP/1.1 404"), std::string::npos) << got;
+  EXPECT_LT(got.find("HTTP/1.1 200"), got.find("HTTP/1.1 404"));
+  s.send(one);  // the connection stays open
+  got = s.read(5, "\"status\"");
+  EXPECT_EQ(status_of(got), 200) << got;
+}
+
+TEST_F(HttpFrontTest, OversizedHeadersGet431) {
+  start(config());
+  RawSocket s(svc->port);
+  s.send("GET /api/health HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Big: " + std::string(64 * 1024, 'a') + "\r\n\r\n");
+  const std::string got = s.read(5, "}}");
+  EXPECT_EQ(status_of(got), 431) << got;
+}
+
+TEST_F(HttpFrontTest, BodiesMustBeJsonAndCrossSiteRequestsAreRefused) {
+  start(config());
+  auto c = svc->client();
+  const std::string body = selftest_spec(1, 0).dump();
+  // A web page's "simple request" (no preflight) must not submit jobs.
+  expect_error(c.Post("/api/jobs", body, "text/plain"), 415, "unsupported_media_type");
+  expect_error(c.Post("/api/jobs", body, "application/x-www-form-urlencoded"), 415, "unsupported_media_type");
+  auto ok = c.Post("/api/jobs", body, "application/json; charset=utf-8");
+  ASSERT_TRUE(ok);
+  EXPECT_EQ(ok->status, 202) << ok->body;
+  // Another origin: refused; the same origin (the dashboard itself): accepted.
+  expect_error(c.Post("/api/jobs", {{"Origin", "http://evil.example"}}, body, "application/json"), 403,
+               "cross_origin_forbidden");
+  const std::string self = "http://127.0.0.1:" + std::to_string(svc->port);
+  auto same = c.Get("/api/jobs", {{"Origin", self}});
+  ASSERT_TRUE(same);
+  EXPECT_EQ(same->status, 200) << same->body;
+  // DNS rebinding: evil.example resolving to 127.0.0.1 sends Host: evil.example.
+  expect_error(c.Get("/api/jobs", {{"Host", "evil.example:" + std::to_string(svc->port)}}), 403, "host_not_allowed");
+  auto local = c.Get("/api/health", {{"Host", "localhost:" + std::to_string(svc->port)}});
+  ASSERT_TRUE(local);
+  EXPECT_EQ(local->status, 200);
+}
+
+TEST_F(HttpFrontTest, AllowedHostNamesAreAccepted) {
+  auto cfg = config();
+  cfg.allowed_hosts = {"scole.lab.example"};
+  start(cfg);
+  auto c = svc->client();
+  auto r = c.Get("/api/health", {{"Host", "scole.lab.example:8080"}});
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  expect_error(c.Get("/api/health", {{"Host", "other.example"}}), 403, "host_not_allowed");
+}
+
+TEST_F(HttpFrontTest, WithATokenEveryApiRouteButHealthNeedsIt) {
+  auto cfg = config();
+  cfg.token = "s3cret-token-value";
+  start(cfg);
+  auto c = svc->client();
+  auto h = c.Get("/api/health");
+  ASSERT_TRUE(h);
+  EXPECT_EQ(h->status, 200);
+  expect_error(c.Get("/api/jobs"), 401, "unauthorized");
+  expect_error(c.Get("/api/jobs/0123456789abcdef0123456789abcdef/result"), 401, "unauthorized");
+  expect_error(c.Get("/api/presets"), 401, "unauthorized");
+  expect_error(c.Post("/api/jobs", selftest_spec(1, 0).dump(), "application/json"), 401, "unauthorized");
+  auto ok = c.Get("/api/jobs", {{"Authorization", "Bearer s3cret-token-value"}});
+  ASSERT_TRUE(ok);
+  EXPECT_EQ(ok->status, 200);
+  // The dashboard's files are public (it asks for the token itself).
+  auto page = c.Get("/index.html");
+  ASSERT_TRUE(page);
+  EXPECT_EQ(page->status, 200);
+}
+
+TEST_F(HttpFrontTest, OnlyTheDashboardsFilesAreServed) {
+  start(config());
+  auto c = svc->client();
+  for (const char* p : {"/package.json", "/README.md", "/node_modules/x/index.js", "/test/a.test.mjs"}) {
+    auto r = c.Get(p);
+    ASSERT_TRUE(r) << p;
+    EXPECT_EQ(r->status, 404) << p;
+  }
+  for (const char* p : {"/", "/index.html", "/js/big.js"}) {
+    auto r = c.Get(p);
+    ASSERT_TRUE(r) << p;
+    EXPECT_EQ(r->status, 200) << p;
+  }
+}
+
+TEST_F(HttpFrontTest, GzipOnlyNeverBrotliAndTheBodyRoundTrips) {
+  start(config());
+  auto c = svc->client();
+  c.set_decompress(false);
+  auto r = c.Get("/js/big.js", {{"Accept-Encoding", "gzip, br"}});
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->get_header_value("Content-Encoding"), "gzip");
+  EXPECT_EQ(gunzip(r->body), big_file);
+  r = c.Get("/js/big.js", {{"Accept-Encoding", "br"}});
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->get_header_value("Content-Encoding"), "");
+  EXPECT_EQ(r->body, big_file);
+  // A dynamic JSON body (the presets document) is gzipped too, never brotli.
+  r = c.Get("/api/presets", {{"Accept-Encoding", "br, gzip"}});
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->get_header_value("Content-Encoding"), "gzip");
+  EXPECT_TRUE(json::accept(gunzip(r->body)));
+}
+
+TEST_F(HttpFrontTest, ResponsesAreSentWithTcpNoDelayInOneWrite) {
+  // Indirect but deterministic: a keep-alive client's second request is answered (the 40 ms
+  // Nagle + delayed-ACK stall is a speed matter, measured in bench/http.sh); here the socket
+  // option itself is checked on the server's side of an accepted connection.
+  start(config());
+  RawSocket s(svc->port);
+  s.send("GET /api/health HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n");
+  ASSERT_EQ(status_of(s.read(5, "\"status\"")), 200);
+  const auto st = svc->service->http_stats();
+  EXPECT_GE(st.accepted, 1u);
+  EXPECT_EQ(st.nodelay_set, st.accepted);
+}
+
+}  // namespace
