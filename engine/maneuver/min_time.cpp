@@ -93,6 +93,14 @@ void newton(const Plant& p, double theta_f, double u1, double T, double f_max, d
                          std::to_string(r.norm()) + " after " + std::to_string(iter) + " iterations)");
 }
 
+// The sample at or nearest t on the grid of period dt > 0 (the ZOH command changes only there). A
+// grid finer than t's own resolution (t / dt above 2^52, or overflowing to inf for a subnormal dt,
+// which made every switch time inf - inf = NaN) leaves t as it is: no representable time moves.
+double on_sample_grid(double t, double dt) {
+  const double samples = t / dt;
+  return samples < 0x1p52 ? std::round(samples) * dt : t;
+}
+
 }  // namespace
 
 double MinTimeManeuver::output_bound() const { return u_ * std::abs(spec_.b / spec_.a); }
@@ -128,7 +136,7 @@ MinTimeManeuver::MinTimeManeuver(const MinTimeManeuverSpec& spec) : spec_(spec) 
   State x{0, 0, 0};
   for (int k = 0; k < 4; ++k) {
     // ZOH: the command can only change on a sample.
-    const double tk = spec.sample_dt > 0 ? std::round(t[k] / spec.sample_dt) * spec.sample_dt : t[k];
+    const double tk = spec.sample_dt > 0 ? on_sample_grid(t[k], spec.sample_dt) : t[k];
     // Continuous: propagate by the solved durations, not differences of times (exact end state).
     if (k > 0) x = propagate(plant, x, us[k - 1], spec.sample_dt > 0 ? tk - seg_[k - 1].t : tau[k - 1]);
     if (plant.instant) x.F = -spec.b * us[k] / spec.a;  // the output jumps with the command

@@ -190,6 +190,25 @@ TEST(MinTime, DiscreteSwitchingErrorsVanishWithSampleTime) {
   }
 }
 
+// Issue 12 item 2: a subnormal (or DBL_MIN) sample_dt made t / sample_dt overflow to inf, so every
+// switch time became inf and the states NaN; the maneuver job then indexed its history at
+// (int)inf and the worker segfaulted. A grid finer than double resolution is continuous switching.
+TEST(MinTime, SampleTimeBelowDoubleResolutionIsContinuousSwitching) {
+  const MinTimeManeuver cont(paper_case());
+  for (double dt : {5e-324, 2.2250738585072014e-308, 1e-300, 1e-16}) {
+    MinTimeManeuverSpec s = paper_case();
+    s.sample_dt = dt;
+    const MinTimeManeuver m(s);
+    ASSERT_TRUE(std::isfinite(m.final_time())) << dt;
+    EXPECT_NEAR(m.final_time(), cont.final_time(), 1e-12) << dt;
+    for (int i = 0; i < 2; ++i) EXPECT_NEAR(m.switch_times()[i], cont.switch_times()[i], 1e-12) << dt;
+    const auto e = m.terminal_error();
+    EXPECT_LT(std::abs(e.angle) + std::abs(e.rate) + std::abs(e.moment), 1e-8) << dt;
+    const auto end = m.at(m.final_time() + 1);
+    EXPECT_TRUE(std::isfinite(end.theta) && std::isfinite(end.omega) && std::isfinite(end.moment)) << dt;
+  }
+}
+
 TEST(MinTime, InvalidInputsNameTheField) {
   auto expect_field = [](const char* field, auto mutate) {
     MinTimeManeuverSpec s = paper_case();
