@@ -13,6 +13,25 @@ std::string method_name(EigenMethod m) {
   return m == EigenMethod::Dense ? "dense" : m == EigenMethod::ShiftInvert ? "shift-invert" : "auto";
 }
 
+// The number fields, each declared once: parse_* check these, model_schema() shows them.
+constexpr Range kHubAngle{-360, 360, 0, false, "deg"};
+constexpr Range kGravity{0, 1000, 1e-3, true, "ft/s^2: 0 (weightless) or at least 1e-3"};
+constexpr Range kCableLength{0.5, 1000, 0, false, "ft"};
+constexpr Range kMastLength{0.5, 100, 0, false, "ft"};
+constexpr Range kJointXY{-10, 10, 0, false, "ft, body axes"};
+constexpr Range kJointZ{-0.3, 10, 0, false, "ft, body axes"};
+constexpr Range kCoordinate{-1e4, 1e4, 0, false, "ft"};
+// Section properties span the lab's (EI 557-1648 lb ft^2, EA ~4e6 lb, 0.005-0.014 slug/ft) by many
+// decades either way; beyond, K and M entries overflow or vanish against each other.
+constexpr Range kStiffness{1e-6, 1e12, 0, false, "lb ft^2"};
+constexpr Range kAxialStiffness{1e-6, 1e12, 0, false, "lb"};
+constexpr Range kMassPerLength{1e-9, 1e6, 0, false, "slug/ft"};
+constexpr Range kIxxOverM{1e-9, 1e4, 0, false, "ft^2"};
+constexpr Range kLumpedMass{1e-9, 1e9, 0, false, "slug"};
+constexpr Range kGravityComponent{-1000, 1000, 0, false, "ft/s^2"};
+constexpr double kMinMemberLength = 1e-3;  // ft; shorter members make the element stiffness ~ 1/L^3 overflow
+constexpr std::size_t kMaxGroupLength = 64;
+
 ModelSpec parse_lab(const json& m, const std::string& path) {
   reject_unknown_keys(m, path, {"preset", "overrides"});
   ModelSpec spec;
@@ -27,13 +46,13 @@ ModelSpec parse_lab(const json& m, const std::string& path) {
   L.mast_elements = get_int(o, "mast_elements", p, L.mast_elements, 1, 200);
   L.antenna_elements_per_tube = get_int(o, "antenna_elements_per_tube", p, L.antenna_elements_per_tube, 1, 50);
   L.cable_elements = get_int(o, "cable_elements", p, L.cable_elements, 2, 200);
-  L.hub_angle_deg = get_number(o, "hub_angle_deg", p, L.hub_angle_deg, {-360, 360});
-  L.gravity = get_number(o, "gravity", p, L.gravity, {0, 1000});
-  L.cable_length = get_number(o, "cable_length", p, L.cable_length, {0.5, 1000});
-  L.mast_length = get_number(o, "mast_length", p, L.mast_length, {0.5, 100});
-  L.joint_x = get_number(o, "joint_x", p, L.joint_x, {-10, 10});
-  L.joint_y = get_number(o, "joint_y", p, L.joint_y, {-10, 10});
-  L.joint_z = get_number(o, "joint_z", p, L.joint_z, {-0.3, 10});
+  L.hub_angle_deg = get_number(o, "hub_angle_deg", p, L.hub_angle_deg, kHubAngle);
+  L.gravity = get_number(o, "gravity", p, L.gravity, kGravity);
+  L.cable_length = get_number(o, "cable_length", p, L.cable_length, kCableLength);
+  L.mast_length = get_number(o, "mast_length", p, L.mast_length, kMastLength);
+  L.joint_x = get_number(o, "joint_x", p, L.joint_x, kJointXY);
+  L.joint_y = get_number(o, "joint_y", p, L.joint_y, kJointXY);
+  L.joint_z = get_number(o, "joint_z", p, L.joint_z, kJointZ);
   const std::string placement = get_choice(o, "joint_placement", p, "table3",
                                            {"table3", "above-true-mass-center"});
   spec.joint_placement = placement == "table3" ? JointPlacement::Table3 : JointPlacement::AboveTrueMassCenter;
@@ -64,10 +83,12 @@ ModelSpec parse_lab(const json& m, const std::string& path) {
   return spec;
 }
 
-Vector3d parse_vec3(const json& v, const std::string& path) {
+Vector3d parse_vec3(const json& v, const std::string& path, const Range& r) {
   if (!v.is_array() || v.size() != 3) throw invalid_field(path, "must be an array of 3 numbers");
-  return {number_value(v[0], path + "[0]"), number_value(v[1], path + "[1]"), number_value(v[2], path + "[2]")};
+  return {checked_number(v[0], path + "[0]", r), checked_number(v[1], path + "[1]", r), checked_number(v[2], path + "[2]", r)};
 }
+
+json vec3_normalized(const Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 ModelSpec parse_custom(const json& m, const std::string& path) {
   reject_unknown_keys(m, path, {"nodes", "members", "lumped_masses", "supports", "gravity"});
@@ -79,7 +100,7 @@ ModelSpec parse_custom(const json& m, const std::string& path) {
   const json& nodes = m.at("nodes");
   if (!nodes.is_array() || nodes.size() < 2) throw invalid_field(path + ".nodes", "must be an array of at least 2 [x,y,z] points");
   if (nodes.size() > 5000) throw invalid_field(path + ".nodes", "at most 5000 nodes");
-  for (size_t i = 0; i < nodes.size(); ++i) s.nodes.push_back(parse_vec3(nodes[i], path + ".nodes[" + std::to_string(i) + "]"));
+  for (size_t i = 0; i < nodes.size(); ++i) s.nodes.push_back(parse_vec3(nodes[i], path + ".nodes[" + std::to_string(i) + "]", kCoordinate));
   const int n = static_cast<int>(s.nodes.size());
   auto node_index = [&](const json& v, const std::string& p) {
     if (!v.is_number_integer()) throw invalid_field(p, "must be a node index (integer)");
@@ -100,15 +121,21 @@ ModelSpec parse_custom(const json& m, const std::string& path) {
     mem.from = node_index(mj.at("from"), p + ".from");
     mem.to = node_index(mj.at("to"), p + ".to");
     if (mem.from == mem.to) throw invalid_field(p + ".to", "must differ from 'from'");
-    if ((s.nodes[mem.from] - s.nodes[mem.to]).norm() < 1e-9) throw invalid_field(p, "zero-length member");
-    const Range positive{0, INFINITY, true};
-    mem.section.EI = get_number(mj, "EI", p, 0, positive);
-    mem.section.GJ = get_number(mj, "GJ", p, 0, positive);
-    mem.section.EA = get_number(mj, "EA", p, 0, positive);
-    mem.section.mass_per_length = get_number(mj, "mass_per_length", p, 0, positive);
-    mem.section.Ixx_over_m = get_number(mj, "Ixx_over_m", p, 1e-4, positive);
+    if ((s.nodes[mem.from] - s.nodes[mem.to]).norm() < kMinMemberLength)
+      throw invalid_field(p, "member shorter than " + number_text(kMinMemberLength) + " ft");
+    mem.section.EI = get_number(mj, "EI", p, 0, kStiffness);
+    mem.section.GJ = get_number(mj, "GJ", p, 0, kStiffness);
+    mem.section.EA = get_number(mj, "EA", p, 0, kAxialStiffness);
+    mem.section.mass_per_length = get_number(mj, "mass_per_length", p, 0, kMassPerLength);
+    mem.section.Ixx_over_m = get_number(mj, "Ixx_over_m", p, 1e-4, kIxxOverM);
     mem.elements = get_int(mj, "elements", p, 4, 1, kMaxElementsPerMember);
-    mem.group = mj.contains("group") && mj.at("group").is_string() ? mj.at("group").get<std::string>() : "member";
+    mem.group = "member";
+    if (mj.contains("group")) {
+      const json& g = mj.at("group");
+      if (!g.is_string() || g.get_ref<const std::string&>().size() > kMaxGroupLength)
+        throw invalid_field(p + ".group", "must be a name (a string of at most " + std::to_string(kMaxGroupLength) + " characters)");
+      mem.group = g.get<std::string>();
+    }
     total += mem.elements;
     s.members.push_back(mem);
   }
@@ -122,7 +149,7 @@ ModelSpec parse_custom(const json& m, const std::string& path) {
       reject_unknown_keys(lm[i], p, {"node", "mass"});
       if (!lm[i].contains("node")) throw invalid_field(p + ".node", "missing");
       if (!lm[i].contains("mass")) throw invalid_field(p + ".mass", "missing");
-      s.lumped_masses.push_back({node_index(lm[i].at("node"), p + ".node"), get_number(lm[i], "mass", p, 0, {0, INFINITY, true}), ""});
+      s.lumped_masses.push_back({node_index(lm[i].at("node"), p + ".node"), get_number(lm[i], "mass", p, 0, kLumpedMass), ""});
     }
   }
   if (m.contains("supports")) {
@@ -130,20 +157,19 @@ ModelSpec parse_custom(const json& m, const std::string& path) {
     if (!sp.is_array()) throw invalid_field(path + ".supports", "must be an array of node indices");
     for (size_t i = 0; i < sp.size(); ++i) s.supports.push_back(node_index(sp[i], path + ".supports[" + std::to_string(i) + "]"));
   }
-  s.gravity = m.contains("gravity") ? parse_vec3(m.at("gravity"), path + ".gravity") : Vector3d::Zero();
+  s.gravity = m.contains("gravity") ? parse_vec3(m.at("gravity"), path + ".gravity", kGravityComponent) : Vector3d::Zero();
   if (s.gravity.norm() > 0 && s.supports.empty())
     throw invalid_field(path + ".supports", "a structure under gravity needs at least one support");
-  // Normalized: the input with defaults written out.
-  json norm = m;
-  for (size_t i = 0; i < s.members.size(); ++i) {
-    norm["members"][i]["elements"] = s.members[i].elements;
-    norm["members"][i]["Ixx_over_m"] = s.members[i].section.Ixx_over_m;
-    norm["members"][i]["group"] = s.members[i].group;
-  }
-  if (!norm.contains("lumped_masses")) norm["lumped_masses"] = json::array();
-  if (!norm.contains("supports")) norm["supports"] = json::array();
-  norm["gravity"] = {s.gravity.x(), s.gravity.y(), s.gravity.z()};
-  spec.normalized = norm;
+  // Normalized: written from the parsed values (every default out), never a copy of the input.
+  json norm_nodes = json::array(), norm_members = json::array(), norm_masses = json::array();
+  for (const Vector3d& x : s.nodes) norm_nodes.push_back(vec3_normalized(x));
+  for (const Member& mem : s.members)
+    norm_members.push_back({{"from", mem.from}, {"to", mem.to}, {"EI", mem.section.EI}, {"GJ", mem.section.GJ},
+                            {"EA", mem.section.EA}, {"mass_per_length", mem.section.mass_per_length},
+                            {"Ixx_over_m", mem.section.Ixx_over_m}, {"elements", mem.elements}, {"group", mem.group}});
+  for (const LumpedMass& lm : s.lumped_masses) norm_masses.push_back({{"node", lm.node}, {"mass", lm.mass}});
+  spec.normalized = {{"nodes", norm_nodes}, {"members", norm_members}, {"lumped_masses", norm_masses},
+                     {"supports", s.supports}, {"gravity", vec3_normalized(s.gravity)}};
   return spec;
 }
 
@@ -162,10 +188,59 @@ ModelSpec parse_model(const json& model) {
 }
 
 json model_schema() {
+  const json integer = {{"type", "integer"}};
+  auto ints = [](int lo, int hi, int def) { return json{{"type", "integer"}, {"minimum", lo}, {"maximum", hi}, {"default", def}}; };
+  const LabParams L = lab_defaults();
+  const json overrides = {
+      {"mast_elements", ints(1, 200, L.mast_elements)},
+      {"antenna_elements_per_tube", ints(1, 50, L.antenna_elements_per_tube)},
+      {"cable_elements", ints(2, 200, L.cable_elements)},
+      {"hub_angle_deg", number_schema(kHubAngle, L.hub_angle_deg)},
+      {"gravity", number_schema(kGravity, L.gravity)},
+      {"cable_length", number_schema(kCableLength, L.cable_length)},
+      {"mast_length", number_schema(kMastLength, L.mast_length)},
+      {"joint_x", number_schema(kJointXY, L.joint_x)},
+      {"joint_y", number_schema(kJointXY, L.joint_y)},
+      {"joint_z", number_schema(kJointZ, L.joint_z)},
+      {"joint_placement", {{"type", "string"}, {"enum", {"table3", "above-true-mass-center"}}, {"default", "table3"}}},
+      {"mast_preload", {{"type", "string"}, {"enum", {"uniform", "distributed"}}, {"default", "uniform"}}},
+      {"geometric_stiffness", {{"type", "boolean"}, {"default", true}}},
+      {"gravity_moment", {{"type", "string"}, {"enum", {"rigid", "deformed"}}, {"default", "rigid"}}},
+      {"eigen_solver", {{"type", "string"}, {"enum", {"auto", "shift-invert", "dense"}}, {"default", "auto"}}}};
+  const auto vec3 = [](const Range& r) {
+    return json{{"type", "array"}, {"items", number_schema(r)}, {"minItems", 3}, {"maxItems", 3}};
+  };
+  const json member = {{"type", "object"},
+                       {"required", {"from", "to", "EI", "GJ", "EA", "mass_per_length"}},
+                       {"properties",
+                        {{"from", integer},
+                         {"to", integer},
+                         {"EI", number_schema(kStiffness)},
+                         {"GJ", number_schema(kStiffness)},
+                         {"EA", number_schema(kAxialStiffness)},
+                         {"mass_per_length", number_schema(kMassPerLength)},
+                         {"Ixx_over_m", number_schema(kIxxOverM, 1e-4)},
+                         {"elements", ints(1, kMaxElementsPerMember, 4)},
+                         {"group", {{"type", "string"}, {"maxLength", kMaxGroupLength}, {"default", "member"}}}}}};
+  const json lab = {{"type", "object"},
+                    {"title", "lab"},
+                    {"properties", {{"preset", {{"type", "string"}, {"enum", {"lab"}}}},
+                                    {"overrides", {{"type", "object"}, {"properties", overrides}}}}}};
+  const json custom = {
+      {"type", "object"},
+      {"title", "custom"},
+      {"required", {"nodes", "members"}},
+      {"properties",
+       {{"nodes", {{"type", "array"}, {"items", vec3(kCoordinate)}, {"minItems", 2}, {"maxItems", 5000}}},
+        {"members", {{"type", "array"}, {"items", member}, {"minItems", 1}}},
+        {"lumped_masses", {{"type", "array"}, {"items", {{"type", "object"}, {"properties", {{"node", integer}, {"mass", number_schema(kLumpedMass)}}}}}}},
+        {"supports", {{"type", "array"}, {"items", integer}}},
+        {"gravity", vec3(kGravityComponent)}}}};
   return {{"description",
            "Omit for the laboratory SCOLE; {\"preset\":\"lab\",\"overrides\":{...}}; or a custom structure "
            "{nodes, members, lumped_masses, supports, gravity}. Units: ft, slug, lb, s."},
-          {"type", "object"}};
+          {"type", "object"},
+          {"anyOf", {lab, custom}}};
 }
 
 }  // namespace scole::api

@@ -4,6 +4,7 @@
 #include <cctype>
 
 #include "api/job_kind.hpp"
+#include "api/model_spec.hpp"
 
 namespace scole::api {
 
@@ -35,7 +36,7 @@ json job_spec_schema() {
                         {"required", {"kind"}},
                         {"properties",
                          {{"kind", {{"type", "string"}, {"enum", {k.name}}}},
-                          {"model", {{"description", "structure model; omitted = the lab preset"}}},
+                          {"model", model_schema()},
                           {"params", k.params_schema}}}});
   }
   json s = {{"description", "A job spec, the same as `scole run` reads: {kind, model, params}"}};

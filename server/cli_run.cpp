@@ -8,6 +8,7 @@
 
 #include "api/errors.hpp"
 #include "api/job_kind.hpp"
+#include "api/json_input.hpp"
 #include "engine/common/errors.hpp"
 #include "server/cli.hpp"
 
@@ -37,14 +38,9 @@ int run(const RunOptions& o) {
     ss << in.rdbuf();
     text = ss.str();
   }
-  nlohmann::json spec, normalized;
+  nlohmann::json normalized;
   try {
-    spec = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    return fail(kExitUsage, api::error_body("invalid_json", std::string("the spec is not valid JSON: ") + e.what()));
-  }
-  try {
-    normalized = api::normalize_spec(spec);
+    normalized = api::normalize_spec(api::parse_json(text, "the spec"));  // depth-bounded like POST /api/jobs
   } catch (const api::ApiError& e) {
     return fail(kExitUsage, api::error_body(e));
   } catch (const InputError& e) {

@@ -10,6 +10,7 @@
 
 #include "api/errors.hpp"
 #include "api/job_kind.hpp"
+#include "api/json_input.hpp"
 #include "api/presets.hpp"
 #include "api/reference.hpp"
 #include "db/job_store.hpp"
@@ -133,12 +134,7 @@ void health(Service& s, const httplib::Request&, httplib::Response& res) {
 void submit(Service& s, const httplib::Request& req, httplib::Response& res) {
   const bool use_cache = bool_query(req, "cache", true);
   if (req.body.empty()) throw ApiError(400, "invalid_json", "the request body is empty: send a job spec {kind, model, params}");
-  json spec;
-  try {
-    spec = json::parse(req.body);
-  } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e400
-    throw ApiError(400, "invalid_json", std::string("the body is not valid JSON: ") + e.what());
-  }
+  const json spec = api::parse_json(req.body);  // depth-bounded: 400 invalid_json
   json normalized;
   try {
     normalized = api::normalize_spec(spec);

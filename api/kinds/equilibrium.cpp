@@ -12,8 +12,14 @@ namespace {
 
 const auto& v3 = vec3_json;
 
+// The number parameters, each declared once: normalize checks these, the schema shows them.
+constexpr Range kRoll{-180, 180, 0, false, "deg"};
+constexpr Range kPitch{-90, 90, 0, false, "deg"};
+constexpr Range kAngle{-180, 180, 0, false, "deg about axis"};
+constexpr Range kAxisComponent{-1e6, 1e6, 0, false, "body axes; normalized"};
+
 json normalize_equilibrium(const json& spec) {
-  const ModelSpec model = parse_model(spec.contains("model") ? spec.at("model") : json());
+  const ModelSpec model = parse_model(model_of(spec));
   if (!model.is_lab) throw invalid_field("model", "equilibrium applies to the lab preset (a suspended structure)");
   const json& p = params_of(spec);
   reject_unknown_keys(p, "params", {"roll_deg", "pitch_deg", "axis", "angle_deg", "free"});
@@ -21,16 +27,18 @@ json normalize_equilibrium(const json& spec) {
   if (p.contains("axis") || p.contains("angle_deg")) {
     if (p.contains("roll_deg") || p.contains("pitch_deg"))
       throw invalid_field("params.axis", "give either roll_deg/pitch_deg or axis/angle_deg");
-    const json& a = p.contains("axis") ? p.at("axis") : json(nullptr);
-    if (!a.is_array() || a.size() != 3) throw invalid_field("params.axis", "must be [x, y, z] in body axes");
-    const Vector3d axis(number_value(a[0], "params.axis[0]"), number_value(a[1], "params.axis[1]"), number_value(a[2], "params.axis[2]"));
+    if (!p.contains("axis") || !p.at("axis").is_array() || p.at("axis").size() != 3)
+      throw invalid_field("params.axis", "must be [x, y, z] in body axes");
+    const json& a = p.at("axis");
+    const Vector3d axis(checked_number(a[0], "params.axis[0]", kAxisComponent), checked_number(a[1], "params.axis[1]", kAxisComponent),
+                        checked_number(a[2], "params.axis[2]", kAxisComponent));
     if (axis.norm() < 1e-12) throw invalid_field("params.axis", "must not be zero");
     const Vector3d u = axis.normalized();
     out["axis"] = v3(u);
-    out["angle_deg"] = get_number(p, "angle_deg", "params", 0, {-180, 180});
+    out["angle_deg"] = get_number(p, "angle_deg", "params", 0, kAngle);
   } else {
-    out["roll_deg"] = get_number(p, "roll_deg", "params", 0, {-180, 180});
-    out["pitch_deg"] = get_number(p, "pitch_deg", "params", 0, {-90, 90});
+    out["roll_deg"] = get_number(p, "roll_deg", "params", 0, kRoll);
+    out["pitch_deg"] = get_number(p, "pitch_deg", "params", 0, kPitch);
   }
   return {{"kind", "equilibrium"}, {"model", model.normalized}, {"params", out}};
 }
@@ -76,11 +84,17 @@ JobKind equilibrium_job_kind() {
   k.run = run_equilibrium;
   k.params_schema = {{"type", "object"},
                      {"properties",
-                      {{"roll_deg", {{"type", "number"}, {"default", 0}}},
-                       {"pitch_deg", {{"type", "number"}, {"default", 0}}},
-                       {"axis", {{"type", "array"}, {"items", {{"type", "number"}}}, {"description", "body-axis rotation axis (with angle_deg)"}}},
-                       {"angle_deg", {{"type", "number"}}},
-                       {"free", {{"type", "boolean"}, {"default", false}, {"description", "solve for the free equilibrium starting there"}}}}}};
+                      {{"roll_deg", number_schema(kRoll, 0)},
+                       {"pitch_deg", number_schema(kPitch, 0)},
+                       {"axis", {{"type", "array"}, {"items", number_schema(kAxisComponent)}, {"minItems", 3}, {"maxItems", 3},
+                                 {"description", "body-axis rotation axis (with angle_deg, instead of roll_deg/pitch_deg)"}}},
+                       {"angle_deg", number_schema(kAngle, nullptr, "with axis")},
+                       {"free", {{"type", "boolean"}, {"default", false}, {"description", "solve for the free equilibrium starting there"}}}}},
+                     {"x-scenarios",
+                      json::array({{{"name", "level"}, {"summary", "held level (Table 3's state)"}, {"params", json::object()}},
+                                   {{"name", "roll-20deg"}, {"summary", "held at 20 deg roll, the maneuver's end"}, {"params", {{"roll_deg", 20}}}},
+                                   {{"name", "axis-angle"}, {"summary", "held at 20 deg about x_O, given as axis and angle"},
+                                    {"params", {{"axis", {1, 0, 0}}, {"angle_deg", 20}}}}})}};
   return k;
 }
 

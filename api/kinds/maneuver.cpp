@@ -22,6 +22,21 @@ constexpr double kMaxDuration = 60.0;
 constexpr int kMaxScheduleLevels = 1000;
 constexpr double kPaperManeuverEnd = 4.77, kPaperShapeMoment = -26.0;
 
+// The number parameters, each declared once: normalize checks these, the schema shows them.
+constexpr Range kInertia{1e-3, 1e6, 0, false, "slug ft^2"};
+// Riccati weights: below 1e-6 the gains (~ 1/sqrt(R)) make the closed loop too stiff to integrate.
+constexpr Range kWeightR{1e-6, 1e6, 0, false, "natural control weight (Eq. 24a)"};
+constexpr Range kWeightQ{1e-6, 1e6, 0, false, "natural control state weight"};
+constexpr Range kDecayRate{-1000, -1e-3, 0, false, "1/s, negative"};
+constexpr Range kRealPole{-1000, -1e-3, 0, false, "1/s, negative"};
+constexpr Range kScheduleStart{0, kMaxDuration, 0, false, "s"};
+constexpr Range kScheduleRTo{1e-6, 1e6, 0, false, "final R, at most R"};
+constexpr Range kScheduleDecrease{0.01, 0.99, 0, false, "fraction R drops per sample"};
+constexpr Range kScheduleDt{1e-3, 1, 0, false, "s between R steps"};
+constexpr Range kDuration{0.01, kMaxDuration, 0, false, "simulated time, s"};
+constexpr Range kOutputDt{1e-3, 1, 0, false, "output sampling period, s"};
+constexpr Range kSnapshotTime{0, kMaxDuration, 0, false, "s"};
+
 Vector3d axis_of(const json& p) { return p.at("axis") == "pitch" ? Vector3d::UnitY() : Vector3d::UnitX(); }
 
 json samples_json(const std::vector<ManeuverSample>& s) {
@@ -49,7 +64,7 @@ json normalize_plan(const json& spec) {
   normalize_plan_params(p, out);
   out["samples"] = get_int(p, "samples", "params", 201, 2, kMaxPlanSamples);
   const bool inertia_given = p.contains("inertia_slug_ft2") && !p.at("inertia_slug_ft2").is_null();
-  out["inertia_slug_ft2"] = inertia_given ? json(get_number(p, "inertia_slug_ft2", "params", 0, {0, 1e6, true})) : json(nullptr);
+  out["inertia_slug_ft2"] = inertia_given ? json(get_number(p, "inertia_slug_ft2", "params", 0, kInertia)) : json(nullptr);
   return {{"kind", "maneuver-plan"}, {"params", out}};
 }
 
@@ -81,7 +96,7 @@ json run_plan(const json& spec, const ProgressFn& progress) {
 const std::vector<std::string> kControls = {"none", "natural", "pole-placement", "uniform-damping", "decentralized"};
 
 json normalize_maneuver(const json& spec) {
-  const ModelSpec model = parse_model(spec.contains("model") ? spec.at("model") : json());
+  const ModelSpec model = parse_model(model_of(spec));
   if (!model.is_lab) throw invalid_field("model", "the maneuver simulation applies to the lab preset (a suspended structure)");
   const json& p = params_of(spec);
   reject_unknown_keys(p, "params", {"angle_deg", "axis", "moment_max_ft_lb", "actuator_a", "actuator_b", "moment_bound",
@@ -100,22 +115,22 @@ json normalize_maneuver(const json& spec) {
   out["modes"] = get_int(p, "modes", "params", 12, 1, kMaxModes);
   out["controlled_modes"] = get_int(p, "controlled_modes", "params", std::min(9, out["modes"].get<int>()), 0, out["modes"].get<int>());
   out["rigid_body_modes"] = get_int(p, "rigid_body_modes", "params", 5, 0, kMaxModes);
-  out["R"] = get_number(p, "R", "params", 0.01, {0, 1e6, true});
-  out["q"] = get_number(p, "q", "params", 1.0, {0, 1e6, true});
-  out["decay_rate"] = get_number(p, "decay_rate", "params", -1.0, {-1000, 0});
-  if (out["decay_rate"].get<double>() == 0.0) throw invalid_field("params.decay_rate", "must be negative (1/s)");
-  out["real_pole"] = get_number(p, "real_pole", "params", -20.0, {-1000, 0});
-  if (out["real_pole"].get<double>() == 0.0) throw invalid_field("params.real_pole", "must be negative (1/s)");
+  const bool scheduled = p.contains("gain_schedule") && !p.at("gain_schedule").is_null();
+  const json& g = scheduled ? require_object(p.at("gain_schedule"), "params.gain_schedule") : p;
+  const double R_to = scheduled ? get_number(g, "R_to", "params.gain_schedule", 0.0005, kScheduleRTo) : 0;
+  // R defaults to 0.01, or to the schedule's end when that is higher (a one-level schedule).
+  out["R"] = get_number(p, "R", "params", std::max(0.01, R_to), kWeightR);
+  out["q"] = get_number(p, "q", "params", 1.0, kWeightQ);
+  out["decay_rate"] = get_number(p, "decay_rate", "params", -1.0, kDecayRate);
+  out["real_pole"] = get_number(p, "real_pole", "params", -20.0, kRealPole);
   out["gain_schedule"] = nullptr;
-  if (p.contains("gain_schedule") && !p.at("gain_schedule").is_null()) {
-    const json& g = require_object(p.at("gain_schedule"), "params.gain_schedule");
+  if (scheduled) {
     reject_unknown_keys(g, "params.gain_schedule", {"start_s", "R_to", "decrease", "sample_dt_s"});
     if (out["control"] != "natural") throw invalid_field("params.gain_schedule", "lowers natural control's R: needs control = natural");
-    json gs = {{"start_s", get_number(g, "start_s", "params.gain_schedule", 5.0, {0, kMaxDuration})},
-               {"R_to", get_number(g, "R_to", "params.gain_schedule", 0.0005, {0, 1e6, true})},
-               {"decrease", get_number(g, "decrease", "params.gain_schedule", 0.1, {0, 1, true})},
-               {"sample_dt_s", get_number(g, "sample_dt_s", "params.gain_schedule", 0.01, {1e-4, 1})}};
-    if (gs["decrease"].get<double>() >= 1.0) throw invalid_field("params.gain_schedule.decrease", "must be below 1");
+    json gs = {{"start_s", get_number(g, "start_s", "params.gain_schedule", 5.0, kScheduleStart)},
+               {"R_to", R_to},
+               {"decrease", get_number(g, "decrease", "params.gain_schedule", 0.1, kScheduleDecrease)},
+               {"sample_dt_s", get_number(g, "sample_dt_s", "params.gain_schedule", 0.01, kScheduleDt)}};
     if (gs["R_to"].get<double>() > out["R"].get<double>()) throw invalid_field("params.gain_schedule.R_to", "must not exceed R");
     // Every level is a set of Riccati designs and a restart of the integrator: keep them few.
     const double levels = std::ceil(std::log(gs["R_to"].get<double>() / out["R"].get<double>()) / std::log(1 - gs["decrease"].get<double>()) - 1e-9) + 1;
@@ -124,8 +139,8 @@ json normalize_maneuver(const json& spec) {
                                                                "; at most " + std::to_string(kMaxScheduleLevels) + ")");
     out["gain_schedule"] = gs;
   }
-  out["duration_s"] = get_number(p, "duration_s", "params", 8.0, {0, kMaxDuration, true});
-  out["output_dt_s"] = get_number(p, "output_dt_s", "params", 0.02, {1e-3, 1});
+  out["duration_s"] = get_number(p, "duration_s", "params", 8.0, kDuration);
+  out["output_dt_s"] = get_number(p, "output_dt_s", "params", 0.02, kOutputDt);
   if (out["duration_s"].get<double>() / out["output_dt_s"].get<double>() + 1 > kMaxOutputSamples)
     throw invalid_field("params.output_dt_s", "too many output samples (at most " + std::to_string(kMaxOutputSamples) + ")");
   json snaps = json::array({0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0});
@@ -136,9 +151,7 @@ json normalize_maneuver(const json& spec) {
     snaps = json::array();
     for (size_t i = 0; i < s.size(); ++i) {
       const std::string path = "params.snapshot_times_s[" + std::to_string(i) + "]";
-      const double t = number_value(s[i], path);
-      if (t < 0) throw invalid_field(path, "must be >= 0");
-      snaps.push_back(t);
+      snaps.push_back(checked_number(s[i], path, kSnapshotTime));
     }
   }
   json kept = json::array();
@@ -244,7 +257,8 @@ json run_maneuver(const json& spec, const ProgressFn& progress) {
   h.modal_energy.col(peak_i).maxCoeff(&dominant);
   const Eigen::Index rot_off = fs.linearize(qm.equilibrium()).offset_rotation();
   const Vector3d beta_end = qm.modes().middleRows(rot_off, 3) * h.u.col(n - 1);
-  const int i_man = std::min(n - 1, static_cast<int>(std::round(h.maneuver_end / sim.output_dt)));
+  // Clamped as a double: a non-finite end (never from a valid plan) must not become (int)inf.
+  const int i_man = static_cast<int>(std::min(double(n - 1), std::max(0.0, std::round(h.maneuver_end / sim.output_dt))));
   const Vector3d beta_man = qm.modes().middleRows(rot_off, 3) * h.u.col(i_man);
   const int last_second = std::max(0, n - 1 - static_cast<int>(std::round(1.0 / sim.output_dt)));
   double steady = 0;
@@ -295,15 +309,20 @@ json maneuver_schema() {
   props["modes"] = {{"type", "integer"}, {"minimum", 1}, {"maximum", kMaxModes}, {"default", 12}, {"description", "premaneuver modes simulated"}};
   props["controlled_modes"] = {{"type", "integer"}, {"minimum", 0}, {"default", 9}, {"description", "the lowest modes under feedback"}};
   props["rigid_body_modes"] = {{"type", "integer"}, {"minimum", 0}, {"default", 5}, {"description", "lowest modes weighted q (not q w^2) by natural control"}};
-  props["R"] = {{"type", "number"}, {"default", 0.01}, {"exclusiveMinimum", 0}, {"description", "natural control weight (Eq. 24a)"}};
-  props["q"] = {{"type", "number"}, {"default", 1.0}, {"exclusiveMinimum", 0}, {"description", "natural control: q_r = q w_r^2 (elastic), q (rigid-body)"}};
-  props["decay_rate"] = {{"type", "number"}, {"default", -1.0}, {"exclusiveMaximum", 0}, {"description", "rho of Eqs. 27, 32, 1/s"}};
-  props["real_pole"] = {{"type", "number"}, {"default", -20.0}, {"exclusiveMaximum", 0}, {"description", "gamma of Eq. 27 (pole placement), 1/s"}};
+  props["R"] = number_schema(kWeightR, 0.01, "default 0.01, or gain_schedule.R_to when higher");
+  props["q"] = number_schema(kWeightQ, 1.0, "natural control: q_r = q w_r^2 (elastic), q (rigid-body)");
+  props["decay_rate"] = number_schema(kDecayRate, -1.0, "rho of Eqs. 27, 32");
+  props["real_pole"] = number_schema(kRealPole, -20.0, "gamma of Eq. 27 (pole placement)");
   props["gain_schedule"] = {{"type", {"object", "null"}}, {"default", nullptr},
-                            {"description", "Fig. 16: {start_s 5, R_to 0.0005, decrease 0.1, sample_dt_s 0.01}; natural control only"}};
-  props["duration_s"] = {{"type", "number"}, {"default", 8}, {"exclusiveMinimum", 0}, {"maximum", kMaxDuration}};
-  props["output_dt_s"] = {{"type", "number"}, {"default", 0.02}, {"minimum", 0.001}, {"maximum", 1}};
-  props["snapshot_times_s"] = {{"type", "array"}, {"items", {{"type", "number"}}}, {"maxItems", kMaxSnapshots}, {"default", {0, 1, 2, 3, 4, 5, 6, 8}}};
+                            {"description", "Fig. 16: {start_s 5, R_to 0.0005, decrease 0.1, sample_dt_s 0.01}; natural control only"},
+                            {"properties",
+                             {{"start_s", number_schema(kScheduleStart, 5.0)},
+                              {"R_to", number_schema(kScheduleRTo, 0.0005)},
+                              {"decrease", number_schema(kScheduleDecrease, 0.1)},
+                              {"sample_dt_s", number_schema(kScheduleDt, 0.01)}}}};
+  props["duration_s"] = number_schema(kDuration, 8);
+  props["output_dt_s"] = number_schema(kOutputDt, 0.02);
+  props["snapshot_times_s"] = {{"type", "array"}, {"items", number_schema(kSnapshotTime)}, {"maxItems", kMaxSnapshots}, {"default", {0, 1, 2, 3, 4, 5, 6, 8}}};
   json scen = json::array({
       {{"name", "fig12a-rigid-gravity-correction"}, {"summary", "maneuver moments with the rigid-body gravity correction, no vibration control"}, {"params", {{"gravity_correction", true}}}},
       {{"name", "fig12b-no-correction"}, {"summary", "maneuver without gravity correction, no vibration control (Fig. 13a)"}, {"params", json::object()}},
@@ -328,7 +347,9 @@ JobKind maneuver_plan_job_kind() {
   k.normalize = normalize_plan;
   k.run = run_plan;
   json props = plan_params_schema();
-  props["inertia_slug_ft2"] = {{"type", {"number", "null"}}, {"default", nullptr}, {"description", "moment of inertia about the axis; null: the paper's I_B"}};
+  props["inertia_slug_ft2"] = number_schema(kInertia, nullptr, "moment of inertia about the axis; null (default): the paper's I_B");
+  props["inertia_slug_ft2"]["type"] = {"number", "null"};
+  props["inertia_slug_ft2"]["default"] = nullptr;
   props["samples"] = {{"type", "integer"}, {"minimum", 2}, {"maximum", kMaxPlanSamples}, {"default", 201}};
   k.params_schema = {{"type", "object"}, {"properties", props},
                      {"x-scenarios", json::array({{{"name", "fig11-20deg-roll"}, {"summary", "20-deg roll, M_max = 5 ft lb, a = -10, b = 1, continuous and 0.05 s sampling"},

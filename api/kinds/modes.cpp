@@ -14,15 +14,16 @@ namespace scole::api {
 namespace {
 
 constexpr int kMaxModes = 200;
+constexpr Range kRollDeg{-360, 360, 0, false, "deg"};
 
 json normalize_modes(const json& spec) {
-  const ModelSpec model = parse_model(spec.contains("model") ? spec.at("model") : json());
+  const ModelSpec model = parse_model(model_of(spec));
   const json& p = params_of(spec);
   reject_unknown_keys(p, "params", {"case", "roll_deg", "count", "include_shapes"});
   const std::string c = get_choice(p, "case", "params", "actual",
                                    {"actual", "massless-cable", "zero-gravity", "rigid-antenna", "cantilever"});
   if (!model.is_lab && c != "actual") throw invalid_field("params.case", "a custom structure supports only the case 'actual'");
-  const double roll = get_number(p, "roll_deg", "params", 0.0, {-360, 360});
+  const double roll = get_number(p, "roll_deg", "params", 0.0, kRollDeg);
   if (roll != 0.0 && c != "cantilever") throw invalid_field("params.roll_deg", "applies to the 'cantilever' case only");
   const int count = get_int(p, "count", "params", 20, 1, kMaxModes);
   const bool shapes = get_bool(p, "include_shapes", "params", true);
@@ -104,7 +105,7 @@ JobKind modes_job_kind() {
       {"type", "object"},
       {"properties",
        {{"case", {{"type", "string"}, {"enum", {"actual", "massless-cable", "zero-gravity", "rigid-antenna", "cantilever"}}, {"default", "actual"}}},
-        {"roll_deg", {{"type", "number"}, {"default", 0}, {"description", "cantilever only: roll of gravity about x_O, deg"}}},
+        {"roll_deg", number_schema(kRollDeg, 0, "cantilever only: roll of gravity about x_O")},
         {"count", {{"type", "integer"}, {"minimum", 1}, {"maximum", kMaxModes}, {"default", 20}}},
         {"include_shapes", {{"type", "boolean"}, {"default", true}}}}}};
   return k;

@@ -6,6 +6,7 @@
 
 #include "api/errors.hpp"
 #include "api/job_kind.hpp"
+#include "api/validate.hpp"
 #include "engine/common/errors.hpp"
 
 namespace scole::api {
@@ -28,8 +29,7 @@ std::int64_t int_param(const json& params, const char* name, std::int64_t def, s
 json normalize(const json& spec) {
   if (spec.contains("model") && !spec.at("model").is_null())
     throw invalid_field("model", "the selftest kind takes no model");
-  const json params = spec.contains("params") ? spec.at("params") : json::object();
-  if (!params.is_object()) throw invalid_field("params", "must be an object");
+  const json& params = params_of(spec);  // a reference: user input is never copied
   for (auto it = params.begin(); it != params.end(); ++it)
     if (it.key() != "steps" && it.key() != "step_ms" && it.key() != "fail")
       throw invalid_field("params." + it.key(), "unknown parameter (allowed: steps, step_ms, fail)");

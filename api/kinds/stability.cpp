@@ -1,4 +1,5 @@
 // Job kinds "stability" (Figs. 9, 10) and "joint-placement" (Eq. 13 reversed).
+#include <algorithm>
 #include <cmath>
 
 #include "api/errors.hpp"
@@ -14,6 +15,17 @@ namespace scole::api {
 namespace {
 
 constexpr int kMaxAngles = 3601;
+
+// The number parameters, each declared once: normalize checks these, the schema shows them.
+constexpr Range kRollLimit{-180, 180, 0, false, "deg"};
+// 0.1 deg resolves every stability boundary of Figs. 9-10 far below the model's accuracy.
+constexpr Range kStepDeg{0.1, 90, 0, false, "deg between angles"};
+constexpr Range kJointZ{0.3, 2.0, 0, false, "ft above O"};
+constexpr Range kHeldRoll{-90, 90, 0, false, "deg"};
+constexpr Range kHeldPitch{-90, 90, 0, false, "deg"};
+constexpr Range kMarginFt{0, 5, 0, false, "ft above the deformed mass centre"};
+constexpr Range kStableFrom{-90, 0, 0, false, "deg"};
+constexpr Range kStableTo{0, 90, 0, false, "deg"};
 
 const auto& v3 = vec3_json;
 
@@ -40,18 +52,21 @@ LabCaseModel lab_with_joint(const ModelSpec& model, const json& p) {
 }
 
 json normalize_stability(const json& spec) {
-  const ModelSpec model = parse_model(spec.contains("model") ? spec.at("model") : json());
+  const ModelSpec model = parse_model(model_of(spec));
   if (!model.is_lab) throw invalid_field("model", "stability sweeps apply to the lab preset (a suspended structure)");
   const json& p = params_of(spec);
   reject_unknown_keys(p, "params", {"joint_z", "joint_reference", "roll_from_deg", "roll_to_deg", "step_deg", "count", "bending", "axis"});
-  json out = {{"roll_from_deg", get_number(p, "roll_from_deg", "params", -90, {-180, 180})},
-              {"roll_to_deg", get_number(p, "roll_to_deg", "params", 90, {-180, 180})},
-              {"step_deg", get_number(p, "step_deg", "params", 1, {0, 90, true})},
+  // Either end alone never contradicts the other's default: -90..90 widened to include it.
+  const double from_given = get_number(p, "roll_from_deg", "params", -90, kRollLimit);
+  const double to_given = get_number(p, "roll_to_deg", "params", 90, kRollLimit);
+  json out = {{"roll_from_deg", p.contains("roll_from_deg") ? from_given : std::min(-90.0, to_given)},
+              {"roll_to_deg", p.contains("roll_to_deg") ? to_given : std::max(90.0, from_given)},
+              {"step_deg", get_number(p, "step_deg", "params", 1, kStepDeg)},
               {"count", get_int(p, "count", "params", 3, 1, 3)},
               {"bending", get_bool(p, "bending", "params", true)},
               {"axis", get_choice(p, "axis", "params", "roll", {"roll", "pitch"})},
               {"joint_reference", get_choice(p, "joint_reference", "params", "absolute", {"absolute", "model-mass-center"})}};
-  out["joint_z"] = p.contains("joint_z") ? json(get_number(p, "joint_z", "params", 0, {0.3, 2.0})) : json(nullptr);
+  out["joint_z"] = p.contains("joint_z") ? json(get_number(p, "joint_z", "params", 0, kJointZ)) : json(nullptr);
   if (out["roll_to_deg"].get<double>() < out["roll_from_deg"].get<double>())
     throw invalid_field("params.roll_to_deg", "must be >= roll_from_deg");
   const double n = (out["roll_to_deg"].get<double>() - out["roll_from_deg"].get<double>()) / out["step_deg"].get<double>() + 1;
@@ -92,15 +107,15 @@ json run_stability(const json& spec, const ProgressFn& progress) {
 }
 
 json normalize_placement(const json& spec) {
-  const ModelSpec model = parse_model(spec.contains("model") ? spec.at("model") : json());
+  const ModelSpec model = parse_model(model_of(spec));
   if (!model.is_lab) throw invalid_field("model", "joint placement applies to the lab preset");
   const json& p = params_of(spec);
   reject_unknown_keys(p, "params", {"roll_deg", "pitch_deg", "margin_ft", "stable_from_deg", "stable_to_deg"});
-  json out = {{"roll_deg", get_number(p, "roll_deg", "params", 0, {-90, 90})},
-              {"pitch_deg", get_number(p, "pitch_deg", "params", 0, {-90, 90})},
-              {"margin_ft", get_number(p, "margin_ft", "params", 0.01193408, {0, 5})}};
-  out["stable_from_deg"] = p.contains("stable_from_deg") ? json(get_number(p, "stable_from_deg", "params", 0, {-90, 0})) : json(nullptr);
-  out["stable_to_deg"] = p.contains("stable_to_deg") ? json(get_number(p, "stable_to_deg", "params", 0, {0, 90})) : json(nullptr);
+  json out = {{"roll_deg", get_number(p, "roll_deg", "params", 0, kHeldRoll)},
+              {"pitch_deg", get_number(p, "pitch_deg", "params", 0, kHeldPitch)},
+              {"margin_ft", get_number(p, "margin_ft", "params", 0.01193408, kMarginFt)}};
+  out["stable_from_deg"] = p.contains("stable_from_deg") ? json(get_number(p, "stable_from_deg", "params", 0, kStableFrom)) : json(nullptr);
+  out["stable_to_deg"] = p.contains("stable_to_deg") ? json(get_number(p, "stable_to_deg", "params", 0, kStableTo)) : json(nullptr);
   if (out["stable_from_deg"].is_null() != out["stable_to_deg"].is_null())
     throw invalid_field("params.stable_to_deg", "give both stable_from_deg and stable_to_deg, or neither");
   return {{"kind", "joint-placement"}, {"model", model.normalized}, {"params", out}};
@@ -162,11 +177,11 @@ JobKind stability_job_kind() {
   k.run = run_stability;
   k.params_schema = {{"type", "object"},
                      {"properties",
-                      {{"joint_z", {{"type", "number"}, {"description", "z_B, ft above O (paper: 0.490662, 0.493662)"}}},
+                      {{"joint_z", number_schema(kJointZ, nullptr, "z_B (paper: 0.490662, 0.493662); omitted: the model's joint")},
                        {"joint_reference", {{"type", "string"}, {"enum", {"absolute", "model-mass-center"}}, {"default", "absolute"}}},
-                       {"roll_from_deg", {{"type", "number"}, {"default", -90}}},
-                       {"roll_to_deg", {{"type", "number"}, {"default", 90}}},
-                       {"step_deg", {{"type", "number"}, {"default", 1}}},
+                       {"roll_from_deg", number_schema(kRollLimit, -90, "default -90, or roll_to_deg when below")},
+                       {"roll_to_deg", number_schema(kRollLimit, 90, "default 90, or roll_from_deg when above")},
+                       {"step_deg", number_schema(kStepDeg, 1)},
                        {"count", {{"type", "integer"}, {"minimum", 1}, {"maximum", 3}, {"default", 3}}},
                        {"bending", {{"type", "boolean"}, {"default", true}}},
                        {"axis", {{"type", "string"}, {"enum", {"roll", "pitch"}}, {"default", "roll"}}}}}};
@@ -181,11 +196,16 @@ JobKind joint_placement_job_kind() {
   k.run = run_placement;
   k.params_schema = {{"type", "object"},
                      {"properties",
-                      {{"roll_deg", {{"type", "number"}, {"default", 0}}},
-                       {"pitch_deg", {{"type", "number"}, {"default", 0}}},
-                       {"margin_ft", {{"type", "number"}, {"default", 0.01193408}}},
-                       {"stable_from_deg", {{"type", "number"}}},
-                       {"stable_to_deg", {{"type", "number"}}}}}};
+                      {{"roll_deg", number_schema(kHeldRoll, 0)},
+                       {"pitch_deg", number_schema(kHeldPitch, 0)},
+                       {"margin_ft", number_schema(kMarginFt, 0.01193408)},
+                       {"stable_from_deg", number_schema(kStableFrom, nullptr, "with stable_to_deg: the lowest joint stable over that roll range")},
+                       {"stable_to_deg", number_schema(kStableTo, nullptr, "with stable_from_deg")}}},
+                     {"x-scenarios",
+                      json::array({{{"name", "level"}, {"summary", "joint above the deformed mass centre, shuttle level"}, {"params", json::object()}},
+                                   {{"name", "paper-stable-range"},
+                                    {"summary", "lowest joint stable from -35 to 20 deg roll (the paper's z_B2 range)"},
+                                    {"params", {{"stable_from_deg", -35}, {"stable_to_deg", 20}}}}})}};
   return k;
 }
 

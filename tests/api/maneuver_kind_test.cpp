@@ -66,7 +66,10 @@ TEST(ManeuverKind, BadParamsNameTheField) {
   EXPECT_EQ(rejected_field(m({{"duration_s", 1000}})), "params.duration_s");
   EXPECT_EQ(rejected_field(m({{"output_dt_s", 0.001}, {"duration_s", 60}})), "params.output_dt_s");
   EXPECT_EQ(rejected_field(m({{"gain_schedule", {{"start_s", 5}}}})), "params.gain_schedule");  // needs natural control
-  EXPECT_EQ(rejected_field(m({{"control", "natural"}, {"gain_schedule", {{"R_to", 1}}}})), "params.gain_schedule.R_to");
+  EXPECT_EQ(rejected_field(m({{"control", "natural"}, {"R", 0.01}, {"gain_schedule", {{"R_to", 1}}}})), "params.gain_schedule.R_to");
+  // Issue 12 item 2: the subnormal sampling period that segfaulted the worker, and DBL_MIN.
+  EXPECT_EQ(rejected_field(m({{"sample_dt_s", 5e-324}})), "params.sample_dt_s");
+  EXPECT_EQ(rejected_field(m({{"sample_dt_s", 2.2250738585072014e-308}})), "params.sample_dt_s");
   EXPECT_EQ(rejected_field(m({{"controlled_modes", 13}})), "params.controlled_modes");
   EXPECT_EQ(rejected_field(m({{"control", "natural"}, {"gain_schedule", {{"decrease", 1e-5}}}})), "params.gain_schedule.decrease");  // 3e5 levels
   EXPECT_EQ(rejected_field(m({{"snapshot_times_s", {1, -2}}})), "params.snapshot_times_s[1]");
