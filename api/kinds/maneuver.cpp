@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "api/cost.hpp"
 #include "api/errors.hpp"
 #include "api/geometry_json.hpp"
 #include "api/job_kind.hpp"
@@ -124,6 +125,7 @@ json normalize_maneuver(const json& spec) {
   out["decay_rate"] = get_number(p, "decay_rate", "params", -1.0, kDecayRate);
   out["real_pole"] = get_number(p, "real_pole", "params", -20.0, kRealPole);
   out["gain_schedule"] = nullptr;
+  int schedule_levels = 0;
   if (scheduled) {
     reject_unknown_keys(g, "params.gain_schedule", {"start_s", "R_to", "decrease", "sample_dt_s"});
     if (out["control"] != "natural") throw invalid_field("params.gain_schedule", "lowers natural control's R: needs control = natural");
@@ -138,6 +140,7 @@ json normalize_maneuver(const json& spec) {
       throw invalid_field("params.gain_schedule.decrease", "too many gain levels (" + std::to_string(static_cast<long>(levels)) +
                                                                "; at most " + std::to_string(kMaxScheduleLevels) + ")");
     out["gain_schedule"] = gs;
+    schedule_levels = static_cast<int>(levels);
   }
   out["duration_s"] = get_number(p, "duration_s", "params", 8.0, kDuration);
   out["output_dt_s"] = get_number(p, "output_dt_s", "params", 0.02, kOutputDt);
@@ -158,6 +161,9 @@ json normalize_maneuver(const json& spec) {
   for (const auto& t : snaps)
     if (t.get<double>() <= out["duration_s"].get<double>() + 1e-9) kept.push_back(t);
   out["snapshot_times_s"] = kept;
+  const int samples = static_cast<int>(std::floor(out["duration_s"].get<double>() / out["output_dt_s"].get<double>() + 1e-9)) + 1;
+  enforce_budget(maneuver_cost(model, out["angle_deg"].get<double>(), out["modes"].get<int>(), samples,
+                               static_cast<int>(kept.size()), schedule_levels));
   return {{"kind", "maneuver"}, {"model", model.normalized}, {"params", out}};
 }
 

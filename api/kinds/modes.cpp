@@ -1,6 +1,7 @@
 // Job kind "modes": static equilibrium and premaneuver eigensolution (Tables 4 and 5).
 #include <cmath>
 
+#include "api/cost.hpp"
 #include "api/errors.hpp"
 #include "api/geometry_json.hpp"
 #include "api/job_kind.hpp"
@@ -27,6 +28,7 @@ json normalize_modes(const json& spec) {
   if (roll != 0.0 && c != "cantilever") throw invalid_field("params.roll_deg", "applies to the 'cantilever' case only");
   const int count = get_int(p, "count", "params", 20, 1, kMaxModes);
   const bool shapes = get_bool(p, "include_shapes", "params", true);
+  enforce_budget(modes_cost(model, count, shapes));
   return {{"kind", "modes"},
           {"model", model.normalized},
           {"params", {{"case", c}, {"roll_deg", roll}, {"count", count}, {"include_shapes", shapes}}}};

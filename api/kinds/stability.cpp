@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "api/cost.hpp"
 #include "api/errors.hpp"
 #include "api/geometry_json.hpp"
 #include "api/job_kind.hpp"
@@ -71,6 +72,7 @@ json normalize_stability(const json& spec) {
     throw invalid_field("params.roll_to_deg", "must be >= roll_from_deg");
   const double n = (out["roll_to_deg"].get<double>() - out["roll_from_deg"].get<double>()) / out["step_deg"].get<double>() + 1;
   if (n > kMaxAngles) throw invalid_field("params.step_deg", "too many angles (at most " + std::to_string(kMaxAngles) + ")");
+  enforce_budget(stability_cost(model, static_cast<int>(std::floor(n + 1e-9)), out["bending"].get<bool>()));
   return {{"kind", "stability"}, {"model", model.normalized}, {"params", out}};
 }
 
@@ -118,6 +120,10 @@ json normalize_placement(const json& spec) {
   out["stable_to_deg"] = p.contains("stable_to_deg") ? json(get_number(p, "stable_to_deg", "params", 0, kStableTo)) : json(nullptr);
   if (out["stable_from_deg"].is_null() != out["stable_to_deg"].is_null())
     throw invalid_field("params.stable_to_deg", "give both stable_from_deg and stable_to_deg, or neither");
+  const int sweep_angles = out["stable_from_deg"].is_null()
+                               ? 0
+                               : static_cast<int>(std::floor(out["stable_to_deg"].get<double>() - out["stable_from_deg"].get<double>() + 1e-9)) + 1;
+  enforce_budget(placement_cost(model, sweep_angles));
   return {{"kind", "joint-placement"}, {"model", model.normalized}, {"params", out}};
 }
 
