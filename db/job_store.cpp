@@ -1,9 +1,15 @@
 #include "db/job_store.hpp"
 
+#include <sqlite3.h>
+#include <sys/random.h>
+
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <ctime>
-#include <random>
+
+#include "db/gzip.hpp"
 
 namespace scole::db {
 
@@ -42,6 +48,22 @@ CREATE TABLE results (
   bytes  INTEGER NOT NULL
 );
 )SQL",
+      // 1 -> 2: a result is stored once. A job answered from the cache references the results
+      // row of the job that computed it (jobs.result_job) instead of carrying a copy (127
+      // cached POSTs of a 4 MB result had grown a file to 1 GB), and the row keeps the result
+      // gzip-compressed too (NULL in rows from version 1: compressed on first use). Version-1
+      // copies are dropped where the source's row holds the same body; the freed pages are
+      // reused by SQLite (VACUUM shrinks the file).
+      R"SQL(
+ALTER TABLE jobs ADD COLUMN result_job TEXT REFERENCES results(job_id);
+ALTER TABLE results ADD COLUMN gzip BLOB;
+UPDATE jobs SET result_job = id WHERE id IN (SELECT job_id FROM results);
+UPDATE jobs SET result_job = cached_from
+ WHERE cached_from IS NOT NULL
+   AND cached_from IN (SELECT job_id FROM results)
+   AND (SELECT body FROM results WHERE job_id = jobs.cached_from) = (SELECT body FROM results WHERE job_id = jobs.id);
+DELETE FROM results WHERE job_id NOT IN (SELECT result_job FROM jobs WHERE result_job IS NOT NULL);
+)SQL",
   };
   return m;
 }
@@ -77,6 +99,32 @@ std::optional<JobRecord> get_job(Connection& c, const std::string& id) {
   s.bind(1, id);
   if (!s.step()) return std::nullopt;
   return read_job(s);
+}
+
+bool is_damage(const DbError& e) {
+  const int primary = e.sqlite_code & 0xff;
+  return primary == SQLITE_CORRUPT || primary == SQLITE_NOTADB;
+}
+
+DatabaseDamaged damaged(const std::string& path, const std::string& detail) {
+  return DatabaseDamaged(SQLITE_CORRUPT, "database " + path + " is damaged (" + detail +
+                                             "); move it away and restore a backup, or start with a new file");
+}
+
+void quick_check(Connection& c, const std::string& path) {
+  std::string problems;
+  try {
+    auto s = c.prepare("PRAGMA quick_check(3)");
+    while (s.step()) {
+      const std::string line = s.column_text(0);
+      if (line == "ok") continue;
+      problems += (problems.empty() ? "" : "; ") + line;
+    }
+  } catch (const DbError& e) {  // some damage stops the check itself
+    if (!is_damage(e)) throw;
+    problems = e.what();
+  }
+  if (!problems.empty()) throw damaged(path, "PRAGMA quick_check: " + problems);
 }
 
 void migrate(Connection& c) {
@@ -121,20 +169,36 @@ std::string now_iso() {
 }
 
 std::string new_job_id() {
-  thread_local std::mt19937_64 rng = [] {
-    std::random_device rd;
-    std::seed_seq seq{rd(), rd(), rd(), rd(), rd(), rd()};
-    return std::mt19937_64(seq);
-  }();
-  char buf[33];
-  std::snprintf(buf, sizeof buf, "%016llx%016llx", static_cast<unsigned long long>(rng()),
-                static_cast<unsigned long long>(rng()));
-  return buf;
+  unsigned char bytes[16];
+  std::size_t got = 0;
+  while (got < sizeof bytes) {
+    const ssize_t n = ::getrandom(bytes + got, sizeof bytes - got, 0);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw std::runtime_error(std::string("getrandom: ") + std::strerror(errno));
+    }
+    got += static_cast<std::size_t>(n);
+  }
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string id(32, '0');
+  for (std::size_t i = 0; i < sizeof bytes; ++i) {
+    id[2 * i] = kHex[bytes[i] >> 4];
+    id[2 * i + 1] = kHex[bytes[i] & 0xf];
+  }
+  return id;
 }
 
-JobStore::JobStore(const std::string& path) : pool_(path) {
-  auto c = pool_.acquire();
-  migrate(*c);
+JobStore::JobStore(const std::string& path, JobStoreOptions options) : lock_(path), pool_(path) {
+  try {
+    auto c = pool_.acquire();
+    if (options.quick_check) quick_check(*c, path);
+    migrate(*c);
+  } catch (const DatabaseDamaged&) {
+    throw;
+  } catch (const DbError& e) {
+    if (is_damage(e)) throw damaged(path, e.what());
+    throw;
+  }
 }
 
 int JobStore::schema_version() {
@@ -143,12 +207,18 @@ int JobStore::schema_version() {
   return s.step() ? static_cast<int>(s.column_int(0)) : 0;
 }
 
-bool JobStore::ping() {
+bool JobStore::ping(std::string* error) {
   try {
     auto c = pool_.acquire();
-    auto s = c->prepare("SELECT COUNT(*) FROM schema_version");
-    return s.step();
-  } catch (const DbError&) {
+    auto newest = c->prepare(std::string("SELECT ") + kJobColumns + " FROM jobs ORDER BY seq DESC LIMIT 1");
+    if (newest.step()) get_job(*c, read_job(newest).id);
+    auto count = c->prepare("SELECT COUNT(*) FROM jobs");
+    count.step();
+    auto newest_result = c->prepare("SELECT job_id, bytes FROM results ORDER BY rowid DESC LIMIT 1");
+    newest_result.step();
+    return true;
+  } catch (const DbError& e) {
+    if (error) *error = e.what();
     return false;
   }
 }
@@ -171,25 +241,24 @@ std::optional<JobRecord> JobStore::create_from_cache(const std::string& kind, co
                                                      const std::string& spec_hash) {
   auto c = pool_.acquire();
   Transaction tx(*c);
-  std::string source;
+  std::string source, result_job;
   {
     // Compare the spec text too: a hash collision must never hand out a wrong result.
     auto s = c->prepare(
-        "SELECT id FROM jobs WHERE spec_hash = ? AND status = 'succeeded' AND spec = ? "
-        "AND id IN (SELECT job_id FROM results) ORDER BY seq LIMIT 1");
+        "SELECT id, result_job FROM jobs WHERE spec_hash = ? AND status = 'succeeded' AND spec = ? "
+        "AND result_job IS NOT NULL ORDER BY seq LIMIT 1");
     s.bind(1, spec_hash).bind(2, spec);
     if (!s.step()) return std::nullopt;
     source = s.column_text(0);
+    result_job = s.column_text(1);
   }
   const std::string id = new_job_id();
   const std::string now = now_iso();
   auto ins = c->prepare(
-      "INSERT INTO jobs(id, kind, spec, spec_hash, status, progress, stage, cached_from, created_at, "
-      "updated_at, started_at, finished_at) VALUES (?, ?, ?, ?, 'succeeded', 1, 'cached', ?, ?, ?, ?, ?)");
-  ins.bind(1, id).bind(2, kind).bind(3, spec).bind(4, spec_hash).bind(5, source);
-  ins.bind(6, now).bind(7, now).bind(8, now).bind(9, now).exec();
-  auto copy = c->prepare("INSERT INTO results(job_id, body, bytes) SELECT ?, body, bytes FROM results WHERE job_id = ?");
-  copy.bind(1, id).bind(2, source).exec();
+      "INSERT INTO jobs(id, kind, spec, spec_hash, status, progress, stage, cached_from, result_job, created_at, "
+      "updated_at, started_at, finished_at) VALUES (?, ?, ?, ?, 'succeeded', 1, 'cached', ?, ?, ?, ?, ?, ?)");
+  ins.bind(1, id).bind(2, kind).bind(3, spec).bind(4, spec_hash).bind(5, source).bind(6, result_job);
+  ins.bind(7, now).bind(8, now).bind(9, now).bind(10, now).exec();
   auto rec = get_job(*c, id);
   tx.commit();
   return rec;
@@ -202,10 +271,40 @@ std::optional<JobRecord> JobStore::get(const std::string& id) {
 
 std::optional<std::string> JobStore::result(const std::string& id) {
   auto c = pool_.acquire();
-  auto s = c->prepare("SELECT body FROM results WHERE job_id = ?");
+  auto s = c->prepare("SELECT r.body FROM jobs j JOIN results r ON r.job_id = j.result_job WHERE j.id = ?");
   s.bind(1, id);
   if (!s.step()) return std::nullopt;
   return s.column_text(0);
+}
+
+std::optional<std::string> JobStore::result_gzip(const std::string& id) {
+  auto c = pool_.acquire();
+  std::string owner;
+  {
+    auto s = c->prepare("SELECT r.job_id, r.gzip FROM jobs j JOIN results r ON r.job_id = j.result_job WHERE j.id = ?");
+    s.bind(1, id);
+    if (!s.step()) return std::nullopt;
+    if (auto gz = s.column_optional_blob(1)) return gz;
+    owner = s.column_text(0);
+  }
+  // A row from schema version 1: compress it now and keep the gzip for the next request.
+  std::string body;
+  {
+    auto s = c->prepare("SELECT body FROM results WHERE job_id = ?");
+    s.bind(1, owner);
+    if (!s.step()) return std::nullopt;
+    body = s.column_text(0);
+  }
+  std::string gz = gzip_compress(body, kResultGzipLevel);
+  try {
+    Transaction tx(*c);
+    auto up = c->prepare("UPDATE results SET gzip = ? WHERE job_id = ? AND gzip IS NULL");
+    up.bind_blob(1, gz).bind(2, owner).exec();
+    tx.commit();
+  } catch (const DbError&) {
+    // Keeping it is an optimisation: the next request compresses again.
+  }
+  return gz;
 }
 
 JobPage JobStore::list(const JobFilter& f) {
@@ -268,6 +367,9 @@ bool JobStore::set_progress(const std::string& id, double progress, const std::s
 }
 
 bool JobStore::finish_succeeded(const std::string& id, const std::string& result_json) {
+  // Compressed once here, on the worker's thread and outside the write lock, so that a GET
+  // sends the stored bytes (brotli at its default quality took 10.7 s for a 4 MB result).
+  const std::string gz = gzip_compress(result_json, kResultGzipLevel);
   auto c = pool_.acquire();
   const std::string now = now_iso();
   Transaction tx(*c);
@@ -275,8 +377,10 @@ bool JobStore::finish_succeeded(const std::string& id, const std::string& result
       "UPDATE jobs SET status = 'succeeded', progress = 1, stage = 'done', finished_at = ?, updated_at = ? "
       "WHERE id = ? AND status = 'running'");
   if (up.bind(1, now).bind(2, now).bind(3, id).exec() != 1) return false;  // rolled back
-  auto ins = c->prepare("INSERT OR REPLACE INTO results(job_id, body, bytes) VALUES (?, ?, ?)");
-  ins.bind(1, id).bind(2, result_json).bind(3, static_cast<std::int64_t>(result_json.size())).exec();
+  auto ins = c->prepare("INSERT OR REPLACE INTO results(job_id, body, bytes, gzip) VALUES (?, ?, ?, ?)");
+  ins.bind(1, id).bind(2, result_json).bind(3, static_cast<std::int64_t>(result_json.size())).bind_blob(4, gz).exec();
+  auto link = c->prepare("UPDATE jobs SET result_job = id WHERE id = ?");
+  link.bind(1, id).exec();
   tx.commit();
   return true;
 }

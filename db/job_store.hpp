@@ -2,6 +2,8 @@
 // The persistent job store: every accepted job, its status history fields and its result.
 // Thread-safe: each call takes a pooled connection (one per concurrent thread); every write
 // is one BEGIN IMMEDIATE transaction, so a kill -9 at any moment loses nothing committed.
+// A result is stored once, with its gzip: jobs answered from the cache reference it.
+// One store per file at a time (StoreLock), across processes.
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -9,6 +11,7 @@
 #include <vector>
 
 #include "db/sqlite.hpp"
+#include "db/store_lock.hpp"
 
 namespace scole::db {
 
@@ -56,29 +59,54 @@ struct RecoveryReport {
 
 // UTC, ISO 8601 with milliseconds: 2026-01-02T03:04:05.678Z
 std::string now_iso();
-// 32 random hex digits.
+// 128 bits from the kernel's CSPRNG (getrandom), as 32 lowercase hex digits: an id is all a
+// client needs to read or cancel a job, so ids must not follow from one another.
 std::string new_job_id();
+
+// The gzip level of stored results: zlib's default balance of size and time.
+inline constexpr int kResultGzipLevel = 6;
+
+// The file failed PRAGMA quick_check, or SQLite found it corrupt while opening it.
+struct DatabaseDamaged : DbError {
+  using DbError::DbError;
+};
+
+struct JobStoreOptions {
+  // PRAGMA quick_check before anything else: a damaged file is refused (DbError "... is
+  // damaged ...") instead of failing request by request. It reads the whole file.
+  bool quick_check = true;
+};
 
 class JobStore {
  public:
-  static constexpr int kSchemaVersion = 1;
+  static constexpr int kSchemaVersion = 2;
 
-  // Opens or creates the file and applies pending migrations. Throws DbError.
-  explicit JobStore(const std::string& path);
+  // Takes the file's lock (DatabaseInUse if another store has it), checks the file, applies
+  // pending migrations. Throws DbError.
+  explicit JobStore(const std::string& path, JobStoreOptions options = {});
 
   const std::string& path() const { return pool_.path(); }
   int schema_version();
-  bool ping();
+  // A real read (the newest job through the table and its id index, the job count, the newest
+  // result row), not just the schema table. On failure: false, and the error in *error (for
+  // the log: it may name tables).
+  bool ping(std::string* error = nullptr);
+  // Test hook: PRAGMA max_page_count on every pooled connection (0: SQLite's default).
+  void set_max_page_count(std::int64_t pages) { pool_.set_max_page_count(pages); }
 
   // Inserts a queued job (one transaction) and returns it.
   JobRecord create_queued(const std::string& kind, const std::string& spec, const std::string& spec_hash);
-  // If a succeeded job with this hash exists, inserts a new succeeded job carrying a copy of
-  // its result (one transaction) and returns it; otherwise nothing is written.
+  // If a succeeded job with this spec exists, inserts a new succeeded job that references its
+  // stored result (only a jobs row; one transaction) and returns it; otherwise writes nothing.
   std::optional<JobRecord> create_from_cache(const std::string& kind, const std::string& spec,
                                              const std::string& spec_hash);
 
   std::optional<JobRecord> get(const std::string& id);
+  // The result JSON of a succeeded job; nullopt if it has none.
   std::optional<std::string> result(const std::string& id);
+  // The same result gzip-compressed (kResultGzipLevel), as stored at finish time. Rows from
+  // schema version 1 have none: they are compressed on first use and the gzip stored then.
+  std::optional<std::string> result_gzip(const std::string& id);
   JobPage list(const JobFilter& filter);
   std::map<std::string, std::int64_t> count_by_status();
   std::vector<std::string> queued_ids();
@@ -87,7 +115,9 @@ class JobStore {
   // expected state.
   bool mark_running(const std::string& id);                      // queued -> running, attempts+1
   bool set_progress(const std::string& id, double progress, const std::string& stage);  // running
-  bool finish_succeeded(const std::string& id, const std::string& result_json);         // running ->
+  // running -> succeeded, storing the result and its gzip (compressed here, on the caller's
+  // thread, before the write transaction).
+  bool finish_succeeded(const std::string& id, const std::string& result_json);
   bool finish_failed(const std::string& id, const std::string& code, const std::string& message,
                      const std::optional<std::string>& field);  // running|queued -> failed
   bool finish_cancelled(const std::string& id, const std::string& message);  // running|queued ->
@@ -98,6 +128,7 @@ class JobStore {
   RecoveryReport recover(int max_attempts);
 
  private:
+  StoreLock lock_;  // first: taken before the file is opened, released after it is closed
   ConnectionPool pool_;
 };
 

@@ -44,6 +44,11 @@ Statement& Statement::bind(int index, std::string_view value) {
 Statement& Statement::bind(int index, const std::optional<std::string>& value) {
   return value ? bind(index, std::string_view(*value)) : bind_null(index);
 }
+Statement& Statement::bind_blob(int index, std::string_view bytes) {
+  const int rc = sqlite3_bind_blob64(stmt_, index, bytes.data(), bytes.size(), SQLITE_TRANSIENT);
+  if (rc != SQLITE_OK) fail(db_, rc, "bind");
+  return *this;
+}
 Statement& Statement::bind_null(int index) {
   const int rc = sqlite3_bind_null(stmt_, index);
   if (rc != SQLITE_OK) fail(db_, rc, "bind");
@@ -79,6 +84,12 @@ std::string Statement::column_text(int col) const {
 std::optional<std::string> Statement::column_optional_text(int col) const {
   if (is_null(col)) return std::nullopt;
   return column_text(col);
+}
+std::optional<std::string> Statement::column_optional_blob(int col) const {
+  if (is_null(col)) return std::nullopt;
+  const auto* p = static_cast<const char*>(sqlite3_column_blob(stmt_, col));
+  const int n = sqlite3_column_bytes(stmt_, col);
+  return p ? std::string(p, static_cast<size_t>(n)) : std::string();
 }
 
 Connection::Connection(const std::string& path, int busy_timeout_ms) {
@@ -122,6 +133,13 @@ void Connection::exec_script(const std::string& sql) {
 
 std::int64_t Connection::changes() const { return sqlite3_changes64(db_); }
 
+void Connection::set_max_page_count(std::int64_t pages) {
+  if (pages == max_page_count_) return;
+  // SQLite never lowers the limit below the file's current size; 0xfffffffe is its ceiling.
+  exec_script("PRAGMA max_page_count = " + std::to_string(pages > 0 ? pages : 0xfffffffeLL));
+  max_page_count_ = pages;
+}
+
 Transaction::Transaction(Connection& c) : c_(c) { c_.exec_script("BEGIN IMMEDIATE"); }
 
 Transaction::~Transaction() {
@@ -139,15 +157,25 @@ void Transaction::commit() {
 }
 
 ConnectionPool::Lease ConnectionPool::acquire() {
+  std::unique_ptr<Connection> c;
+  std::int64_t max_pages = 0;
   {
     std::lock_guard lock(mutex_);
+    max_pages = max_page_count_;
     if (!idle_.empty()) {
-      auto c = std::move(idle_.back());
+      c = std::move(idle_.back());
       idle_.pop_back();
-      return Lease(*this, std::move(c));
     }
   }
-  return Lease(*this, std::make_unique<Connection>(path_));
+  if (!c) c = std::make_unique<Connection>(path_);
+  Lease lease(*this, std::move(c));
+  lease->set_max_page_count(max_pages);
+  return lease;
+}
+
+void ConnectionPool::set_max_page_count(std::int64_t pages) {
+  std::lock_guard lock(mutex_);
+  max_page_count_ = pages;
 }
 
 void ConnectionPool::give_back(std::unique_ptr<Connection> c) {

@@ -37,6 +37,7 @@ class Statement {
   Statement& bind(int index, const char* value) { return bind(index, std::string_view(value)); }
   Statement& bind(int index, const std::string& value) { return bind(index, std::string_view(value)); }
   Statement& bind(int index, const std::optional<std::string>& value);
+  Statement& bind_blob(int index, std::string_view bytes);
   Statement& bind_null(int index);
 
   // Steps once: true while a row is available, false when done. Throws DbError.
@@ -50,6 +51,7 @@ class Statement {
   double column_double(int col) const;
   std::string column_text(int col) const;
   std::optional<std::string> column_optional_text(int col) const;
+  std::optional<std::string> column_optional_blob(int col) const;
 
  private:
   sqlite3* db_;
@@ -69,9 +71,12 @@ class Connection {
   void exec_script(const std::string& sql);
   std::int64_t changes() const;
   sqlite3* handle() const { return db_; }
+  // 0: SQLite's default. Applied only when it differs from this connection's current setting.
+  void set_max_page_count(std::int64_t pages);
 
  private:
   sqlite3* db_ = nullptr;
+  std::int64_t max_page_count_ = 0;
 };
 
 // BEGIN IMMEDIATE ... COMMIT, rolled back on destruction unless committed.
@@ -105,12 +110,16 @@ class ConnectionPool {
   };
   Lease acquire();
   const std::string& path() const { return path_; }
+  // PRAGMA max_page_count for every connection, idle or new (0: SQLite's default). Tests use
+  // it to make writes fail with SQLITE_FULL.
+  void set_max_page_count(std::int64_t pages);
 
  private:
   void give_back(std::unique_ptr<Connection> c);
   std::string path_;
   std::mutex mutex_;
   std::vector<std::unique_ptr<Connection>> idle_;
+  std::int64_t max_page_count_ = 0;
 };
 
 }  // namespace scole::db

@@ -2,7 +2,10 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <cctype>
 #include <charconv>
+#include <cstdlib>
 #include <filesystem>
 #include <mutex>
 #include <set>
@@ -12,6 +15,7 @@
 #include "api/job_kind.hpp"
 #include "api/presets.hpp"
 #include "api/reference.hpp"
+#include "db/gzip.hpp"
 #include "db/job_store.hpp"
 #include "db/sha256.hpp"
 #include "engine/common/errors.hpp"
@@ -94,6 +98,33 @@ json job_json(const db::JobRecord& r, const WorkerPool* workers) {
   return j;
 }
 
+// Whether an Accept-Encoding value admits gzip: "gzip" (or "x-gzip") with q > 0, or, when
+// gzip is not named, "*" with q > 0 (RFC 9110, 12.5.3). Case-insensitive.
+bool accepts_gzip(const std::string& accept_encoding) {
+  double gzip_q = -1, any_q = -1;
+  std::stringstream items(accept_encoding);
+  std::string item;
+  while (std::getline(items, item, ',')) {
+    for (auto& ch : item) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    std::stringstream parts(item);
+    std::string name, param;
+    std::getline(parts, name, ';');
+    name.erase(0, name.find_first_not_of(" \t"));
+    name.erase(name.find_last_not_of(" \t") + 1);
+    double q = 1;
+    while (std::getline(parts, param, ';')) {
+      param.erase(0, param.find_first_not_of(" \t"));
+      if (param.rfind("q=", 0) != 0) continue;
+      char* end = nullptr;
+      q = std::strtod(param.c_str() + 2, &end);
+      if (end == param.c_str() + 2) q = 0;  // an unreadable weight admits nothing
+    }
+    if (name == "gzip" || name == "x-gzip") gzip_q = std::max(gzip_q, q);
+    else if (name == "*") any_q = std::max(any_q, q);
+  }
+  return gzip_q >= 0 ? gzip_q > 0 : any_q > 0;
+}
+
 db::JobRecord must_get(Service& s, const std::string& id) {
   auto rec = s.store().get(id);
   if (!rec) throw ApiError(404, "job_not_found", "no job with id '" + id + "'", "id");
@@ -103,15 +134,21 @@ db::JobRecord must_get(Service& s, const std::string& id) {
 // ---- handlers ------------------------------------------------------------------------
 
 void health(Service& s, const httplib::Request&, httplib::Response& res) {
-  const bool db_ok = s.store().ping();
-  if (!db_ok) throw ApiError(503, "database_unavailable", "the database '" + s.store().path() + "' does not answer");
+  std::string why;
+  const bool db_ok = s.store().ping(&why);
+  if (!db_ok) {
+    spdlog::error("health: the database {} cannot be read: {}", s.store().path(), why);
+    res.set_header("Retry-After", "5");
+    throw ApiError(503, "database_unavailable", "the database cannot be read (see the server log)");
+  }
   json kinds = json::array();
   for (const auto& k : api::job_kinds()) kinds.push_back(k.name);
   const auto& c = s.config();
   send_json(res, 200,
             {{"status", "ok"},
              {"version", SCOLE_VERSION},
-             {"database", std::filesystem::absolute(s.store().path()).string()},
+             // Names only: the health route needs no token, and paths tell a stranger too much.
+             {"database", std::filesystem::path(s.store().path()).filename().string()},
              {"database_ok", db_ok},
              {"schema_version", s.store().schema_version()},
              {"workers", s.worker_count()},
@@ -121,7 +158,7 @@ void health(Service& s, const httplib::Request&, httplib::Response& res) {
              {"kinds", kinds},
              {"uptime_s", s.uptime_s()},
              {"auth_required", !c.token.empty()},
-             {"web", s.web_root().empty() ? json(nullptr) : json(s.web_root())},
+             {"web", !s.web_root().empty()},
              {"limits",
               {{"max_body_bytes", c.max_body_bytes},
                {"queue_capacity", c.queue_capacity},
@@ -193,14 +230,22 @@ void get_result(Service& s, const httplib::Request& req, httplib::Response& res)
     throw ApiError(409, "job_failed",
                    "job " + rec.id + " failed: " + rec.error_code.value_or("") + ": " + rec.error_message.value_or(""));
   if (rec.status == db::kCancelled) throw ApiError(409, "job_cancelled", "job " + rec.id + " was cancelled");
-  auto body = s.store().result(rec.id);
-  if (!body) throw ApiError(500, "result_missing", "job " + rec.id + " succeeded but its result is not stored");
+  // The client's Accept-Encoding, as the HTTP front end passes it on (it keeps httplib from
+  // compressing by itself). Results are gzip or identity, never brotli: brotli at its default
+  // quality took 10.7 s for a 4 MB result.
+  const bool gzip = accepts_gzip(req.get_header_value("X-Scole-Accept-Encoding"));
   auto fields = query(req, "fields");
   if (!fields) {
+    auto bytes = gzip ? s.store().result_gzip(rec.id) : s.store().result(rec.id);
+    if (!bytes) throw ApiError(500, "result_missing", "job " + rec.id + " succeeded but its result is not stored");
     res.status = 200;
-    res.set_content(std::move(*body), "application/json");
+    res.set_header("Vary", "Accept-Encoding");
+    if (gzip) res.set_header("Content-Encoding", "gzip");
+    res.set_content(std::move(*bytes), "application/json");
     return;
   }
+  auto body = s.store().result(rec.id);
+  if (!body) throw ApiError(500, "result_missing", "job " + rec.id + " succeeded but its result is not stored");
   const json full = json::parse(*body);
   if (!full.is_object()) throw api::invalid_field("fields", "this result is not an object; fetch it whole");
   json part = json::object();
@@ -216,7 +261,14 @@ void get_result(Service& s, const httplib::Request& req, httplib::Response& res)
     }
     part[name] = *it;
   }
-  send_json(res, 200, part);
+  res.set_header("Vary", "Accept-Encoding");
+  if (!gzip) {
+    send_json(res, 200, part);
+    return;
+  }
+  res.status = 200;
+  res.set_header("Content-Encoding", "gzip");
+  res.set_content(db::gzip_compress(dump(part), 1), "application/json");  // per request: fast over small
 }
 
 void list_jobs(Service& s, const httplib::Request& req, httplib::Response& res) {
@@ -292,7 +344,7 @@ std::vector<Route> build_routes(Service& s) {
                      {{200, "cancelled (it was queued)"}, {202, "cancel requested (it is running)"}, {401, "token required"},
                       {404, "unknown job"}, {409, "already finished"}}},
                     bind(cancel_job)});
-  routes.push_back({{"GET", "/api/jobs/{id}/result", "The result JSON of a succeeded job (gzip if accepted)", false,
+  routes.push_back({{"GET", "/api/jobs/{id}/result", "The result JSON of a succeeded job (the stored gzip if accepted; never brotli)", false,
                      {qp("fields", "comma-separated top-level fields to return", {{"type", "string"}})},
                      "", "Result",
                      {{200, "the result"}, {400, "unknown field"}, {404, "unknown job"}, {409, "not finished, failed or cancelled"}}},

@@ -4,6 +4,7 @@
 #include <set>
 
 #include "api/job_kind.hpp"
+#include "db/job_store.hpp"
 
 using namespace scole::test;
 
@@ -35,8 +36,10 @@ TEST_F(ServerTest, HealthReportsVersionDatabaseSchemaAndWorkers) {
   const json h = json::parse(r->body);
   EXPECT_EQ(h["status"], "ok");
   EXPECT_EQ(h["version"], SCOLE_VERSION);
-  EXPECT_EQ(h["database"], dir.file("scole.db"));
-  EXPECT_EQ(h["schema_version"], 1);
+  EXPECT_EQ(h["database"], "scole.db") << "the file name only: health needs no token, so it shows no paths";
+  EXPECT_EQ(h["web"], true);
+  EXPECT_EQ(r->body.find(dir.path.string()), std::string::npos) << r->body;
+  EXPECT_EQ(h["schema_version"], scole::db::JobStore::kSchemaVersion);
   EXPECT_EQ(h["workers"], 2);
   EXPECT_EQ(h["queue_depth"], 0);
   EXPECT_EQ(h["queue"]["capacity"], 1000);
