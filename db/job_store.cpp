@@ -143,6 +143,12 @@ int JobStore::schema_version() {
   return s.step() ? static_cast<int>(s.column_int(0)) : 0;
 }
 
+std::int64_t JobStore::page_count() {
+  auto c = pool_.acquire();
+  auto s = c->prepare("PRAGMA page_count");
+  return s.step() ? s.column_int(0) : 0;
+}
+
 bool JobStore::ping() {
   try {
     auto c = pool_.acquire();

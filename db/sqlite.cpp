@@ -139,15 +139,34 @@ void Transaction::commit() {
 }
 
 ConnectionPool::Lease ConnectionPool::acquire() {
+  std::unique_ptr<Connection> c;
+  std::uint64_t generation = 0;
+  std::int64_t max_page_count = 0;
   {
     std::lock_guard lock(mutex_);
+    generation = settings_generation_;
+    max_page_count = max_page_count_;
     if (!idle_.empty()) {
-      auto c = std::move(idle_.back());
+      c = std::move(idle_.back());
       idle_.pop_back();
-      return Lease(*this, std::move(c));
     }
   }
-  return Lease(*this, std::make_unique<Connection>(path_));
+  if (!c) c = std::make_unique<Connection>(path_);
+  if (c->pool_settings_applied != generation) apply_settings(*c, generation, max_page_count);
+  return Lease(*this, std::move(c));
+}
+
+void ConnectionPool::apply_settings(Connection& c, std::uint64_t generation, std::int64_t max_page_count) {
+  // SQLite clamps the value to its compile-time maximum: a huge value is "no limit".
+  auto s = c.prepare("PRAGMA max_page_count = " + std::to_string(max_page_count > 0 ? max_page_count : 4294967294LL));
+  s.step();
+  c.pool_settings_applied = generation;
+}
+
+void ConnectionPool::set_max_page_count(std::int64_t pages) {
+  std::lock_guard lock(mutex_);
+  max_page_count_ = pages;
+  ++settings_generation_;
 }
 
 void ConnectionPool::give_back(std::unique_ptr<Connection> c) {

@@ -70,6 +70,9 @@ class Connection {
   std::int64_t changes() const;
   sqlite3* handle() const { return db_; }
 
+  // The ConnectionPool setting generation this connection has applied (see set_max_page_count).
+  std::uint64_t pool_settings_applied = 0;
+
  private:
   sqlite3* db_ = nullptr;
 };
@@ -105,12 +108,19 @@ class ConnectionPool {
   };
   Lease acquire();
   const std::string& path() const { return path_; }
+  // Test hook that simulates a full disk: PRAGMA max_page_count = pages on every connection of
+  // the pool (idle ones at their next use, leased ones when given back and taken again, new ones
+  // on open), so that writes needing a new page fail with SQLITE_FULL. 0 lifts the limit.
+  void set_max_page_count(std::int64_t pages);
 
  private:
   void give_back(std::unique_ptr<Connection> c);
+  void apply_settings(Connection& c, std::uint64_t generation, std::int64_t max_page_count);
   std::string path_;
   std::mutex mutex_;
   std::vector<std::unique_ptr<Connection>> idle_;
+  std::uint64_t settings_generation_ = 0;  // 0: nothing set, SQLite's defaults
+  std::int64_t max_page_count_ = 0;
 };
 
 }  // namespace scole::db

@@ -223,6 +223,26 @@ TEST_F(TempDb, ConcurrentWritersFromManyThreadsAndTwoStoresLoseNothing) {
   EXPECT_EQ(a.count_by_status().at("succeeded"), kThreads * kEach);
 }
 
+TEST_F(TempDb, MaxPageCountHookFailsWritesWithSqliteFullUntilLifted) {
+  JobStore s(path);
+  const auto first = s.create_queued("k", "{}", "h");  // a pooled connection exists before the limit
+  ASSERT_TRUE(s.mark_running(first.id));
+  s.set_max_page_count(s.page_count());
+  const std::string big(64 * 1024, 'x');  // needs new (overflow) pages
+  try {
+    s.create_queued("k", big, "h");
+    ADD_FAILURE() << "a write needing new pages succeeded on a full store";
+  } catch (const DbError& e) {
+    EXPECT_EQ(e.sqlite_code & 0xff, SQLITE_FULL) << e.what();
+  }
+  EXPECT_THROW(s.finish_succeeded(first.id, big), DbError);
+  EXPECT_EQ(s.get(first.id)->status, "running") << "a failed write leaves the row as it was";
+  s.set_max_page_count(0);
+  EXPECT_NO_THROW(s.create_queued("k", big, "h"));
+  EXPECT_TRUE(s.finish_succeeded(first.id, big));
+  EXPECT_EQ(s.result(first.id)->size(), big.size());
+}
+
 TEST(Time, IsoTimestampsAndIds) {
   const std::string t = now_iso();
   EXPECT_EQ(t.size(), 24u) << t;
