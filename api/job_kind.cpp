@@ -1,5 +1,7 @@
 #include "api/job_kind.hpp"
 
+#include <atomic>
+
 #include "api/errors.hpp"
 #include "api/kinds/builtin.hpp"
 #include "engine/common/errors.hpp"
@@ -48,5 +50,12 @@ json run_spec(const json& normalized_spec, const ProgressFn& progress) {
     throw ApiError(422, "numerical_failure", e.what(), "");
   }
 }
+
+namespace {
+std::atomic<bool> g_dedicated_job_process{false};
+}
+
+void set_dedicated_job_process(bool dedicated) { g_dedicated_job_process = dedicated; }
+bool dedicated_job_process() { return g_dedicated_job_process; }
 
 }  // namespace scole::api

@@ -36,4 +36,10 @@ json normalize_spec(const json& spec);
 // Runs an already normalized spec.
 json run_spec(const json& normalized_spec, const ProgressFn& progress = {});
 
+// Whether this process exists only to run the current job (`scole job-runner`, `scole run`):
+// only then may a job take the process down on purpose (selftest's params.crash). False in the
+// server's own process, where jobs run on worker threads (--job-runner thread).
+void set_dedicated_job_process(bool dedicated);
+bool dedicated_job_process();
+
 }  // namespace scole::api

@@ -35,7 +35,8 @@ TEST(Spec, EnvelopeErrorsNameTheField) {
 TEST(Selftest, IsRegisteredAndNormalizesWithDefaults) {
   ASSERT_NE(find_job_kind("selftest"), nullptr);
   EXPECT_EQ(normalize_spec({{"kind", "selftest"}}),
-            json::parse(R"({"kind":"selftest","params":{"steps":5,"step_ms":10,"fail":false}})"));
+            json::parse(R"({"kind":"selftest","params":{"steps":5,"step_ms":10,"fail":false,"crash":"none",)"
+                        R"("allocate_mb":0,"block_ms":0,"result_kb":0}})"));
   const json n = normalize_spec({{"kind", "selftest"}, {"params", {{"steps", 1000}, {"step_ms", 0}, {"fail", true}}}});
   EXPECT_EQ(n["params"]["steps"], 1000);
   // Equal normalized specs whatever the spelling.
@@ -46,13 +47,37 @@ TEST(Selftest, IsRegisteredAndNormalizesWithDefaults) {
 TEST(Selftest, RejectsBadParams) {
   for (const char* p : {R"({"steps":0})", R"({"steps":1001})", R"({"steps":"3"})", R"({"steps":2.5})", R"({"steps":true})",
                         R"({"step_ms":-1})", R"({"step_ms":10001})", R"({"fail":1})", R"({"other":1})",
-                        R"({"steps":18446744073709551615})"}) {
+                        R"({"steps":18446744073709551615})", R"({"crash":"sometimes"})", R"({"crash":true})",
+                        R"({"allocate_mb":-1})", R"({"allocate_mb":65537})", R"({"block_ms":3600001})",
+                        R"({"result_kb":-1})"}) {
     auto e = error_of({{"kind", "selftest"}, {"params", json::parse(p)}});
     EXPECT_EQ(e.http_status, 400) << p;
     EXPECT_EQ(e.field.rfind("params.", 0), 0u) << p << " -> " << e.field;
   }
   EXPECT_EQ(error_of({{"kind", "selftest"}, {"params", 3}}).field, "params");
   EXPECT_EQ(error_of({{"kind", "selftest"}, {"model", {{"x", 1}}}}).field, "model");
+}
+
+TEST(Selftest, RefusesACrashOrAnAllocationOutsideADedicatedJobProcess) {
+  ASSERT_FALSE(dedicated_job_process()) << "a test binary is not a job process";
+  for (const auto& [params, field] : {std::pair{json{{"crash", "segfault"}}, "params.crash"},
+                                      std::pair{json{{"crash", "abort"}}, "params.crash"},
+                                      std::pair{json{{"allocate_mb", 1}}, "params.allocate_mb"}}) {
+    json p = params;
+    p["step_ms"] = 0;
+    try {
+      run_spec(normalize_spec({{"kind", "selftest"}, {"params", p}}));
+      ADD_FAILURE() << p.dump() << " ran in the test's own process";
+    } catch (const ApiError& e) {
+      EXPECT_EQ(e.code, "refused_in_thread_mode");
+      EXPECT_EQ(e.field, field);
+    }
+  }
+  // A spec stored before the diagnostic params existed still runs (their defaults).
+  EXPECT_EQ(run_spec(json::parse(R"({"kind":"selftest","params":{"steps":1,"step_ms":0,"fail":false}})")),
+            json({{"steps", 1}}));
+  EXPECT_EQ(run_spec(normalize_spec({{"kind", "selftest"}, {"params", {{"step_ms", 0}, {"result_kb", 2}}}}))["padding"].get<std::string>().size(),
+            2048u);
 }
 
 TEST(Selftest, RunsReportsProgressCancelsAndFails) {

@@ -36,7 +36,8 @@ TEST_F(JobsTest, SubmitPollAndFetchTheResult) {
   EXPECT_TRUE(j["error"].is_null());
   EXPECT_EQ(j["attempts"], 1);
   // The stored spec is the normalized one (defaults filled in).
-  EXPECT_EQ(j["spec"], json::parse(R"({"kind":"selftest","params":{"steps":3,"step_ms":5,"fail":false}})"));
+  EXPECT_EQ(j["spec"], json::parse(R"({"kind":"selftest","params":{"steps":3,"step_ms":5,"fail":false,"crash":"none",)"
+                                   R"("allocate_mb":0,"block_ms":0,"result_kb":0}})"));
   EXPECT_EQ(j["result_url"], "/api/jobs/" + id + "/result");
 
   r = c.Get(("/api/jobs/" + id + "/result").c_str());
