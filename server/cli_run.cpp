@@ -58,6 +58,7 @@ int run(const RunOptions& o) {
       std::cerr << "[" << static_cast<int>(f * 100) << "%] " << stage << "\n";
       return true;
     };
+  api::set_dedicated_job_process(true);  // this process runs only this job
   try {
     const nlohmann::json result = api::run_spec(normalized, progress);
     std::cout << (o.compact ? result.dump() : result.dump(2)) << "\n";

@@ -76,7 +76,14 @@ Command add_serve_command(CLI::App& parent) {
   sub->add_option("--token", c.token, "API token required on POST/DELETE (Authorization: Bearer TOKEN)")->envname("SCOLE_TOKEN");
   sub->add_option("--cors", c.cors_origin, "Allowed CORS origin, e.g. http://localhost:5173 (default: CORS off)");
   sub->add_option("--queue-size", c.queue_capacity, "Queued jobs before POST /api/jobs answers 503")->capture_default_str()->check(CLI::Range(1, 1000000));
-  sub->add_option("--job-timeout", c.job_timeout_s, "Seconds a job may run (checked at progress points)")->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--job-timeout", c.job_timeout_s, "Seconds a job may run")->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--job-runner", c.job_runner,
+                  "process: each job in its own process (a crash fails only that job); thread: in the server's process")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"process", "thread"}));
+  sub->add_option("--job-memory-mb", c.job_memory_mb, "Address-space limit of a job's process, MiB (more: out_of_memory)")
+      ->capture_default_str()
+      ->check(CLI::Range(64, 1 << 24));
   sub->add_option("--max-result-mb", o->max_result_mb, "Largest stored result, MiB")->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_option("--max-body-kb", o->max_body_kb, "Largest request body, KiB (more: 413)")->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_option("--max-attempts", c.max_attempts, "Starts of a job interrupted by crashes before it is failed")->capture_default_str()->check(CLI::Range(1, 100));

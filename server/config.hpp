@@ -14,12 +14,17 @@ struct ServiceConfig {
   std::string token;               // non-empty: required on POST/DELETE
   std::string cors_origin;         // non-empty: Access-Control-Allow-Origin value
   std::size_t queue_capacity = 1000;               // queued jobs; more -> 503 queue_full
-  double job_timeout_s = 600.0;                    // per job, checked at progress points
+  double job_timeout_s = 600.0;                    // per job (thread runner: checked at progress points)
   std::size_t max_result_bytes = 64u << 20;        // serialized result
   std::size_t max_body_bytes = 1u << 20;           // request body; more -> 413
   int max_attempts = 3;                            // starts of one job before "interrupted"
   int http_threads = 32;                           // > browser's 6-8 connections + API clients
   double progress_persist_interval_s = 1.0;        // how often live progress is written to SQLite
+  // "process": each job runs in its own child `scole job-runner` (a crash fails only that job);
+  // "thread": in the server's process, on the worker thread (no crash isolation, no memory limit).
+  std::string job_runner = "process";
+  std::string runner_executable;                   // the `scole` binary; empty = this one (/proc/self/exe)
+  std::size_t job_memory_mb = 4096;                // RLIMIT_AS of a job process
 };
 
 }  // namespace scole::server

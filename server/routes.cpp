@@ -108,8 +108,13 @@ void health(Service& s, const httplib::Request&, httplib::Response& res) {
   json kinds = json::array();
   for (const auto& k : api::job_kinds()) kinds.push_back(k.name);
   const auto& c = s.config();
+  const StoreWriteHealth store_writes = s.workers().store_write_health();
   send_json(res, 200,
-            {{"status", "ok"},
+            {{"status", store_writes.degraded ? "degraded" : "ok"},
+             {"store",
+              {{"write_failures", store_writes.write_failures},
+               {"last_write_error", store_writes.last_write_error ? json(*store_writes.last_write_error) : json(nullptr)},
+               {"last_write_error_at", store_writes.last_write_error_at ? json(*store_writes.last_write_error_at) : json(nullptr)}}},
              {"version", SCOLE_VERSION},
              {"database", std::filesystem::absolute(s.store().path()).string()},
              {"database_ok", db_ok},

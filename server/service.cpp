@@ -156,12 +156,13 @@ void Service::stop() {
     if (stopped_ || !started_) return;
     stopped_ = true;
   }
-  spdlog::info("stopping: no new requests; interrupting running jobs");
+  spdlog::info("stopping: no new jobs; interrupting running jobs; no new requests");
+  // Jobs first: no job starts while the HTTP side drains its connections.
+  workers_->stop();
   // httplib's stop() does nothing before the listen loop runs: wait for it (or for its end).
   while (run_active_ && !http_->is_running()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   if (run_active_) http_->stop();
   while (run_active_) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  workers_->stop();
   spdlog::info("stopped");
 }
 

@@ -1,9 +1,18 @@
 #pragma once
-// The worker pool: N threads take job ids from the queue and run them through
-// api::run_spec, never on an HTTP thread. Cancellation, the time limit and shutdown all
-// act at the job's next progress point (its ProgressFn returns false).
+// The worker pool: N threads take job ids from the queue and run each job, never on an HTTP
+// thread. With job_runner "process" (the default) a job runs in its own child process
+// (server/job_process.hpp): cancel, the time limit and shutdown kill it at once, and a crash or
+// running out of memory fails only that job. With "thread" it runs on the worker thread
+// (api::run_spec), and those act at the job's next progress point (its ProgressFn returns false).
+//
+// A worker never drops a job on a store error: every state change is retried with backoff until
+// it is stored or the pool stops (then the store still holds the job as it was, and start-up
+// recovery takes it); a computed result is kept in memory until it is stored.
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -23,13 +32,24 @@ struct LiveProgress {
   std::string stage;
 };
 
+// The pool's writes to the job store (GET /api/health "store").
+struct StoreWriteHealth {
+  std::int64_t write_failures = 0;
+  std::optional<std::string> last_write_error, last_write_error_at;  // text, ISO time
+  bool degraded = false;  // the last write failed and none has succeeded since
+};
+
 class WorkerPool {
  public:
+  // Throws std::runtime_error when the job runner is unusable (unknown kind, no executable).
   WorkerPool(db::JobStore& store, JobQueue& queue, const ServiceConfig& config);
   ~WorkerPool();
 
   void start(int n);
-  // Interrupts running jobs (they go back to "queued" in the store) and joins the threads.
+  // Closes the queue first (no job starts after this), stops running jobs (their processes are
+  // killed; they go back to "queued" in the store) and joins the threads. With the process
+  // runner it returns within a fraction of a second whatever the jobs do; with the thread runner
+  // it waits for each running job's next progress point.
   void stop();
 
   // Asks a running job to stop; false if this pool is not running it.
@@ -38,24 +58,56 @@ class WorkerPool {
   std::size_t running() const;
   int size() const { return static_cast<int>(threads_.size()); }
 
+  std::int64_t store_write_failures() const;
+  StoreWriteHealth store_write_health() const;
+  const std::string& runner_executable() const { return config_.runner_executable; }
+
  private:
+  using Clock = std::chrono::steady_clock;
   struct Running {
     std::atomic<bool> cancel{false};
     std::atomic<bool> timed_out{false};
     std::atomic<bool> interrupted{false};
     mutable std::mutex m;
     LiveProgress live;
+    Clock::time_point last_persist{};
   };
+  // What a run ended with, to be written to the store.
+  struct Outcome {
+    enum class Kind { succeeded, failed, cancelled, requeue } kind = Kind::failed;
+    std::string result;  // succeeded
+    std::string code, message;
+    std::optional<std::string> field;
+  };
+
   void loop();
   void run_one(const std::string& id);
+  Outcome run_in_thread(const db::JobRecord& rec, Running& r, Clock::time_point deadline);
+  Outcome run_in_child(const db::JobRecord& rec, Running& r, Clock::time_point deadline);
+  void relay_progress(const std::string& id, Running& r, double fraction, std::string_view stage);
+  void record(const std::string& id, const Outcome& outcome, double elapsed_s);
+
+  // Runs `op` until it does not throw db::DbError, sleeping 50 ms doubling to 5 s between
+  // tries; nullopt if the pool stops first (`op` is tried at least once). `failures` counts the
+  // failed tries. Write failures feed store_write_health().
+  template <class Op>
+  auto with_store_retry(const char* what, const std::string& id, bool is_write, int& failures, Op&& op)
+      -> std::optional<decltype(op())>;
+  // Sleeps for `d` unless the pool stops meanwhile; false if it did.
+  bool sleep_unless_stopping(std::chrono::milliseconds d);
+  void note_write(bool ok, const std::string& error = {});
 
   db::JobStore& store_;
   JobQueue& queue_;
-  const ServiceConfig config_;
+  ServiceConfig config_;
   std::vector<std::thread> threads_;
   std::atomic<bool> stopping_{false};
+  std::mutex stop_mutex_;
+  std::condition_variable stop_cv_;
   mutable std::mutex running_mutex_;
   std::unordered_map<std::string, std::shared_ptr<Running>> running_;
+  mutable std::mutex health_mutex_;
+  StoreWriteHealth health_;
 };
 
 }  // namespace scole::server

@@ -83,6 +83,7 @@ inline server::ServiceConfig config_in(const TempDir& dir, int workers = 2) {
   c.web_dir = dir.file("web");
   c.workers = workers;
   c.http_threads = 16;
+  c.runner_executable = SCOLE_EXE;  // jobs run in `scole job-runner` processes (this binary is the test)
   return c;
 }
 
@@ -193,6 +194,21 @@ struct ChildServer {
     waitpid(pid, &st, 0);
     pid = -1;
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  }
+  // SIGTERM, then waits up to timeout_s: the exit status, or -2 if it was still running then
+  // (it is killed on destruction).
+  int terminate_within(double timeout_s) {
+    ::kill(pid, SIGTERM);
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    int st = 0;
+    while (std::chrono::steady_clock::now() < end) {
+      if (waitpid(pid, &st, WNOHANG) == pid) {
+        pid = -1;
+        return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return -2;
   }
   httplib::Client client() const {
     httplib::Client c("127.0.0.1", port);
