@@ -143,9 +143,10 @@ void Service::stop() {
     if (stopped_ || !started_) return;
     stopped_ = true;
   }
-  spdlog::info("stopping: closing connections; interrupting running jobs");
-  front_->stop();  // every client socket is closed now, whatever its client does
+  spdlog::info("stopping: no new jobs; interrupting running jobs; closing connections");
+  // Jobs first: no job starts while the HTTP side closes its connections.
   workers_->stop();
+  front_->stop();  // every client socket is closed now, whatever its client does
   spdlog::info("stopped");
 }
 
