@@ -127,9 +127,6 @@ class JobStore {
   // once they have been started max_attempts times.
   RecoveryReport recover(int max_attempts);
 
-  // Test hook: simulates a full disk (writes that need a new page fail with SQLITE_FULL) on
-  // every pooled connection, current and future; 0 lifts it. See ConnectionPool.
-  void set_max_page_count(std::int64_t pages) { pool_.set_max_page_count(pages); }
   // Pages in the database file now (the smallest limit that set_max_page_count accepts).
   std::int64_t page_count();
 

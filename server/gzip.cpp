@@ -1,55 +1,38 @@
 #include "server/gzip.hpp"
 
-#include <zlib.h>
-
+#include <algorithm>
 #include <cctype>
-#include <stdexcept>
+#include <cstdlib>
+#include <sstream>
 
 namespace scole::server {
 
-std::string gzip_compress(std::string_view data, int level) {
-  z_stream z{};
-  // windowBits 15 + 16: a gzip wrapper instead of zlib's.
-  if (deflateInit2(&z, level, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK)
-    throw std::runtime_error("deflateInit2 failed");
-  std::string out;
-  out.resize(deflateBound(&z, static_cast<uLong>(data.size())));
-  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));
-  z.avail_in = static_cast<uInt>(data.size());
-  z.next_out = reinterpret_cast<Bytef*>(out.data());
-  z.avail_out = static_cast<uInt>(out.size());
-  const int rc = deflate(&z, Z_FINISH);
-  out.resize(z.total_out);
-  deflateEnd(&z);
-  if (rc != Z_STREAM_END) throw std::runtime_error("deflate failed");
-  return out;
-}
-
-bool accepts_gzip(std::string_view ae) {
-  std::size_t pos = 0;
-  while (pos < ae.size()) {
-    auto comma = ae.find(',', pos);
-    if (comma == std::string_view::npos) comma = ae.size();
-    std::string_view item = ae.substr(pos, comma - pos);
-    pos = comma + 1;
-    while (!item.empty() && item.front() == ' ') item.remove_prefix(1);
-    const auto semi = item.find(';');
-    std::string_view name = item.substr(0, semi);
-    while (!name.empty() && name.back() == ' ') name.remove_suffix(1);
-    std::string lower;
-    for (char ch : name) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-    if (lower != "gzip" && lower != "*") continue;
-    if (semi != std::string_view::npos) {
-      const std::string_view params = item.substr(semi + 1);
-      const auto q = params.find("q=");
-      if (q != std::string_view::npos) {
-        const std::string_view v = params.substr(q + 2);
-        if (!v.empty() && v[0] == '0' && v.find_first_of("123456789") == std::string_view::npos) return false;
-      }
+// Whether an Accept-Encoding value admits gzip: "gzip" (or "x-gzip") with q > 0, or, when
+// gzip is not named, "*" with q > 0 (RFC 9110, 12.5.3). Case-insensitive.
+bool accepts_gzip(std::string_view accept_encoding_view) {
+  const std::string accept_encoding(accept_encoding_view);
+  double gzip_q = -1, any_q = -1;
+  std::stringstream items(accept_encoding);
+  std::string item;
+  while (std::getline(items, item, ',')) {
+    for (auto& ch : item) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    std::stringstream parts(item);
+    std::string name, param;
+    std::getline(parts, name, ';');
+    name.erase(0, name.find_first_not_of(" \t"));
+    name.erase(name.find_last_not_of(" \t") + 1);
+    double q = 1;
+    while (std::getline(parts, param, ';')) {
+      param.erase(0, param.find_first_not_of(" \t"));
+      if (param.rfind("q=", 0) != 0) continue;
+      char* end = nullptr;
+      q = std::strtod(param.c_str() + 2, &end);
+      if (end == param.c_str() + 2) q = 0;  // an unreadable weight admits nothing
     }
-    return true;
+    if (name == "gzip" || name == "x-gzip") gzip_q = std::max(gzip_q, q);
+    else if (name == "*") any_q = std::max(any_q, q);
   }
-  return false;
+  return gzip_q >= 0 ? gzip_q > 0 : any_q > 0;
 }
 
 bool is_compressible(std::string_view ct) {

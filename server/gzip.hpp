@@ -1,15 +1,16 @@
 #pragma once
-// gzip (RFC 1952) compression for response bodies, and the Accept-Encoding test. The HTTP front
-// end keeps httplib from compressing (its brotli at default quality took 10 s on a 4 MB result),
-// so handlers compress here, with gzip only.
+// Content coding of response bodies. The HTTP front end keeps httplib from compressing (its
+// brotli at default quality took 10 s on a 4 MB result), so handlers compress, with gzip only
+// (db/gzip.hpp: static files and stored results keep their gzip form; other bodies at level 1).
 #include <string>
 #include <string_view>
 
+#include "db/gzip.hpp"
+
 namespace scole::server {
 
-// level 1 (fast, for dynamic bodies) .. 9; throws std::runtime_error on a zlib failure.
-std::string gzip_compress(std::string_view data, int level = 6);
-// True if an Accept-Encoding value accepts gzip (a "gzip;q=0" refusal counts as no).
+using db::gzip_compress;
+// Whether an Accept-Encoding value admits gzip (q-values and "*" honoured, RFC 9110 12.5.3).
 bool accepts_gzip(std::string_view accept_encoding);
 // Content types worth compressing (text, JSON, JavaScript, SVG).
 bool is_compressible(std::string_view content_type);

@@ -125,8 +125,9 @@ TEST(Presets, ScenariosComeFromEnumsOrAnExplicitList) {
 
 TEST(OpenApi, DocumentsRoutesParametersAndKinds) {
   std::vector<RouteDoc> routes = {
+      {"GET", "/api/health", "Health", true, {}, "", "Health", {{200, "ok"}}},
       {"GET", "/api/things/{id}", "Get a thing", false, {{"fields", "some", {{"type", "string"}}}}, "", "Job", {{200, "ok"}, {404, "unknown"}}},
-      {"POST", "/api/things", "Make a thing", true, {}, "JobSpec", "JobAccepted", {{202, "queued"}}},
+      {"POST", "/api/things", "Make a thing", false, {}, "JobSpec", "JobAccepted", {{202, "queued"}}},
   };
   const json d = openapi_document(routes);
   EXPECT_EQ(d["openapi"], "3.0.3");
@@ -138,6 +139,8 @@ TEST(OpenApi, DocumentsRoutesParametersAndKinds) {
   const json& post = d["paths"]["/api/things"]["post"];
   EXPECT_EQ(post["requestBody"]["content"]["application/json"]["schema"]["$ref"], "#/components/schemas/JobSpec");
   EXPECT_TRUE(post.contains("security"));
+  EXPECT_TRUE(get.contains("security")) << "with a token every route but the public ones needs it";
+  EXPECT_FALSE(d["paths"]["/api/health"]["get"].contains("security"));
   EXPECT_EQ(d["components"]["schemas"]["JobSpec"]["oneOf"].size(), job_kinds().size());
 }
 

@@ -34,10 +34,11 @@ Exit run_scole(const TempDir& dir, const std::string& args, const std::string& s
   return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(err)};
 }
 
-// Headers as the HTTP front end hands them to the routes: the client's Accept-Encoding moved to
-// X-Scole-Accept-Encoding, so that httplib itself never compresses.
+// The client's Accept-Encoding (the HTTP front end hands it to the routes as
+// X-Scole-Accept-Encoding, so that httplib itself never compresses).
 httplib::Headers accepting(const std::string& encodings) {
-  return {{"Accept-Encoding", "identity"}, {"X-Scole-Accept-Encoding", encodings}};
+  if (encodings.empty()) return {{"Accept-Encoding", "identity"}};
+  return {{"Accept-Encoding", encodings}};
 }
 
 struct ResultTest : ::testing::Test {
