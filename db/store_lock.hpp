@@ -1,7 +1,11 @@
 #pragma once
 // One process per database file. Two servers on one file would both run the same jobs (each
 // one's start-up recovery re-queues the other's running jobs), so a JobStore holds an
-// exclusive flock on "<db>.lock" for its whole lifetime, with the holder's pid written in it.
+// exclusive flock on the database file itself for its whole lifetime: the lock belongs to the
+// file (inode), so a symlink or a hard link to it cannot start a second server. (flock and
+// SQLite's fcntl locks are independent on Linux; this descriptor stays open as long as the store,
+// so closing it never drops SQLite's locks while connections exist.) The holder's pid is
+// written in "<canonical db path>.lock" for the refusal message.
 // flock conflicts between two open file descriptions even in one process; the kernel releases
 // it when the process dies, kill -9 included. The file itself stays (removing it would race).
 #include <string>
@@ -28,7 +32,8 @@ class StoreLock {
 
  private:
   std::string lock_path_;
-  int fd_ = -1;
+  int db_fd_ = -1;  // the flock is on this one
+  int fd_ = -1;     // the pid note
 };
 
 }  // namespace scole::db

@@ -94,7 +94,13 @@ Command add_serve_command(CLI::App& parent) {
   sub->add_option("--web", c.web_dir, "Folder served at / (default: the source tree's web/)");
   sub->add_option("--token", c.token, "API token required on every /api route but /api/health (Authorization: Bearer TOKEN)")
       ->envname("SCOLE_TOKEN")
-      ->check([](const std::string& t) { return t.empty() ? std::string("the token must not be empty (omit --token to run without one)") : std::string(); });
+      ->check([](const std::string& t) {
+        if (t.empty()) return std::string("the token must not be empty (omit --token to run without one)");
+        // A token with spaces or control characters could never be sent in an Authorization header.
+        for (unsigned char ch : t)
+          if (ch <= ' ' || ch == 127) return std::string("the token must not contain spaces or control characters");
+        return std::string();
+      });
   sub->add_option("--allowed-host", c.allowed_hosts,
                   "Host header name to accept besides localhost/127.0.0.1/::1 (repeatable; on a non-loopback bind, any Host is accepted unless this is given)");
   sub->add_option("--cors", c.cors_origin, "Allowed CORS origin, e.g. http://localhost:5173 (default: CORS off)");

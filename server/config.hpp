@@ -25,6 +25,7 @@ struct ServiceConfig {
   int keep_alive_max_requests = 1000;              // requests per connection
   std::size_t max_connections = 10000;             // open client sockets (also bounded by RLIMIT_NOFILE)
   std::size_t max_connections_per_client = 512;    // per remote address; the oldest waiting one is closed first
+  std::size_t max_pending_output_bytes = 256u << 20;  // unread responses held; above: 503 busy (health excepted)
   std::vector<std::string> allowed_hosts;          // Host header names accepted besides the loopback names
   double progress_persist_interval_s = 1.0;        // how often live progress is written to SQLite
   // "process": each job runs in its own child `scole job-runner` (a crash fails only that job);

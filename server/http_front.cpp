@@ -37,6 +37,13 @@ bool iequals(std::string_view a, std::string_view b) {
   return true;
 }
 
+bool is_token(std::string_view s) {
+  static constexpr std::string_view kExtra = "!#$%&'*+-.^_`|~";
+  for (char c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && kExtra.find(c) == std::string_view::npos) return false;
+  return !s.empty();
+}
+
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
   while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
@@ -151,6 +158,7 @@ RequestHead parse_head(const std::string& in, std::size_t header_end) {
   const auto sp1 = request_line.find(' ');
   const auto sp2 = sp1 == std::string_view::npos ? sp1 : request_line.find(' ', sp1 + 1);
   if (sp1 == std::string_view::npos || sp2 == std::string_view::npos || sp1 == 0 || sp2 == sp1 + 1 ||
+      request_line.find('\0') != std::string_view::npos ||
       request_line.substr(sp2 + 1).rfind("HTTP/1.", 0) != 0) {
     h.bad = true;
     h.bad_reason = "malformed request line";
@@ -165,7 +173,11 @@ RequestHead parse_head(const std::string& in, std::size_t header_end) {
     const std::string_view line = rest.substr(0, e);
     rest = e == std::string_view::npos ? std::string_view() : rest.substr(e + 2);
     const auto colon = line.find(':');
-    if (colon == std::string_view::npos || colon == 0) {
+    // RFC 9112 5.1/5.2: a field name is a token right before the colon (no whitespace, which a
+    // lenient proxy might read differently: request smuggling), no obsolete line folding, and
+    // no NUL or bare CR in a value.
+    if (colon == std::string_view::npos || colon == 0 || !is_token(line.substr(0, colon)) ||
+        line.find('\0') != std::string_view::npos || line.find('\r') != std::string_view::npos) {
       h.bad = true;
       h.bad_reason = "malformed header line";
       return h;
@@ -233,6 +245,7 @@ struct HttpFront::Connection {
   // Written back:
   std::string out;
   std::size_t out_pos = 0;
+  std::size_t counted_output = 0;  // bytes of `out` counted in pending_output_bytes_
   bool close_after_write = false;
 };
 
@@ -540,6 +553,20 @@ void HttpFront::advance(const ConnectionPtr& c) {
 }
 
 void HttpFront::dispatch(const ConnectionPtr& c, std::string request_bytes, bool last) {
+  // Responses waiting for slow readers are held in memory: above the budget, new requests are
+  // refused (health excepted: it is small and what monitors need) until those drain or time out.
+  if (pending_output_bytes_ > options_.max_pending_output_bytes &&
+      request_bytes.compare(0, 16, "GET /api/health ") != 0) {
+    {
+      std::lock_guard lock(stats_mutex_);
+      ++stats_.refused_busy;
+    }
+    c->state = Connection::State::Reading;
+    answer_error(c, 503, "busy",
+                 "the server holds too many unread responses (" + std::to_string(pending_output_bytes_ >> 20) +
+                     " MiB); retry in a few seconds");
+    return;
+  }
   c->state = Connection::State::Handling;
   c->request = std::move(request_bytes);
   c->last = last;
@@ -610,6 +637,8 @@ void HttpFront::finish_handled(const ConnectionPtr& c) {
 
 void HttpFront::start_writing(const ConnectionPtr& c) {
   c->state = Connection::State::Writing;
+  c->counted_output = c->out.size();
+  pending_output_bytes_ += c->counted_output;
   c->deadline = Clock::now() + seconds(options_.write_timeout_s);
   on_writable(c);
 }
@@ -630,9 +659,7 @@ void HttpFront::on_writable(const ConnectionPtr& c) {
     close_connection(c);
     return;
   }
-  c->out.clear();
-  c->out.shrink_to_fit();
-  c->out_pos = 0;
+  release_output(c);
   if (c->close_after_write) {
     // Half-close and discard what the client still sends, so that it reads our answer
     // instead of a reset (e.g. a 413 sent before its body).
@@ -658,9 +685,18 @@ void HttpFront::answer_error(const ConnectionPtr& c, int status, const std::stri
   start_writing(c);
 }
 
+void HttpFront::release_output(const ConnectionPtr& c) {
+  pending_output_bytes_ -= c->counted_output;
+  c->counted_output = 0;
+  c->out.clear();
+  c->out.shrink_to_fit();
+  c->out_pos = 0;
+}
+
 void HttpFront::close_connection(const ConnectionPtr& c) {
   auto it = connections_.find(c->fd);
   if (it == connections_.end() || it->second != c) return;
+  release_output(c);
   // Only the loop thread closes descriptors. A connection a handler still holds is closed only
   // at shutdown; finish_handled then finds it gone (its number may be reused by then).
   watch(c, 0);
@@ -694,6 +730,7 @@ void HttpFront::sweep_deadlines() {
   std::lock_guard lock(stats_mutex_);
   stats_.timed_out += expired.size();
   stats_.waiting_for_request = waiting;
+  stats_.pending_output_bytes = pending_output_bytes_;
   stats_.open_connections = connections_.size();
 }
 

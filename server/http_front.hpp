@@ -51,6 +51,7 @@ struct HttpFrontOptions {
   int keep_alive_max_requests = 1000;         // requests per connection before it is closed
   std::size_t max_connections = 10000;        // open client sockets in total
   std::size_t max_connections_per_client = 512;  // per remote address
+  std::size_t max_pending_output_bytes = 256u << 20;  // responses not yet read by their clients
 };
 
 // httplib's router with its request processing reachable: process_request parses one request
@@ -70,6 +71,8 @@ struct HttpFrontStats {
   std::uint64_t timed_out = 0;          // request or write deadline passed
   std::uint64_t requests = 0;
   std::uint64_t nodelay_set = 0;        // accepted sockets with TCP_NODELAY on
+  std::uint64_t refused_busy = 0;       // 503: too many unread responses held
+  std::size_t pending_output_bytes = 0; // responses (or their rest) not yet taken by the kernel
 };
 
 class HttpFront {
@@ -105,6 +108,7 @@ class HttpFront {
   void start_writing(const ConnectionPtr& c);
   void answer_error(const ConnectionPtr& c, int status, const std::string& code, const std::string& message);
   void close_connection(const ConnectionPtr& c);
+  void release_output(const ConnectionPtr& c);
   void watch(const ConnectionPtr& c, std::uint32_t events);
   void sweep_deadlines();
   void make_room_for(const std::string& client);
@@ -124,6 +128,7 @@ class HttpFront {
   std::unordered_map<int, ConnectionPtr> connections_;
   std::unordered_map<std::string, std::size_t> per_client_;
   std::uint64_t next_seq_ = 0;
+  std::size_t pending_output_bytes_ = 0;
 
   // Handler pool.
   std::mutex work_mutex_;

@@ -70,16 +70,18 @@ std::optional<Refusal> RequestPolicy::check(const httplib::Request& req) const {
 
   if (req.method == "POST" || req.method == "PUT" || req.method == "PATCH") {
     const std::string ct = lower(req.get_header_value("Content-Type"));
-    const std::string type = ct.substr(0, ct.find(';'));
-    if (type.find_first_not_of(' ') == std::string::npos ||
-        type.substr(type.find_first_not_of(' '), 16) != "application/json")
+    std::string type = ct.substr(0, ct.find(';'));
+    type.erase(0, type.find_first_not_of(" \t"));
+    type.erase(type.find_last_not_of(" \t") + 1);
+    if (type != "application/json")
       return Refusal{415, "unsupported_media_type",
                      "the request body must be sent as Content-Type: application/json"};
   }
   if (!token_.empty() && std::find(public_paths_.begin(), public_paths_.end(), req.path) == public_paths_.end()) {
     std::string given = req.get_header_value("X-Scole-Token");
     const std::string auth = req.get_header_value("Authorization");
-    if (given.empty() && auth.rfind("Bearer ", 0) == 0) given = auth.substr(7);
+    // The scheme is case-insensitive (RFC 9110 11.1).
+    if (given.empty() && auth.size() > 7 && lower(auth.substr(0, 7)) == "bearer ") given = auth.substr(7);
     if (!constant_time_equal(given, token_))
       return Refusal{401, "unauthorized", "this route needs the API token (Authorization: Bearer TOKEN)"};
   }

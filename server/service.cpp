@@ -119,6 +119,7 @@ int Service::start() {
   fo.keep_alive_max_requests = config_.keep_alive_max_requests;
   fo.max_connections = config_.max_connections;
   fo.max_connections_per_client = config_.max_connections_per_client;
+  fo.max_pending_output_bytes = config_.max_pending_output_bytes;
   front_ = std::make_unique<HttpFront>(*router_, fo);
   const int port = front_->bind();
   port_ = port;

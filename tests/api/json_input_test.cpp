@@ -101,3 +101,19 @@ TEST(JsonInput, SyntaxErrorsAndHugeNumbersAreInvalidJson) {
 }
 
 }  // namespace
+
+TEST(JsonInput, BracketsInsideStringsDoNotCountAsNesting) {
+  std::string deep_text(kIssueDepth, '[');
+  const std::string body = R"({"kind":"selftest","params":{"note":")" + deep_text + R"(\"[[["}})";
+  const auto j = parse_json(body);
+  EXPECT_EQ(j["params"]["note"].get<std::string>().size(), deep_text.size() + 4);
+}
+
+TEST(JsonInput, ManySmallObjectsParse) {
+  // 350k "{}" in one array (the 1 MiB body that took 70 s with the parser callback: quadratic).
+  // The speed is measured in bench (ParseManySmallObjects); here: it parses, and is not too deep.
+  std::string body = "[";
+  for (int i = 0; i < 350000; ++i) body += i ? ",{}" : "{}";
+  body += "]";
+  EXPECT_EQ(parse_json(body).size(), 350000u);
+}

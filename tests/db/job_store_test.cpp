@@ -446,6 +446,26 @@ TEST_F(TempDb, ASecondStoreOnTheSameFileIsRefusedWhileTheFirstIsOpen) {
   EXPECT_EQ(after.count_by_status().at("queued"), 1);
 }
 
+// Found from outside after the fix above: the lock was named after the path, so a symlink or a
+// hard link to the same file started a second server (the hard link's own WAL then lost the
+// first server's acknowledged jobs). The lock is on the file itself now.
+TEST_F(TempDb, ASymlinkOrHardLinkToTheFileIsRefusedToo) {
+  JobStore first(path);
+  first.create_queued("k", "s", "h");
+  const std::string sym = path + "-symlink", hard = path + "-hardlink";
+  std::filesystem::create_symlink(path, sym);
+  std::filesystem::create_hard_link(path, hard);
+  for (const std::string& alias : {sym, hard}) {
+    try {
+      JobStore second(alias);
+      ADD_FAILURE() << "a second store opened " << alias << " (an alias of " << path << ")";
+    } catch (const DbError& e) {
+      EXPECT_NE(std::string(e.what()).find("is in use by another scole process"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_TRUE(first.ping());
+}
+
 // Builds a store with enough jobs for a file of many pages, and closes it.
 void fill_store(const std::string& path, int jobs) {
   JobStore s(path);

@@ -257,6 +257,40 @@ TEST_F(HttpFrontTest, KeepAliveAndPipelinedRequestsAreAnsweredInOrder) {
   EXPECT_EQ(status_of(got), 200) << got;
 }
 
+// Found from outside: "Transfer-Encoding : chunked" (a space before the colon) was ignored and the
+// chunked body answered as a second request (request smuggling behind a lenient proxy).
+TEST_F(HttpFrontTest, MalformedHeaderLinesAre400) {
+  start(config());
+  for (const std::string& bad : {std::string("Transfer-Encoding : chunked\r\n"), std::string("X-A: b\0c\r\n", 10),
+                                 std::string(" folded-continuation\r\n"), std::string("Bad Name: x\r\n")}) {
+    RawSocket s(svc->port);
+    s.send("GET /api/health HTTP/1.1\r\nHost: 127.0.0.1\r\n" + bad + "\r\n");
+    const std::string got = s.read(5, "}}");
+    EXPECT_EQ(status_of(got), 400) << bad << " -> " << got;
+  }
+}
+
+// Found from outside: 256 connections asking for the 4.85 MB plotly bundle without reading took
+// the server from 12 MB to 1.27 GB. Unread responses now have a budget.
+TEST_F(HttpFrontTest, UnreadResponsesHaveAMemoryBudget) {
+  auto cfg = config();
+  cfg.max_pending_output_bytes = 1u << 20;
+  std::string huge(8u << 20, 'x');
+  write_file(dir.path / "web" / "js" / "huge.js", huge);
+  start(cfg);
+  RawSocket stalled(svc->port);
+  int small = 4096;
+  ::setsockopt(stalled.fd, SOL_SOCKET, SO_RCVBUF, &small, sizeof small);
+  stalled.send("GET /js/huge.js HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n");  // and never read
+  const auto end = Clock::now() + std::chrono::seconds(10);
+  while (svc->service->http_stats().pending_output_bytes <= cfg.max_pending_output_bytes && Clock::now() < end)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_GT(svc->service->http_stats().pending_output_bytes, cfg.max_pending_output_bytes);
+  auto c = svc->client();
+  expect_error(c.Get("/js/big.js"), 503, "busy");
+  EXPECT_TRUE(health_ok()) << "health is answered whatever the budget";
+}
+
 TEST_F(HttpFrontTest, OversizedHeadersGet431) {
   start(config());
   RawSocket s(svc->port);
