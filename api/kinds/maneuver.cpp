@@ -119,9 +119,13 @@ json normalize_maneuver(const json& spec) {
     if (gs["R_to"].get<double>() > out["R"].get<double>()) throw invalid_field("params.gain_schedule.R_to", "must not exceed R");
     // Every level is a set of Riccati designs and a restart of the integrator: keep them few.
     const double levels = std::ceil(std::log(gs["R_to"].get<double>() / out["R"].get<double>()) / std::log(1 - gs["decrease"].get<double>()) - 1e-9) + 1;
-    if (levels > kMaxScheduleLevels)
-      throw invalid_field("params.gain_schedule.decrease", "too many gain levels (" + std::to_string(static_cast<long>(levels)) +
-                                                               "; at most " + std::to_string(kMaxScheduleLevels) + ")");
+    // Not finite when R_to / R underflows to 0 or 1 - decrease rounds to 1: unboundedly many
+    // levels (and casting it to an integer would be undefined).
+    if (!std::isfinite(levels) || levels > kMaxScheduleLevels)
+      throw invalid_field("params.gain_schedule.decrease",
+                          "too many gain levels (" +
+                              (std::isfinite(levels) && levels < 1e9 ? std::to_string(static_cast<long>(levels)) : std::string("unbounded")) +
+                              "; at most " + std::to_string(kMaxScheduleLevels) + ")");
     out["gain_schedule"] = gs;
   }
   out["duration_s"] = get_number(p, "duration_s", "params", 8.0, {0, kMaxDuration, true});

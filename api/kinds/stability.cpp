@@ -51,7 +51,10 @@ json normalize_stability(const json& spec) {
               {"bending", get_bool(p, "bending", "params", true)},
               {"axis", get_choice(p, "axis", "params", "roll", {"roll", "pitch"})},
               {"joint_reference", get_choice(p, "joint_reference", "params", "absolute", {"absolute", "model-mass-center"})}};
-  out["joint_z"] = p.contains("joint_z") ? json(get_number(p, "joint_z", "params", 0, {0.3, 2.0})) : json(nullptr);
+  // null = absent: the normalized form writes the absent optional fields as null, and a
+  // normalized spec must be accepted again (resubmitting a stored job).
+  const auto given = [&](const char* key) { return p.contains(key) && !p.at(key).is_null(); };
+  out["joint_z"] = given("joint_z") ? json(get_number(p, "joint_z", "params", 0, {0.3, 2.0})) : json(nullptr);
   if (out["roll_to_deg"].get<double>() < out["roll_from_deg"].get<double>())
     throw invalid_field("params.roll_to_deg", "must be >= roll_from_deg");
   const double n = (out["roll_to_deg"].get<double>() - out["roll_from_deg"].get<double>()) / out["step_deg"].get<double>() + 1;
@@ -99,8 +102,9 @@ json normalize_placement(const json& spec) {
   json out = {{"roll_deg", get_number(p, "roll_deg", "params", 0, {-90, 90})},
               {"pitch_deg", get_number(p, "pitch_deg", "params", 0, {-90, 90})},
               {"margin_ft", get_number(p, "margin_ft", "params", 0.01193408, {0, 5})}};
-  out["stable_from_deg"] = p.contains("stable_from_deg") ? json(get_number(p, "stable_from_deg", "params", 0, {-90, 0})) : json(nullptr);
-  out["stable_to_deg"] = p.contains("stable_to_deg") ? json(get_number(p, "stable_to_deg", "params", 0, {0, 90})) : json(nullptr);
+  const auto given = [&](const char* key) { return p.contains(key) && !p.at(key).is_null(); };  // null = absent
+  out["stable_from_deg"] = given("stable_from_deg") ? json(get_number(p, "stable_from_deg", "params", 0, {-90, 0})) : json(nullptr);
+  out["stable_to_deg"] = given("stable_to_deg") ? json(get_number(p, "stable_to_deg", "params", 0, {0, 90})) : json(nullptr);
   if (out["stable_from_deg"].is_null() != out["stable_to_deg"].is_null())
     throw invalid_field("params.stable_to_deg", "give both stable_from_deg and stable_to_deg, or neither");
   return {{"kind", "joint-placement"}, {"model", model.normalized}, {"params", out}};
