@@ -14,6 +14,7 @@ endif()
 
 option(SCOLE_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(SCOLE_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(SCOLE_BUILD_FUZZ "Build the libFuzzer targets (clang++ only: cmake --preset fuzz)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
@@ -41,6 +42,9 @@ if(SCOLE_BUILD_TESTS)
   find_package(GTest REQUIRED)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(SCOLE_BUILD_FUZZ AND NOT SCOLE_BUILD_TESTS)  # else tests/ adds tests/fuzz
+  add_subdirectory(tests/fuzz)
 endif()
 if(SCOLE_BUILD_BENCH)
   find_package(benchmark CONFIG)

@@ -3,6 +3,7 @@
 #  - multi-stage on debian:bookworm; the build stage installs exactly scripts/debian-packages.txt
 #    through scripts/list-packages.sh, the same list and parser as scripts/setup.sh
 #  - no other package is installed inline but nodejs/npm for the dashboard's web stage
+#  - scripts/test-packages.txt (test-only: clang, ccache) is disjoint from the list and not in the image
 #  - the runtime stage installs the build's runtime-packages.txt, runs as a non-root user,
 #    exposes 8080, has a /data volume, and its ENTRYPOINT serves on 0.0.0.0:8080 with
 #    /data/scole.db and /app/web, which it copies from the earlier stages
@@ -53,6 +54,15 @@ done
 check "no package installed inline outside the list (stray:${stray:- none})" test -z "$stray"
 dups=$(echo "$listed" | sort | uniq -d)
 check "the package list has no duplicates${dups:+ ($dups)}" test -z "$dups"
+
+# The test-only list (clang for libFuzzer, ccache) stays out of the image: setup.sh --tests installs it.
+if [ -f "$root/scripts/test-packages.txt" ]; then
+  test_only=$(sh "$root/scripts/list-packages.sh" "$root/scripts/test-packages.txt")
+  both=$(printf '%s\n%s\n' "$listed" "$test_only" | sort | uniq -d | tr '\n' ' ')
+  check "no package is in both debian-packages.txt and test-packages.txt${both:+ ($both)}" test -z "$both"
+  check "the Dockerfile does not use the test-only list" bash -c "! grep -q 'test-packages.txt' '$df'"
+  check "scripts/setup.sh installs the test-only list with --tests" grep -q 'scripts/test-packages.txt' "$root/scripts/setup.sh"
+fi
 
 check "runtime stage installs the build's runtime-packages.txt" \
   bash -c "echo \"\$0\" | grep -q 'COPY --from=build .*runtime-packages.txt' && echo \"\$0\" | grep -Eq 'xargs apt-get install -y --no-install-recommends < */tmp/runtime-packages.txt'" "$runtime"

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs what is missing and builds SCOLE Lab into build/. Idempotent: a second run
 # installs nothing and rebuilds only what changed.
-#  - Debian packages: exactly scripts/debian-packages.txt (the Dockerfile uses the same list)
+#  - Debian packages: exactly scripts/debian-packages.txt (the Dockerfile uses the same list),
+#    and with --tests (scripts/test.sh) also scripts/test-packages.txt (clang for libFuzzer, ccache)
 #  - nodejs + npm only if `npm` is missing; chromium only if /usr/bin/chromium is missing
 #    (the browser tests drive it); neither is in the list, since a machine may bring its own
 #  - the dashboard's npm packages (web/), then cmake configure + build (Release)
@@ -12,8 +13,11 @@ SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 export DEBIAN_FRONTEND=noninteractive
 
+lists=(scripts/debian-packages.txt)
+if [ "${1:-}" = "--tests" ]; then lists+=(scripts/test-packages.txt); fi
+
 missing=()
-for p in $(sh scripts/list-packages.sh); do
+for p in $(for l in "${lists[@]}"; do sh scripts/list-packages.sh "$l"; done); do
   if ! dpkg-query -W -f='${Status}\n' "$p" 2>/dev/null | grep -q "install ok installed"; then missing+=("$p"); fi
 done
 command -v npm >/dev/null 2>&1 || missing+=(nodejs npm)
