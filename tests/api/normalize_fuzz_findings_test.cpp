@@ -49,14 +49,16 @@ TEST(NormalizeSpec, OptionalFieldsWrittenAsNullAreAcceptedAgain) {
 // +inf; with 1 - decrease rounding to 1 it is -inf and the schedule was accepted with
 // unboundedly many levels. Both must be a 400 naming the field.
 TEST(NormalizeSpec, GainScheduleWithUnboundedLevelsIsRejected) {
-  for (const json& schedule : {json{{"R_to", 5e-324}}, json{{"decrease", 1e-17}}}) {
+  // (A subnormal R_to is now refused by its own declared range, before the level count.)
+  for (const auto& [schedule, field] : {std::pair{json{{"R_to", 5e-324}}, "params.gain_schedule.R_to"},
+                                        std::pair{json{{"decrease", 1e-17}}, "params.gain_schedule.decrease"}}) {
     const json spec = {{"kind", "maneuver"}, {"params", {{"control", "natural"}, {"R", 10.0}, {"gain_schedule", schedule}}}};
     try {
       normalize_spec(spec);
       ADD_FAILURE() << "accepted " << spec.dump();
     } catch (const ApiError& e) {
       EXPECT_EQ(e.http_status, 400);
-      EXPECT_EQ(e.field, "params.gain_schedule.decrease") << e.what();
+      EXPECT_EQ(e.field, field) << e.what();
     }
   }
 }
