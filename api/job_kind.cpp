@@ -4,7 +4,6 @@
 
 #include "api/errors.hpp"
 #include "api/kinds/builtin.hpp"
-#include "engine/common/errors.hpp"
 
 namespace scole::api {
 
@@ -41,14 +40,8 @@ json normalize_spec(const json& spec) {
 json run_spec(const json& normalized_spec, const ProgressFn& progress) {
   const JobKind* kind = find_job_kind(normalized_spec.at("kind").get<std::string>());
   if (!kind) throw ApiError(400, "unknown_kind", "unknown kind", "kind");
-  try {
-    return kind->run(normalized_spec, progress);
-  } catch (const InputError& e) {
-    // Input the engine found unusable (e.g. a mechanism): the spec's fault, not the server's.
-    throw ApiError(422, "invalid_model", e.what(), e.field.rfind("model", 0) == 0 ? e.field : "model." + e.field);
-  } catch (const NumericalError& e) {
-    throw ApiError(422, "numerical_failure", e.what(), "");
-  }
+  // The engine's exceptions pass through: api::job_failure_of names them (api/job_failure.hpp).
+  return kind->run(normalized_spec, progress);
 }
 
 namespace {

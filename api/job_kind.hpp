@@ -31,9 +31,10 @@ const std::vector<JobKind>& job_kinds();
 const JobKind* find_job_kind(const std::string& name);
 
 // Validates the envelope and dispatches to the kind. Throws ApiError
-// ("unknown_kind" 400, "invalid_field" 400, ...).
+// ("unknown_kind" 400, "invalid_field" 400, ...); api::job_failure_of maps whatever it throws.
 json normalize_spec(const json& spec);
-// Runs an already normalized spec.
+// Runs an already normalized spec. Throws what the kind and the engine throw (InputError,
+// NumericalError, Cancelled, ...): api::job_failure_of maps it to the job's error.
 json run_spec(const json& normalized_spec, const ProgressFn& progress = {});
 
 // Whether this process exists only to run the current job (`scole job-runner`, `scole run`):

@@ -93,6 +93,8 @@ class JobStore {
   bool ping(std::string* error = nullptr);
   // Test hook: PRAGMA max_page_count on every pooled connection (0: SQLite's default).
   void set_max_page_count(std::int64_t pages) { pool_.set_max_page_count(pages); }
+  // Test hook: SQLite's largest string or blob on every pooled connection (0: its default).
+  void set_max_value_bytes(int bytes) { pool_.set_max_value_bytes(bytes); }
 
   // Inserts a queued job (one transaction) and returns it.
   JobRecord create_queued(const std::string& kind, const std::string& spec, const std::string& spec_hash);

@@ -13,6 +13,18 @@ namespace {
 }
 }  // namespace
 
+bool DbError::refuses_the_data() const {
+  switch (sqlite_code & 0xff) {  // the primary code of an extended one
+    case SQLITE_TOOBIG:
+    case SQLITE_CONSTRAINT:
+    case SQLITE_MISMATCH:
+    case SQLITE_RANGE:
+      return true;
+    default:
+      return false;
+  }
+}
+
 Statement::Statement(sqlite3* db, std::string_view sql) : db_(db) {
   const int rc = sqlite3_prepare_v2(db, sql.data(), static_cast<int>(sql.size()), &stmt_, nullptr);
   if (rc != SQLITE_OK) {
@@ -140,6 +152,13 @@ void Connection::set_max_page_count(std::int64_t pages) {
   max_page_count_ = pages;
 }
 
+void Connection::set_max_value_bytes(int bytes) {
+  if (bytes == max_value_bytes_) return;
+  // SQLite clamps a value above its compile-time ceiling to that ceiling, its default.
+  sqlite3_limit(db_, SQLITE_LIMIT_LENGTH, bytes > 0 ? bytes : 0x7fffffff);
+  max_value_bytes_ = bytes;
+}
+
 Transaction::Transaction(Connection& c) : c_(c) { c_.exec_script("BEGIN IMMEDIATE"); }
 
 Transaction::~Transaction() {
@@ -159,9 +178,11 @@ void Transaction::commit() {
 ConnectionPool::Lease ConnectionPool::acquire() {
   std::unique_ptr<Connection> c;
   std::int64_t max_pages = 0;
+  int max_value_bytes = 0;
   {
     std::lock_guard lock(mutex_);
     max_pages = max_page_count_;
+    max_value_bytes = max_value_bytes_;
     if (!idle_.empty()) {
       c = std::move(idle_.back());
       idle_.pop_back();
@@ -170,7 +191,13 @@ ConnectionPool::Lease ConnectionPool::acquire() {
   if (!c) c = std::make_unique<Connection>(path_);
   Lease lease(*this, std::move(c));
   lease->set_max_page_count(max_pages);
+  lease->set_max_value_bytes(max_value_bytes);
   return lease;
+}
+
+void ConnectionPool::set_max_value_bytes(int bytes) {
+  std::lock_guard lock(mutex_);
+  max_value_bytes_ = bytes;
 }
 
 void ConnectionPool::set_max_page_count(std::int64_t pages) {

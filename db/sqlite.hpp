@@ -19,6 +19,9 @@ namespace scole::db {
 struct DbError : std::runtime_error {
   int sqlite_code;
   DbError(int code, const std::string& message) : std::runtime_error(message), sqlite_code(code) {}
+  // SQLite refused this write's own data (too big, a constraint, a wrong type): trying the same
+  // write again fails the same way, unlike a full disk or a busy file.
+  bool refuses_the_data() const;
 };
 
 class Statement {
@@ -73,10 +76,13 @@ class Connection {
   sqlite3* handle() const { return db_; }
   // 0: SQLite's default. Applied only when it differs from this connection's current setting.
   void set_max_page_count(std::int64_t pages);
+  // SQLITE_LIMIT_LENGTH, the largest string or blob (0: SQLite's default, 1e9 bytes).
+  void set_max_value_bytes(int bytes);
 
  private:
   sqlite3* db_ = nullptr;
   std::int64_t max_page_count_ = 0;
+  int max_value_bytes_ = 0;
 };
 
 // BEGIN IMMEDIATE ... COMMIT, rolled back on destruction unless committed.
@@ -113,6 +119,9 @@ class ConnectionPool {
   // PRAGMA max_page_count for every connection, idle or new (0: SQLite's default). Tests use
   // it to make writes fail with SQLITE_FULL.
   void set_max_page_count(std::int64_t pages);
+  // SQLITE_LIMIT_LENGTH for every connection, idle or new (0: SQLite's default). Tests use it
+  // to make a result's write fail with SQLITE_TOOBIG.
+  void set_max_value_bytes(int bytes);
 
  private:
   void give_back(std::unique_ptr<Connection> c);
@@ -120,6 +129,7 @@ class ConnectionPool {
   std::mutex mutex_;
   std::vector<std::unique_ptr<Connection>> idle_;
   std::int64_t max_page_count_ = 0;
+  int max_value_bytes_ = 0;
 };
 
 }  // namespace scole::db

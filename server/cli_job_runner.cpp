@@ -38,16 +38,17 @@ int job_runner(std::size_t memory_mb) {
   }
   api::set_dedicated_job_process(true);
   server::job_process::ProtocolWriter out(kProtocolFd);
+  nlohmann::json spec;
   try {
     const std::string text((std::istreambuf_iterator<char>(std::cin)), std::istreambuf_iterator<char>());
-    const nlohmann::json spec = nlohmann::json::parse(text);
+    spec = nlohmann::json::parse(text);
     const nlohmann::json result = api::run_spec(spec, [&](double fraction, std::string_view stage) {
       out.progress(fraction, stage);
       return true;  // the parent stops a job by killing this process
     });
     out.result(result.dump());
   } catch (...) {
-    out.error(api::job_failure_of(std::current_exception()));
+    out.error(api::job_failure_of(std::current_exception(), spec));  // the worker logs its detail
   }
   // Skip static destructors: nothing of this process outlives the job, and a crash in them must
   // not turn a delivered result into a "crashed" job.

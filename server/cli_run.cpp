@@ -1,15 +1,15 @@
 // `scole run SPEC.json|-`: validate a job spec, run it in this process, print the result.
 // Exit 0 with the result JSON on stdout; 2 with a JSON error body on stderr for a bad spec;
-// 1 for a failed computation.
+// 1 for a failed computation (api::job_failure_of decides which).
 #include <fstream>
 #include <iostream>
 #include <iterator>
 #include <sstream>
 
 #include "api/errors.hpp"
+#include "api/job_failure.hpp"
 #include "api/job_kind.hpp"
 #include "api/json_input.hpp"
-#include "engine/common/errors.hpp"
 #include "server/cli.hpp"
 
 namespace scole::cli {
@@ -27,6 +27,15 @@ int fail(int code, const nlohmann::json& body) {
   return code;
 }
 
+// The exception of normalizing or running `spec`, as api::job_failure_of names it for every
+// runner; here the operator is the user, so an internal error's own text is shown too.
+int fail_with(std::exception_ptr error, const nlohmann::json& spec) {
+  const api::JobFailure f = api::job_failure_of(error, spec);
+  nlohmann::json body = api::error_body(f.code, f.message, f.field);
+  if (!f.detail.empty()) body["error"]["detail"] = f.detail;
+  return fail(f.spec_is_wrong() ? kExitUsage : kExitFailure, body);
+}
+
 int run(const RunOptions& o) {
   std::string text;
   if (o.spec_path == "-") {
@@ -38,15 +47,12 @@ int run(const RunOptions& o) {
     ss << in.rdbuf();
     text = ss.str();
   }
-  nlohmann::json normalized;
+  nlohmann::json spec, normalized;
   try {
-    normalized = api::normalize_spec(api::parse_json(text, "the spec"));  // depth-bounded like POST /api/jobs
-  } catch (const api::ApiError& e) {
-    return fail(kExitUsage, api::error_body(e));
-  } catch (const InputError& e) {
-    return fail(kExitUsage, api::error_body("invalid_field", e.what(), e.field));
-  } catch (const nlohmann::json::exception& e) {
-    return fail(kExitUsage, api::error_body("invalid_spec", std::string("the job spec has a wrong type: ") + e.what()));
+    spec = api::parse_json(text, "the spec");  // depth-bounded like POST /api/jobs
+    normalized = api::normalize_spec(spec);
+  } catch (...) {
+    return fail_with(std::current_exception(), spec);
   }
   ProgressFn progress;
   if (o.progress)
@@ -59,18 +65,8 @@ int run(const RunOptions& o) {
     const nlohmann::json result = api::run_spec(normalized, progress);
     std::cout << (o.compact ? result.dump() : result.dump(2)) << "\n";
     return kExitOk;
-  } catch (const api::ApiError& e) {
-    // The spec's fault (400, invalid_*) is a usage error; a failed computation is not.
-    const bool bad_input = e.http_status == 400 || e.code.rfind("invalid_", 0) == 0;
-    return fail(bad_input ? kExitUsage : kExitFailure, api::error_body(e));
-  } catch (const InputError& e) {
-    return fail(kExitUsage, api::error_body("invalid_input", e.what(), e.field));
-  } catch (const NumericalError& e) {
-    return fail(kExitFailure, api::error_body("numerical_error", e.what()));
-  } catch (const Cancelled&) {
-    return fail(kExitFailure, api::error_body("cancelled", "the computation stopped itself"));
-  } catch (const std::exception& e) {
-    return fail(kExitFailure, api::error_body("internal_error", e.what()));
+  } catch (...) {
+    return fail_with(std::current_exception(), normalized);
   }
 }
 

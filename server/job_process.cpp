@@ -123,7 +123,7 @@ void ProtocolWriter::progress(double fraction, std::string_view stage) {
 void ProtocolWriter::result(std::string_view json_text) { frame('R', {}, json_text); }
 
 void ProtocolWriter::error(const api::JobFailure& failure) {
-  json e = {{"code", failure.code}, {"message", failure.message}, {"field", failure.field}};
+  json e = {{"code", failure.code}, {"message", failure.message}, {"field", failure.field}, {"detail", failure.detail}};
   frame('E', {}, e.dump(-1, ' ', false, json::error_handler_t::replace));
 }
 
@@ -208,8 +208,10 @@ ChildOutcome run_in_child(const ChildOptions& o, const std::string& spec_text,
       try {
         const json e = json::parse(payload);
         out.kind = ChildOutcome::Kind::failure;
-        out.failure = {e.at("code").get<std::string>(), e.at("message").get<std::string>(),
-                       e.at("field").is_string() ? e.at("field").get<std::string>() : std::string()};
+        out.failure.code = e.at("code").get<std::string>();
+        out.failure.message = e.at("message").get<std::string>();
+        out.failure.field = e.at("field").is_string() ? e.at("field").get<std::string>() : std::string();
+        out.failure.detail = e.value("detail", "");
         final_message = true;
       } catch (const json::exception&) {
         kill_reason = Kill::malformed;

@@ -7,7 +7,8 @@
 // Frame: 1 byte type, 8 bytes payload length (little endian), the payload.
 //   'P' progress: the fraction (8-byte IEEE double, little endian) + the stage text
 //   'R' result:   the result JSON text
-//   'E' error:    {"code","message","field"} (api::job_failure_of of the job's exception)
+//   'E' error:    {"code","message","field","detail"} (api::job_failure_of of the job's exception;
+//                 the detail goes to the server's log only)
 #include <chrono>
 #include <cstddef>
 #include <functional>

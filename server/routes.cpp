@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "api/errors.hpp"
+#include "api/job_failure.hpp"
 #include "api/job_kind.hpp"
 #include "api/json_input.hpp"
 #include "api/presets.hpp"
@@ -19,7 +20,6 @@
 #include "db/gzip.hpp"
 #include "db/job_store.hpp"
 #include "db/sha256.hpp"
-#include "engine/common/errors.hpp"
 #include "server/gzip.hpp"
 #include "server/job_queue.hpp"
 #include "server/service.hpp"
@@ -154,12 +154,10 @@ void submit(Service& s, const httplib::Request& req, httplib::Response& res) {
   json normalized;
   try {
     normalized = api::normalize_spec(spec);
-  } catch (const ApiError&) {
-    throw;
-  } catch (const InputError& e) {
-    throw ApiError(400, "invalid_field", e.what(), e.field);
-  } catch (const json::exception& e) {
-    throw ApiError(400, "invalid_spec", std::string("the job spec has a wrong type: ") + e.what());
+  } catch (...) {
+    const api::JobFailure f = api::job_failure_of(std::current_exception(), spec);
+    if (!f.detail.empty()) spdlog::error("POST /api/jobs: normalizing the spec failed: {}", f.detail);
+    throw ApiError(f.http_status, f.code, f.message, f.field);
   }
   const std::string canonical = normalized.dump();
   const std::string hash = db::sha256_hex(canonical);

@@ -126,6 +126,7 @@ auto WorkerPool::with_store_retry(const char* what, const std::string& id, bool 
     } catch (const db::DbError& e) {
       ++failures;
       if (is_write) note_write(false, e.what());
+      if (e.refuses_the_data()) throw;
       if (stopping_) {
         spdlog::warn("job {}: cannot {} ({}); stopping: the store keeps the job as it was", id, what, e.what());
         return std::nullopt;
@@ -233,8 +234,10 @@ WorkerPool::Outcome WorkerPool::run_in_thread(const db::JobRecord& rec, Running&
     }
     return true;
   };
+  json spec;
   try {
-    const json result = api::run_spec(json::parse(rec.spec), progress);
+    spec = json::parse(rec.spec);
+    const json result = api::run_spec(spec, progress);
     std::string text = result.dump();
     if (text.size() > config_.max_result_bytes)
       return {Outcome::Kind::failed, {}, "result_too_large",
@@ -250,10 +253,13 @@ WorkerPool::Outcome WorkerPool::run_in_thread(const db::JobRecord& rec, Running&
     if (r.interrupted || stopping_) return {Outcome::Kind::requeue, {}, {}, {}, {}};
     return {Outcome::Kind::cancelled, {}, "cancelled", "the job stopped itself", {}};
   } catch (...) {
-    const api::JobFailure f = api::job_failure_of(std::current_exception());
-    return {Outcome::Kind::failed, {}, f.code, f.message,
-            f.field.empty() ? std::nullopt : std::optional<std::string>(f.field)};
+    return failed_outcome(rec, api::job_failure_of(std::current_exception(), spec));
   }
+}
+
+WorkerPool::Outcome WorkerPool::failed_outcome(const db::JobRecord& rec, const api::JobFailure& f) {
+  if (!f.detail.empty()) spdlog::error("job {} ({}): {}: {}", rec.id, rec.kind, f.code, f.detail);
+  return {Outcome::Kind::failed, {}, f.code, f.message, f.field.empty() ? std::nullopt : std::optional<std::string>(f.field)};
 }
 
 WorkerPool::Outcome WorkerPool::run_in_child(const db::JobRecord& rec, Running& r, Clock::time_point deadline) {
@@ -282,7 +288,7 @@ WorkerPool::Outcome WorkerPool::run_in_child(const db::JobRecord& rec, Running& 
   const api::JobFailure& f = child.failure;
   if (f.code == "cancelled") return {Outcome::Kind::cancelled, {}, f.code, f.message, {}};
   if (f.code == "crashed") spdlog::error("job {} ({}): {}", rec.id, rec.kind, f.message);
-  return {Outcome::Kind::failed, {}, f.code, f.message, f.field.empty() ? std::nullopt : std::optional<std::string>(f.field)};
+  return failed_outcome(rec, f);
 }
 
 void WorkerPool::record(const std::string& id, const Outcome& o, double elapsed_s) {
@@ -290,7 +296,19 @@ void WorkerPool::record(const std::string& id, const Outcome& o, double elapsed_
   std::optional<bool> stored;
   switch (o.kind) {
     case Outcome::Kind::succeeded:
-      stored = with_store_retry("store its result", id, true, failures, [&] { return store_.finish_succeeded(id, o.result); });
+      try {
+        stored = with_store_retry("store its result", id, true, failures, [&] { return store_.finish_succeeded(id, o.result); });
+      } catch (const db::DbError& e) {
+        // Refused for good (e.g. larger than SQLite's largest value): the job fails. SQLite's
+        // text stays in the log; the job's error says only what happened.
+        spdlog::error("job {}: the database refused its result ({} bytes): {}", id, o.result.size(), e.what());
+        record(id,
+               {Outcome::Kind::failed, {}, "result_not_stored",
+                "the database could not store the result (" + std::to_string(o.result.size()) + " bytes; see the server log)",
+                std::nullopt},
+               elapsed_s);
+        return;
+      }
       if (stored && *stored) spdlog::info("job {} succeeded in {:.3f} s ({} bytes)", id, elapsed_s, o.result.size());
       break;
     case Outcome::Kind::failed:

@@ -21,6 +21,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "api/job_failure.hpp"
 #include "db/job_store.hpp"
 #include "server/config.hpp"
 #include "server/job_queue.hpp"
@@ -87,9 +88,14 @@ class WorkerPool {
   void relay_progress(const std::string& id, Running& r, double fraction, std::string_view stage);
   void record(const std::string& id, const Outcome& outcome, double elapsed_s);
 
+  // The job's failure as api::job_failure_of named it; its detail (never stored) is logged.
+  static Outcome failed_outcome(const db::JobRecord& rec, const api::JobFailure& failure);
+
   // Runs `op` until it does not throw db::DbError, sleeping 50 ms doubling to 5 s between
   // tries; nullopt if the pool stops first (`op` is tried at least once). `failures` counts the
-  // failed tries. Write failures feed store_write_health().
+  // failed tries. Write failures feed store_write_health(). A write the store refuses for its
+  // data (DbError::refuses_the_data, e.g. a result too big for SQLite) would fail forever: its
+  // DbError is rethrown.
   template <class Op>
   auto with_store_retry(const char* what, const std::string& id, bool is_write, int& failures, Op&& op)
       -> std::optional<decltype(op())>;

@@ -82,7 +82,7 @@ EigenResult shift_invert_modes(const SparseMatrix& K, const SparseMatrix& M, int
 
 EigenResult lowest_modes(const SparseMatrix& K, const SparseMatrix& M, const EigenOptions& opt, const std::vector<int>& condense) {
   const int n = static_cast<int>(K.rows());
-  if (n == 0) throw InputError("model", "the model has no free degrees of freedom");
+  if (n == 0) throw InputError("", "the model has no free degrees of freedom");
   std::vector<char> is_c(n, 0);
   for (int c : condense) is_c[c] = 1;
   std::vector<int> keep, cond;

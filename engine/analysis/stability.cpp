@@ -47,8 +47,8 @@ std::vector<double> rotational_eigenvalues(const LinearSystem& lin) {
 }
 
 StabilityResult stability_sweep(const FloatingSystem& fs, const StabilityOptions& opt, const ProgressFn& progress) {
-  if (!fs.has_body()) throw InputError("model", "a stability sweep needs the suspended lab structure");
-  if (!(opt.step_deg > 0)) throw InputError("params.step_deg", "must be > 0");
+  if (!fs.has_body()) throw InputError("", "a stability sweep needs the suspended lab structure");
+  if (!(opt.step_deg > 0)) throw InputError("step_deg", "must be > 0");
   StabilityResult out;
   const int n = static_cast<int>(std::floor((opt.roll_to_deg - opt.roll_from_deg) / opt.step_deg + 1e-9)) + 1;
   const Vector3d axis = opt.axis.normalized();
@@ -109,7 +109,7 @@ StabilityResult stability_sweep(const FloatingSystem& fs, const StabilityOptions
 }
 
 JointProposal place_joint(const FloatingSystem& fs, const Matrix3d& R, double margin, double min_excess) {
-  if (!fs.has_body() || fs.gravity().norm() == 0) throw InputError("model", "joint placement needs the suspended structure under gravity");
+  if (!fs.has_body() || fs.gravity().norm() == 0) throw InputError("", "joint placement needs the suspended structure under gravity");
   JointProposal jp;
   const StaticState st = fs.solve_held(R);
   jp.mass_center = fs.joint() + st.first_moment / fs.floating_mass();

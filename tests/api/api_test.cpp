@@ -95,7 +95,7 @@ TEST(Selftest, RunsReportsProgressCancelsAndFails) {
                scole::Cancelled);
   EXPECT_EQ(calls, 3);
   EXPECT_THROW(run_spec(normalize_spec({{"kind", "selftest"}, {"params", {{"steps", 1}, {"step_ms", 0}, {"fail", true}}}})),
-               ApiError);  // run_spec maps engine NumericalError to a 422 ApiError
+               scole::NumericalError);  // passed on: api::job_failure_of names it
 }
 
 TEST(Presets, ListEveryKindAndTheLabModel) {

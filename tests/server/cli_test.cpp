@@ -100,7 +100,7 @@ TEST_F(CliTest, RunWithABadSpecExits2WithAJsonError) {
 TEST_F(CliTest, RunWithAFailingComputationExits1) {
   const CliRun r = scole("run -", R"({"kind":"selftest","params":{"steps":1,"step_ms":0,"fail":true}})");
   EXPECT_EQ(r.code, 1);
-  // api::run_spec reports engine NumericalErrors as 422 numerical_failure.
+  // api::job_failure_of names an engine NumericalError numerical_failure (not the spec's fault: exit 1).
   EXPECT_EQ(json::parse(r.err)["error"]["code"], "numerical_failure");
   EXPECT_TRUE(r.out.empty());
 }

@@ -83,4 +83,28 @@ TEST(StoreFaults, AFullDiskLosesNoAcknowledgedJobAndNoComputedResult) {
             << " acknowledged jobs all succeeded after " << h["store"]["write_failures"] << " failed store writes\n";
 }
 
+TEST(StoreFaults, AResultTheStoreRefusesFailsItsJobWithoutSqliteText) {
+  TempDir dir;
+  RunningService svc(config_in(dir, 1));
+  auto& store = svc.service->store();
+  auto c = svc.client();
+
+  // SQLite refuses any value above 64 KiB (SQLITE_TOOBIG): trying again cannot help.
+  store.set_max_value_bytes(64 * 1024);
+  const std::string id = submit(c, padded_spec(1, 0, 128));
+  ASSERT_FALSE(id.empty());
+  const json j = wait_for(c, id, 60);
+  ASSERT_EQ(j["status"], "failed") << "a refused result must fail its job, not be retried forever: " << j.dump();
+  EXPECT_EQ(j["error"]["code"], "result_not_stored") << j.dump();
+  const std::string message = j["error"]["message"];
+  EXPECT_NE(message.find("the database could not store the result"), std::string::npos) << message;
+  for (const char* sqlite_text : {"too big", "bind", "step", "INSERT", "UPDATE", "SQL"})
+    EXPECT_EQ(message.find(sqlite_text), std::string::npos) << "SQLite's text in the job's error: " << message;
+
+  // The worker goes on: the next job is stored as usual.
+  store.set_max_value_bytes(0);
+  const std::string next = submit(c, padded_spec(2, 0, 128));
+  EXPECT_EQ(wait_for(c, next, 60)["status"], "succeeded");
+}
+
 }  // namespace
