@@ -7,7 +7,7 @@ set(SCOLE_WEB_DIR ${SCOLE_SOURCE_DIR}/web)
 
 if(NOT NODE_EXECUTABLE OR NOT TARGET scole)
   add_test(NAME browser_dashboard COMMAND sh -c "echo 'SKIP: node is not installed or there is no scole target'; exit 77")
-  set_tests_properties(browser_dashboard PROPERTIES SKIP_RETURN_CODE 77)
+  set_tests_properties(browser_dashboard PROPERTIES SKIP_RETURN_CODE 77 LABELS browser)
   return()
 endif()
 

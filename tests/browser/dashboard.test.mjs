@@ -85,7 +85,7 @@ async function waitHealthy(base, proc, ms = 20000) {
       const r = await fetch(`${base}/api/health`, { signal: AbortSignal.timeout(1000) });
       if (r.ok) return await r.json();
     } catch {}
-    await new Promise((r) => setTimeout(r, 150));
+    await new Promise((r) => setTimeout(r, 150)); // pacing of the poll; the deadline is `until`
   }
   throw new Error(`server at ${base} not healthy within ${ms} ms`);
 }
@@ -168,10 +168,32 @@ const canvasColours = (selector) => page.$eval(selector, (c) => {
     return set.size;
   });
 
+// Two animation frames: whatever was changed before has been drawn (the 3D views render on
+// requestAnimationFrame), without guessing how long that takes.
+const framesDrawn = () => page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+// Polls `probe` until it returns a truthy value or `ms` have passed; returns its last value.
+async function eventually(probe, ms = 10000) {
+  const until = Date.now() + ms;
+  let v = await probe();
+  while (!v && Date.now() < until) {
+    await framesDrawn();
+    v = await probe();
+  }
+  return v;
+}
+
+// The colours of a canvas once it shows more than a blank view (or after 10 s, what it shows then).
+const drawnColours = async (selector) => {
+  let colours = 0;
+  await eventually(async () => (colours = await canvasColours(selector)) > 30);
+  return colours;
+};
+
 const shot = async (name, opts = {}) => {
   const p = join(artifacts, `${name}.png`);
   await page.evaluate(() => window.scrollTo(0, 0));
-  await page.waitForTimeout(150);
+  await page.waitForFunction(() => window.scrollY === 0);
+  await framesDrawn();
   await page.screenshot({ path: p, fullPage: false, ...opts });
   log(`screenshot ${p}`);
 };
@@ -195,18 +217,18 @@ await check('model view: modes job, 3D structure drawn, mode animated with FACT'
   const title = await page.textContent('#mode-title');
   assert(/Hz/.test(title), `mode title "${title}" has no frequency`);
   // the canvas shows more than a blank background
-  const colours = await canvasColours('#model-viewport canvas');
+  const colours = await drawnColours('#model-viewport canvas');
   assert(colours > 30, `3D canvas looks blank (${colours} colours)`);
   await page.$eval('#fact', (r) => { r.value = '1.5'; r.dispatchEvent(new Event('input')); });
   assert((await page.textContent('#mode-title')).includes('FACT 1.5'), 'FACT change not shown');
   await page.click('#mode-table tbody tr[data-mode="6"]');
-  await page.click('#anim-toggle'); // pause: the shape is shown at its peak
-  await page.waitForTimeout(400);
+  await page.click('#anim-toggle'); // pause: the shape is shown at its peak (drawn by the next frames)
+  await page.waitForFunction(() => document.querySelector('#anim-toggle').textContent === 'Animate');
   await shot('model-mode');
   await page.click('#anim-toggle');
   await page.click('#mode-table tbody tr[data-mode="static"]');
-  await page.waitForTimeout(300);
-  assert(/Static deflection/.test(await page.textContent('#mode-title')), 'static deflection not selected');
+  await page.waitForFunction(() => /Static deflection/.test(document.querySelector('#mode-title')?.textContent), null, { timeout: 10000 })
+    .catch(async () => assert(false, `static deflection not selected: "${await page.textContent('#mode-title')}"`));
   await shot('model-static');
 }, { skipIf: hasModes ? '' : 'the server has no "modes" kind yet' });
 
@@ -353,8 +375,7 @@ await check('maneuver view: Fig. 15 scenario as a job, energy, hub rotation, mom
     await page.$eval('#maneuver-fact', (r) => { r.value = '40'; r.dispatchEvent(new Event('input')); });
     const title = await page.textContent('#snap-title');
     assert(/t = .* s · θ = /.test(title) && /FACT 40/.test(title), `time-lapse title "${title}"`);
-    await page.waitForTimeout(300);
-    const colours = await canvasColours('#maneuver-viewport canvas');
+    const colours = await drawnColours('#maneuver-viewport canvas');
     assert(colours > 30, `3D time-lapse looks blank (${colours} colours)`);
   }
   await page.uncheck('#energy-log');

@@ -164,19 +164,22 @@ TEST_F(HttpFrontTest, ATrickleCannotExtendTheRequestDeadline) {
 }
 
 TEST_F(HttpFrontTest, StopFinishesPromptlyWhileAClientTrickles) {
-  start(config());
+  auto cfg = config();
+  cfg.request_timeout_s = 3600;  // the trickle would hold its request open for an hour
+  start(cfg);
   RawSocket s(svc->port);
   ASSERT_TRUE(s.ok());
   std::atomic<bool> done{false};
   std::thread trickler([&] {
     const std::string req = "POST /api/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: 100000\r\n\r\n";
-    for (size_t i = 0; i < req.size() && !done; ++i) {
-      s.send(req.substr(i, 1));
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    for (size_t i = 0; !done; ++i) {  // the headers, then the body byte by byte, until stopped
+      if (!s.send(i < req.size() ? req.substr(i, 1) : std::string("x"))) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));  // the trickle's pace; nothing asserts on it
     }
   });
   auto stopped = std::async(std::launch::async, [&] { svc->stop(); });
-  EXPECT_EQ(stopped.wait_for(std::chrono::seconds(5)), std::future_status::ready) << "stop() hung on a trickling client";
+  // A deadline, not a speed test: a stop that waited for this client would take an hour.
+  EXPECT_EQ(stopped.wait_for(std::chrono::seconds(30)), std::future_status::ready) << "stop() hung on a trickling client";
   done = true;
   trickler.join();
   stopped.wait();

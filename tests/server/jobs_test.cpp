@@ -57,8 +57,14 @@ TEST_F(JobsTest, ProgressAndStageAreReportedWhileRunning) {
   ASSERT_FALSE(id.empty());
   json j = wait_for(c, id, 10, "running");
   ASSERT_EQ(j["status"], "running");
-  std::this_thread::sleep_for(std::chrono::milliseconds(150));
-  j = get_job(c, id);
+  // The first step's progress, whenever it comes (the job has 200 steps of 10 ms).
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  do {
+    j = get_job(c, id);
+    if (j["status"] != "running" || j["progress"].get<double>() > 0.0) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  } while (std::chrono::steady_clock::now() < end);
+  ASSERT_EQ(j["status"], "running") << j.dump();
   EXPECT_GT(j["progress"].get<double>(), 0.0);
   EXPECT_LT(j["progress"].get<double>(), 1.0);
   EXPECT_EQ(j["stage"].get<std::string>().rfind("step ", 0), 0u) << j.dump();
@@ -80,16 +86,16 @@ TEST_F(JobsTest, ResultOfUnknownJobIs404AndOfFailedJobIs409) {
 
 TEST_F(JobsTest, CancelARunningJobStopsItAtTheNextProgressPoint) {
   auto c = svc->client();
-  const std::string id = submit(c, selftest_spec(1000, 20));  // 20 s if not cancelled
+  const std::string id = submit(c, selftest_spec(1000, 60));  // 60 s if not cancelled
   ASSERT_EQ(wait_for(c, id, 10, "running")["status"], "running");
-  const auto t0 = std::chrono::steady_clock::now();
   auto r = c.Delete(("/api/jobs/" + id).c_str());
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 202) << r->body;
   EXPECT_EQ(json::parse(r->body)["cancel_requested"], true);
-  const json j = wait_for(c, id, 5);
-  EXPECT_EQ(j["status"], "cancelled");
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
+  // Stopped, not run to its end: cancelled with most of its steps undone (no clock involved).
+  const json j = wait_for(c, id, 30);
+  EXPECT_EQ(j["status"], "cancelled") << j.dump();
+  EXPECT_LT(j["progress"].get<double>(), 0.5) << j.dump();
   expect_error(c.Get(("/api/jobs/" + id + "/result").c_str()), 409, "job_cancelled");
   expect_error(c.Delete(("/api/jobs/" + id).c_str()), 409, "already_finished");
   expect_error(c.Delete("/api/jobs/doesnotexist"), 404, "job_not_found");
@@ -207,9 +213,9 @@ TEST_F(JobsTest, JobsOverTheTimeLimitFailWithTimeout) {
   cfg.job_timeout_s = 0.2;
   start(cfg);
   auto c = svc->client();
-  const std::string id = submit(c, selftest_spec(1000, 10));
-  const json j = wait_for(c, id, 5);
-  EXPECT_EQ(j["status"], "failed");
+  const std::string id = submit(c, selftest_spec(1000, 60));  // 60 s without the limit
+  const json j = wait_for(c, id, 30);
+  EXPECT_EQ(j["status"], "failed") << j.dump();
   EXPECT_EQ(j["error"]["code"], "timeout") << j.dump();
 }
 

@@ -81,14 +81,32 @@ TEST(Recovery, KillNineLosesNoAcceptedJob) {
           ++refused_or_cut;  // the server is gone (killed mid-request or before it)
           break;
         }
+        // Pacing, so that workers finish some jobs between submissions (nothing asserts on time).
         std::this_thread::sleep_for(std::chrono::milliseconds(3));
       }
     });
-    // Let jobs be queued, running and finished, then kill -9 in the middle of it all.
-    std::this_thread::sleep_for(std::chrono::milliseconds(700 + 200 * round));
+    // Let jobs be queued, running and finished, then kill -9 in the middle of it all: once this
+    // round's server has accepted a number of jobs (a different one each round), however long
+    // that takes on a loaded machine.
+    const std::size_t before = [&] {
+      std::lock_guard lock(m);
+      return accepted.size();
+    }();
+    const std::size_t wanted = 10 + 5 * static_cast<std::size_t>(round);
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    std::size_t got = 0;
+    while (std::chrono::steady_clock::now() < give_up) {
+      {
+        std::lock_guard lock(m);
+        got = accepted.size() - before;
+      }
+      if (got >= wanted) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));  // pacing of the poll
+    }
     child.kill9();
     stop = true;
     submitter.join();
+    ASSERT_GE(got, wanted) << "round " << round << ": the server accepted only " << got << " jobs in 60 s";
   }
 
   ChildServer child(db, log, 2);
@@ -117,7 +135,6 @@ TEST(Recovery, KillNineLosesNoAcceptedJob) {
   }
   const json list = body_json(c.Get("/api/jobs?limit=1"));
   EXPECT_GE(list["total"].get<size_t>(), accepted.size());
-  EXPECT_GT(accepted.size(), 20u);
   EXPECT_EQ(lost, 0);
   std::cout << "[ figures ] kill -9: " << kRounds << " kills; " << submitted << " submissions, " << accepted.size()
             << " accepted (202), " << refused_or_cut << " cut off by a kill; after restart " << succeeded

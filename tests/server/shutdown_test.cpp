@@ -15,13 +15,15 @@ TEST(Shutdown, SigtermStopsJobsThatReportNoProgressAndTheyRunAtTheNextStart) {
   {
     ChildServer child(db, dir.file("server.log"), 2);
     auto c = child.client();
-    // Two jobs that reach their next progress point only after 10 s, then three behind them.
-    for (int i = 0; i < 2; ++i) running.push_back(submit(c, selftest_spec(3 + i, 10000)));
+    // Two jobs that reach no progress point for a minute, then three behind them.
+    for (int i = 0; i < 2; ++i)
+      running.push_back(submit(c, {{"kind", "selftest"}, {"params", {{"steps", 1}, {"step_ms", 0}, {"block_ms", 60000 + i}}}}));
     for (const auto& id : running) ASSERT_FALSE(id.empty());
     for (int i = 0; i < 3; ++i) queued.push_back(submit(c, selftest_spec(1 + i, 0)));
     for (const auto& id : running) ASSERT_EQ(wait_for(c, id, 10, "running")["status"], "running") << id;
     c.stop();  // no idle keep-alive connection for the server to wait on
-    EXPECT_EQ(child.terminate_within(5.0), 0) << "scole serve did not exit within 5 s of SIGTERM";
+    // A deadline, not a speed test: waiting for the jobs would take a minute.
+    EXPECT_EQ(child.terminate_within(30.0), 0) << "scole serve did not exit within 30 s of SIGTERM: it waited for its jobs";
   }
   {
     scole::db::JobStore store(db);
@@ -56,9 +58,10 @@ TEST(Shutdown, StopReturnsPromptlyWithBlockedJobsAndStartsNoQueuedOne) {
       svc.stop();
       stopped = true;
     });
-    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+    // A deadline, not a speed test: waiting for the blocked jobs would take a minute.
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(30);
     while (!stopped && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    EXPECT_TRUE(stopped) << "Service::stop() did not return within 5 s";
+    EXPECT_TRUE(stopped) << "Service::stop() did not return within 30 s: it waited for the blocked jobs";
     stopper.join();
   }
   scole::db::JobStore store(cfg.db_path);
