@@ -114,7 +114,7 @@ Command add_serve_command(CLI::App& parent) {
   sub->add_option("--request-timeout", c.request_timeout_s, "Seconds a client has to send a whole request (headers and body); a trickle cannot extend it")->capture_default_str()->check(CLI::Range(0.1, 3600.0));
   sub->add_option("--max-connections", c.max_connections, "Open client connections in total (the oldest one still waiting for its request is closed first)")->capture_default_str()->check(CLI::Range(16, 1000000));
   sub->add_option("--max-connections-per-client", c.max_connections_per_client, "Open connections per client address")->capture_default_str()->check(CLI::Range(1, 1000000));
-  sub->add_option("--log-level", o->log_level, "trace, debug, info, warn, error, off")
+  sub->add_option("--log-level", o->log_level, "trace, debug, info, warn, error, critical, off")
       ->capture_default_str()
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
   return {sub, [o] { return serve(*o); }};
