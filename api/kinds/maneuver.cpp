@@ -11,6 +11,7 @@
 #include "api/kinds/maneuver_params.hpp"
 #include "api/model_spec.hpp"
 #include "api/validate.hpp"
+#include "engine/common/errors.hpp"
 #include "engine/model/lab_data.hpp"
 #include "engine/sim/maneuver_simulation.hpp"
 
@@ -178,6 +179,17 @@ json xyz_json(const Eigen::MatrixXd& m) {
   return out;
 }
 
+json degrees_json(const Vector3d& rad) { return {rad2deg(rad.x()), rad2deg(rad.y()), rad2deg(rad.z())}; }
+
+// The engine's summary (engine/sim/maneuver_summary.hpp), as the result's "summary".
+json summary_json(const ManeuverSummary& s) {
+  return {{"peak_energy", s.peak_energy}, {"peak_energy_time_s", s.peak_energy_time}, {"dominant_mode", s.dominant_mode},
+          {"final_energy", s.final_energy}, {"rotation_error_deg_at_end", degrees_json(s.rotation_error_at_end)},
+          {"rotation_error_deg_at_maneuver_end", degrees_json(s.rotation_error_at_maneuver_end)},
+          {"hub_rotation_x_rad_at_end", s.hub_rotation_x_at_end}, {"steady_shuttle_moment_x_ft_lb", s.steady_shuttle_moment_x},
+          {"paper_shape_control_moment_ft_lb", kPaperShapeMoment}, {"warnings", s.warnings}};
+}
+
 ManeuverSimulationSpec simulation_spec(const json& p) {
   ManeuverSimulationSpec s;
   s.plan = plan_spec(p);
@@ -235,7 +247,9 @@ json run_maneuver(const json& spec, const ProgressFn& progress) {
   const QuasimodalModel qm(fs, qs, sub(0.0, 0.25));
   const auto t1 = std::chrono::steady_clock::now();
   const ManeuverSimulationSpec sim = simulation_spec(p);
-  const ManeuverHistory h = simulate_maneuver(qm, sim, sub(0.25, 0.98));
+  const ManeuverResult r = simulate_maneuver(qm, sim, sub(0.25, 0.98));
+  if (!r.summary.completed()) throw NumericalError(r.summary.message);
+  const ManeuverHistory& h = r.history;
   const auto t2 = std::chrono::steady_clock::now();
 
   const int k = qm.size(), n = static_cast<int>(h.t.size());
@@ -255,33 +269,7 @@ json run_maneuver(const json& spec, const ProgressFn& progress) {
   out["gains"] = gains;
   out["maneuver"] = {{"final_time_s", h.maneuver_end}, {"paper_final_time_s", kPaperManeuverEnd},
                      {"inertia_slug_ft2", qs.axis.dot(qm.inertia_about_joint() * qs.axis)}};
-
-  // Summary figures: where the energy went, what is left at the end, the steady shuttle moment.
-  int peak_i = 0, dominant = 0;
-  for (int i = 0; i < n; ++i)
-    if (h.energy[i] > h.energy[peak_i]) peak_i = i;
-  h.modal_energy.col(peak_i).maxCoeff(&dominant);
-  const Eigen::Index rot_off = fs.linearize(qm.equilibrium()).offset_rotation();
-  const Vector3d beta_end = qm.modes().middleRows(rot_off, 3) * h.u.col(n - 1);
-  // Clamped as a double: a non-finite end (never from a valid plan) must not become (int)inf.
-  const int i_man = static_cast<int>(std::min(double(n - 1), std::max(0.0, std::round(h.maneuver_end / sim.output_dt))));
-  const Vector3d beta_man = qm.modes().middleRows(rot_off, 3) * h.u.col(i_man);
-  const int last_second = std::max(0, n - 1 - static_cast<int>(std::round(1.0 / sim.output_dt)));
-  double steady = 0;
-  for (int i = last_second; i < n; ++i) steady += h.shuttle_moment(0, i) / (n - last_second);
-  out["summary"] = {{"peak_energy", h.energy[peak_i]}, {"peak_energy_time_s", h.t[peak_i]}, {"dominant_mode", dominant + 1},
-                    {"final_energy", h.energy.back()}, {"rotation_error_deg_at_end", {rad2deg(beta_end.x()), rad2deg(beta_end.y()), rad2deg(beta_end.z())}},
-                    {"rotation_error_deg_at_maneuver_end", {rad2deg(beta_man.x()), rad2deg(beta_man.y()), rad2deg(beta_man.z())}},
-                    {"hub_rotation_x_rad_at_end", h.hub_rotation(0, n - 1)}, {"steady_shuttle_moment_x_ft_lb", steady},
-                    {"paper_shape_control_moment_ft_lb", kPaperShapeMoment}};
-  // The perturbation equations are linear: say so when the result leaves their range.
-  double max_rotation = 0;
-  for (int i = 0; i < n; ++i) max_rotation = std::max(max_rotation, (qm.modes().middleRows(rot_off, 3) * h.u.col(i)).norm());
-  json warnings = json::array();
-  if (max_rotation > deg2rad(10.0))
-    warnings.push_back("the rigid-body perturbation reaches " + std::to_string(static_cast<int>(std::round(rad2deg(max_rotation)))) +
-                       " deg: beyond the first-order (small-perturbation) range of Eqs. 8-18");
-  out["summary"]["warnings"] = warnings;
+  out["summary"] = summary_json(r.summary);
 
   // Time-lapse (Fig. 12): the perturbation's nodal shape at the requested times (body axes).
   json snaps = json::array();

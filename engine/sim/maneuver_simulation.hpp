@@ -3,14 +3,19 @@
 // minimum-time rigid maneuver (Eq. 19 actuators) drives the quasimodal equations (Eq. 14),
 // with optional gravity correction, open-loop shape control and modal vibration control
 // (natural control / IMSC, pole placement, uniform damping; Eqs. 20-32), integrated by CVODE.
+// The quasimodal model is the const plant, shared by runs; a run (engine/sim/maneuver_run.hpp)
+// holds the per-run contributions and the preallocated workspace of the right-hand side.
 #include <Eigen/Dense>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "engine/common/progress.hpp"
 #include "engine/control/gain_schedule.hpp"
 #include "engine/maneuver/min_time.hpp"
+#include "engine/common/geometry.hpp"
 #include "engine/sim/actuators.hpp"
+#include "engine/sim/maneuver_summary.hpp"
 #include "engine/sim/ode_integrator.hpp"
 #include "engine/sim/quasimodal_model.hpp"
 
@@ -21,6 +26,8 @@ enum class ManeuverActuation {
   Distributed  // Eq. 12: forces proportional to the rigid rotation field cancel the inertial loads
 };
 
+// A law is one file in engine/sim/control_laws/ and one line in its registry
+// (engine/sim/control_laws/registry.cpp).
 enum class FeedbackLaw {
   None,
   Natural,         // IMSC, Eq. 24 (modal, distributed actuators and sensors)
@@ -55,6 +62,9 @@ struct ManeuverSimulationSpec {
   double duration = 8.0;           // s
   double output_dt = 0.02;         // s
   OdeOptions ode;
+  // Record each term's power at the output samples (ManeuverHistory::power): the energy balance
+  // dE/dt = sum of the powers, term by term. Costs one extra evaluation per sample.
+  bool record_power = false;
 };
 
 struct ManeuverHistory {
@@ -71,9 +81,24 @@ struct ManeuverHistory {
   std::vector<std::array<double, 3>> gains;  // per controlled mode at the end: g1, g2, g3
   double maneuver_end = 0;                 // s
   OdeStats stats;
+  // With record_power: the power of each term (ft lb/s; names in power_terms), terms x samples.
+  // Their sum is dE/dt of `energy`: the actuators' outputs, the gravity load, each contribution
+  // that loads the structure, and the time-varying plant terms (Gbar, Kbar, follower stiffness).
+  std::vector<std::string> power_terms;
+  Eigen::MatrixXd power;
 };
 
-ManeuverHistory simulate_maneuver(const QuasimodalModel& model, const ManeuverSimulationSpec& spec,
-                                  const ProgressFn& progress = {});
+struct ManeuverResult {
+  ManeuverHistory history;
+  ManeuverSummary summary;
+};
+
+// Throws InputError for a bad spec and Cancelled when `progress` says so; an integration that
+// fails returns summary.termination = Failed (with the history up to there).
+ManeuverResult simulate_maneuver(const QuasimodalModel& model, const ManeuverSimulationSpec& spec,
+                                 const ProgressFn& progress = {});
+
+// The summary of a (possibly partial) history; `output_dt` as simulated.
+ManeuverSummary summarize_maneuver(const QuasimodalModel& model, const ManeuverHistory& h, double output_dt);
 
 }  // namespace scole

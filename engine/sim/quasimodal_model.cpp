@@ -57,6 +57,7 @@ QuasimodalModel::QuasimodalModel(const FloatingSystem& fs, const QuasimodalSetup
   lambda_ = mr.eigenvalues;
   const LinearSystem lin0 = fs.linearize(eq_);
   const int k = size(), off_rot = lin0.offset_rotation();
+  rotation_offset_ = off_rot;
   Xbeta_ = X_.middleRows(off_rot, 3);
   I_B_ = Matrix3d(lin0.M.toDense().block(off_rot, off_rot, 3, 3));
   u_static_ = X_.transpose() * (lin0.M * fs.static_coordinates(eq_));
@@ -105,6 +106,9 @@ QuasimodalModel::QuasimodalModel(const FloatingSystem& fs, const QuasimodalSetup
       Q_centrifugal_[3 * i + j] = -YA.transpose() * per_node(Ei, MA * per_node(Ej, rho)) + body_load(Ei * Ej);
     }
   }
+  for (int i = 0; i < 3; ++i) K_euler_total_[i] = K_euler_[i] + Kgeo_euler_[i];
+  for (int i = 0; i < 9; ++i) K_centrifugal_total_[i] = K_centrifugal_[i] + Kgeo_centrifugal_[i];
+  gravity_body0_ = gravity_body(0.0);
 
   // Gravity: modal force per unit body-axes gravity, f = X^T F_g = gravity_force_ * (C0 g).
   gravity_force_.resize(k, 3);
@@ -154,39 +158,67 @@ Matrix3d QuasimodalModel::orientation(double theta) const {
 Vector3d QuasimodalModel::gravity_body(double theta) const { return orientation(theta).transpose() * fs_.gravity(); }
 
 Eigen::MatrixXd QuasimodalModel::gyroscopic(const Vector3d& w) const {
-  return w(0) * G_[0] + w(1) * G_[1] + w(2) * G_[2];
+  Eigen::MatrixXd G(size(), size());
+  gyroscopic(w, G);
+  return G;
 }
 
 Eigen::MatrixXd QuasimodalModel::follower_moment_stiffness(const Vector3d& M) const {
-  return M(0) * follower_[0] + M(1) * follower_[1] + M(2) * follower_[2];
+  Eigen::MatrixXd K(size(), size());
+  follower_moment_stiffness(M, K);
+  return K;
 }
 
 Eigen::MatrixXd QuasimodalModel::stiffness_change(double theta, const Vector3d& w, const Vector3d& wdot, bool inertial_geometric) const {
-  const double s = std::clamp((theta - table_from_) / table_step_, 0.0, double(gravity_stiffness_.size() - 1));
-  const int i = std::min(static_cast<int>(s), static_cast<int>(gravity_stiffness_.size()) - 2);
-  const double f = s - i;
-  Eigen::MatrixXd K = (1 - f) * gravity_stiffness_[i] + f * gravity_stiffness_[i + 1];
-  for (int a = 0; a < 3; ++a) {
-    if (wdot(a) != 0) K += wdot(a) * (inertial_geometric ? Eigen::MatrixXd(K_euler_[a] + Kgeo_euler_[a]) : K_euler_[a]);
-    for (int b = 0; b < 3; ++b)
-      if (w(a) * w(b) != 0)
-        K += w(a) * w(b) * (inertial_geometric ? Eigen::MatrixXd(K_centrifugal_[3 * a + b] + Kgeo_centrifugal_[3 * a + b]) : K_centrifugal_[3 * a + b]);
-  }
+  Eigen::MatrixXd K(size(), size());
+  stiffness_change(theta, w, wdot, inertial_geometric, K);
   return K;
 }
 
 Eigen::VectorXd QuasimodalModel::gravity_force_change(double theta) const {
-  return gravity_force_ * (gravity_body(theta) - gravity_body(0.0));
+  Eigen::VectorXd f(size());
+  gravity_force_change(theta, f);
+  return f;
 }
 
 Eigen::VectorXd QuasimodalModel::inertial_force(const Vector3d& w, const Vector3d& wdot) const {
-  Eigen::VectorXd f = Eigen::VectorXd::Zero(size());
+  Eigen::VectorXd f(size());
+  inertial_force(w, wdot, f);
+  return f;
+}
+
+void QuasimodalModel::gyroscopic(const Vector3d& w, Eigen::MatrixXd& G) const {
+  G = w(0) * G_[0] + w(1) * G_[1] + w(2) * G_[2];
+}
+
+void QuasimodalModel::follower_moment_stiffness(const Vector3d& M, Eigen::MatrixXd& K) const {
+  K = M(0) * follower_[0] + M(1) * follower_[1] + M(2) * follower_[2];
+}
+
+void QuasimodalModel::stiffness_change(double theta, const Vector3d& w, const Vector3d& wdot, bool inertial_geometric,
+                                       Eigen::MatrixXd& K) const {
+  const double s = std::clamp((theta - table_from_) / table_step_, 0.0, double(gravity_stiffness_.size() - 1));
+  const int i = std::min(static_cast<int>(s), static_cast<int>(gravity_stiffness_.size()) - 2);
+  const double f = s - i;
+  K = (1 - f) * gravity_stiffness_[i] + f * gravity_stiffness_[i + 1];
+  for (int a = 0; a < 3; ++a) {
+    if (wdot(a) != 0) K += wdot(a) * (inertial_geometric ? K_euler_total_[a] : K_euler_[a]);
+    for (int b = 0; b < 3; ++b)
+      if (w(a) * w(b) != 0) K += w(a) * w(b) * (inertial_geometric ? K_centrifugal_total_[3 * a + b] : K_centrifugal_[3 * a + b]);
+  }
+}
+
+void QuasimodalModel::gravity_force_change(double theta, Eigen::VectorXd& f) const {
+  f.noalias() = gravity_force_ * (gravity_body(theta) - gravity_body0_);
+}
+
+void QuasimodalModel::inertial_force(const Vector3d& w, const Vector3d& wdot, Eigen::VectorXd& f) const {
+  f.setZero();
   for (int a = 0; a < 3; ++a) {
     if (wdot(a) != 0) f += wdot(a) * Q_euler_[a];
     for (int b = 0; b < 3; ++b)
       if (w(a) * w(b) != 0) f += w(a) * w(b) * Q_centrifugal_[3 * a + b];
   }
-  return f;
 }
 
 }  // namespace scole

@@ -15,6 +15,10 @@
 //    (the cable is massless); its coupling with the frame's rotation is small here because
 //    |S_B| = 0.29 slug ft about B, and left out (docs/maneuver.md).
 //  - `rigid_rotation_geometric_stiffness` is exposed for that test.
+// The model is the maneuver's const plant: built once (modes, gravity-stiffness table,
+// rotating-frame pieces), immutable afterwards, and shareable between runs and threads. Each
+// time-varying term has an allocation-free form writing into a caller's buffer (the run's
+// workspace, engine/sim/maneuver_run.hpp) and a returning form for tests and reports.
 #include <Eigen/Dense>
 #include <array>
 #include <vector>
@@ -71,6 +75,12 @@ class QuasimodalModel {
   Eigen::MatrixXd follower_moment_stiffness(const Vector3d& M) const;
   Eigen::VectorXd gravity_force_change(double theta) const;  // X^T (F_g(theta) - F_g(0)), part of Eq. 18
   Eigen::VectorXd inertial_force(const Vector3d& w, const Vector3d& wdot) const;            // X^T Q0 (Eq. 11)
+  // The same, into buffers already sized k x k (matrices) or k (vectors): no allocation.
+  void gyroscopic(const Vector3d& w, Eigen::MatrixXd& G) const;
+  void stiffness_change(double theta, const Vector3d& w, const Vector3d& wdot, bool inertial_geometric, Eigen::MatrixXd& K) const;
+  void follower_moment_stiffness(const Vector3d& M, Eigen::MatrixXd& K) const;
+  void gravity_force_change(double theta, Eigen::VectorXd& f) const;
+  void inertial_force(const Vector3d& w, const Vector3d& wdot, Eigen::VectorXd& f) const;
 
   // Modal force of a moment (body axes) applied to the shuttle: X_beta^T M.
   Eigen::MatrixXd moment_input() const { return Xbeta_.transpose(); }  // k x 3
@@ -78,10 +88,15 @@ class QuasimodalModel {
   const Eigen::MatrixXd& shuttle_moment_of_modal_force() const { return shuttle_moment_; }  // 3 x k
   // Rotation of the antenna hub (body axes, rad) per modal coordinate.
   const Eigen::MatrixXd& hub_rotation() const { return hub_rotation_; }  // 3 x k
+  // Where the shuttle rotations beta start in x (modes().middleRows(rotation_offset(), 3)
+  // maps modal coordinates to the rigid-body rotation from the undeformed structure).
+  int rotation_offset() const { return rotation_offset_; }
 
  private:
   const FloatingSystem& fs_;
   Vector3d axis_;
+  int rotation_offset_ = 0;
+  Vector3d gravity_body0_ = Vector3d::Zero();  // gravity_body(0)
   StaticState eq_;
   Eigen::MatrixXd X_, Xbeta_;
   Eigen::VectorXd lambda_, u_static_;
@@ -94,6 +109,10 @@ class QuasimodalModel {
   std::array<Eigen::MatrixXd, 9> K_centrifugal_;
   std::array<Eigen::MatrixXd, 3> Kgeo_euler_, follower_;
   std::array<Eigen::MatrixXd, 9> Kgeo_centrifugal_;
+  // K_euler_ + Kgeo_euler_ and K_centrifugal_ + Kgeo_centrifugal_: the inertial stiffness with
+  // its geometric part, summed once (Kbar of a shuttle-actuated maneuver).
+  std::array<Eigen::MatrixXd, 3> K_euler_total_;
+  std::array<Eigen::MatrixXd, 9> K_centrifugal_total_;
   std::array<Eigen::VectorXd, 3> Q_euler_;
   std::array<Eigen::VectorXd, 9> Q_centrifugal_;
   // Gravity stiffness table: Kbar_g at theta_from + i * step.

@@ -5,9 +5,13 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <set>
+#include <thread>
 
 #include "engine/analysis/lab_cases.hpp"
 #include "engine/common/errors.hpp"
+#include "engine/sim/control_laws/registry.hpp"
+#include "engine/sim/maneuver_run.hpp"
 #include "engine/sim/maneuver_simulation.hpp"
 
 namespace scole {
@@ -27,10 +31,6 @@ struct Lab {
     qs.theta_to = 20 * kDeg;
     model = std::make_unique<QuasimodalModel>(fs, qs);
   }
-  int rotation_offset() const { return fs.linearize(model->equilibrium()).offset_rotation(); }
-  Vector3d rotation_error(const ManeuverHistory& h, int i) const {
-    return model->modes().middleRows(rotation_offset(), 3) * h.u.col(i);
-  }
 };
 const Lab& lab() {
   static const Lab l;
@@ -46,20 +46,12 @@ ManeuverSimulationSpec roll20() {
 
 double peak(const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); }
 
-// Mean of a history over [from, to] s (steady values, free of the residual vibration).
-template <typename Series>
-double mean_over(const ManeuverHistory& h, const Series& x, double from, double to) {
-  double s = 0;
-  int n = 0;
-  for (size_t i = 0; i < h.t.size(); ++i)
-    if (h.t[i] >= from - 1e-9 && h.t[i] <= to + 1e-9) s += x(i), ++n;
-  return s / n;
-}
+// Steady values over [from, to] s, free of the residual vibration (the engine's window_mean).
 double mean_hub_x(const ManeuverHistory& h, double from, double to) {
-  return mean_over(h, [&](size_t i) { return h.hub_rotation(0, i); }, from, to);
+  return window_mean(h.t, [&](size_t i) { return h.hub_rotation(0, i); }, from, to);
 }
 double mean_kinetic(const ManeuverHistory& h, double from, double to) {
-  return mean_over(h, [&](size_t i) { return h.kinetic_energy[i]; }, from, to);
+  return window_mean(h.t, [&](size_t i) { return h.kinetic_energy[i]; }, from, to);
 }
 
 int at_time(const ManeuverHistory& h, double t) { return static_cast<int>(std::lround(t / (h.t[1] - h.t[0]))); }
@@ -131,8 +123,8 @@ TEST(ManeuverSimulation, AYawAboutTheCableWithDistributedForcesExcitesNothing) {
   const QuasimodalModel yaw(lab().fs, qs);
   ManeuverSimulationSpec s = roll20();
   s.actuation = ManeuverActuation::Distributed;
-  const ManeuverHistory h = simulate_maneuver(yaw, s);
-  const ManeuverHistory roll = simulate_maneuver(*lab().model, roll20());
+  const ManeuverHistory h = simulate_maneuver(yaw, s).history;
+  const ManeuverHistory roll = simulate_maneuver(*lab().model, roll20()).history;
   // The energy (from the undeformed structure) starts at the static deflection's and stays near
   // it. Not exactly: Eq. 12's forces act on the nominal shape, so the centrifugal load on the
   // static deflection is left, and the equilibrium's 0.1-deg tilt turns gravity a little.
@@ -145,31 +137,34 @@ TEST(ManeuverSimulation, AYawAboutTheCableWithDistributedForcesExcitesNothing) {
 TEST(ManeuverSimulation, UncorrectedRollMainlyExcitesModeSevenWithLittleRigidError) {
   // Fig. 13a: "The mode mainly excited is the second flexible mode, mode 7"; Fig. 12b: little
   // rigid-body error during the maneuver.
-  const ManeuverHistory h = simulate_maneuver(*lab().model, roll20());
-  Eigen::Index mode;
-  h.modal_energy.rowwise().maxCoeff().maxCoeff(&mode);
-  EXPECT_EQ(mode + 1, 7);
-  EXPECT_LT(std::abs(lab().rotation_error(h, at_time(h, h.maneuver_end)).x()), 2 * kDeg);
-  std::cout << "[ figures ] uncorrected 20-deg roll: maneuver ends " << h.maneuver_end << " s (paper 4.77), peak energy "
-            << peak(h.energy) << " ft lb, dominant mode " << mode + 1 << "\n";
+  const ManeuverResult r = simulate_maneuver(*lab().model, roll20());
+  EXPECT_TRUE(r.summary.completed()) << r.summary.brief_report();
+  EXPECT_EQ(r.summary.dominant_mode, 7);
+  EXPECT_LT(std::abs(r.summary.rotation_error_at_maneuver_end.x()), 2 * kDeg);
+  EXPECT_EQ(r.summary.peak_energy, peak(r.history.energy));
+  std::cout << "[ figures ] uncorrected 20-deg roll: maneuver ends " << r.history.maneuver_end << " s (paper 4.77), peak energy "
+            << r.summary.peak_energy << " ft lb, dominant mode " << r.summary.dominant_mode << "\n";
 }
 
 TEST(ManeuverSimulation, RigidGravityCorrectionOvercompensatesByTheOrderOfTheAngle) {
   // Fig. 12a: the rigid assumption over-compensates gravity: errors of the order of the angle.
   ManeuverSimulationSpec s = roll20();
   s.gravity_correction = true;
-  const ManeuverHistory h = simulate_maneuver(*lab().model, s);
-  const double err = lab().rotation_error(h, static_cast<int>(h.t.size()) - 1).x();
+  const ManeuverResult r = simulate_maneuver(*lab().model, s);
+  const double err = r.summary.rotation_error_at_end.x();
   EXPECT_GT(std::abs(err), 10 * kDeg);
+  // Beyond the first-order range: the summary says so.
+  ASSERT_EQ(r.summary.warnings.size(), 1u);
+  EXPECT_NE(r.summary.warnings[0].find("first-order"), std::string::npos);
   std::cout << "[ figures ] rigid gravity correction: roll error at 8 s " << err / kDeg << " deg\n";
 }
 
 TEST(ManeuverSimulation, NaturalControlLowersThePeakAndTheSteadyEnergy) {
   // Fig. 13b vs 13a.
-  const ManeuverHistory none = simulate_maneuver(*lab().model, roll20());
+  const ManeuverHistory none = simulate_maneuver(*lab().model, roll20()).history;
   ManeuverSimulationSpec s = roll20();
   s.feedback.law = FeedbackLaw::Natural;
-  const ManeuverHistory nat = simulate_maneuver(*lab().model, s);
+  const ManeuverHistory nat = simulate_maneuver(*lab().model, s).history;
   EXPECT_LT(peak(nat.energy), peak(none.energy));
   EXPECT_LT(nat.energy.back(), 0.7 * none.energy.back());
   EXPECT_GT(nat.modal_effort.back(), 0.0);
@@ -182,13 +177,14 @@ TEST(ManeuverSimulation, ShapeControlNeedsASteadyShuttleMomentNearThePapers) {
   // the distributed force M X f over 12 modes; the paper's actuator distribution is not given).
   ManeuverSimulationSpec s = roll20();
   s.shape_control = true;
-  const ManeuverHistory h = simulate_maneuver(*lab().model, s);
-  const double m_end = h.shuttle_moment(0, h.t.size() - 1);
+  const ManeuverResult r = simulate_maneuver(*lab().model, s);
+  const double m_end = r.summary.steady_shuttle_moment_x;
   EXPECT_NEAR(m_end, -26.0, 0.1 * 26.0);
+  EXPECT_TRUE(r.summary.warnings.empty());
   // Holding only the premaneuver deflection needs less: the shuttle's own gravity torque change.
   s.shape_reference = ManeuverSimulationSpec::ShapeReference::Premaneuver;
-  const ManeuverHistory pre = simulate_maneuver(*lab().model, s);
-  EXPECT_LT(std::abs(pre.shuttle_moment(0, pre.t.size() - 1)), std::abs(m_end));
+  const ManeuverSummary pre = simulate_maneuver(*lab().model, s).summary;
+  EXPECT_LT(std::abs(pre.steady_shuttle_moment_x), std::abs(m_end));
   // "the magnitude of the shape control moment dwarfs the maneuver moment" (5 ft lb).
   EXPECT_GT(std::abs(m_end), 3 * 5.0);
   std::cout << "[ figures ] shape control: steady shuttle moment " << m_end << " ft lb (paper about -26)\n";
@@ -199,8 +195,8 @@ TEST(ManeuverSimulation, ShapeAndNaturalControlNullifyTheVibration) {
   ManeuverSimulationSpec s = roll20();
   s.shape_control = true;
   s.feedback.law = FeedbackLaw::Natural;
-  const ManeuverHistory both = simulate_maneuver(*lab().model, s);
-  const ManeuverHistory none = simulate_maneuver(*lab().model, roll20());
+  const ManeuverHistory both = simulate_maneuver(*lab().model, s).history;
+  const ManeuverHistory none = simulate_maneuver(*lab().model, roll20()).history;
   EXPECT_LT(both.energy.back(), 1e-3 * none.energy.back());
   EXPECT_LT(std::abs(both.hub_rotation(0, both.t.size() - 1)), 0.01 * std::abs(none.hub_rotation(0, none.t.size() - 1)));
 }
@@ -213,8 +209,8 @@ TEST(ManeuverSimulation, GainScheduleHalvesTheErrorWithinTwoSeconds) {
   s.feedback.law = FeedbackLaw::Natural;
   ManeuverSimulationSpec sched = s;
   sched.feedback.schedule = GainSchedule{};
-  const ManeuverHistory fixed = simulate_maneuver(*lab().model, s);
-  const ManeuverHistory h = simulate_maneuver(*lab().model, sched);
+  const ManeuverHistory fixed = simulate_maneuver(*lab().model, s).history;
+  const ManeuverHistory h = simulate_maneuver(*lab().model, sched).history;
   // Steady error: the mean over half a second, before the schedule starts and 2 s later.
   const double e5 = std::abs(mean_hub_x(h, 4.5, 5.0)), e7 = std::abs(mean_hub_x(h, 6.5, 7.0));
   EXPECT_LT(e7, 0.5 * e5);
@@ -228,12 +224,12 @@ TEST(ManeuverSimulation, GainScheduleHalvesTheErrorWithinTwoSeconds) {
 TEST(ManeuverSimulation, EveryFeedbackLawSuppressesTheVibration) {
   // Vibration = the kinetic energy after the maneuver (the static deflection at 20 deg stays
   // without shape control, so the total energy does not show it).
-  const ManeuverHistory none = simulate_maneuver(*lab().model, roll20());
+  const ManeuverHistory none = simulate_maneuver(*lab().model, roll20()).history;
   for (FeedbackLaw law : {FeedbackLaw::Natural, FeedbackLaw::PolePlacement, FeedbackLaw::UniformDamping, FeedbackLaw::Decentralized}) {
     ManeuverSimulationSpec s = roll20();
     s.feedback.law = law;
     s.feedback.rho = -1.0;
-    const ManeuverHistory h = simulate_maneuver(*lab().model, s);
+    const ManeuverHistory h = simulate_maneuver(*lab().model, s).history;
     EXPECT_LT(mean_kinetic(h, 6, 8), 0.01 * mean_kinetic(none, 6, 8)) << static_cast<int>(law);
   }
 }
@@ -246,10 +242,10 @@ TEST(ManeuverSimulation, DecentralizedCollocatedControlWithThePapersActuators) {
   EXPECT_NEAR(act.mass(0), lab().fs.floating_mass(), 1e-9);  // joint thruster: the whole floating mass
   EXPECT_NEAR(act.mass(3), 65.9409, 1e-3);                    // joint torquer x: I_B,xx
   EXPECT_GT(act.mass(8), 0.0);                                // mast tip thruster: its tributary mass
-  const ManeuverHistory none = simulate_maneuver(*lab().model, roll20());
+  const ManeuverHistory none = simulate_maneuver(*lab().model, roll20()).history;
   ManeuverSimulationSpec s = roll20();
   s.feedback.law = FeedbackLaw::Decentralized;
-  const ManeuverHistory h = simulate_maneuver(*lab().model, s);
+  const ManeuverHistory h = simulate_maneuver(*lab().model, s).history;
   EXPECT_LT(mean_kinetic(h, 6, 8), 0.01 * mean_kinetic(none, 6, 8));
   EXPECT_LT(peak(h.kinetic_energy), peak(none.kinetic_energy));
   s.feedback.actuators = {{Actuator::Kind::Force, "nowhere", 0}};
@@ -258,11 +254,11 @@ TEST(ManeuverSimulation, DecentralizedCollocatedControlWithThePapersActuators) {
 
 TEST(ManeuverSimulation, TimeVaryingTermsChangeTheResponseAndRunsAreDeterministic) {
   ManeuverSimulationSpec s = roll20();
-  const ManeuverHistory a = simulate_maneuver(*lab().model, s);
-  const ManeuverHistory b = simulate_maneuver(*lab().model, s);
+  const ManeuverHistory a = simulate_maneuver(*lab().model, s).history;
+  const ManeuverHistory b = simulate_maneuver(*lab().model, s).history;
   EXPECT_EQ(a.energy, b.energy);
   s.time_varying_terms = false;
-  const ManeuverHistory c = simulate_maneuver(*lab().model, s);
+  const ManeuverHistory c = simulate_maneuver(*lab().model, s).history;
   EXPECT_GT(std::abs(c.energy.back() - a.energy.back()), 1e-4 * a.energy.back());
 }
 
@@ -274,11 +270,11 @@ TEST(ManeuverSimulation, AnOutputAtARestartTimeIsTheStateThere) {
   s.feedback.law = FeedbackLaw::Natural;
   s.feedback.schedule = GainSchedule{};
   s.duration = 5.1;
-  const ManeuverHistory h = simulate_maneuver(*lab().model, s);
+  const ManeuverHistory h = simulate_maneuver(*lab().model, s).history;
   const int i5 = at_time(h, 5.0);
   EXPECT_NE(h.energy[i5], h.energy[i5 - 1]);
   s.output_dt = 0.01;
-  const ManeuverHistory fine = simulate_maneuver(*lab().model, s);
+  const ManeuverHistory fine = simulate_maneuver(*lab().model, s).history;
   EXPECT_NEAR(fine.hub_rotation(0, at_time(fine, 5.0)), h.hub_rotation(0, i5), 1e-7);
   EXPECT_GT(h.stats.steps, 100);  // counted over every restart
 }
@@ -295,6 +291,172 @@ TEST(ManeuverSimulation, BadSpecsNameTheField) {
   s = roll20();
   s.feedback.controlled_modes = 13;
   EXPECT_THROW(simulate_maneuver(*lab().model, s), InputError);
+}
+
+// --- The plant, the run and its contributions (issue 14) ---
+
+// Energy balance, term by term (Basilisk's energy contributions): E = sum (u'^2 + lambda u^2)/2
+// changes at the rate of the sum of the terms' powers. Integrated by Simpson's rule on a 1 ms
+// output grid and compared with the energy history; every term is reported, the gyroscopic one
+// vanishes identically (Gbar is skew). Returns the recorded run.
+ManeuverResult check_energy_balance(const QuasimodalModel& model, ManeuverSimulationSpec s, const std::set<std::string>& expected_terms) {
+  s.record_power = true;
+  s.output_dt = 0.001;
+  const ManeuverResult r = simulate_maneuver(model, s);
+  const ManeuverHistory& h = r.history;
+  EXPECT_TRUE(r.summary.completed()) << r.summary.brief_report();
+  EXPECT_EQ(std::set<std::string>(h.power_terms.begin(), h.power_terms.end()), expected_terms);
+  const int n = static_cast<int>(h.t.size()), terms = static_cast<int>(h.power.rows());
+  EXPECT_EQ(h.power.cols(), n);
+  const Eigen::RowVectorXd total = h.power.colwise().sum();
+  // Gross work: the scale of the balance (terms cancel each other, e.g. shape control and gravity).
+  double gross = 0, work = 0, worst = 0;
+  for (int j = 0; j < terms; ++j)
+    for (int i = 1; i < n; ++i) gross += 0.5 * (std::abs(h.power(j, i - 1)) + std::abs(h.power(j, i))) * s.output_dt;
+  for (int i = 2; i < n; i += 2) {
+    work += s.output_dt / 3 * (total(i - 2) + 4 * total(i - 1) + total(i));
+    worst = std::max(worst, std::abs(h.energy[i] - h.energy[0] - work));
+  }
+  // Stated tolerance: 1e-7 of the gross work (measured: ~1e-8; CVODE rtol 1e-8, and Simpson's
+  // rule is only O(dt^2) at the kinks of the bang-bang switches).
+  EXPECT_LT(worst, 1e-7 * gross) << "gross work " << gross;
+  for (int j = 0; j < terms; ++j) {
+    if (h.power_terms[j] == "Gbar (gyroscopic)") {
+      EXPECT_LT(h.power.row(j).cwiseAbs().maxCoeff(), 1e-12 * h.power.cwiseAbs().maxCoeff());
+    }
+  }
+  std::cout << "[ figures ] energy balance: worst |E - E0 - integral of the powers| = " << worst << " ft lb, gross work " << gross << " ft lb\n";
+  return r;
+}
+
+int term(const ManeuverHistory& h, const std::string& name) {
+  for (size_t j = 0; j < h.power_terms.size(); ++j)
+    if (h.power_terms[j] == name) return static_cast<int>(j);
+  ADD_FAILURE() << "no power term " << name;
+  return 0;
+}
+
+double work_of(const ManeuverHistory& h, int j) {
+  double w = 0;
+  for (int i = 1; i < h.power.cols(); ++i) w += 0.5 * (h.power(j, i - 1) + h.power(j, i)) * (h.t[i] - h.t[i - 1]);
+  return w;
+}
+
+const std::set<std::string> kTimeVarying = {"Gbar (gyroscopic)", "Kbar (stiffness change)", "follower stiffness of the shuttle moment"};
+
+TEST(ManeuverEnergy, BalanceTermByTermWithEveryModalContribution) {
+  ManeuverSimulationSpec s = roll20();
+  s.gravity_correction = true;
+  s.shape_control = true;
+  s.feedback.law = FeedbackLaw::Natural;
+  s.feedback.schedule = GainSchedule{};
+  std::set<std::string> terms = {"modal actuators", "gravity load", "maneuver moment (Eq. 7, shuttle)", "gravity correction (Fig. 12a)"};
+  terms.insert(kTimeVarying.begin(), kTimeVarying.end());
+  const ManeuverResult r = check_energy_balance(*lab().model, s, terms);
+  // Shape control's actuators work against the gravity load they cancel.
+  EXPECT_LT(work_of(r.history, term(r.history, "modal actuators")) * work_of(r.history, term(r.history, "gravity load")), 0.0);
+}
+
+TEST(ManeuverEnergy, BalanceWithDiscreteActuatorsAndDistributedForces) {
+  ManeuverSimulationSpec d = roll20();
+  d.feedback.law = FeedbackLaw::Decentralized;
+  std::set<std::string> terms = {"modal actuators", "gravity load", "discrete actuators", "maneuver moment (Eq. 7, shuttle)"};
+  terms.insert(kTimeVarying.begin(), kTimeVarying.end());
+  const ManeuverResult r = check_energy_balance(*lab().model, d, terms);
+  // The collocated feedback only takes energy out of the vibration.
+  EXPECT_LT(work_of(r.history, term(r.history, "discrete actuators")), 0.0);
+
+  ManeuverSimulationSpec e = roll20();
+  e.actuation = ManeuverActuation::Distributed;
+  e.time_varying_terms = false;
+  const ManeuverResult q = check_energy_balance(*lab().model, e, {"modal actuators", "gravity load", "maneuver forces (Eq. 12, distributed)"});
+  EXPECT_EQ(q.history.power.row(term(q.history, "maneuver forces (Eq. 12, distributed)")).cwiseAbs().maxCoeff(), 0.0);
+}
+
+TEST(ManeuverPlant, OneConstPlantServesConcurrentRuns) {
+  // The quasimodal model is immutable: runs on it in parallel equal the same runs in turn.
+  ManeuverSimulationSpec a = roll20(), b = roll20();
+  b.shape_control = true;
+  b.feedback.law = FeedbackLaw::Natural;
+  const ManeuverHistory ha = simulate_maneuver(*lab().model, a).history, hb = simulate_maneuver(*lab().model, b).history;
+  ManeuverHistory pa, pb;
+  std::thread t1([&] { pa = simulate_maneuver(*lab().model, a).history; });
+  std::thread t2([&] { pb = simulate_maneuver(*lab().model, b).history; });
+  t1.join();
+  t2.join();
+  EXPECT_EQ(pa.energy, ha.energy);
+  EXPECT_EQ(pb.energy, hb.energy);
+}
+
+TEST(ManeuverRun, TheStateLayoutNamesItsBlocks) {
+  ManeuverSimulationSpec s = roll20();
+  s.feedback.law = FeedbackLaw::Decentralized;
+  const ManeuverRun run(*lab().model, s);
+  const ManeuverStateLayout& L = run.layout();
+  const int k = lab().model->size();
+  EXPECT_EQ(L.u.start, 0);
+  EXPECT_EQ(L.v.start, k);
+  EXPECT_EQ(L.modal_actuators.start, 2 * k);
+  EXPECT_EQ(L.discrete_actuators.start, 3 * k);
+  EXPECT_EQ(L.discrete_actuators.size, 19);
+  EXPECT_EQ(L.effort, 3 * k + 19);
+  EXPECT_EQ(L.size, 3 * k + 19 + 1);
+  const Eigen::VectorXd y0 = run.initial_state();
+  EXPECT_EQ(L.u.of(y0), lab().model->static_deflection());
+  EXPECT_EQ(y0.tail(y0.size() - k).cwiseAbs().maxCoeff(), 0.0);
+  // Without discrete actuators the block is empty.
+  EXPECT_EQ(ManeuverRun(*lab().model, roll20()).layout().size, 3 * k + 1);
+}
+
+TEST(ControlLaws, EveryLawIsRegisteredOnceWithAName) {
+  std::set<int> laws;
+  std::set<std::string> names;
+  for (const ControlLawEntry& e : control_laws()) {
+    laws.insert(static_cast<int>(e.law));
+    names.insert(e.name);
+    EXPECT_EQ(e.make == nullptr, e.law == FeedbackLaw::None) << e.name;
+    if (!e.make) continue;
+    ManeuverSimulationSpec s = roll20();
+    s.feedback.law = e.law;
+    const auto c = e.make(*lab().model, s);
+    ASSERT_TRUE(c);
+    EXPECT_FALSE(c->name().empty());
+  }
+  EXPECT_EQ(laws.size(), control_laws().size());
+  EXPECT_EQ(names.size(), control_laws().size());
+  for (FeedbackLaw law : {FeedbackLaw::None, FeedbackLaw::Natural, FeedbackLaw::PolePlacement, FeedbackLaw::UniformDamping, FeedbackLaw::Decentralized})
+    EXPECT_EQ(control_law(law).law, law);
+  // Only natural control takes the gain schedule (Fig. 16).
+  ManeuverSimulationSpec s = roll20();
+  s.feedback.law = FeedbackLaw::UniformDamping;
+  s.feedback.schedule = GainSchedule{};
+  EXPECT_THROW(simulate_maneuver(*lab().model, s), InputError);
+}
+
+TEST(ManeuverSummary, AFailedIntegrationIsReportedWithTheHistoryReached) {
+  ManeuverSimulationSpec s = roll20();
+  s.ode.max_steps_per_output = 3;  // CVODE gives up early (too much work)
+  const ManeuverResult r = simulate_maneuver(*lab().model, s);
+  EXPECT_FALSE(r.summary.completed());
+  EXPECT_EQ(r.summary.termination, ManeuverTermination::Failed);
+  EXPECT_NE(r.summary.message.find("CVODE"), std::string::npos) << r.summary.message;
+  EXPECT_EQ(r.summary.brief_report().rfind("failed: ", 0), 0u);
+  const ManeuverHistory& h = r.history;
+  ASSERT_GE(h.t.size(), 1u);
+  EXPECT_LT(h.t.size(), 401u);
+  EXPECT_EQ(h.modal_energy.cols(), static_cast<Eigen::Index>(h.t.size()));
+  EXPECT_EQ(h.shuttle_moment.cols(), static_cast<Eigen::Index>(h.t.size()));
+  EXPECT_EQ(r.summary.final_energy, h.energy.back());
+  // A complete run says so.
+  const ManeuverResult ok = simulate_maneuver(*lab().model, roll20());
+  EXPECT_TRUE(ok.summary.completed());
+  EXPECT_EQ(ok.summary.brief_report().rfind("completed: integrated to 8", 0), 0u) << ok.summary.brief_report();
+}
+
+TEST(ManeuverSummary, WindowMeanOfNoSampleIsNaN) {
+  const std::vector<double> t = {0, 1, 2};
+  EXPECT_EQ(window_mean(t, [](size_t i) { return double(i); }, 0.5, 2.0), 1.5);
+  EXPECT_TRUE(std::isnan(window_mean(t, [](size_t) { return 1.0; }, 5, 6)));
 }
 
 }  // namespace

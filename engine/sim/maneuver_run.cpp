@@ -1,0 +1,226 @@
+#include "engine/sim/maneuver_run.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "engine/common/errors.hpp"
+#include "engine/sim/control_laws/registry.hpp"
+#include "engine/sim/maneuver_loads.hpp"
+
+namespace scole {
+
+namespace {
+
+const ManeuverSimulationSpec& validated(const QuasimodalModel& plant, const ManeuverSimulationSpec& s) {
+  if (!(s.duration > 0) || !std::isfinite(s.duration)) throw InputError("params.duration_s", "must be a positive number");
+  if (!(s.output_dt > 0) || !std::isfinite(s.output_dt)) throw InputError("params.output_dt_s", "must be a positive number");
+  const FeedbackSpec& f = s.feedback;
+  if (f.controlled_modes < 0 || f.controlled_modes > plant.size())
+    throw InputError("params.controlled_modes", "must be between 0 and the number of modes (" + std::to_string(plant.size()) + ")");
+  if (f.rigid_body_modes < 0) throw InputError("params.rigid_body_modes", "must be >= 0");
+  if (f.schedule && !control_law(f.law).uses_gain_schedule)
+    throw InputError("params.gain_schedule", "the gain schedule lowers natural control's R: it needs control = natural");
+  return s;
+}
+
+MinTimeManeuverSpec plan_spec(const QuasimodalModel& plant, const ManeuverSimulationSpec& s) {
+  MinTimeManeuverSpec p = s.plan;
+  p.inertia = plant.axis().dot(plant.inertia_about_joint() * plant.axis());
+  return p;
+}
+
+// In this order: the sums of the right-hand side follow it (maneuver moment before the gravity
+// correction, shape control's command before the law's).
+std::vector<std::unique_ptr<ManeuverContribution>> contributions_of(const QuasimodalModel& plant, const ManeuverSimulationSpec& s) {
+  std::vector<std::unique_ptr<ManeuverContribution>> out;
+  out.push_back(make_maneuver_moment(plant, s.actuation));
+  if (s.gravity_correction) out.push_back(make_gravity_correction(plant));
+  if (s.shape_control) out.push_back(make_shape_control(s));
+  if (const ControlLawFactory make = control_law(s.feedback.law).make) out.push_back(make(plant, s));
+  return out;
+}
+
+const DiscreteActuators* discrete_of(const std::vector<std::unique_ptr<ManeuverContribution>>& cs) {
+  const DiscreteActuators* found = nullptr;
+  for (const auto& c : cs)
+    if (const DiscreteActuators* d = c->discrete_actuators()) {
+      if (found) throw InputError("params.control", "only one contribution may command discrete actuators");
+      found = d;
+    }
+  return found;
+}
+
+int discrete_count(const DiscreteActuators* d) { return d ? static_cast<int>(d->influence.mass.size()) : 0; }
+
+}  // namespace
+
+ManeuverWorkspace::ManeuverWorkspace(int k, int n)
+    : gravity_change(k), gravity_load(k), force(k), load(k), acceleration(k), scratch(k), modal_command(k),
+      discrete_command(n), control_force(k), gyroscopic(k, k), stiffness(k, k), follower(k, k), term_force(k) {}
+
+ManeuverRun::ManeuverRun(const QuasimodalModel& plant, const ManeuverSimulationSpec& spec)
+    : plant_(plant),
+      spec_(validated(plant, spec)),
+      plan_(plan_spec(plant, spec_)),
+      contributions_(contributions_of(plant, spec_)),
+      discrete_(discrete_of(contributions_)),
+      moment_input_(plant.moment_input()),
+      layout_(plant.size(), discrete_count(discrete_)),
+      ws_(plant.size(), discrete_count(discrete_)) {}
+
+Eigen::VectorXd ManeuverRun::initial_state() const {
+  Eigen::VectorXd y0 = Eigen::VectorXd::Zero(layout_.size);
+  layout_.u.of(y0) = plant_.static_deflection();  // the premaneuver static equilibrium
+  return y0;
+}
+
+std::vector<double> ManeuverRun::break_times() const {
+  // Restart the integrator where the inputs jump: the bang-bang switches, the end of the
+  // maneuver and whatever the contributions add (the gain schedule's level changes).
+  std::vector<double> breaks = plan_.switch_times();
+  breaks.push_back(plan_.final_time());
+  for (const auto& c : contributions_) c->add_break_times(spec_.duration, breaks);
+  std::sort(breaks.begin(), breaks.end());
+  breaks.erase(std::remove_if(breaks.begin(), breaks.end(), [&](double t) { return !(t > 0 && t < spec_.duration); }), breaks.end());
+  return breaks;
+}
+
+ManeuverPoint ManeuverRun::point(double t, const Eigen::VectorXd& y) const {
+  ManeuverPoint p{t, plan_.at(t), Vector3d::Zero(), Vector3d::Zero(), y, layout_, ws_.gravity_change, ws_.gravity_load, ws_.acceleration};
+  p.w = p.rigid.omega * plant_.axis();
+  p.wdot = p.rigid.alpha * plant_.axis();
+  return p;
+}
+
+// The order of every sum below is the one the recorded results were computed with; where the
+// original expressions summed a temporary (a + b evaluated first, then added), `scratch` or
+// `load` holds it.
+void ManeuverRun::evaluate_loads(const ManeuverPoint& p) {
+  const Eigen::VectorXd& lambda = plant_.eigenvalues();
+  const auto u = p.u(), v = p.v(), f = layout_.modal_actuators.of(p.y);
+  // u is measured from the undeformed structure (Eq. 9a): the premaneuver static deflection
+  // u_st balances the gravity load at theta = 0, so the load is Lambda u_st + its change.
+  plant_.gravity_force_change(p.rigid.theta, ws_.gravity_change);
+  ws_.gravity_load = ws_.gravity_change + lambda.cwiseProduct(plant_.static_deflection());
+  ws_.force = f + ws_.gravity_load;
+  if (layout_.discrete_actuators.size > 0) {
+    ws_.scratch.noalias() = discrete_->influence.modal * layout_.discrete_actuators.of(p.y);
+    ws_.force += ws_.scratch;
+  }
+  ws_.shuttle_moment.setZero();
+  for (const auto& c : contributions_) c->add_shuttle_moment(p, ws_.shuttle_moment);
+  ws_.load.setZero();
+  for (const auto& c : contributions_) c->add_modal_force(p, ws_.load);
+  ws_.load.noalias() += moment_input_ * ws_.shuttle_moment;
+  ws_.force += ws_.load;
+  ws_.acceleration = ws_.force - lambda.cwiseProduct(u);
+  if (spec_.time_varying_terms) {
+    // With Eq. 12's body-fixed distributed forces the inertial load's geometric stiffness is
+    // cancelled too; a moment on the shuttle is body-fixed (a follower).
+    const bool shuttle = spec_.actuation == ManeuverActuation::Shuttle;
+    plant_.gyroscopic(p.w, ws_.gyroscopic);
+    plant_.stiffness_change(p.rigid.theta, p.w, p.wdot, shuttle, ws_.stiffness);
+    ws_.scratch.noalias() = ws_.gyroscopic * v;
+    ws_.scratch.noalias() += ws_.stiffness * u;
+    ws_.acceleration -= ws_.scratch;
+    plant_.follower_moment_stiffness(ws_.shuttle_moment, ws_.follower);
+    ws_.scratch.noalias() = ws_.follower * u;
+    ws_.acceleration -= ws_.scratch;
+  }
+}
+
+void ManeuverRun::rhs(double t, const Eigen::VectorXd& y, Eigen::VectorXd& ydot) {
+  const ManeuverPoint p = point(t, y);
+  evaluate_loads(p);
+  ws_.modal_command.setZero();
+  ws_.discrete_command.setZero();
+  for (const auto& c : contributions_) c->add_commands(p, ws_.modal_command, ws_.discrete_command);
+
+  const double a = spec_.plan.a, b = spec_.plan.b;
+  const auto f = layout_.modal_actuators.of(y);
+  layout_.u.of(ydot) = layout_.v.of(y);
+  layout_.v.of(ydot) = ws_.acceleration;
+  layout_.modal_actuators.of(ydot) = a * f + b * ws_.modal_command;
+  ws_.control_force = f;
+  if (layout_.discrete_actuators.size > 0) {
+    const auto F = layout_.discrete_actuators.of(y);
+    layout_.discrete_actuators.of(ydot) = a * F + b * ws_.discrete_command;
+    ws_.scratch.noalias() = discrete_->influence.modal * F;
+    ws_.control_force += ws_.scratch;
+  }
+  ydot(layout_.effort) = ws_.control_force.squaredNorm();
+}
+
+void ManeuverRun::record_sample(int i, double t, const Eigen::VectorXd& y, ManeuverHistory& h) {
+  const ManeuverPoint p = point(t, y);
+  const Eigen::VectorXd& lambda = plant_.eigenvalues();
+  const auto u = p.u(), v = p.v(), f = layout_.modal_actuators.of(y);
+  h.t.push_back(t);
+  h.theta.push_back(p.rigid.theta);
+  h.modal_energy.col(i) = 0.5 * (v.cwiseAbs2() + lambda.cwiseProduct(u.cwiseAbs2()));
+  h.energy.push_back(h.modal_energy.col(i).sum());
+  h.kinetic_energy.push_back(0.5 * v.squaredNorm());
+  h.u.col(i) = u;
+  h.hub_rotation.col(i) = plant_.hub_rotation() * u;
+  // The maneuver moment as reported: the contributions' moments on the shuttle under shuttle
+  // actuation; with distributed actuation none is reported (the gravity correction's moment
+  // still acts: kept as the recorded results have it).
+  Vector3d Mman = Vector3d::Zero();
+  if (spec_.actuation == ManeuverActuation::Shuttle)
+    for (const auto& c : contributions_) c->add_shuttle_moment(p, Mman);
+  h.maneuver_moment.col(i) = Mman;
+  h.shuttle_moment.col(i) = Mman + plant_.shuttle_moment_of_modal_force() * f;
+  if (layout_.discrete_actuators.size > 0) h.shuttle_moment.col(i) += discrete_->joint_moments * layout_.discrete_actuators.of(y);
+  h.modal_effort.push_back(y(layout_.effort));
+  for (const auto& c : contributions_) c->record(t, h);
+}
+
+void ManeuverRun::finish(ManeuverHistory& h) const {
+  for (const auto& c : contributions_) c->finish(h);
+}
+
+std::vector<std::string> ManeuverRun::power_terms() const {
+  std::vector<std::string> names = {"modal actuators", "gravity load"};
+  if (layout_.discrete_actuators.size > 0) names.push_back("discrete actuators");
+  for (const auto& c : contributions_)
+    if (c->applies_load()) names.push_back(c->name());
+  if (spec_.time_varying_terms) {
+    names.push_back("Gbar (gyroscopic)");
+    names.push_back("Kbar (stiffness change)");
+    names.push_back("follower stiffness of the shuttle moment");
+  }
+  return names;
+}
+
+void ManeuverRun::powers(double t, const Eigen::VectorXd& y, Eigen::Ref<Eigen::VectorXd> out) {
+  const ManeuverPoint p = point(t, y);
+  evaluate_loads(p);
+  const auto u = p.u(), v = p.v();
+  int j = 0;
+  out(j++) = v.dot(layout_.modal_actuators.of(y));
+  out(j++) = v.dot(ws_.gravity_load);
+  if (layout_.discrete_actuators.size > 0) {
+    ws_.scratch.noalias() = discrete_->influence.modal * layout_.discrete_actuators.of(y);
+    out(j++) = v.dot(ws_.scratch);
+  }
+  for (const auto& c : contributions_) {
+    if (!c->applies_load()) continue;
+    Vector3d moment = Vector3d::Zero();
+    c->add_shuttle_moment(p, moment);
+    ws_.term_force.setZero();
+    c->add_modal_force(p, ws_.term_force);
+    ws_.term_force.noalias() += moment_input_ * moment;
+    out(j++) = v.dot(ws_.term_force);
+  }
+  if (spec_.time_varying_terms) {
+    ws_.scratch.noalias() = ws_.gyroscopic * v;
+    out(j++) = -v.dot(ws_.scratch);
+    ws_.scratch.noalias() = ws_.stiffness * u;
+    out(j++) = -v.dot(ws_.scratch);
+    ws_.scratch.noalias() = ws_.follower * u;
+    out(j++) = -v.dot(ws_.scratch);
+  }
+}
+
+}  // namespace scole
