@@ -57,6 +57,7 @@ json run_equilibrium(const json& spec, const ProgressFn& progress) {
   }
   report_progress(progress, 0.1, "static equilibrium");
   const StaticState st = p["free"].get<bool>() ? fs.solve_free(R) : fs.solve_held(R);
+  require_converged(st, "the equilibrium job");
   const Eigen::AngleAxisd aa(st.orientation);
   json out = {{"free", p["free"]},
               {"orientation_axis", v3(aa.axis())},

@@ -235,9 +235,17 @@ void FloatingSystem::solve_ground(StaticState& st) const {
 
 Vector3d FloatingSystem::first_moment(const Eigen::VectorXd& d_app) const { return S0_ + phibar_ * d_app; }
 
+void require_converged(const StaticState& st, const std::string& needed_by) {
+  if (st.converged) return;
+  throw NumericalError("static equilibrium did not converge in " + std::to_string(st.iterations) +
+                       " Newton iterations (remaining moment " + std::to_string(st.holding_moment.norm()) + " ft lb); " +
+                       needed_by + " needs a converged equilibrium");
+}
+
 StaticState FloatingSystem::solve_held(const Matrix3d& R) const {
   StaticState st;
   st.orientation = R;
+  st.converged = true;  // held: no iteration, the state at R is the one asked for
   solve_ground(st);
   if (!has_body()) return st;
   const Vector3d g_b = R.transpose() * structure_.gravity;
@@ -293,10 +301,8 @@ StaticState FloatingSystem::solve_free(const Matrix3d& start, int max_iterations
   for (int it = 0; it <= max_iterations; ++it) {
     st = solve_held(R);
     st.iterations = it;
-    if (st.holding_moment.norm() < tol) {
-      st.converged = true;
-      return st;
-    }
+    st.converged = st.holding_moment.norm() < tol;  // Newton's convergence test
+    if (st.converged || it == max_iterations) return st;
     // Newton step in the plane normal to gravity (the yaw about the cable is free).
     const Vector3d gh = (R.transpose() * g).normalized();
     Eigen::Matrix<double, 3, 2> U;
@@ -311,9 +317,7 @@ StaticState FloatingSystem::solve_free(const Matrix3d& start, int max_iterations
     if (step.norm() > 0.5) step *= 0.5 / step.norm();  // keep Newton steps within ~30 deg
     R = R * rotation_from_vector(step);
   }
-  st.converged = false;
-  throw NumericalError("static equilibrium did not converge in " + std::to_string(max_iterations) +
-                       " Newton iterations (remaining moment " + std::to_string(st.holding_moment.norm()) + " ft lb)");
+  return st;  // max_iterations < 0: no iterate
 }
 
 LinearSystem FloatingSystem::linearize(const StaticState& st) const {

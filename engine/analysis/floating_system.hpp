@@ -40,11 +40,17 @@ struct StaticState {
   std::vector<double> ground_axial, appendage_axial;  // element axial forces (tension +), lb
   Vector3d first_moment = Vector3d::Zero();    // S_B of the deformed floating part about B (body)
   Vector3d holding_moment = Vector3d::Zero();  // moment about B needed to hold it (body), ft lb
-  int iterations = 0;
-  bool converged = true;
+  int iterations = 0;  // Newton iterations (solve_free); 0 for a held state
+  // solve_free: Newton's test passed (|holding moment| below its tolerance). solve_held: true, a
+  // direct solve gives the state asked for. A caller that needs an equilibrium checks it
+  // (require_converged).
+  bool converged = false;
   // P^T (K_A + K_G) P at this state, kept so the tangent and the linearisation reuse it.
   std::shared_ptr<const SparseMatrix> appendage_stiffness;
 };
+
+// Throws NumericalError naming what needed the equilibrium when `st` did not converge.
+void require_converged(const StaticState& st, const std::string& needed_by);
 
 // The linearised equations M x'' + K x = 0 about a static state, with the maps back to nodes.
 struct LinearSystem {
@@ -68,7 +74,8 @@ class FloatingSystem {
   double floating_mass() const { return floating_mass_; }
   Vector3d gravity() const { return structure_.gravity; }
 
-  // Equilibrium with the shuttle free to rotate (Newton on the orientation, yaw fixed).
+  // Equilibrium with the shuttle free to rotate (Newton on the orientation, yaw fixed). Without
+  // convergence in `max_iterations` the last iterate is returned with converged = false.
   StaticState solve_free(const Matrix3d& start = Matrix3d::Identity(), int max_iterations = 50) const;
   // Equilibrium with the shuttle held at `orientation` (the holding moment is reported).
   StaticState solve_held(const Matrix3d& orientation) const;

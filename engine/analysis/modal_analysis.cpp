@@ -23,7 +23,8 @@ ModalResult modal_analysis(const FloatingSystem& system, const ModalOptions& opt
   ModalResult out;
   report_progress(progress, 0.05, "static equilibrium");
   auto t = std::chrono::steady_clock::now();
-  out.static_state = opt.free_orientation ? system.solve_free(opt.orientation) : system.solve_held(opt.orientation);
+  out.static_state = opt.free_orientation ? system.solve_free(opt.orientation, opt.newton_iterations) : system.solve_held(opt.orientation);
+  require_converged(out.static_state, "the modal analysis");  // modes about a non-equilibrium mean nothing
   out.static_ms = ms_since(t);
   out.deflection = system.nodal_deflection(out.static_state);
   if (system.has_body())

@@ -22,6 +22,7 @@ struct Mode {
 struct ModalOptions {
   EigenOptions eigen;
   bool free_orientation = true;      // solve for the equilibrium orientation (else hold `orientation`)
+  int newton_iterations = 50;        // at most, for the free orientation (NumericalError without convergence)
   Matrix3d orientation = Matrix3d::Identity();
   bool condense_massless_ground = false;  // Guyan-condense a massless cable onto the joint
 };

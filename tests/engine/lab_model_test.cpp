@@ -89,9 +89,29 @@ TEST(LabModel, NewtonFindsTheEquilibriumWithTheTable3Joint) {
 }
 
 TEST(LabModel, NewtonReportsFailureClearly) {
+  // The state says whether Newton's test passed; a caller that needs an equilibrium checks it.
   const LabCaseModel m = build_lab_case(LabCase::Actual, lab_defaults(), SystemOptions{}, 0, JointPlacement::Table3);
   FloatingSystem fs(m.structure, m.options);
-  EXPECT_THROW(fs.solve_free(Matrix3d::Identity(), 0), NumericalError);
+  const StaticState st = fs.solve_free(Matrix3d::Identity(), 0);
+  EXPECT_FALSE(st.converged);
+  EXPECT_EQ(st.iterations, 0);
+  EXPECT_GT(st.holding_moment.norm(), 1e-6);  // the tilted start is not balanced
+  EXPECT_TRUE(fs.solve_free(Matrix3d::Identity()).converged);
+  EXPECT_TRUE(fs.solve_held(Matrix3d::Identity()).converged);  // a direct solve: the state it is asked for
+  try {
+    require_converged(st, "the test");
+    FAIL() << "no error";
+  } catch (const NumericalError& e) {
+    EXPECT_NE(std::string(e.what()).find("did not converge in 0 Newton iterations"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("the test needs a converged equilibrium"), std::string::npos) << e.what();
+  }
+  // The modal analysis checks it.
+  ModalOptions opt = m.modal;
+  opt.eigen.count = 3;
+  opt.newton_iterations = 0;
+  EXPECT_THROW(modal_analysis(fs, opt), NumericalError);
+  opt.newton_iterations = 50;
+  EXPECT_TRUE(modal_analysis(fs, opt).static_state.converged);
 }
 
 TEST(Table4, ActualCase) {
