@@ -9,6 +9,7 @@
 #include "api/geometry_json.hpp"
 #include "api/job_kind.hpp"
 #include "api/kinds/maneuver_params.hpp"
+#include "api/kinds/maneuver_run.hpp"
 #include "api/model_spec.hpp"
 #include "api/validate.hpp"
 #include "engine/common/errors.hpp"
@@ -226,15 +227,18 @@ ManeuverSimulationSpec simulation_spec(const json& p) {
   return s;
 }
 
-json run_maneuver(const json& spec, const ProgressFn& progress) {
+}  // namespace
+
+ManeuverSimulation simulate_maneuver_spec(const json& spec, const ProgressFn& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   const ModelSpec model = parse_model(spec.at("model"));
   const json& p = spec.at("params");
+  ManeuverSimulation out;
   // The paper neglects the cable's mass for the maneuver (Sec. IX.B): the mass matrix is constant.
-  const LabCaseModel lc = build_lab_case(LabCase::MasslessCable, model.lab, model.system, 0.0, model.joint_placement);
-  const FloatingSystem fs(lc.structure, lc.options);
-  QuasimodalSetup qs;
-  qs.modal = lc.modal;
+  out.lab = build_lab_case(LabCase::MasslessCable, model.lab, model.system, 0.0, model.joint_placement);
+  out.system = std::make_unique<const FloatingSystem>(out.lab.structure, out.lab.options);
+  QuasimodalSetup& qs = out.setup;
+  qs.modal = out.lab.modal;
   qs.modal.eigen.count = p.at("modes");
   qs.modal.eigen.method = model.eigen_method;
   qs.axis = axis_of(p);
@@ -244,13 +248,29 @@ json run_maneuver(const json& spec, const ProgressFn& progress) {
   auto sub = [&](double from, double to) {
     return ProgressFn([=](double f, std::string_view stage) { return !progress || progress(from + (to - from) * f, stage); });
   };
-  const QuasimodalModel qm(fs, qs, sub(0.0, 0.25));
+  out.model = std::make_unique<const QuasimodalModel>(*out.system, qs, sub(0.0, 0.25));
   const auto t1 = std::chrono::steady_clock::now();
-  const ManeuverSimulationSpec sim = simulation_spec(p);
-  const ManeuverResult r = simulate_maneuver(qm, sim, sub(0.25, 0.98));
-  if (!r.summary.completed()) throw NumericalError(r.summary.message);
-  const ManeuverHistory& h = r.history;
+  out.spec = simulation_spec(p);
+  out.result = simulate_maneuver(*out.model, out.spec, sub(0.25, 0.98));
   const auto t2 = std::chrono::steady_clock::now();
+  out.model_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+  out.integration_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
+  return out;
+}
+
+namespace {
+
+json run_maneuver(const json& spec, const ProgressFn& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const json& p = spec.at("params");
+  const ManeuverSimulation ms = simulate_maneuver_spec(spec, progress);
+  const ManeuverResult& r = ms.result;
+  if (!r.summary.completed()) throw NumericalError(r.summary.message);
+  const FloatingSystem& fs = *ms.system;
+  const QuasimodalModel& qm = *ms.model;
+  const QuasimodalSetup& qs = ms.setup;
+  const ManeuverSimulationSpec& sim = ms.spec;
+  const ManeuverHistory& h = r.history;
 
   const int k = qm.size(), n = static_cast<int>(h.t.size());
   json modal_energy = json::array();
@@ -282,8 +302,8 @@ json run_maneuver(const json& spec, const ProgressFn& progress) {
   out["static_deflection"] = nodal_json(fs.nodal_deflection(qm.equilibrium()));
   write_geometry(out, fs);
   out["solver"] = {{"integrator", "CVODE Adams"}, {"steps", h.stats.steps}, {"rhs_evaluations", h.stats.rhs_evaluations}};
-  auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
-  out["timing_ms"] = {{"model", ms(t0, t1)}, {"integration", ms(t1, t2)}, {"total", ms(t0, std::chrono::steady_clock::now())}};
+  out["timing_ms"] = {{"model", ms.model_ms}, {"integration", ms.integration_ms},
+                      {"total", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count()}};
   out["units"] = {{"time", "s"}, {"angle", "deg"}, {"energy", "ft lb (mass-normalised modes; from the undeformed structure, so it starts at the static deflection's)"}, {"moment", "ft lb, body axes"},
                   {"rotation", "rad, body axes, from the undeformed structure at the commanded attitude"}, {"modal_effort", "integral of |f|^2 dt, modal units"}};
   report_progress(progress, 1.0, "done");
