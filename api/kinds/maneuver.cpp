@@ -9,8 +9,10 @@
 #include "api/geometry_json.hpp"
 #include "api/job_kind.hpp"
 #include "api/kinds/maneuver_params.hpp"
+#include "api/kinds/maneuver_run.hpp"
 #include "api/model_spec.hpp"
 #include "api/validate.hpp"
+#include "engine/common/errors.hpp"
 #include "engine/model/lab_data.hpp"
 #include "engine/sim/maneuver_simulation.hpp"
 
@@ -182,6 +184,17 @@ json xyz_json(const Eigen::MatrixXd& m) {
   return out;
 }
 
+json degrees_json(const Vector3d& rad) { return {rad2deg(rad.x()), rad2deg(rad.y()), rad2deg(rad.z())}; }
+
+// The engine's summary (engine/sim/maneuver_summary.hpp), as the result's "summary".
+json summary_json(const ManeuverSummary& s) {
+  return {{"peak_energy", s.peak_energy}, {"peak_energy_time_s", s.peak_energy_time}, {"dominant_mode", s.dominant_mode},
+          {"final_energy", s.final_energy}, {"rotation_error_deg_at_end", degrees_json(s.rotation_error_at_end)},
+          {"rotation_error_deg_at_maneuver_end", degrees_json(s.rotation_error_at_maneuver_end)},
+          {"hub_rotation_x_rad_at_end", s.hub_rotation_x_at_end}, {"steady_shuttle_moment_x_ft_lb", s.steady_shuttle_moment_x},
+          {"paper_shape_control_moment_ft_lb", kPaperShapeMoment}, {"warnings", s.warnings}};
+}
+
 ManeuverSimulationSpec simulation_spec(const json& p) {
   ManeuverSimulationSpec s;
   s.plan = plan_spec(p);
@@ -218,15 +231,18 @@ ManeuverSimulationSpec simulation_spec(const json& p) {
   return s;
 }
 
-json run_maneuver(const json& spec, const ProgressFn& progress) {
+}  // namespace
+
+ManeuverSimulation simulate_maneuver_spec(const json& spec, const ProgressFn& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   const ModelSpec model = parse_model(spec.at("model"));
   const json& p = spec.at("params");
+  ManeuverSimulation out;
   // The paper neglects the cable's mass for the maneuver (Sec. IX.B): the mass matrix is constant.
-  const LabCaseModel lc = build_lab_case(LabCase::MasslessCable, model.lab, model.system, 0.0, model.joint_placement);
-  const FloatingSystem fs(lc.structure, lc.options);
-  QuasimodalSetup qs;
-  qs.modal = lc.modal;
+  out.lab = build_lab_case(LabCase::MasslessCable, model.lab, model.system, 0.0, model.joint_placement);
+  out.system = std::make_unique<const FloatingSystem>(out.lab.structure, out.lab.options);
+  QuasimodalSetup& qs = out.setup;
+  qs.modal = out.lab.modal;
   qs.modal.eigen.count = p.at("modes");
   qs.modal.eigen.method = model.eigen_method;
   qs.axis = axis_of(p);
@@ -236,11 +252,29 @@ json run_maneuver(const json& spec, const ProgressFn& progress) {
   auto sub = [&](double from, double to) {
     return ProgressFn([=](double f, std::string_view stage) { return !progress || progress(from + (to - from) * f, stage); });
   };
-  const QuasimodalModel qm(fs, qs, sub(0.0, 0.25));
+  out.model = std::make_unique<const QuasimodalModel>(*out.system, qs, sub(0.0, 0.25));
   const auto t1 = std::chrono::steady_clock::now();
-  const ManeuverSimulationSpec sim = simulation_spec(p);
-  const ManeuverHistory h = simulate_maneuver(qm, sim, sub(0.25, 0.98));
+  out.spec = simulation_spec(p);
+  out.result = simulate_maneuver(*out.model, out.spec, sub(0.25, 0.98));
   const auto t2 = std::chrono::steady_clock::now();
+  out.model_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+  out.integration_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
+  return out;
+}
+
+namespace {
+
+json run_maneuver(const json& spec, const ProgressFn& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const json& p = spec.at("params");
+  const ManeuverSimulation ms = simulate_maneuver_spec(spec, progress);
+  const ManeuverResult& r = ms.result;
+  if (!r.summary.completed()) throw NumericalError(r.summary.message);
+  const FloatingSystem& fs = *ms.system;
+  const QuasimodalModel& qm = *ms.model;
+  const QuasimodalSetup& qs = ms.setup;
+  const ManeuverSimulationSpec& sim = ms.spec;
+  const ManeuverHistory& h = r.history;
 
   const int k = qm.size(), n = static_cast<int>(h.t.size());
   json modal_energy = json::array();
@@ -259,33 +293,7 @@ json run_maneuver(const json& spec, const ProgressFn& progress) {
   out["gains"] = gains;
   out["maneuver"] = {{"final_time_s", h.maneuver_end}, {"paper_final_time_s", kPaperManeuverEnd},
                      {"inertia_slug_ft2", qs.axis.dot(qm.inertia_about_joint() * qs.axis)}};
-
-  // Summary figures: where the energy went, what is left at the end, the steady shuttle moment.
-  int peak_i = 0, dominant = 0;
-  for (int i = 0; i < n; ++i)
-    if (h.energy[i] > h.energy[peak_i]) peak_i = i;
-  h.modal_energy.col(peak_i).maxCoeff(&dominant);
-  const Eigen::Index rot_off = fs.linearize(qm.equilibrium()).offset_rotation();
-  const Vector3d beta_end = qm.modes().middleRows(rot_off, 3) * h.u.col(n - 1);
-  // Clamped as a double: a non-finite end (never from a valid plan) must not become (int)inf.
-  const int i_man = static_cast<int>(std::min(double(n - 1), std::max(0.0, std::round(h.maneuver_end / sim.output_dt))));
-  const Vector3d beta_man = qm.modes().middleRows(rot_off, 3) * h.u.col(i_man);
-  const int last_second = std::max(0, n - 1 - static_cast<int>(std::round(1.0 / sim.output_dt)));
-  double steady = 0;
-  for (int i = last_second; i < n; ++i) steady += h.shuttle_moment(0, i) / (n - last_second);
-  out["summary"] = {{"peak_energy", h.energy[peak_i]}, {"peak_energy_time_s", h.t[peak_i]}, {"dominant_mode", dominant + 1},
-                    {"final_energy", h.energy.back()}, {"rotation_error_deg_at_end", {rad2deg(beta_end.x()), rad2deg(beta_end.y()), rad2deg(beta_end.z())}},
-                    {"rotation_error_deg_at_maneuver_end", {rad2deg(beta_man.x()), rad2deg(beta_man.y()), rad2deg(beta_man.z())}},
-                    {"hub_rotation_x_rad_at_end", h.hub_rotation(0, n - 1)}, {"steady_shuttle_moment_x_ft_lb", steady},
-                    {"paper_shape_control_moment_ft_lb", kPaperShapeMoment}};
-  // The perturbation equations are linear: say so when the result leaves their range.
-  double max_rotation = 0;
-  for (int i = 0; i < n; ++i) max_rotation = std::max(max_rotation, (qm.modes().middleRows(rot_off, 3) * h.u.col(i)).norm());
-  json warnings = json::array();
-  if (max_rotation > deg2rad(10.0))
-    warnings.push_back("the rigid-body perturbation reaches " + std::to_string(static_cast<int>(std::round(rad2deg(max_rotation)))) +
-                       " deg: beyond the first-order (small-perturbation) range of Eqs. 8-18");
-  out["summary"]["warnings"] = warnings;
+  out["summary"] = summary_json(r.summary);
 
   // Time-lapse (Fig. 12): the perturbation's nodal shape at the requested times (body axes).
   json snaps = json::array();
@@ -298,8 +306,8 @@ json run_maneuver(const json& spec, const ProgressFn& progress) {
   out["static_deflection"] = nodal_json(fs.nodal_deflection(qm.equilibrium()));
   write_geometry(out, fs);
   out["solver"] = {{"integrator", "CVODE Adams"}, {"steps", h.stats.steps}, {"rhs_evaluations", h.stats.rhs_evaluations}};
-  auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
-  out["timing_ms"] = {{"model", ms(t0, t1)}, {"integration", ms(t1, t2)}, {"total", ms(t0, std::chrono::steady_clock::now())}};
+  out["timing_ms"] = {{"model", ms.model_ms}, {"integration", ms.integration_ms},
+                      {"total", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count()}};
   out["units"] = {{"time", "s"}, {"angle", "deg"}, {"energy", "ft lb (mass-normalised modes; from the undeformed structure, so it starts at the static deflection's)"}, {"moment", "ft lb, body axes"},
                   {"rotation", "rad, body axes, from the undeformed structure at the commanded attitude"}, {"modal_effort", "integral of |f|^2 dt, modal units"}};
   report_progress(progress, 1.0, "done");
