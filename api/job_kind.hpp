@@ -24,6 +24,10 @@ struct JobKind {
   std::function<json(const json& normalized_spec, const ProgressFn& progress)> run;
   // JSON Schema of "params" (for the OpenAPI document and the dashboard's forms).
   json params_schema = json::object();
+  // The engine's defaults of the parameters bound to an engine spec member, keyed by parameter
+  // path ("duration_s", "gain_schedule.R_to"); from the kind's ParamTable (api/param_table.hpp).
+  // A test checks them against params_schema's and normalize's defaults.
+  std::function<json()> engine_defaults;
 };
 
 // All registered kinds, in registration order (built-ins registered on first use).

@@ -4,6 +4,7 @@
 #include "api/geometry_json.hpp"
 #include "api/job_kind.hpp"
 #include "api/model_spec.hpp"
+#include "api/param_table.hpp"
 #include "api/validate.hpp"
 
 namespace scole::api {
@@ -18,27 +19,37 @@ constexpr Range kPitch{-90, 90, 0, false, "deg"};
 constexpr Range kAngle{-180, 180, 0, false, "deg about axis"};
 constexpr Range kAxisComponent{-1e6, 1e6, 0, false, "body axes; normalized"};
 
+// The orientation is either roll_deg/pitch_deg (default level) or axis/angle_deg (then the
+// normalized spec has no roll_deg/pitch_deg): a rule across fields after the table.
+const ParamTable<NoEngineSpec>& equilibrium_params() {
+  static const ParamTable<NoEngineSpec> table = [] {
+    ParamTable<NoEngineSpec> t;
+    t.number("roll_deg", kRoll, 0.0, "deg", "");
+    t.number("pitch_deg", kPitch, 0.0, "deg", "");
+    t.number_array("axis", kAxisComponent, 3, 3, std::nullopt, "", "body-axis rotation axis (with angle_deg, instead of roll_deg/pitch_deg)")
+        .omitted_when_absent();
+    t.number("angle_deg", kAngle, std::nullopt, "deg", "with axis").omitted_when_absent();
+    t.boolean("free", false, "solve for the free equilibrium starting there");
+    return t;
+  }();
+  return table;
+}
+
 json normalize_equilibrium(const json& spec) {
   const ModelSpec model = parse_model(model_of(spec));
   if (!model.is_lab) throw invalid_field("model", "equilibrium applies to the lab preset (a suspended structure)");
   const json& p = params_of(spec);
-  reject_unknown_keys(p, "params", {"roll_deg", "pitch_deg", "axis", "angle_deg", "free"});
-  json out = {{"free", get_bool(p, "free", "params", false)}};
+  json out = equilibrium_params().normalize(p);
   if (p.contains("axis") || p.contains("angle_deg")) {
     if (p.contains("roll_deg") || p.contains("pitch_deg"))
       throw invalid_field("params.axis", "give either roll_deg/pitch_deg or axis/angle_deg");
-    if (!p.contains("axis") || !p.at("axis").is_array() || p.at("axis").size() != 3)
-      throw invalid_field("params.axis", "must be [x, y, z] in body axes");
-    const json& a = p.at("axis");
-    const Vector3d axis(checked_number(a[0], "params.axis[0]", kAxisComponent), checked_number(a[1], "params.axis[1]", kAxisComponent),
-                        checked_number(a[2], "params.axis[2]", kAxisComponent));
+    if (!p.contains("axis")) throw invalid_field("params.axis", "must be [x, y, z] in body axes");
+    const Vector3d axis(out["axis"][0].get<double>(), out["axis"][1].get<double>(), out["axis"][2].get<double>());
     if (axis.norm() < 1e-12) throw invalid_field("params.axis", "must not be zero");
-    const Vector3d u = axis.normalized();
-    out["axis"] = v3(u);
-    out["angle_deg"] = get_number(p, "angle_deg", "params", 0, kAngle);
-  } else {
-    out["roll_deg"] = get_number(p, "roll_deg", "params", 0, kRoll);
-    out["pitch_deg"] = get_number(p, "pitch_deg", "params", 0, kPitch);
+    out["axis"] = v3(axis.normalized());
+    if (!out.contains("angle_deg")) out["angle_deg"] = 0.0;
+    out.erase("roll_deg");
+    out.erase("pitch_deg");
   }
   return {{"kind", "equilibrium"}, {"model", model.normalized}, {"params", out}};
 }
@@ -82,19 +93,12 @@ JobKind equilibrium_job_kind() {
   k.summary = "Static equilibrium held at a prescribed orientation, with the holding moment (Eq. 13)";
   k.normalize = normalize_equilibrium;
   k.run = run_equilibrium;
-  k.params_schema = {{"type", "object"},
-                     {"properties",
-                      {{"roll_deg", number_schema(kRoll, 0)},
-                       {"pitch_deg", number_schema(kPitch, 0)},
-                       {"axis", {{"type", "array"}, {"items", number_schema(kAxisComponent)}, {"minItems", 3}, {"maxItems", 3},
-                                 {"description", "body-axis rotation axis (with angle_deg, instead of roll_deg/pitch_deg)"}}},
-                       {"angle_deg", number_schema(kAngle, nullptr, "with axis")},
-                       {"free", {{"type", "boolean"}, {"default", false}, {"description", "solve for the free equilibrium starting there"}}}}},
-                     {"x-scenarios",
-                      json::array({{{"name", "level"}, {"summary", "held level (Table 3's state)"}, {"params", json::object()}},
-                                   {{"name", "roll-20deg"}, {"summary", "held at 20 deg roll, the maneuver's end"}, {"params", {{"roll_deg", 20}}}},
-                                   {{"name", "axis-angle"}, {"summary", "held at 20 deg about x_O, given as axis and angle"},
-                                    {"params", {{"axis", {1, 0, 0}}, {"angle_deg", 20}}}}})}};
+  k.params_schema = equilibrium_params().schema();
+  k.params_schema["x-scenarios"] =
+      json::array({{{"name", "level"}, {"summary", "held level (Table 3's state)"}, {"params", json::object()}},
+                   {{"name", "roll-20deg"}, {"summary", "held at 20 deg roll, the maneuver's end"}, {"params", {{"roll_deg", 20}}}},
+                   {{"name", "axis-angle"}, {"summary", "held at 20 deg about x_O, given as axis and angle"},
+                    {"params", {{"axis", {1, 0, 0}}, {"angle_deg", 20}}}}});
   return k;
 }
 

@@ -10,6 +10,8 @@
 #include "api/job_kind.hpp"
 #include "api/kinds/maneuver_params.hpp"
 #include "api/model_spec.hpp"
+#include "api/param_table.hpp"
+#include "api/reference.hpp"
 #include "api/validate.hpp"
 #include "engine/model/lab_data.hpp"
 #include "engine/sim/maneuver_simulation.hpp"
@@ -21,9 +23,11 @@ namespace {
 constexpr int kMaxPlanSamples = 5001, kMaxOutputSamples = 20001, kMaxSnapshots = 40, kMaxModes = 40;
 constexpr double kMaxDuration = 60.0;
 constexpr int kMaxScheduleLevels = 1000;
-constexpr double kPaperManeuverEnd = 4.77, kPaperShapeMoment = -26.0;
+// The paper's values (Sec. IX.D, Fig. 14b), from docs/reference/paper-values.json.
+const double kPaperManeuverEnd = paper_values().at("maneuver").at("maneuver_ends_s").get<double>();
+const double kPaperShapeMoment = paper_values().at("maneuver").at("shape_control_steady_moment_ft_lb").get<double>();
 
-// The number parameters, each declared once: normalize checks these, the schema shows them.
+// The number ranges of the parameter tables below.
 constexpr Range kInertia{1e-3, 1e6, 0, false, "slug ft^2"};
 // Riccati weights: below 1e-6 the gains (~ 1/sqrt(R)) make the closed loop too stiff to integrate.
 constexpr Range kWeightR{1e-6, 1e6, 0, false, "natural control weight (Eq. 24a)"};
@@ -37,6 +41,84 @@ constexpr Range kScheduleDt{1e-3, 1, 0, false, "s between R steps"};
 constexpr Range kDuration{0.01, kMaxDuration, 0, false, "simulated time, s"};
 constexpr Range kOutputDt{1e-3, 1, 0, false, "output sampling period, s"};
 constexpr Range kSnapshotTime{0, kMaxDuration, 0, false, "s"};
+
+// "maneuver-plan": the plan's parameters, the inertia (null: the model's I_B) and the output samples.
+const ParamTable<MinTimeManeuverSpec>& maneuver_plan_params() {
+  using S = MinTimeManeuverSpec;
+  static const ParamTable<S> table = [] {
+    ParamTable<S> t = plan_params();
+    t.number("inertia_slug_ft2", kInertia, std::nullopt, "slug ft^2", "moment of inertia about the axis; null (default): the paper's I_B",
+             &S::inertia)
+        .null_by_default();
+    t.integer("samples", 2, kMaxPlanSamples, 201, "", "");
+    return t;
+  }();
+  return table;
+}
+
+// Fig. 16's schedule of natural control's R.
+const ParamTable<GainSchedule>& gain_schedule_params() {
+  using S = GainSchedule;
+  static const ParamTable<S> table = [] {
+    ParamTable<S> t;
+    t.number("start_s", kScheduleStart, 5.0, "s", "", &S::t_start);
+    t.number("R_to", kScheduleRTo, 0.0005, "", "", &S::R_to);
+    t.number("decrease", kScheduleDecrease, 0.1, "", "", &S::decrease);
+    t.number("sample_dt_s", kScheduleDt, 0.01, "s", "", &S::sample_dt);
+    return t;
+  }();
+  return table;
+}
+
+// "maneuver": the plan's parameters, then the simulation's, bound to ManeuverSimulationSpec.
+const ParamTable<ManeuverSimulationSpec>& maneuver_params() {
+  using S = ManeuverSimulationSpec;
+  using Reference = ManeuverSimulationSpec::ShapeReference;
+  static const ParamTable<S> table = [] {
+    ParamTable<S> t;
+    t.include(plan_params(), &S::plan);
+    t.choice<ManeuverActuation>("maneuver_actuation", {{"shuttle", ManeuverActuation::Shuttle}, {"distributed", ManeuverActuation::Distributed}},
+                                "shuttle", "shuttle: Eq. 7 moment on the shuttle only; distributed: Eq. 12 forces cancel the inertial loads",
+                                &S::actuation);
+    t.boolean("gravity_correction", false, "maneuver moments offset the rigid-body gravity torque (Fig. 12a)", &S::gravity_correction);
+    t.boolean("shape_control", false, "open-loop distributed force opposing the change of gravity (Figs. 14, 15)", &S::shape_control);
+    t.choice<Reference>("shape_reference", {{"undeformed", Reference::Undeformed}, {"premaneuver", Reference::Premaneuver}}, "undeformed",
+                        "undeformed: total structural shape control (the whole gravity load cancelled); premaneuver: only its change, "
+                        "keeping the premaneuver deflection",
+                        &S::shape_reference);
+    t.boolean("time_varying_terms", true, "Gbar(t), Kbar(t) of Eq. 17", &S::time_varying_terms);
+    t.choice<FeedbackLaw>("control",
+                          {{"none", FeedbackLaw::None},
+                           {"natural", FeedbackLaw::Natural},
+                           {"pole-placement", FeedbackLaw::PolePlacement},
+                           {"uniform-damping", FeedbackLaw::UniformDamping},
+                           {"decentralized", FeedbackLaw::Decentralized}},
+                          "none",
+                          "vibration control: modal (Eqs. 20-32) or decentralized collocated with the paper's actuators (Eq. 34; its "
+                          "list names 19 of the 23 it mentions)",
+                          [](S& s) -> FeedbackLaw& { return s.feedback.law; });
+    // The number of modes builds the quasimodal model, not the simulation spec: read by run.
+    t.integer("modes", 1, kMaxModes, 12, "", "premaneuver modes simulated");
+    t.integer("controlled_modes", 0, kMaxModes, 9, "", "the lowest modes under feedback: at most modes (without it: the default, or modes when fewer)",
+              [](S& s) -> int& { return s.feedback.controlled_modes; });
+    t.integer("rigid_body_modes", 0, kMaxModes, 5, "", "lowest modes weighted q (not q w^2) by natural control",
+              [](S& s) -> int& { return s.feedback.rigid_body_modes; });
+    t.number("R", kWeightR, 0.01, "", "without it: the default, or gain_schedule.R_to when that is higher", [](S& s) -> double& { return s.feedback.R; });
+    t.number("q", kWeightQ, 1.0, "", "natural control: q_r = q w_r^2 (elastic), q (rigid-body)", [](S& s) -> double& { return s.feedback.q; });
+    t.number("decay_rate", kDecayRate, -1.0, "1/s", "rho of Eqs. 27, 32", [](S& s) -> double& { return s.feedback.rho; });
+    t.number("real_pole", kRealPole, -20.0, "1/s", "gamma of Eq. 27 (pole placement)", [](S& s) -> double& { return s.feedback.gamma; });
+    t.object<GainSchedule>("gain_schedule", gain_schedule_params(),
+                           "Fig. 16: R lowered from start_s by the fraction decrease every sample_dt_s down to R_to (defaults: the paper's); natural control only",
+                           [](S& s) -> std::optional<GainSchedule>& { return s.feedback.schedule; });
+    t.number("duration_s", kDuration, 8.0, "s", "", &S::duration);
+    t.number("output_dt_s", kOutputDt, 0.02, "s", "", &S::output_dt);
+    // Snapshots are the api's output (the time-lapse of Fig. 12), not the engine's: read by run.
+    t.number_array("snapshot_times_s", kSnapshotTime, 0, kMaxSnapshots, json::array({0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0}), "s",
+                   "times of the shape snapshots; those after duration_s are dropped");
+    return t;
+  }();
+  return table;
+}
 
 Vector3d axis_of(const json& p) { return p.at("axis") == "pitch" ? Vector3d::UnitY() : Vector3d::UnitX(); }
 
@@ -58,15 +140,7 @@ json normalize_plan(const json& spec) {
     const ModelSpec model = parse_model(spec.at("model"));
     if (!model.is_lab) throw invalid_field("model", "the maneuver plan applies to the lab preset");
   }
-  const json& p = params_of(spec);
-  reject_unknown_keys(p, "params", {"angle_deg", "axis", "moment_max_ft_lb", "actuator_a", "actuator_b", "moment_bound",
-                                    "instantaneous_actuator", "sample_dt_s", "inertia_slug_ft2", "samples"});
-  json out;
-  normalize_plan_params(p, out);
-  out["samples"] = get_int(p, "samples", "params", 201, 2, kMaxPlanSamples);
-  const bool inertia_given = p.contains("inertia_slug_ft2") && !p.at("inertia_slug_ft2").is_null();
-  out["inertia_slug_ft2"] = inertia_given ? json(get_number(p, "inertia_slug_ft2", "params", 0, kInertia)) : json(nullptr);
-  return {{"kind", "maneuver-plan"}, {"params", out}};
+  return {{"kind", "maneuver-plan"}, {"params", maneuver_plan_params().normalize(params_of(spec))}};
 }
 
 json run_plan(const json& spec, const ProgressFn& progress) {
@@ -94,71 +168,34 @@ json run_plan(const json& spec, const ProgressFn& progress) {
   return out;
 }
 
-const std::vector<std::string> kControls = {"none", "natural", "pole-placement", "uniform-damping", "decentralized"};
-
 json normalize_maneuver(const json& spec) {
   const ModelSpec model = parse_model(model_of(spec));
   if (!model.is_lab) throw invalid_field("model", "the maneuver simulation applies to the lab preset (a suspended structure)");
   const json& p = params_of(spec);
-  reject_unknown_keys(p, "params", {"angle_deg", "axis", "moment_max_ft_lb", "actuator_a", "actuator_b", "moment_bound",
-                                    "instantaneous_actuator", "sample_dt_s", "maneuver_actuation", "gravity_correction",
-                                    "shape_control", "shape_reference", "time_varying_terms", "control", "controlled_modes", "rigid_body_modes",
-                                    "R", "q", "decay_rate", "real_pole", "gain_schedule", "modes", "duration_s",
-                                    "output_dt_s", "snapshot_times_s"});
-  json out;
-  normalize_plan_params(p, out);
-  out["maneuver_actuation"] = get_choice(p, "maneuver_actuation", "params", "shuttle", {"shuttle", "distributed"});
-  out["gravity_correction"] = get_bool(p, "gravity_correction", "params", false);
-  out["shape_control"] = get_bool(p, "shape_control", "params", false);
-  out["shape_reference"] = get_choice(p, "shape_reference", "params", "undeformed", {"undeformed", "premaneuver"});
-  out["time_varying_terms"] = get_bool(p, "time_varying_terms", "params", true);
-  out["control"] = get_choice(p, "control", "params", "none", {"none", "natural", "pole-placement", "uniform-damping", "decentralized"});
-  out["modes"] = get_int(p, "modes", "params", 12, 1, kMaxModes);
-  out["controlled_modes"] = get_int(p, "controlled_modes", "params", std::min(9, out["modes"].get<int>()), 0, out["modes"].get<int>());
-  out["rigid_body_modes"] = get_int(p, "rigid_body_modes", "params", 5, 0, kMaxModes);
-  const bool scheduled = p.contains("gain_schedule") && !p.at("gain_schedule").is_null();
-  const json& g = scheduled ? require_object(p.at("gain_schedule"), "params.gain_schedule") : p;
-  const double R_to = scheduled ? get_number(g, "R_to", "params.gain_schedule", 0.0005, kScheduleRTo) : 0;
-  // R defaults to 0.01, or to the schedule's end when that is higher (a one-level schedule).
-  out["R"] = get_number(p, "R", "params", std::max(0.01, R_to), kWeightR);
-  out["q"] = get_number(p, "q", "params", 1.0, kWeightQ);
-  out["decay_rate"] = get_number(p, "decay_rate", "params", -1.0, kDecayRate);
-  out["real_pole"] = get_number(p, "real_pole", "params", -20.0, kRealPole);
-  out["gain_schedule"] = nullptr;
+  json out = maneuver_params().normalize(p);
+  // Rules across fields.
+  const int modes = out["modes"];
+  if (!p.contains("controlled_modes")) out["controlled_modes"] = std::min(out["controlled_modes"].get<int>(), modes);
+  if (out["controlled_modes"].get<int>() > modes)
+    throw invalid_field("params.controlled_modes", "must be at most modes (" + std::to_string(modes) + ")");
   int schedule_levels = 0;
-  if (scheduled) {
-    reject_unknown_keys(g, "params.gain_schedule", {"start_s", "R_to", "decrease", "sample_dt_s"});
+  if (!out["gain_schedule"].is_null()) {
+    const json& gs = out["gain_schedule"];
+    // R defaults to 0.01, or to the schedule's end when that is higher (a one-level schedule).
+    if (!p.contains("R")) out["R"] = std::max(out["R"].get<double>(), gs["R_to"].get<double>());
     if (out["control"] != "natural") throw invalid_field("params.gain_schedule", "lowers natural control's R: needs control = natural");
-    json gs = {{"start_s", get_number(g, "start_s", "params.gain_schedule", 5.0, kScheduleStart)},
-               {"R_to", R_to},
-               {"decrease", get_number(g, "decrease", "params.gain_schedule", 0.1, kScheduleDecrease)},
-               {"sample_dt_s", get_number(g, "sample_dt_s", "params.gain_schedule", 0.01, kScheduleDt)}};
     if (gs["R_to"].get<double>() > out["R"].get<double>()) throw invalid_field("params.gain_schedule.R_to", "must not exceed R");
     // Every level is a set of Riccati designs and a restart of the integrator: keep them few.
     const double levels = std::ceil(std::log(gs["R_to"].get<double>() / out["R"].get<double>()) / std::log(1 - gs["decrease"].get<double>()) - 1e-9) + 1;
     if (levels > kMaxScheduleLevels)
       throw invalid_field("params.gain_schedule.decrease", "too many gain levels (" + std::to_string(static_cast<long>(levels)) +
                                                                "; at most " + std::to_string(kMaxScheduleLevels) + ")");
-    out["gain_schedule"] = gs;
     schedule_levels = static_cast<int>(levels);
   }
-  out["duration_s"] = get_number(p, "duration_s", "params", 8.0, kDuration);
-  out["output_dt_s"] = get_number(p, "output_dt_s", "params", 0.02, kOutputDt);
   if (out["duration_s"].get<double>() / out["output_dt_s"].get<double>() + 1 > kMaxOutputSamples)
     throw invalid_field("params.output_dt_s", "too many output samples (at most " + std::to_string(kMaxOutputSamples) + ")");
-  json snaps = json::array({0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0});
-  if (p.contains("snapshot_times_s")) {
-    const json& s = p.at("snapshot_times_s");
-    if (!s.is_array() || s.size() > kMaxSnapshots)
-      throw invalid_field("params.snapshot_times_s", "must be an array of at most " + std::to_string(kMaxSnapshots) + " times");
-    snaps = json::array();
-    for (size_t i = 0; i < s.size(); ++i) {
-      const std::string path = "params.snapshot_times_s[" + std::to_string(i) + "]";
-      snaps.push_back(checked_number(s[i], path, kSnapshotTime));
-    }
-  }
   json kept = json::array();
-  for (const auto& t : snaps)
+  for (const auto& t : out["snapshot_times_s"])
     if (t.get<double>() <= out["duration_s"].get<double>() + 1e-9) kept.push_back(t);
   out["snapshot_times_s"] = kept;
   const int samples = static_cast<int>(std::floor(out["duration_s"].get<double>() / out["output_dt_s"].get<double>() + 1e-9)) + 1;
@@ -179,38 +216,10 @@ json xyz_json(const Eigen::MatrixXd& m) {
 }
 
 ManeuverSimulationSpec simulation_spec(const json& p) {
-  ManeuverSimulationSpec s;
-  s.plan = plan_spec(p);
-  s.actuation = p.at("maneuver_actuation") == "distributed" ? ManeuverActuation::Distributed : ManeuverActuation::Shuttle;
-  s.gravity_correction = p.at("gravity_correction");
-  s.shape_control = p.at("shape_control");
-  s.shape_reference = p.at("shape_reference") == "premaneuver" ? ManeuverSimulationSpec::ShapeReference::Premaneuver
-                                                               : ManeuverSimulationSpec::ShapeReference::Undeformed;
-  s.time_varying_terms = p.at("time_varying_terms");
-  const std::string c = p.at("control");
-  s.feedback.law = c == "natural"          ? FeedbackLaw::Natural
-                   : c == "pole-placement" ? FeedbackLaw::PolePlacement
-                   : c == "uniform-damping" ? FeedbackLaw::UniformDamping
-                   : c == "decentralized"   ? FeedbackLaw::Decentralized
-                                            : FeedbackLaw::None;
-  s.feedback.controlled_modes = (c == "none" || c == "decentralized") ? 0 : p.at("controlled_modes").get<int>();
-  s.feedback.rigid_body_modes = p.at("rigid_body_modes");
-  s.feedback.R = p.at("R");
-  s.feedback.q = p.at("q");
-  s.feedback.rho = p.at("decay_rate");
-  s.feedback.gamma = p.at("real_pole");
-  if (!p.at("gain_schedule").is_null()) {
-    const json& g = p.at("gain_schedule");
-    GainSchedule gs;
-    gs.t_start = g.at("start_s");
-    gs.R_from = s.feedback.R;
-    gs.R_to = g.at("R_to");
-    gs.decrease = g.at("decrease");
-    gs.sample_dt = g.at("sample_dt_s");
-    s.feedback.schedule = gs;
-  }
-  s.duration = p.at("duration_s");
-  s.output_dt = p.at("output_dt_s");
+  ManeuverSimulationSpec s = maneuver_params().spec(p);
+  // Rules across fields: only the modal laws use controlled_modes; the schedule starts from R.
+  if (s.feedback.law == FeedbackLaw::None || s.feedback.law == FeedbackLaw::Decentralized) s.feedback.controlled_modes = 0;
+  if (s.feedback.schedule) s.feedback.schedule->R_from = s.feedback.R;
   return s;
 }
 
@@ -303,33 +312,8 @@ json run_maneuver(const json& spec, const ProgressFn& progress) {
 }
 
 json maneuver_schema() {
-  json props = plan_params_schema();
-  props["maneuver_actuation"] = {{"type", "string"}, {"enum", {"shuttle", "distributed"}}, {"default", "shuttle"},
-                                 {"description", "shuttle: Eq. 7 moment on the shuttle only; distributed: Eq. 12 forces cancel the inertial loads"}};
-  props["gravity_correction"] = {{"type", "boolean"}, {"default", false}, {"description", "maneuver moments offset the rigid-body gravity torque (Fig. 12a)"}};
-  props["shape_control"] = {{"type", "boolean"}, {"default", false}, {"description", "open-loop distributed force opposing the change of gravity (Figs. 14, 15)"}};
-  props["shape_reference"] = {{"type", "string"}, {"enum", {"undeformed", "premaneuver"}}, {"default", "undeformed"},
-                              {"description", "undeformed: total structural shape control (the whole gravity load cancelled); premaneuver: only its change, keeping the premaneuver deflection"}};
-  props["time_varying_terms"] = {{"type", "boolean"}, {"default", true}, {"description", "Gbar(t), Kbar(t) of Eq. 17"}};
-  props["control"] = {{"type", "string"}, {"enum", kControls}, {"default", "none"}, {"description", "vibration control: modal (Eqs. 20-32) or decentralized collocated with the paper's actuators (Eq. 34; its list names 19 of the 23 it mentions)"}};
-  props["modes"] = {{"type", "integer"}, {"minimum", 1}, {"maximum", kMaxModes}, {"default", 12}, {"description", "premaneuver modes simulated"}};
-  props["controlled_modes"] = {{"type", "integer"}, {"minimum", 0}, {"default", 9}, {"description", "the lowest modes under feedback"}};
-  props["rigid_body_modes"] = {{"type", "integer"}, {"minimum", 0}, {"default", 5}, {"description", "lowest modes weighted q (not q w^2) by natural control"}};
-  props["R"] = number_schema(kWeightR, 0.01, "default 0.01, or gain_schedule.R_to when higher");
-  props["q"] = number_schema(kWeightQ, 1.0, "natural control: q_r = q w_r^2 (elastic), q (rigid-body)");
-  props["decay_rate"] = number_schema(kDecayRate, -1.0, "rho of Eqs. 27, 32");
-  props["real_pole"] = number_schema(kRealPole, -20.0, "gamma of Eq. 27 (pole placement)");
-  props["gain_schedule"] = {{"type", {"object", "null"}}, {"default", nullptr},
-                            {"description", "Fig. 16: {start_s 5, R_to 0.0005, decrease 0.1, sample_dt_s 0.01}; natural control only"},
-                            {"properties",
-                             {{"start_s", number_schema(kScheduleStart, 5.0)},
-                              {"R_to", number_schema(kScheduleRTo, 0.0005)},
-                              {"decrease", number_schema(kScheduleDecrease, 0.1)},
-                              {"sample_dt_s", number_schema(kScheduleDt, 0.01)}}}};
-  props["duration_s"] = number_schema(kDuration, 8);
-  props["output_dt_s"] = number_schema(kOutputDt, 0.02);
-  props["snapshot_times_s"] = {{"type", "array"}, {"items", number_schema(kSnapshotTime)}, {"maxItems", kMaxSnapshots}, {"default", {0, 1, 2, 3, 4, 5, 6, 8}}};
-  json scen = json::array({
+  json schema = maneuver_params().schema();
+  schema["x-scenarios"] = json::array({
       {{"name", "fig12a-rigid-gravity-correction"}, {"summary", "maneuver moments with the rigid-body gravity correction, no vibration control"}, {"params", {{"gravity_correction", true}}}},
       {{"name", "fig12b-no-correction"}, {"summary", "maneuver without gravity correction, no vibration control (Fig. 13a)"}, {"params", json::object()}},
       {{"name", "fig12c-natural-control"}, {"summary", "maneuver + natural control R = 0.01, q = 1, nine modes (Fig. 13b)"}, {"params", {{"control", "natural"}}}},
@@ -341,7 +325,7 @@ json maneuver_schema() {
       {{"name", "decentralized"}, {"summary", "shape control + decentralized collocated control (Eq. 34) with the paper's 19 listed actuators, rho = -1/s"},
        {"params", {{"shape_control", true}, {"control", "decentralized"}}}},
       {{"name", "pole-placement"}, {"summary", "shape control + pole placement (Eq. 29), rho = -1/s, gamma = -20/s (faster than the actuator; gamma = a gives uniform damping)"}, {"params", {{"shape_control", true}, {"control", "pole-placement"}}}}});
-  return {{"type", "object"}, {"properties", props}, {"x-scenarios", scen}};
+  return schema;
 }
 
 }  // namespace
@@ -352,14 +336,10 @@ JobKind maneuver_plan_job_kind() {
   k.summary = "Minimum-time single-axis rigid maneuver with first-order actuators (Eq. 19, Fig. 11)";
   k.normalize = normalize_plan;
   k.run = run_plan;
-  json props = plan_params_schema();
-  props["inertia_slug_ft2"] = number_schema(kInertia, nullptr, "moment of inertia about the axis; null (default): the paper's I_B");
-  props["inertia_slug_ft2"]["type"] = {"number", "null"};
-  props["inertia_slug_ft2"]["default"] = nullptr;
-  props["samples"] = {{"type", "integer"}, {"minimum", 2}, {"maximum", kMaxPlanSamples}, {"default", 201}};
-  k.params_schema = {{"type", "object"}, {"properties", props},
-                     {"x-scenarios", json::array({{{"name", "fig11-20deg-roll"}, {"summary", "20-deg roll, M_max = 5 ft lb, a = -10, b = 1, continuous and 0.05 s sampling"},
-                                                   {"params", {{"sample_dt_s", 0.05}}}}})}};
+  k.params_schema = maneuver_plan_params().schema();
+  k.params_schema["x-scenarios"] = json::array({{{"name", "fig11-20deg-roll"}, {"summary", "20-deg roll, M_max = 5 ft lb, a = -10, b = 1, continuous and 0.05 s sampling"},
+                                                 {"params", {{"sample_dt_s", 0.05}}}}});
+  k.engine_defaults = [] { return maneuver_plan_params().engine_defaults(); };
   return k;
 }
 
@@ -370,6 +350,7 @@ JobKind maneuver_job_kind() {
   k.normalize = normalize_maneuver;
   k.run = run_maneuver;
   k.params_schema = maneuver_schema();
+  k.engine_defaults = [] { return maneuver_params().engine_defaults(); };
   return k;
 }
 

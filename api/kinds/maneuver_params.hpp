@@ -1,15 +1,15 @@
 #pragma once
 // Shared parameters of the maneuver job kinds: the minimum-time plan (Eq. 19, Fig. 11).
 #include "api/job_kind.hpp"
+#include "api/param_table.hpp"
 #include "engine/maneuver/min_time.hpp"
 
 namespace scole::api {
 
-// Validates the plan parameters of `p` into `out` (defaults written out).
-void normalize_plan_params(const json& p, json& out);
+// The plan's parameters (angle, axis, M_max, actuator, bound, sampling), bound to the members of
+// the engine's MinTimeManeuverSpec (the inertia is filled in by the kind). `axis` is read by the kind.
+const ParamTable<MinTimeManeuverSpec>& plan_params();
 // The engine spec of normalized plan parameters (the inertia is filled in by the caller).
-MinTimeManeuverSpec plan_spec(const json& p);
-// JSON Schema properties of the plan parameters.
-json plan_params_schema();
+inline MinTimeManeuverSpec plan_spec(const json& p) { return plan_params().spec(p); }
 
 }  // namespace scole::api

@@ -6,6 +6,7 @@
 #include "api/geometry_json.hpp"
 #include "api/job_kind.hpp"
 #include "api/model_spec.hpp"
+#include "api/param_table.hpp"
 #include "api/validate.hpp"
 #include "engine/common/errors.hpp"
 #include "engine/model/lab_data.hpp"
@@ -17,21 +18,34 @@ namespace {
 constexpr int kMaxModes = 200;
 constexpr Range kRollDeg{-360, 360, 0, false, "deg"};
 
+// The case names are the engine's (lab_case_name); the count is the eigensolver's.
+std::vector<std::string> lab_case_names() {
+  std::vector<std::string> names;
+  for (LabCase c : {LabCase::Actual, LabCase::MasslessCable, LabCase::ZeroGravity, LabCase::RigidAntenna, LabCase::Cantilever})
+    names.push_back(lab_case_name(c));
+  return names;
+}
+
+const ParamTable<ModalOptions>& modes_params() {
+  static const ParamTable<ModalOptions> table = [] {
+    ParamTable<ModalOptions> t;
+    t.choice("case", lab_case_names(), "actual", "");
+    t.number("roll_deg", kRollDeg, 0.0, "deg", "cantilever only: roll of gravity about x_O");
+    t.integer("count", 1, kMaxModes, 20, "", "", [](ModalOptions& o) -> int& { return o.eigen.count; });
+    t.boolean("include_shapes", true, "");
+    return t;
+  }();
+  return table;
+}
+
 json normalize_modes(const json& spec) {
   const ModelSpec model = parse_model(model_of(spec));
-  const json& p = params_of(spec);
-  reject_unknown_keys(p, "params", {"case", "roll_deg", "count", "include_shapes"});
-  const std::string c = get_choice(p, "case", "params", "actual",
-                                   {"actual", "massless-cable", "zero-gravity", "rigid-antenna", "cantilever"});
+  const json out = modes_params().normalize(params_of(spec));
+  const std::string c = out["case"];
   if (!model.is_lab && c != "actual") throw invalid_field("params.case", "a custom structure supports only the case 'actual'");
-  const double roll = get_number(p, "roll_deg", "params", 0.0, kRollDeg);
-  if (roll != 0.0 && c != "cantilever") throw invalid_field("params.roll_deg", "applies to the 'cantilever' case only");
-  const int count = get_int(p, "count", "params", 20, 1, kMaxModes);
-  const bool shapes = get_bool(p, "include_shapes", "params", true);
-  enforce_budget(modes_cost(model, count, shapes));
-  return {{"kind", "modes"},
-          {"model", model.normalized},
-          {"params", {{"case", c}, {"roll_deg", roll}, {"count", count}, {"include_shapes", shapes}}}};
+  if (out["roll_deg"].get<double>() != 0.0 && c != "cantilever") throw invalid_field("params.roll_deg", "applies to the 'cantilever' case only");
+  enforce_budget(modes_cost(model, out["count"].get<int>(), out["include_shapes"].get<bool>()));
+  return {{"kind", "modes"}, {"model", model.normalized}, {"params", out}};
 }
 
 json run_modes(const json& spec, const ProgressFn& progress) {
@@ -46,7 +60,7 @@ json run_modes(const json& spec, const ProgressFn& progress) {
     lc.structure = model.custom;
     lc.options = model.system;
   }
-  lc.modal.eigen.count = p.at("count").get<int>();
+  modes_params().apply(p, lc.modal);
   lc.modal.eigen.method = model.eigen_method;
   const FloatingSystem system(lc.structure, lc.options);
   const ModalResult r = modal_analysis(system, lc.modal, progress);
@@ -103,13 +117,8 @@ JobKind modes_job_kind() {
   k.summary = "Static equilibrium under gravity and the lowest natural modes (paper Tables 4 and 5)";
   k.normalize = normalize_modes;
   k.run = run_modes;
-  k.params_schema = {
-      {"type", "object"},
-      {"properties",
-       {{"case", {{"type", "string"}, {"enum", {"actual", "massless-cable", "zero-gravity", "rigid-antenna", "cantilever"}}, {"default", "actual"}}},
-        {"roll_deg", number_schema(kRollDeg, 0, "cantilever only: roll of gravity about x_O")},
-        {"count", {{"type", "integer"}, {"minimum", 1}, {"maximum", kMaxModes}, {"default", 20}}},
-        {"include_shapes", {{"type", "boolean"}, {"default", true}}}}}};
+  k.params_schema = modes_params().schema();
+  k.engine_defaults = [] { return modes_params().engine_defaults(); };
   return k;
 }
 

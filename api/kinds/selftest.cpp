@@ -15,6 +15,7 @@
 
 #include "api/errors.hpp"
 #include "api/job_kind.hpp"
+#include "api/param_table.hpp"
 #include "api/validate.hpp"
 #include "engine/common/errors.hpp"
 
@@ -26,49 +27,26 @@ constexpr std::int64_t kMaxAllocateMb = 65536;
 constexpr std::int64_t kMaxBlockMs = 3600 * 1000;
 constexpr std::int64_t kMaxResultKb = 256 * 1024;
 
-std::int64_t int_param(const json& params, const char* name, std::int64_t def, std::int64_t lo, std::int64_t hi) {
-  const std::string field = std::string("params.") + name;
-  if (!params.contains(name)) return def;
-  const json& v = params.at(name);
-  if (!v.is_number_integer()) throw invalid_field(field, "must be an integer");
-  if (v.is_number_unsigned() && v.get<std::uint64_t>() > static_cast<std::uint64_t>(hi))
-    throw invalid_field(field, "must be between " + std::to_string(lo) + " and " + std::to_string(hi));
-  const auto x = v.get<std::int64_t>();
-  if (x < lo || x > hi)
-    throw invalid_field(field, "must be between " + std::to_string(lo) + " and " + std::to_string(hi));
-  return x;
+const ParamTable<NoEngineSpec>& selftest_params() {
+  static const ParamTable<NoEngineSpec> table = [] {
+    ParamTable<NoEngineSpec> t;
+    t.integer("steps", 1, 1000, 5, "", "number of progress steps");
+    t.integer("step_ms", 0, 10000, 10, "ms", "sleep per step, milliseconds");
+    t.boolean("fail", false, "fail with a numerical_error after the last step");
+    t.choice("crash", {"none", "segfault", "abort"}, "none",
+             "raise SIGSEGV or SIGABRT after the last step (only in a job process: --job-runner process)");
+    t.integer("allocate_mb", 0, kMaxAllocateMb, 0, "MiB", "allocate and touch this many MiB before the steps (only in a job process)");
+    t.integer("block_ms", 0, kMaxBlockMs, 0, "ms", "sleep this long without reporting progress, before the steps");
+    t.integer("result_kb", 0, kMaxResultKb, 0, "KiB", "pad the result with a string of this many KiB (result limits, storage)");
+    return t;
+  }();
+  return table;
 }
 
 json normalize(const json& spec) {
   if (spec.contains("model") && !spec.at("model").is_null())
     throw invalid_field("model", "the selftest kind takes no model");
-  const json& params = params_of(spec);  // a reference: user input is never copied
-  for (auto it = params.begin(); it != params.end(); ++it)
-    if (it.key() != "steps" && it.key() != "step_ms" && it.key() != "fail" && it.key() != "crash" &&
-        it.key() != "allocate_mb" && it.key() != "block_ms" && it.key() != "result_kb")
-      throw invalid_field("params." + it.key(),
-                          "unknown parameter (allowed: steps, step_ms, fail, crash, allocate_mb, block_ms, result_kb)");
-  bool fail = false;
-  if (params.contains("fail")) {
-    if (!params.at("fail").is_boolean()) throw invalid_field("params.fail", "must be true or false");
-    fail = params.at("fail").get<bool>();
-  }
-  std::string crash = "none";
-  if (params.contains("crash")) {
-    const json& v = params.at("crash");
-    if (!v.is_string() || (v != "none" && v != "segfault" && v != "abort"))
-      throw invalid_field("params.crash", "must be one of: none, segfault, abort");
-    crash = v.get<std::string>();
-  }
-  return {{"kind", "selftest"},
-          {"params",
-           {{"steps", int_param(params, "steps", 5, 1, 1000)},
-            {"step_ms", int_param(params, "step_ms", 10, 0, 10000)},
-            {"fail", fail},
-            {"crash", crash},
-            {"allocate_mb", int_param(params, "allocate_mb", 0, 0, kMaxAllocateMb)},
-            {"block_ms", int_param(params, "block_ms", 0, 0, kMaxBlockMs)},
-            {"result_kb", int_param(params, "result_kb", 0, 0, kMaxResultKb)}}}};
+  return {{"kind", "selftest"}, {"params", selftest_params().normalize(params_of(spec))}};  // params_of: a reference, never a copy
 }
 
 // Allocates and touches `mb` MiB (so the pages are really committed), held until it returns.
@@ -128,28 +106,8 @@ JobKind selftest_job_kind() {
               "allocates or crashes on request";
   k.normalize = normalize;
   k.run = run;
-  k.params_schema = {
-      {"type", "object"},
-      {"additionalProperties", false},
-      {"x-scenarios", json::array()},  // no one-click scenarios from the crash enum
-      {"properties",
-       {{"steps", {{"type", "integer"}, {"minimum", 1}, {"maximum", 1000}, {"default", 5}, {"description", "number of progress steps"}}},
-        {"step_ms", {{"type", "integer"}, {"minimum", 0}, {"maximum", 10000}, {"default", 10}, {"description", "sleep per step, milliseconds"}}},
-        {"fail", {{"type", "boolean"}, {"default", false}, {"description", "fail with a numerical_error after the last step"}}},
-        {"crash",
-         {{"type", "string"},
-          {"enum", {"none", "segfault", "abort"}},
-          {"default", "none"},
-          {"description", "raise SIGSEGV or SIGABRT after the last step (only in a job process: --job-runner process)"}}},
-        {"allocate_mb",
-         {{"type", "integer"}, {"minimum", 0}, {"maximum", kMaxAllocateMb}, {"default", 0},
-          {"description", "allocate and touch this many MiB before the steps (only in a job process)"}}},
-        {"block_ms",
-         {{"type", "integer"}, {"minimum", 0}, {"maximum", kMaxBlockMs}, {"default", 0},
-          {"description", "sleep this long without reporting progress, before the steps"}}},
-        {"result_kb",
-         {{"type", "integer"}, {"minimum", 0}, {"maximum", kMaxResultKb}, {"default", 0},
-          {"description", "pad the result with a string of this many KiB (result limits, storage)"}}}}}};
+  k.params_schema = selftest_params().schema();
+  k.params_schema["x-scenarios"] = json::array();  // no one-click scenarios from the crash enum
   return k;
 }
 

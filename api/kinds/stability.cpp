@@ -7,6 +7,8 @@
 #include "api/geometry_json.hpp"
 #include "api/job_kind.hpp"
 #include "api/model_spec.hpp"
+#include "api/param_table.hpp"
+#include "api/reference.hpp"
 #include "api/validate.hpp"
 #include "engine/analysis/stability.hpp"
 #include "engine/model/lab_data.hpp"
@@ -52,22 +54,34 @@ LabCaseModel lab_with_joint(const ModelSpec& model, const json& p) {
   return build_lab_case(LabCase::Actual, L, model.system, 0.0, placement);
 }
 
+const ParamTable<StabilityOptions>& stability_params() {
+  using S = StabilityOptions;
+  static const ParamTable<S> table = [] {
+    const json& fig10 = paper_values().at("stability_fig10");
+    ParamTable<S> t;
+    // Absent: the model's joint (null); it moves the joint of the model, not a sweep option.
+    t.number("joint_z", kJointZ, std::nullopt, "ft",
+             "z_B (paper: " + number_text(fig10.at("zB1")) + ", " + number_text(fig10.at("zB2")) + "); omitted: the model's joint");
+    t.choice("joint_reference", {"absolute", "model-mass-center"}, "absolute", "");
+    t.number("roll_from_deg", kRollLimit, -90.0, "deg", "without it: the default, or roll_to_deg when that is below", &S::roll_from_deg);
+    t.number("roll_to_deg", kRollLimit, 90.0, "deg", "without it: the default, or roll_from_deg when that is above", &S::roll_to_deg);
+    t.number("step_deg", kStepDeg, 1.0, "deg", "", &S::step_deg);
+    t.integer("count", 1, 3, 3, "", "", &S::count);
+    t.boolean("bending", true, "", &S::bending);
+    t.choice<Vector3d>("axis", {{"roll", Vector3d::UnitX()}, {"pitch", Vector3d::UnitY()}}, "roll", "", &S::axis);
+    return t;
+  }();
+  return table;
+}
+
 json normalize_stability(const json& spec) {
   const ModelSpec model = parse_model(model_of(spec));
   if (!model.is_lab) throw invalid_field("model", "stability sweeps apply to the lab preset (a suspended structure)");
   const json& p = params_of(spec);
-  reject_unknown_keys(p, "params", {"joint_z", "joint_reference", "roll_from_deg", "roll_to_deg", "step_deg", "count", "bending", "axis"});
+  json out = stability_params().normalize(p);
   // Either end alone never contradicts the other's default: -90..90 widened to include it.
-  const double from_given = get_number(p, "roll_from_deg", "params", -90, kRollLimit);
-  const double to_given = get_number(p, "roll_to_deg", "params", 90, kRollLimit);
-  json out = {{"roll_from_deg", p.contains("roll_from_deg") ? from_given : std::min(-90.0, to_given)},
-              {"roll_to_deg", p.contains("roll_to_deg") ? to_given : std::max(90.0, from_given)},
-              {"step_deg", get_number(p, "step_deg", "params", 1, kStepDeg)},
-              {"count", get_int(p, "count", "params", 3, 1, 3)},
-              {"bending", get_bool(p, "bending", "params", true)},
-              {"axis", get_choice(p, "axis", "params", "roll", {"roll", "pitch"})},
-              {"joint_reference", get_choice(p, "joint_reference", "params", "absolute", {"absolute", "model-mass-center"})}};
-  out["joint_z"] = p.contains("joint_z") ? json(get_number(p, "joint_z", "params", 0, kJointZ)) : json(nullptr);
+  if (!p.contains("roll_from_deg")) out["roll_from_deg"] = std::min(out["roll_from_deg"].get<double>(), out["roll_to_deg"].get<double>());
+  if (!p.contains("roll_to_deg")) out["roll_to_deg"] = std::max(out["roll_to_deg"].get<double>(), out["roll_from_deg"].get<double>());
   if (out["roll_to_deg"].get<double>() < out["roll_from_deg"].get<double>())
     throw invalid_field("params.roll_to_deg", "must be >= roll_from_deg");
   const double n = (out["roll_to_deg"].get<double>() - out["roll_from_deg"].get<double>()) / out["step_deg"].get<double>() + 1;
@@ -81,14 +95,7 @@ json run_stability(const json& spec, const ProgressFn& progress) {
   const json& p = spec.at("params");
   const LabCaseModel lc = lab_with_joint(model, p);
   const FloatingSystem fs(lc.structure, lc.options);
-  StabilityOptions o;
-  o.roll_from_deg = p.at("roll_from_deg");
-  o.roll_to_deg = p.at("roll_to_deg");
-  o.step_deg = p.at("step_deg");
-  o.count = p.at("count");
-  o.bending = p.at("bending");
-  o.axis = p.at("axis") == "pitch" ? Vector3d::UnitY() : Vector3d::UnitX();
-  const StabilityResult r = stability_sweep(fs, o, progress);
+  const StabilityResult r = stability_sweep(fs, stability_params().spec(p), progress);
   json roll = json::array(), eig = json::array(), bend = json::array(), stable = json::array(), hold = json::array();
   for (const auto& pt : r.points) {
     roll.push_back(pt.roll_deg);
@@ -108,16 +115,24 @@ json run_stability(const json& spec, const ProgressFn& progress) {
                      {"bending_hz", "Hz"}, {"holding_moment", "ft lb, body axes"}, {"joint", "ft, body axes"}}}};
 }
 
+const ParamTable<NoEngineSpec>& placement_params() {
+  static const ParamTable<NoEngineSpec> table = [] {
+    ParamTable<NoEngineSpec> t;
+    t.number("roll_deg", kHeldRoll, 0.0, "deg", "");
+    t.number("pitch_deg", kHeldPitch, 0.0, "deg", "");
+    // Table 3: the universal joint's height above the true mass centre.
+    t.number("margin_ft", kMarginFt, 0.01193408, "ft", "");
+    t.number("stable_from_deg", kStableFrom, std::nullopt, "deg", "with stable_to_deg: the lowest joint stable over that roll range");
+    t.number("stable_to_deg", kStableTo, std::nullopt, "deg", "with stable_from_deg");
+    return t;
+  }();
+  return table;
+}
+
 json normalize_placement(const json& spec) {
   const ModelSpec model = parse_model(model_of(spec));
   if (!model.is_lab) throw invalid_field("model", "joint placement applies to the lab preset");
-  const json& p = params_of(spec);
-  reject_unknown_keys(p, "params", {"roll_deg", "pitch_deg", "margin_ft", "stable_from_deg", "stable_to_deg"});
-  json out = {{"roll_deg", get_number(p, "roll_deg", "params", 0, kHeldRoll)},
-              {"pitch_deg", get_number(p, "pitch_deg", "params", 0, kHeldPitch)},
-              {"margin_ft", get_number(p, "margin_ft", "params", 0.01193408, kMarginFt)}};
-  out["stable_from_deg"] = p.contains("stable_from_deg") ? json(get_number(p, "stable_from_deg", "params", 0, kStableFrom)) : json(nullptr);
-  out["stable_to_deg"] = p.contains("stable_to_deg") ? json(get_number(p, "stable_to_deg", "params", 0, kStableTo)) : json(nullptr);
+  json out = placement_params().normalize(params_of(spec));
   if (out["stable_from_deg"].is_null() != out["stable_to_deg"].is_null())
     throw invalid_field("params.stable_to_deg", "give both stable_from_deg and stable_to_deg, or neither");
   const int sweep_angles = out["stable_from_deg"].is_null()
@@ -181,16 +196,8 @@ JobKind stability_job_kind() {
   k.summary = "Lowest eigenvalues and first two bending frequencies vs roll angle; stable ranges (Figs. 9, 10)";
   k.normalize = normalize_stability;
   k.run = run_stability;
-  k.params_schema = {{"type", "object"},
-                     {"properties",
-                      {{"joint_z", number_schema(kJointZ, nullptr, "z_B (paper: 0.490662, 0.493662); omitted: the model's joint")},
-                       {"joint_reference", {{"type", "string"}, {"enum", {"absolute", "model-mass-center"}}, {"default", "absolute"}}},
-                       {"roll_from_deg", number_schema(kRollLimit, -90, "default -90, or roll_to_deg when below")},
-                       {"roll_to_deg", number_schema(kRollLimit, 90, "default 90, or roll_from_deg when above")},
-                       {"step_deg", number_schema(kStepDeg, 1)},
-                       {"count", {{"type", "integer"}, {"minimum", 1}, {"maximum", 3}, {"default", 3}}},
-                       {"bending", {{"type", "boolean"}, {"default", true}}},
-                       {"axis", {{"type", "string"}, {"enum", {"roll", "pitch"}}, {"default", "roll"}}}}}};
+  k.params_schema = stability_params().schema();
+  k.engine_defaults = [] { return stability_params().engine_defaults(); };
   return k;
 }
 
@@ -200,18 +207,13 @@ JobKind joint_placement_job_kind() {
   k.summary = "Universal-joint location for a desired stable equilibrium orientation or roll range (Eq. 13 reversed)";
   k.normalize = normalize_placement;
   k.run = run_placement;
-  k.params_schema = {{"type", "object"},
-                     {"properties",
-                      {{"roll_deg", number_schema(kHeldRoll, 0)},
-                       {"pitch_deg", number_schema(kHeldPitch, 0)},
-                       {"margin_ft", number_schema(kMarginFt, 0.01193408)},
-                       {"stable_from_deg", number_schema(kStableFrom, nullptr, "with stable_to_deg: the lowest joint stable over that roll range")},
-                       {"stable_to_deg", number_schema(kStableTo, nullptr, "with stable_from_deg")}}},
-                     {"x-scenarios",
-                      json::array({{{"name", "level"}, {"summary", "joint above the deformed mass centre, shuttle level"}, {"params", json::object()}},
-                                   {{"name", "paper-stable-range"},
-                                    {"summary", "lowest joint stable from -35 to 20 deg roll (the paper's z_B2 range)"},
-                                    {"params", {{"stable_from_deg", -35}, {"stable_to_deg", 20}}}}})}};
+  k.params_schema = placement_params().schema();
+  const json& paper_range = paper_values().at("stability_fig10").at("zB2_stable_roll_range_deg");
+  k.params_schema["x-scenarios"] = json::array(
+      {{{"name", "level"}, {"summary", "joint above the deformed mass centre, shuttle level"}, {"params", json::object()}},
+       {{"name", "paper-stable-range"},
+        {"summary", "lowest joint stable from " + paper_range[0].dump() + " to " + paper_range[1].dump() + " deg roll (the paper's z_B2 range)"},
+        {"params", {{"stable_from_deg", paper_range[0]}, {"stable_to_deg", paper_range[1]}}}}});
   return k;
 }
 

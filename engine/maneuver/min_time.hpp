@@ -5,6 +5,8 @@
 // switches: +U on [0,t1), -U on [t1,t2), +U on [t2,tf] (mirrored for a negative angle).
 #include <vector>
 
+#include "engine/common/geometry.hpp"
+
 namespace scole {
 
 // How the paper's M_max bounds the command (the paper does not say; static gain is -b/a).
@@ -14,7 +16,7 @@ enum class MomentBound {
 };
 
 struct MinTimeManeuverSpec {
-  double angle_rad = 0;   // theta_f, |theta_f| <= 2 pi
+  double angle_rad = deg2rad(20);  // theta_f, |theta_f| <= 2 pi (the paper's 20-deg roll)
   double inertia = 0;     // slug ft^2 about the rotation axis
   double moment_max = 5;  // ft lb (paper M_max)
   double a = -10, b = 1;  // Eq. 19 (paper values)
