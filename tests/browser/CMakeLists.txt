@@ -16,6 +16,12 @@ add_test(NAME browser_dashboard
           --web ${SCOLE_WEB_DIR} --artifacts ${CMAKE_BINARY_DIR}/test-artifacts)
 set_tests_properties(browser_dashboard PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240 LABELS browser RUN_SERIAL TRUE)
 
+# The OpenAPI document as client generators read it: valid for @apidevtools/swagger-parser, and
+# openapi-typescript generates a typed client from it (both from web/node_modules; 77 = skipped).
+add_test(NAME openapi_document
+  COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/openapi.test.mjs $<TARGET_FILE:scole> --web ${SCOLE_WEB_DIR})
+set_tests_properties(openapi_document PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60 LABELS browser)
+
 # The dashboard's pure modules (paper comparison, CSV export, mode descriptions, maneuver series).
 add_test(NAME web_unit COMMAND ${NODE_EXECUTABLE} --test ${SCOLE_WEB_DIR}/test/)
 set_tests_properties(web_unit PROPERTIES TIMEOUT 60 LABELS browser)
