@@ -397,7 +397,7 @@ await check('maneuver view: bad input refused in plain words before a job is sen
   await page.click('#maneuver-run');
   await page.waitForSelector('.toast.error');
   const text = await page.textContent('.toast.error');
-  assert(/R must be a positive number/.test(text), `toast: ${text}`);
+  assert(/R must be a number between 0.000001 and/.test(text), `toast: ${text}`);
   await page.click('.toast.error .toast-close');
   await page.fill('#maneuver-R', '0.01');
 }, { skipIf: hasManeuver ? '' : 'the server has no "maneuver" kind yet' });

@@ -93,6 +93,22 @@ function stability(p, progress) {
   return { roll_deg: roll, eigenvalues: eig, bending_hz: bend, stable, stable_ranges_deg: ranges, joint_z: p.joint_z };
 }
 
+// The mock's params_schema (the dashboard reads defaults, ranges, enums and units from it), in
+// the form the real server publishes; the real ones come from api/kinds/*.cpp.
+const MOCK_SCHEMAS = {
+  modes: { type: 'object', properties: {
+    case: { type: 'string', enum: ['actual', 'massless-cable', 'zero-gravity', 'rigid-antenna', 'cantilever'], default: 'actual' },
+    roll_deg: { type: 'number', minimum: -360, maximum: 360, default: 0, 'x-unit': 'deg' },
+    count: { type: 'integer', minimum: 1, maximum: 60, default: 20 },
+    include_shapes: { type: 'boolean', default: true } } },
+  stability: { type: 'object', properties: {
+    joint_z: { type: 'number', minimum: 0.3, maximum: 2, 'x-unit': 'ft' },
+    roll_from_deg: { type: 'number', minimum: -180, maximum: 180, default: -90, 'x-unit': 'deg' },
+    roll_to_deg: { type: 'number', minimum: -180, maximum: 180, default: 90, 'x-unit': 'deg' },
+    step_deg: { type: 'number', minimum: 0.1, maximum: 90, default: 1, 'x-unit': 'deg' },
+    count: { type: 'integer', minimum: 1, maximum: 3, default: 3 } } },
+};
+
 // ---- jobs
 const jobs = [];
 let seq = 0;
@@ -135,7 +151,7 @@ createServer((req, res) => {
   req.on('end', () => {
     if (path === '/api/health') return send(res, 200, { status: 'ok', version: 'mock', database: ':memory:', schema_version: 1, workers: 1 });
     if (path === '/api/reference') return send(res, 200, reference);
-    if (path === '/api/presets') return send(res, 200, { kinds: (physics ? ['modes', 'stability', 'selftest'] : ['selftest']).map((name) => ({ name, summary: name, params_schema: {} })) });
+    if (path === '/api/presets') return send(res, 200, { kinds: (physics ? ['modes', 'stability', 'selftest'] : ['selftest']).map((name) => ({ name, summary: name, params_schema: MOCK_SCHEMAS[name] || {} })) });
     if (path === '/api/jobs' && req.method === 'POST') { let spec; try { spec = JSON.parse(body); } catch { return send(res, 400, { error: { code: 'bad_json', message: 'body is not JSON', field: '' } }); } const [c, b] = submit(spec); return send(res, c, b); }
     if (path === '/api/jobs') {
       let list = jobs.filter((j) => (!url.searchParams.get('status') || j.status === url.searchParams.get('status')) && (!url.searchParams.get('kind') || j.kind === url.searchParams.get('kind')));

@@ -2,17 +2,23 @@
 // scenarios from /api/presets, the spec a form describes, and the series the Maneuver
 // view plots from the "maneuver-plan" (Fig. 11) and "maneuver" (Figs. 12-16) results.
 
-export const PAPER_FINAL_TIME_S = 4.77; // Sec. IX.D: the 20-deg maneuver ends at 4.77 s
-export const PAPER_SHAPE_MOMENT_FT_LB = -26; // Fig. 14b: steady shape-control moment on the shuttle
-export const DEFAULT_GAIN_SCHEDULE = { start_s: 5, R_to: 0.0005, decrease: 0.1, sample_dt_s: 0.01 }; // Fig. 16
+import { paramSchema, schemaDefaults, rangeProblem, choiceOptions } from './params.js';
 
-export const CONTROLS = [
-  { value: 'none', label: 'None (no vibration control)' },
-  { value: 'natural', label: 'Natural control (Eqs. 20-26)' },
-  { value: 'pole-placement', label: 'Pole placement (Eq. 29)' },
-  { value: 'uniform-damping', label: 'Uniform damping (Eq. 32)' },
-  { value: 'decentralized', label: 'Decentralized collocated (Eq. 34)' },
-];
+export { schemaDefaults };
+
+// The vibration-control laws' labels; the values (and which exist) come from the maneuver
+// kind's params_schema (controlOptions).
+export const CONTROL_LABELS = {
+  none: 'None (no vibration control)',
+  natural: 'Natural control (Eqs. 20-26)',
+  'pole-placement': 'Pole placement (Eq. 29)',
+  'uniform-damping': 'Uniform damping (Eq. 32)',
+  decentralized: 'Decentralized collocated (Eq. 34)',
+};
+export const controlOptions = (schema) => choiceOptions(paramSchema(schema, 'control'), CONTROL_LABELS);
+
+// Fig. 16's schedule as the server declares it: the defaults of the gain_schedule object.
+export const gainScheduleDefaults = (schema) => schemaDefaults(paramSchema(schema, 'gain_schedule'));
 
 const num = (x) => typeof x === 'number' && Number.isFinite(x);
 
@@ -55,17 +61,11 @@ export function paperNote(reference, short) {
   return key ? String(notes[key]) : '';
 }
 
-// Defaults of a kind's params_schema: {name: default}
-export function schemaDefaults(schema) {
-  const out = {};
-  for (const [k, v] of Object.entries(schema?.properties || {})) if (v && 'default' in v) out[k] = v.default;
-  return out;
-}
-
 // The form's values -> the maneuver params. The scenario's other params (e.g. its own gain
 // schedule) are kept; the form's fields win. form: {control, shape_control, gravity_correction,
-// R, gain_schedule (bool), duration_s}
-export function simulationParams(scenarioParams = {}, form = {}) {
+// R, gain_schedule (bool), duration_s}; schema: the maneuver kind's params_schema (the default
+// gain schedule).
+export function simulationParams(scenarioParams = {}, form = {}, schema = null) {
   const p = { ...scenarioParams };
   if (form.control !== undefined) p.control = form.control;
   if (form.shape_control !== undefined) p.shape_control = !!form.shape_control;
@@ -73,47 +73,61 @@ export function simulationParams(scenarioParams = {}, form = {}) {
   if (form.R !== undefined) p.R = form.R;
   if (form.duration_s !== undefined) p.duration_s = form.duration_s;
   if (form.gain_schedule !== undefined) {
-    const base = scenarioParams.gain_schedule && typeof scenarioParams.gain_schedule === 'object' ? scenarioParams.gain_schedule : DEFAULT_GAIN_SCHEDULE;
+    const base = scenarioParams.gain_schedule && typeof scenarioParams.gain_schedule === 'object' ? scenarioParams.gain_schedule : gainScheduleDefaults(schema);
     p.gain_schedule = form.gain_schedule ? { ...base } : null;
   }
   return p;
 }
 
-// A sentence for what is wrong with the params, or '' when the server should accept them.
-export function checkSimulationParams(p) {
-  if (p.R !== undefined && !(num(p.R) && p.R > 0)) return 'The natural-control weight R must be a positive number, e.g. 0.01.';
-  if (p.duration_s !== undefined && !(num(p.duration_s) && p.duration_s > 0 && p.duration_s <= 60)) return 'The duration must be a number of seconds above 0 and at most 60.';
+// A sentence for what is wrong with the params, or '' when the server should accept them
+// (ranges from the kind's params_schema; the rules across fields are the server's too).
+export function checkSimulationParams(p, schema = null) {
+  const labels = { R: 'The natural-control weight R', duration_s: 'The duration (s)' };
+  for (const [key, label] of Object.entries(labels)) {
+    if (p[key] === undefined) continue;
+    const problem = rangeProblem(paramSchema(schema, key), p[key], label);
+    if (problem) return problem;
+  }
   if (p.gain_schedule) {
     if ((p.control || 'none') !== 'natural') return 'The gain schedule lowers natural control\'s R: choose natural control, or turn the schedule off.';
-    const R = num(p.R) ? p.R : 0.01;
-    if (num(p.gain_schedule.R_to) && p.gain_schedule.R_to > R) return `The gain schedule lowers R to ${p.gain_schedule.R_to}; R must start at least that high.`;
+    const R = num(p.R) ? p.R : schemaDefaults(schema).R;
+    if (num(p.gain_schedule.R_to) && num(R) && p.gain_schedule.R_to > R) return `The gain schedule lowers R to ${p.gain_schedule.R_to}; R must start at least that high.`;
     if (num(p.gain_schedule.start_s) && num(p.duration_s) && p.gain_schedule.start_s >= p.duration_s) return `The gain schedule starts at ${p.gain_schedule.start_s} s, after the run ends (${p.duration_s} s).`;
   }
   return '';
 }
 
-export function checkPlanParams(p) {
-  if (!num(p.angle_deg) || p.angle_deg === 0 || Math.abs(p.angle_deg) > 90) return 'The maneuver angle must be a nonzero number of degrees between -90 and 90.';
-  if (!num(p.moment_max_ft_lb) || p.moment_max_ft_lb <= 0 || p.moment_max_ft_lb > 1000) return 'M_max must be a positive moment in ft lb (at most 1000).';
-  if (!num(p.actuator_a) || p.actuator_a >= 0) return 'The actuator pole a must be negative (1/s), e.g. -10.';
-  if (!num(p.actuator_b) || p.actuator_b === 0) return 'The actuator gain b must be a nonzero number (1/s), e.g. 1.';
-  if (!num(p.sample_dt_s) || p.sample_dt_s < 0 || p.sample_dt_s > 1) return 'The sampling time must be between 0 (continuous switching) and 1 s.';
+// The plan form's fields, in the order they are checked.
+export const PLAN_FIELDS = [
+  { key: 'angle_deg', label: 'The maneuver angle' },
+  { key: 'moment_max_ft_lb', label: 'M_max' },
+  { key: 'actuator_a', label: 'The actuator pole a' },
+  { key: 'actuator_b', label: 'The actuator gain b' },
+  { key: 'sample_dt_s', label: 'The sampling time (0: continuous switching)' },
+];
+
+export function checkPlanParams(p, schema = null) {
+  for (const { key, label } of PLAN_FIELDS) {
+    const problem = rangeProblem(paramSchema(schema, key), p[key], label);
+    if (problem) return problem;
+  }
   return '';
 }
 
 // Short legend label of a run: "natural control + shape control", "no vibration control", ...
-export function runLabel(params = {}) {
+// R and the duration are named when they differ from `defaults` (the kind's schemaDefaults).
+export function runLabel(params = {}, defaults = {}) {
   const c = params.control || 'none';
   const parts = [];
   if (c === 'none') parts.push('no vibration control');
-  else if (c === 'natural') parts.push(`natural control${num(params.R) && params.R !== 0.01 ? ` R = ${params.R}` : ''}`);
+  else if (c === 'natural') parts.push(`natural control${num(params.R) && params.R !== defaults.R ? ` R = ${params.R}` : ''}`);
   else parts.push(c === 'pole-placement' ? 'pole placement' : 'uniform damping');
   if (params.shape_control) parts.push('shape control');
   if (params.gravity_correction) parts.push('gravity correction');
   if (params.gain_schedule) parts.push('R scheduled');
   if (params.maneuver_actuation === 'distributed') parts.push('distributed actuation');
   if (params.time_varying_terms === false) parts.push('no time-varying terms');
-  if (num(params.duration_s) && params.duration_s !== 8) parts.push(`${params.duration_s} s`);
+  if (num(params.duration_s) && params.duration_s !== defaults.duration_s) parts.push(`${params.duration_s} s`);
   return parts.join(' + ');
 }
 
@@ -191,7 +205,7 @@ export function phaseSeries(plan, spec) {
 
 // The plan's headline numbers: [{label, value, unit, note}]
 export function planFacts(plan, reference) {
-  const paper = plan?.paper?.final_time_s ?? reference?.maneuver?.maneuver_ends_s ?? PAPER_FINAL_TIME_S;
+  const paper = plan?.paper?.final_time_s ?? reference?.maneuver?.maneuver_ends_s;
   const sampled = !!plan?.continuous;
   const facts = [
     { key: 'final', label: sampled ? 'Final time, discrete switching' : 'Final time', value: plan?.final_time_s, unit: 's' },
@@ -209,12 +223,13 @@ export function summaryRows(result, reference) {
   const man = result?.maneuver || {};
   const f = modeFrequencies(result);
   const dom = s.dominant_mode;
-  const paperEnd = man.paper_final_time_s ?? reference?.maneuver?.maneuver_ends_s ?? PAPER_FINAL_TIME_S;
-  const paperMoment = s.paper_shape_control_moment_ft_lb ?? reference?.maneuver?.shape_control_steady_moment_ft_lb ?? PAPER_SHAPE_MOMENT_FT_LB;
+  const paperEnd = man.paper_final_time_s ?? reference?.maneuver?.maneuver_ends_s;
+  const paperMoment = s.paper_shape_control_moment_ft_lb ?? reference?.maneuver?.shape_control_steady_moment_ft_lb;
+  const paperMode = reference?.maneuver?.mainly_excited_mode_fig13a;
   const err = Array.isArray(s.rotation_error_deg_at_end) ? s.rotation_error_deg_at_end : null;
   return [
     { key: 'end', label: 'Maneuver ends', unit: 's', value: man.final_time_s, paper: paperEnd },
-    { key: 'dominant', label: 'Dominant mode at peak energy', unit: '', value: num(dom) ? `mode ${dom}${num(f[dom - 1]) ? ` (${f[dom - 1].toFixed(3)} Hz)` : ''}` : null, paper: 'mode 7 (Fig. 13a)' },
+    { key: 'dominant', label: 'Dominant mode at peak energy', unit: '', value: num(dom) ? `mode ${dom}${num(f[dom - 1]) ? ` (${f[dom - 1].toFixed(3)} Hz)` : ''}` : null, paper: num(paperMode) ? `mode ${paperMode} (Fig. 13a)` : undefined },
     { key: 'peak', label: 'Peak energy', unit: 'ft lb', value: s.peak_energy, note: num(s.peak_energy_time_s) ? `at ${s.peak_energy_time_s} s` : '' },
     { key: 'final-energy', label: 'Final energy', unit: 'ft lb', value: s.final_energy },
     { key: 'steady', label: 'Steady shuttle moment about x_O', unit: 'ft lb', value: s.steady_shuttle_moment_x_ft_lb ?? steadyMoment(result), paper: paperMoment, note: 'paper: with shape control' },

@@ -4,11 +4,34 @@ import { readFileSync } from 'node:fs';
 import {
   scenarioTitle, scenariosOf, paperNote, schemaDefaults, simulationParams, checkSimulationParams, checkPlanParams, runLabel,
   modeFrequencies, energySeries, logSafe, xyzSeries, steadyMoment, planCurves, phaseSeries, PHASE_PLOTS, planFacts, summaryRows,
-  nearestSnapshot, DEFAULT_GAIN_SCHEDULE,
+  nearestSnapshot, controlOptions, gainScheduleDefaults, CONTROL_LABELS,
 } from '../js/maneuver.js';
 import { resultToCsv } from '../js/csv.js';
 
 const ref = JSON.parse(readFileSync(new URL('../../docs/reference/paper-values.json', import.meta.url)));
+
+// A maneuver params_schema in miniature, in the form the server publishes (api/param_table.hpp).
+const schedule = { start_s: 5, R_to: 0.0005, decrease: 0.1, sample_dt_s: 0.01 };
+const simSchema = {
+  type: 'object',
+  properties: {
+    R: { type: 'number', minimum: 1e-6, maximum: 1e6, default: 0.01 },
+    duration_s: { type: 'number', minimum: 0.01, maximum: 60, default: 8, 'x-unit': 's' },
+    control: { type: 'string', enum: ['none', 'natural', 'uniform-damping'], default: 'none' },
+    gain_schedule: { type: 'object', nullable: true, default: null,
+      properties: Object.fromEntries(Object.entries(schedule).map(([k, v]) => [k, { type: 'number', default: v }])) },
+  },
+};
+const planSchema = {
+  type: 'object',
+  properties: {
+    angle_deg: { type: 'number', minimum: -90, maximum: 90, anyOf: [{ maximum: -0.01 }, { minimum: 0.01 }], default: 20, 'x-unit': 'deg' },
+    moment_max_ft_lb: { type: 'number', minimum: 1e-3, maximum: 1000, default: 5, 'x-unit': 'ft lb' },
+    actuator_a: { type: 'number', minimum: -1e4, maximum: -1e-3, default: -10, 'x-unit': '1/s' },
+    actuator_b: { type: 'number', minimum: -1e4, maximum: 1e4, anyOf: [{ maximum: -1e-3 }, { minimum: 1e-3 }], default: 1, 'x-unit': '1/s' },
+    sample_dt_s: { type: 'number', minimum: 0, maximum: 1, anyOf: [{ enum: [0] }, { minimum: 1e-3 }], default: 0, 'x-unit': 's' },
+  },
+};
 
 // the shape of GET /api/presets
 const presets = {
@@ -59,31 +82,40 @@ test('form values over the scenario params', () => {
   const p = simulationParams(fig16, { control: 'natural', shape_control: true, gravity_correction: false, R: 0.02, gain_schedule: true, duration_s: 10 });
   assert.deepEqual(p, { control: 'natural', shape_control: true, gravity_correction: false, R: 0.02, duration_s: 10, gain_schedule: fig16.gain_schedule });
   assert.notEqual(p.gain_schedule, fig16.gain_schedule); // a copy
-  assert.deepEqual(simulationParams({}, { gain_schedule: true }).gain_schedule, DEFAULT_GAIN_SCHEDULE);
+  assert.deepEqual(simulationParams({}, { gain_schedule: true }, simSchema).gain_schedule, schedule); // the schema's defaults
+  assert.deepEqual(gainScheduleDefaults(simSchema), schedule);
   assert.equal(simulationParams(fig16, { gain_schedule: false }).gain_schedule, null);
   assert.deepEqual(simulationParams({ control: 'natural' }, {}), { control: 'natural' });
 });
 
 test('params the server would refuse are caught in plain words', () => {
-  assert.equal(checkSimulationParams({ control: 'natural', R: 0.01, duration_s: 8 }), '');
-  assert.match(checkSimulationParams({ R: 0 }), /R must be a positive number/);
-  assert.match(checkSimulationParams({ R: NaN }), /R must be/);
-  assert.match(checkSimulationParams({ duration_s: 61 }), /duration/);
-  assert.match(checkSimulationParams({ control: 'none', gain_schedule: DEFAULT_GAIN_SCHEDULE }), /choose natural control/);
-  assert.match(checkSimulationParams({ control: 'natural', R: 0.0001, gain_schedule: DEFAULT_GAIN_SCHEDULE }), /at least that high/);
-  assert.match(checkSimulationParams({ control: 'natural', R: 0.01, duration_s: 4, gain_schedule: DEFAULT_GAIN_SCHEDULE }), /after the run ends/);
+  const check = (p) => checkSimulationParams(p, simSchema);
+  assert.equal(check({ control: 'natural', R: 0.01, duration_s: 8 }), '');
+  assert.equal(check({ R: 0 }), 'The natural-control weight R must be a number between 0.000001 and 1000000.');
+  assert.match(check({ R: NaN }), /R must be/);
+  assert.equal(check({ duration_s: 61 }), 'The duration (s) must be a number between 0.01 and 60 s.');
+  assert.match(check({ control: 'none', gain_schedule: schedule }), /choose natural control/);
+  assert.match(check({ control: 'natural', R: 0.0001, gain_schedule: schedule }), /at least that high/);
+  assert.match(check({ control: 'natural', R: 0.01, duration_s: 4, gain_schedule: schedule }), /after the run ends/);
+  assert.equal(check({ control: 'natural', gain_schedule: { R_to: 0.02 } }), 'The gain schedule lowers R to 0.02; R must start at least that high.'); // R: the schema's default
   const plan = { angle_deg: 20, moment_max_ft_lb: 5, actuator_a: -10, actuator_b: 1, sample_dt_s: 0.05 };
-  assert.equal(checkPlanParams(plan), '');
-  assert.match(checkPlanParams({ ...plan, angle_deg: 0 }), /angle/);
-  assert.match(checkPlanParams({ ...plan, actuator_a: 1 }), /negative/);
-  assert.match(checkPlanParams({ ...plan, actuator_b: 0 }), /nonzero/);
-  assert.match(checkPlanParams({ ...plan, sample_dt_s: -1 }), /sampling/);
+  const checkPlan = (p) => checkPlanParams(p, planSchema);
+  assert.equal(checkPlan(plan), '');
+  assert.equal(checkPlan({ ...plan, angle_deg: 0 }), 'The maneuver angle must be a number between -90 and 90 deg, at least 0.01 in magnitude.');
+  assert.match(checkPlan({ ...plan, actuator_a: 1 }), /actuator pole a must be a number between -10000 and -0.001 1\/s/);
+  assert.match(checkPlan({ ...plan, actuator_b: 0 }), /at least 0.001 in magnitude/);
+  assert.match(checkPlan({ ...plan, sample_dt_s: -1 }), /sampling time .* either 0 or at least 0.001/);
+  assert.equal(checkPlan({ ...plan, sample_dt_s: 0 }), '');
+  assert.equal(checkPlanParams(plan), ''); // an older server without schemas: only finiteness
+  assert.match(checkPlanParams({ ...plan, angle_deg: NaN }), /angle/);
 });
 
 test('run labels', () => {
   assert.equal(runLabel({}), 'no vibration control');
   assert.equal(runLabel({ control: 'natural', shape_control: true }), 'natural control + shape control');
-  assert.equal(runLabel({ control: 'natural', R: 0.05, gain_schedule: {}, duration_s: 12 }), 'natural control R = 0.05 + R scheduled + 12 s');
+  const d = schemaDefaults(simSchema);
+  assert.equal(runLabel({ control: 'natural', R: 0.05, gain_schedule: {}, duration_s: 12 }, d), 'natural control R = 0.05 + R scheduled + 12 s');
+  assert.equal(runLabel({ control: 'natural', R: 0.01, duration_s: 8 }, d), 'natural control'); // the defaults go unsaid
   assert.equal(runLabel({ control: 'pole-placement', gravity_correction: true }), 'pole placement + gravity correction');
 });
 
@@ -175,6 +207,22 @@ test('summary rows against the paper', () => {
   const bare = Object.fromEntries(summaryRows({ time_s: [0, 1], shuttle_moment_ft_lb: { x: [-4, -6] } }, ref).map((r) => [r.key, r]));
   assert.equal(bare.steady.value, -5); // computed when the summary lacks it
   assert.equal(bare.end.paper, 4.77);
+});
+
+test('control options: the schema\'s enum, labelled', () => {
+  assert.deepEqual(controlOptions(simSchema).map((o) => o.value), ['none', 'natural', 'uniform-damping']);
+  assert.equal(controlOptions(simSchema)[1].label, CONTROL_LABELS.natural);
+  assert.deepEqual(controlOptions(null).map((o) => o.value), Object.keys(CONTROL_LABELS)); // an older server
+});
+
+test('summary rows: the paper\'s values only from the reference', () => {
+  const rows = Object.fromEntries(summaryRows(result, ref).map((r) => [r.key, r]));
+  assert.equal(rows.dominant.paper, `mode ${ref.maneuver.mainly_excited_mode_fig13a} (Fig. 13a)`);
+  const none = Object.fromEntries(summaryRows({}, null).map((r) => [r.key, r]));
+  assert.equal(none.end.paper, undefined);
+  assert.equal(none.steady.paper, undefined);
+  assert.equal(none.dominant.paper, undefined);
+  assert.equal(planFacts({ final_time_s: 4.43 }, null).find((x) => x.key === 'paper').value, undefined);
 });
 
 test('nearest snapshot', () => {

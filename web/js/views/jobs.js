@@ -4,6 +4,7 @@ import { el, clear, fmt, fmtTime, toDate, download, progressBar } from '../dom.j
 import { ensureMeta, errorNotice } from './common.js';
 import { TERMINAL } from '../api.js';
 import { resultToCsv } from '../csv.js';
+import { paramSchema, unitOf } from '../params.js';
 
 let state = null;
 const PAGE = 25;
@@ -112,8 +113,13 @@ function row(j) {
 }
 
 const PARAM_ORDER = ['case', 'joint_z', 'roll_deg', 'roll_from_deg', 'roll_to_deg', 'step_deg', 'count', 'control', 'angle_deg', 'sample_dt_s', 'duration_s', 'R', 'axis', 'steps', 'step_ms'];
-const PARAM_UNITS = { joint_z: ' ft', roll_deg: '°', roll_from_deg: '°', roll_to_deg: '°', step_deg: '°', step_ms: ' ms', angle_deg: '°', sample_dt_s: ' s', duration_s: ' s', moment_max_ft_lb: ' ft lb', output_dt_s: ' s' };
 const PARAM_FLAGS = ['shape_control', 'gravity_correction']; // booleans worth a word when on (the maneuver's)
+
+// A value's unit as the kind's params_schema declares it (x-unit): "20°", "0.05 s".
+function unitSuffix(kind, key) {
+  const u = unitOf(paramSchema(state?.ctx?.kindInfo(kind)?.params_schema, key));
+  return u === 'deg' ? '°' : u ? ` ${u}` : '';
+}
 
 // The parameters that tell jobs apart, most telling first (most booleans left to the tooltip).
 function paramsText(spec) {
@@ -121,7 +127,7 @@ function paramsText(spec) {
   const p = spec.params || {};
   const keys = Object.keys(p).filter((k) => p[k] !== null && (typeof p[k] === 'number' || typeof p[k] === 'string'));
   keys.sort((a, b) => (PARAM_ORDER.indexOf(a) + 1 || 99) - (PARAM_ORDER.indexOf(b) + 1 || 99));
-  const parts = keys.map((k) => `${k} ${typeof p[k] === 'number' ? fmt(p[k], 7) : p[k]}${PARAM_UNITS[k] || ''}`);
+  const parts = keys.map((k) => `${k} ${typeof p[k] === 'number' ? fmt(p[k], 7) : p[k]}${unitSuffix(spec.kind, k)}`);
   const flags = PARAM_FLAGS.filter((k) => p[k] === true);
   if (p.gain_schedule && typeof p.gain_schedule === 'object') flags.push('gain_schedule');
   if (flags.length) parts.splice(Math.min(parts.length, 1), 0, `+ ${flags.join(' + ')}`);

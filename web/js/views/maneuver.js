@@ -9,9 +9,10 @@ import { resultToCsv } from '../csv.js';
 import { webglAvailable } from '../style3d.js';
 import { peakTranslation } from '../modeshape.js';
 import {
-  CONTROLS, PHASE_PLOTS, PAPER_FINAL_TIME_S, scenariosOf, paperNote, schemaDefaults, simulationParams, checkSimulationParams,
+  PHASE_PLOTS, controlOptions, gainScheduleDefaults, scenariosOf, paperNote, schemaDefaults, simulationParams, checkSimulationParams,
   checkPlanParams, runLabel, energySeries, xyzSeries, phaseSeries, planCurves, planFacts, summaryRows, nearestSnapshot,
 } from '../maneuver.js';
+import { paramSchema, labelWithUnit, inputBounds, choiceOptions } from '../params.js';
 
 const MAX_RUNS = 8;
 const MODE_COLORS = ['#0f766e', '#b45309', '#6d28d9', '#be123c', '#0369a1', '#4d7c0f', '#a21caf', '#c2410c', '#1d4ed8', '#15803d', '#9f1239', '#475569'];
@@ -32,22 +33,28 @@ async function mount(root, ctx) {
   if (!(await ensureMeta(ctx, root, () => remountView(root, ctx, { mount, unmount })))) return;
   if (state !== s) return;
   const ref = ctx.reference?.maneuver || {};
-  s.paperEnd = ref.maneuver_ends_s ?? PAPER_FINAL_TIME_S;
+  s.paperEnd = ref.maneuver_ends_s;
+  s.paperMoment = ref.shape_control_steady_moment_ft_lb;
+  const paperText = (x, unit) => (typeof x === 'number' ? `${String(x).replace('-', '−')} ${unit}` : '—');
 
   // ---- simulation controls
   const simSchema = ctx.kindInfo('maneuver')?.params_schema;
+  s.simSchema = simSchema;
   s.simDefaults = schemaDefaults(simSchema);
+  const sched = gainScheduleDefaults(simSchema);
+  const pct = (x) => `${Math.round(x * 100)} %`;
   s.scenarios = scenariosOf(ctx.presets, 'maneuver');
   if (!s.scenarios.length) s.scenarios = [{ name: 'maneuver/default', short: 'default', title: 'Default', summary: 'the server\'s default maneuver', params: {} }];
   const scenario = el('select', { id: 'maneuver-scenario', 'aria-label': 'Scenario' },
     s.scenarios.map((sc) => el('option', { value: sc.name }, `${sc.title} · ${sc.summary || sc.short}`)));
   const note = el('p', { class: 'hint small muted', id: 'maneuver-paper-note', style: { marginTop: '-4px', marginBottom: '12px', lineHeight: '1.4' } });
-  const control = el('select', { id: 'maneuver-control' }, CONTROLS.map((c) => el('option', { value: c.value }, c.label)));
+  s.controls = controlOptions(simSchema);
+  const control = el('select', { id: 'maneuver-control' }, s.controls.map((c) => el('option', { value: c.value }, c.label)));
   const shape = check('maneuver-shape', 'Shape control (open-loop, opposes gravity)');
   const gravity = check('maneuver-gravity', 'Gravity correction of the maneuver moments (Fig. 12a)');
-  const schedule = check('maneuver-schedule', 'Gain schedule: R lowered 10 % per 0.01 s to 0.0005 from 5 s (Fig. 16)');
-  const R = el('input', { type: 'number', id: 'maneuver-R', step: '0.001', min: '0' });
-  const duration = el('input', { type: 'number', id: 'maneuver-duration', step: '1', min: '0.5', max: '60' });
+  const schedule = check('maneuver-schedule', `Gain schedule: R lowered ${pct(sched.decrease)} per ${sched.sample_dt_s} s to ${sched.R_to} from ${sched.start_s} s (Fig. 16)`);
+  const R = el('input', { type: 'number', id: 'maneuver-R', step: '0.001', ...inputBounds(paramSchema(simSchema, 'R')) });
+  const duration = el('input', { type: 'number', id: 'maneuver-duration', step: '1', ...inputBounds(paramSchema(simSchema, 'duration_s')) });
   const runBtn = el('button', { class: 'btn primary', id: 'maneuver-run', onclick: () => runSimulation() }, 'Run maneuver');
   const job = jobPanel(ctx, { label: 'Maneuver simulation' });
   const msg = el('div', { id: 'maneuver-msg' });
@@ -61,7 +68,7 @@ async function mount(root, ctx) {
       shape.node, gravity.node, schedule.node,
       el('div', { class: 'row' },
         field('maneuver-R', 'R (Eq. 24a)', R),
-        field('maneuver-duration', 'Duration (s)', duration)),
+        field('maneuver-duration', labelWithUnit('Duration', paramSchema(simSchema, 'duration_s')), duration)),
       el('div', { class: 'row' }, runBtn), job.node, msg),
     el('div', { class: 'card-body', style: { borderTop: '1px solid var(--line)' } },
       el('div', { class: 'row', style: { justifyContent: 'space-between', marginBottom: '6px' } },
@@ -74,7 +81,7 @@ async function mount(root, ctx) {
         el('button', { class: 'btn small ghost', onclick: () => exportRun('json') }, 'Download JSON'))));
 
   // ---- simulation plots
-  const energy = plotCard('Energy vs time (Figs. 13-16a)', 'scole-maneuver-energy', { subtitle: 'Total energy, measured from the undeformed structure (it starts at the static deflection\'s); per-mode shares of the selected run on request. Green dashed: maneuver end; purple dotted: the paper\'s 4.77 s.' });
+  const energy = plotCard('Energy vs time (Figs. 13-16a)', 'scole-maneuver-energy', { subtitle: `Total energy, measured from the undeformed structure (it starts at the static deflection's); per-mode shares of the selected run on request. Green dashed: maneuver end; purple dotted: the paper's ${paperText(s.paperEnd, 's')}.` });
   energy.plot.id = 'maneuver-energy-plot';
   const logBox = check('energy-log', 'log scale');
   const modesBox = check('energy-modes', 'per-mode energies (selected run)');
@@ -83,7 +90,7 @@ async function mount(root, ctx) {
   modesBox.box.addEventListener('change', () => renderRuns());
   const hub = plotCard('Hub rotation about x_O vs time (Figs. 15b, 16c)', 'scole-maneuver-hub-rotation', { subtitle: 'From the undeformed structure at the commanded attitude (the premaneuver static deflection included).' });
   hub.plot.id = 'maneuver-hub-plot';
-  const moment = plotCard('Command moments on the shuttle vs time (Fig. 14b)', 'scole-maneuver-shuttle-moments', { subtitle: 'Selected run. Dashed: the rigid maneuver moment alone; dotted: the paper\'s steady −26 ft lb with shape control.' });
+  const moment = plotCard('Command moments on the shuttle vs time (Fig. 14b)', 'scole-maneuver-shuttle-moments', { subtitle: `Selected run. Dashed: the rigid maneuver moment alone; dotted: the paper's steady ${paperText(s.paperMoment, 'ft lb')} with shape control.` });
   moment.plot.id = 'maneuver-moment-plot';
   const effort = plotCard('Modal control effort vs time (Fig. 16b)', 'scole-maneuver-effort', { subtitle: 'Running integral of the squared modal control forces.' });
   effort.plot.id = 'maneuver-effort-plot';
@@ -122,17 +129,20 @@ async function mount(root, ctx) {
   // ---- plan (Fig. 11)
   const planSchema = ctx.kindInfo('maneuver-plan')?.params_schema;
   const planScenario = scenariosOf(ctx.presets, 'maneuver-plan')[0];
-  const pd = { ...schemaDefaults(planSchema), ...(planScenario?.params || {}) };
-  const num = (id, v, step) => el('input', { type: 'number', id, value: String(v ?? ''), step });
-  const angle = num('plan-angle', pd.angle_deg ?? 20, '1');
-  const mmax = num('plan-mmax', pd.moment_max_ft_lb ?? 5, '0.5');
-  const pa = num('plan-a', pd.actuator_a ?? -10, '1');
-  const pb = num('plan-b', pd.actuator_b ?? 1, '0.1');
-  const dt = num('plan-dt', pd.sample_dt_s ?? 0.05, '0.01');
+  s.planSchema = planSchema;
+  s.planDefaults = schemaDefaults(planSchema);
+  const pd = { ...s.planDefaults, ...(planScenario?.params || {}) };
+  const num = (id, key, step) => el('input', { type: 'number', id, value: String(pd[key] ?? ''), step, ...inputBounds(paramSchema(planSchema, key)) });
+  const planLabel = (text, key) => labelWithUnit(text, paramSchema(planSchema, key));
+  const angle = num('plan-angle', 'angle_deg', '1');
+  const mmax = num('plan-mmax', 'moment_max_ft_lb', '0.5');
+  const pa = num('plan-a', 'actuator_a', '1');
+  const pb = num('plan-b', 'actuator_b', '0.1');
+  const dt = num('plan-dt', 'sample_dt_s', '0.01');
+  const boundLabels = { 'steady-output': 'steady actuator output ≤ M_max', command: 'command |F_c| ≤ M_max' };
   const bound = el('select', { id: 'plan-bound' },
-    el('option', { value: 'steady-output' }, 'steady actuator output ≤ M_max'),
-    el('option', { value: 'command' }, 'command |F_c| ≤ M_max'));
-  bound.value = pd.moment_bound || 'steady-output';
+    choiceOptions(paramSchema(planSchema, 'moment_bound'), boundLabels).map((o) => el('option', { value: o.value }, o.label)));
+  if (pd.moment_bound) bound.value = pd.moment_bound;
   const planBtn = el('button', { class: 'btn primary', id: 'plan-run', onclick: () => runPlan() }, 'Plan maneuver');
   const planJob = jobPanel(ctx, { label: 'Minimum-time plan' });
   const planMsg = el('div', { id: 'plan-msg' });
@@ -141,10 +151,10 @@ async function mount(root, ctx) {
     el('header', { class: 'card-head' }, el('h3', {}, 'Minimum-time plan (Fig. 11)')),
     el('div', { class: 'card-body' },
       ctx.hasKind('maneuver-plan') ? null : kindMissing(ctx, 'maneuver-plan'),
-      el('div', { class: 'row' }, field('plan-angle', 'Angle (deg)', angle), field('plan-mmax', 'M_max (ft lb)', mmax)),
-      el('div', { class: 'row' }, field('plan-a', 'Actuator a (1/s)', pa), field('plan-b', 'Actuator b (1/s)', pb)),
+      el('div', { class: 'row' }, field('plan-angle', planLabel('Angle', 'angle_deg'), angle), field('plan-mmax', planLabel('M_max', 'moment_max_ft_lb'), mmax)),
+      el('div', { class: 'row' }, field('plan-a', planLabel('Actuator a', 'actuator_a'), pa), field('plan-b', planLabel('Actuator b', 'actuator_b'), pb)),
       field('plan-bound', 'Moment bound', bound),
-      field('plan-dt', 'Sampling time (s)', dt, '0 = continuous switching; > 0: switches on multiples of it, plotted against the continuous solution.'),
+      field('plan-dt', planLabel('Sampling time', 'sample_dt_s'), dt, '0 = continuous switching; > 0: switches on multiples of it, plotted against the continuous solution.'),
       el('div', { class: 'row' }, planBtn,
         el('button', { class: 'btn small ghost', onclick: () => (s.plan ? download('scole-maneuver-plan.csv', resultToCsv('maneuver-plan', s.plan), 'text/csv') : ctx.toast('Plan a maneuver first.', 'info')) }, 'Download CSV')),
       planJob.node, planMsg, facts));
@@ -201,12 +211,12 @@ function fillForm() {
   const s = state;
   const sc = selectedScenario();
   const d = { ...s.simDefaults, ...sc.params };
-  s.control.value = CONTROLS.some((c) => c.value === d.control) ? d.control : 'none';
+  s.control.value = s.controls.some((c) => c.value === d.control) ? d.control : s.simDefaults.control ?? s.controls[0]?.value;
   s.shape.checked = !!d.shape_control;
   s.gravity.checked = !!d.gravity_correction;
   s.schedule.checked = !!d.gain_schedule;
-  s.R.value = String(d.R ?? 0.01);
-  s.duration.value = String(d.duration_s ?? 8);
+  s.R.value = String(d.R ?? '');
+  s.duration.value = String(d.duration_s ?? '');
   const paper = paperNote(s.ctx.reference, sc.short);
   s.note.textContent = paper ? `Paper: ${paper}.` : '';
   s.note.hidden = !paper;
@@ -237,7 +247,7 @@ function formParams() {
   if (natural) form.R = s.R.value.trim() === '' ? NaN : Number(s.R.value);
   const base = { ...sc.params };
   if (!natural) delete base.R;
-  return simulationParams(base, form);
+  return simulationParams(base, form, s.simSchema);
 }
 
 async function runSimulation() {
@@ -245,7 +255,7 @@ async function runSimulation() {
   const { ctx } = s;
   if (!ctx.hasKind('maneuver')) return ctx.toast('The server does not offer the "maneuver" computation yet.', 'error');
   const params = formParams();
-  const problem = checkSimulationParams(params);
+  const problem = checkSimulationParams(params, s.simSchema);
   if (problem) return ctx.toast(problem, 'error');
   const spec = { kind: 'maneuver', params };
   const key = JSON.stringify(spec);
@@ -259,7 +269,7 @@ async function runSimulation() {
   const sc = selectedScenario();
   s.runBtn.disabled = true;
   clear(s.msg);
-  s.job.start(`Simulating: ${runLabel(params)}`);
+  s.job.start(`Simulating: ${runLabel(params, s.simDefaults)}`);
   try {
     const { result } = await ctx.runCached(spec, { onUpdate: (j) => state === s && s.job.update(j), onSubmitted: (id) => s.job.submitted(id) });
     if (state !== s) return;
@@ -280,7 +290,7 @@ function addRun(spec, result, sc) {
   const n = ++s.seq;
   const used = new Set(s.runs.map((r) => r.color));
   const color = PALETTE.find((c) => !used.has(c)) || PALETTE[n % PALETTE.length];
-  const run = { key: JSON.stringify(spec), n, spec, result, color, visible: true, label: runLabel(spec.params), scenario: sc.title };
+  const run = { key: JSON.stringify(spec), n, spec, result, color, visible: true, label: runLabel(spec.params, s.simDefaults), scenario: sc.title };
   s.runs.push(run);
   while (s.runs.length > MAX_RUNS) s.runs.splice(s.runs.findIndex((r) => r !== run), 1);
   s.current = run;
@@ -369,11 +379,14 @@ function renderRuns() {
     const shapes = [...marks.shapes, hline(0)];
     const annotations = [...marks.annotations];
     if (cur.spec.params.shape_control) {
-      const pm = r.summary?.paper_shape_control_moment_ft_lb ?? -26;
-      shapes.push(hline(pm, { color: '#9333ea', dash: 'dot' }));
-      annotations.push({ xref: 'paper', yref: 'y', x: 1, y: pm, xanchor: 'right', yanchor: 'top', text: `paper: ${pm} ft lb`, showarrow: false, font: { size: 11, color: '#7e22ce' } });
+      const pm = r.summary?.paper_shape_control_moment_ft_lb ?? s.paperMoment;
+      if (Number.isFinite(pm)) {
+        shapes.push(hline(pm, { color: '#9333ea', dash: 'dot' }));
+        annotations.push({ xref: 'paper', yref: 'y', x: 1, y: pm, xanchor: 'right', yanchor: 'top', text: `paper: ${pm} ft lb`, showarrow: false, font: { size: 11, color: '#7e22ce' } });
+      }
     }
-    s.moment.card.querySelector('.card-head p').textContent = `${runName(cur)}. Dashed: the rigid maneuver moment alone${cur.spec.params.shape_control ? '; dotted: the paper\'s steady −26 ft lb with shape control' : ''}.`;
+    const pmText = Number.isFinite(s.paperMoment) ? `${String(s.paperMoment).replace('-', '−')} ft lb` : '—';
+    s.moment.card.querySelector('.card-head p').textContent = `${runName(cur)}. Dashed: the rigid maneuver moment alone${cur.spec.params.shape_control ? `; dotted: the paper's steady ${pmText} with shape control` : ''}.`;
     linePlot(s.moment.plot, { traces, shapes, annotations, x: { label: 'Time t', unit: 's' }, y: { label: 'Moment', unit: 'ft lb' }, filename: 'scole-maneuver-shuttle-moments' });
   }
   renderSummary();
@@ -391,7 +404,7 @@ function renderSummary() {
   const s = state;
   const runs = s.runs.filter((r) => r.visible || r === s.current);
   const head = el('header', { class: 'card-head' }, el('div', {}, el('h3', {}, 'Summary against the paper'),
-    el('p', { class: 'small muted' }, 'The paper gives the maneuver end (4.77 s), the mode the uncontrolled maneuver mainly excites, and the steady shape-control moment (−26 ft lb).')));
+    el('p', { class: 'small muted' }, `The paper gives the maneuver end (${s.paperEnd ?? '—'} s), the mode the uncontrolled maneuver mainly excites, and the steady shape-control moment (${Number.isFinite(s.paperMoment) ? String(s.paperMoment).replace('-', '−') : '—'} ft lb).`)));
   if (!runs.length) {
     clear(s.summary, head, el('div', { class: 'empty', id: 'maneuver-summary-empty' }, 'No runs yet.'));
     return;
@@ -499,8 +512,9 @@ async function runPlan() {
   const { ctx } = s;
   if (!ctx.hasKind('maneuver-plan')) return ctx.toast('The server does not offer the "maneuver-plan" computation yet.', 'error');
   const v = (input) => (input.value.trim() === '' ? NaN : Number(input.value));
-  const params = { angle_deg: v(s.angle), moment_max_ft_lb: v(s.mmax), actuator_a: v(s.pa), actuator_b: v(s.pb), moment_bound: s.bound.value, sample_dt_s: v(s.dt), samples: 201 };
-  const problem = checkPlanParams(params);
+  const params = { angle_deg: v(s.angle), moment_max_ft_lb: v(s.mmax), actuator_a: v(s.pa), actuator_b: v(s.pb), moment_bound: s.bound.value, sample_dt_s: v(s.dt) };
+  if (s.planDefaults.samples !== undefined) params.samples = s.planDefaults.samples;
+  const problem = checkPlanParams(params, s.planSchema);
   if (problem) return ctx.toast(problem, 'error');
   const run = ++s.planRun;
   s.planBtn.disabled = true;

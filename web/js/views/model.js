@@ -4,14 +4,16 @@ import { el, clear, fmt, download } from '../dom.js';
 import { ensureMeta, kindMissing, jobPanel, errorNotice, remountView } from './common.js';
 import { describeModes, peakTranslation } from '../modeshape.js';
 import { GROUP_STYLE, webglAvailable } from '../style3d.js';
+import { paramSchema, schemaDefaults, inputBounds, labelWithUnit, choiceOptions } from '../params.js';
 
-export const CASES = [
-  { value: 'actual', label: 'Actual (laboratory, gravity + cable)' },
-  { value: 'massless-cable', label: 'Massless cable' },
-  { value: 'zero-gravity', label: 'Zero gravity (space)' },
-  { value: 'rigid-antenna', label: 'Rigid antenna (zero gravity)' },
-  { value: 'cantilever', label: 'Cantilevered appendage' },
-];
+// The cases' labels; which cases exist comes from the modes kind's params_schema.
+export const CASE_LABELS = {
+  actual: 'Actual (laboratory, gravity + cable)',
+  'massless-cable': 'Massless cable',
+  'zero-gravity': 'Zero gravity (space)',
+  'rigid-antenna': 'Rigid antenna (zero gravity)',
+  cantilever: 'Cantilevered appendage',
+};
 
 let state = null;
 
@@ -31,11 +33,16 @@ async function mount(root, ctx) {
   if (!ctx.hasKind('modes')) root.append(kindMissing(ctx, 'modes'));
 
   // ---- controls
-  const caseSel = el('select', { id: 'model-case', 'aria-label': 'Case' }, CASES.map((c) => el('option', { value: c.value }, c.label)));
-  const roll = el('input', { type: 'number', id: 'model-roll', value: '0', step: '1', min: '-180', max: '180', disabled: true });
+  const schema = ctx.kindInfo('modes')?.params_schema;
+  const defaults = schemaDefaults(schema);
+  state.defaults = defaults;
+  const cases = choiceOptions(paramSchema(schema, 'case'), CASE_LABELS);
+  const caseSel = el('select', { id: 'model-case', 'aria-label': 'Case' }, cases.map((c) => el('option', { value: c.value }, c.label)));
+  if (defaults.case !== undefined) caseSel.value = defaults.case;
+  const roll = el('input', { type: 'number', id: 'model-roll', value: String(defaults.roll_deg ?? 0), step: '1', ...inputBounds(paramSchema(schema, 'roll_deg')), disabled: true });
   const rollPresets = el('div', { class: 'seg' },
     [0, 180].map((v) => el('button', { type: 'button', onclick: () => { roll.value = String(v); compute(); } }, `${v}°`)));
-  const count = el('input', { type: 'number', id: 'model-count', value: '20', min: '1', max: '60', step: '1' });
+  const count = el('input', { type: 'number', id: 'model-count', value: String(defaults.count ?? ''), step: '1', ...inputBounds(paramSchema(schema, 'count')) });
   const computeBtn = el('button', { class: 'btn primary', id: 'model-compute', onclick: () => compute() }, 'Compute modes');
   const job = jobPanel(ctx, { label: 'Computing modes' });
   const status = el('div', { class: 'model-status' });
@@ -52,7 +59,7 @@ async function mount(root, ctx) {
     el('div', { class: 'card-body' },
       el('div', { class: 'field' }, el('label', { for: 'model-case' }, 'Configuration'), caseSel),
       el('div', { class: 'row' },
-        el('div', { class: 'field' }, el('label', { for: 'model-roll' }, 'Roll angle θ (deg)'), roll),
+        el('div', { class: 'field' }, el('label', { for: 'model-roll' }, labelWithUnit('Roll angle θ', paramSchema(schema, 'roll_deg'))), roll),
         el('div', { class: 'field' }, el('label', { for: 'model-count' }, 'Modes'), count)),
       el('div', { class: 'row', style: { marginTop: '-4px', marginBottom: '10px' } }, rollPresets,
         el('span', { class: 'hint small muted' }, 'Roll applies to the cantilever case (Table 5: 0° and 180°).')),
@@ -118,7 +125,7 @@ async function mount(root, ctx) {
   }
   // deep link: #/model?case=cantilever&roll=180&mode=6 (mode: 1-based index or "static")
   const q = new URLSearchParams(location.hash.split('?')[1] || '');
-  if (CASES.some((c) => c.value === q.get('case'))) caseSel.value = q.get('case');
+  if (cases.some((c) => c.value === q.get('case'))) caseSel.value = q.get('case');
   roll.disabled = caseSel.value !== 'cantilever';
   rollPresets.hidden = roll.disabled;
   if (q.has('roll') && Number.isFinite(Number(q.get('roll')))) roll.value = q.get('roll');
@@ -131,7 +138,7 @@ function writeLink() {
   const s = state;
   const q = new URLSearchParams({ case: s.caseSel.value });
   if (s.caseSel.value === 'cantilever') q.set('roll', s.roll.value);
-  if (s.count.value !== '20') q.set('count', s.count.value);
+  if (s.count.value !== String(s.defaults.count)) q.set('count', s.count.value);
   if (s.selected !== null && s.selected !== undefined) q.set('mode', s.selected === 'static' ? 'static' : String(s.selected + 1));
   history.replaceState(null, '', `#/model?${q}`);
 }

@@ -4,6 +4,7 @@ import { el, clear, fmt, download } from '../dom.js';
 import { ensureMeta, kindMissing, jobPanel, errorNotice, remountView } from './common.js';
 import { linePlot, plotCard, bands, hline, purge, PALETTE } from '../plot.js';
 import { resultToCsv } from '../csv.js';
+import { paramSchema, schemaDefaults, inputBounds, labelWithUnit, rangeProblem } from '../params.js';
 
 let state = null;
 
@@ -24,21 +25,27 @@ async function mount(root, ctx) {
   state.heights = [f10.zB1, f10.zB2].filter((x) => typeof x === 'number');
   if (!state.heights.length) state.heights = [0.493662];
 
+  const schema = ctx.kindInfo('stability')?.params_schema;
+  const defaults = schemaDefaults(schema);
+  const prop = (key) => paramSchema(schema, key);
+  state.jointZ = prop('joint_z');
+  state.schema = schema;
   const chips = el('div', { class: 'chips', id: 'zb-chips' });
-  const zbInput = el('input', { type: 'number', id: 'zb-input', step: '0.001', placeholder: 'e.g. 0.4967' });
+  const zbInput = el('input', { type: 'number', id: 'zb-input', step: '0.001', placeholder: 'e.g. 0.4967', ...inputBounds(prop('joint_z')) });
   const addBtn = el('button', { class: 'btn small', type: 'button', onclick: () => addHeight() }, 'Add');
   zbInput.addEventListener('keydown', (e) => e.key === 'Enter' && addHeight());
-  const from = el('input', { type: 'number', id: 'roll-from', value: '-90', step: '1' });
-  const to = el('input', { type: 'number', id: 'roll-to', value: '90', step: '1' });
-  const step = el('input', { type: 'number', id: 'roll-step', value: '2', step: '0.5', min: '0.1' });
-  const count = el('input', { type: 'number', id: 'eig-count', value: '3', step: '1', min: '1', max: '3' });
+  const numberInput = (id, key, step, value = defaults[key]) => el('input', { type: 'number', id, value: String(value ?? ''), step, ...inputBounds(prop(key)) });
+  const from = numberInput('roll-from', 'roll_from_deg', '1');
+  const to = numberInput('roll-to', 'roll_to_deg', '1');
+  // The dashboard's sweep is coarser than the kind's default step: one job per joint height, and several heights.
+  const step = numberInput('roll-step', 'step_deg', '0.5', 2);
+  const count = numberInput('eig-count', 'count', '1');
   // The engine offers two readings of the gravity moment (docs/stability.md): the paper's S_B
   // (Eq. 10f, nominal positions; the engine default) and the deformed one.
-  const schema = ctx.kindInfo('stability')?.params_schema?.properties || {};
   const reading = el('select', { id: 'stability-reading', 'aria-label': 'Reading' },
     el('option', { value: 'paper' }, 'Paper\'s S_B, Eq. 10f (engine default)'),
     el('option', { value: 'deformed' }, 'Deformed first moment (consistent alternative)'));
-  const readingField = el('div', { class: 'field', hidden: !schema.joint_reference },
+  const readingField = el('div', { class: 'field', hidden: !schema?.properties?.joint_reference },
     el('label', { for: 'stability-reading' }, 'Gravity moment'), reading,
     el('span', { class: 'hint' }, 'Default: S_B from the nominal positions, as the paper defines it (Eq. 10f). Alternative: S_B includes the static deflection at each angle, which keeps the held structure stable far wider.'));
   const runBtn = el('button', { class: 'btn primary', id: 'stability-run', onclick: () => runAll() }, 'Run sweep');
@@ -53,10 +60,10 @@ async function mount(root, ctx) {
         el('div', { class: 'row', style: { marginTop: '6px' } }, zbInput, addBtn),
         el('span', { class: 'hint' }, `Paper: z_B1 = ${f10.zB1 ?? '—'} ft (unstable at 0°), z_B2 = ${f10.zB2 ?? '—'} ft (the laboratory's), z_B3 larger (value not given).`)),
       el('div', { class: 'row' },
-        el('div', { class: 'field' }, el('label', { for: 'roll-from' }, 'Roll from (deg)'), from),
-        el('div', { class: 'field' }, el('label', { for: 'roll-to' }, 'to (deg)'), to)),
+        el('div', { class: 'field' }, el('label', { for: 'roll-from' }, labelWithUnit('Roll from', prop('roll_from_deg'))), from),
+        el('div', { class: 'field' }, el('label', { for: 'roll-to' }, labelWithUnit('to', prop('roll_to_deg'))), to)),
       el('div', { class: 'row' },
-        el('div', { class: 'field' }, el('label', { for: 'roll-step' }, 'Step (deg)'), step),
+        el('div', { class: 'field' }, el('label', { for: 'roll-step' }, labelWithUnit('Step', prop('step_deg'))), step),
         el('div', { class: 'field' }, el('label', { for: 'eig-count' }, 'Eigenvalues'), count)),
       readingField,
       el('div', { class: 'row' }, runBtn, csvBtn), jobs, msg),
@@ -86,7 +93,8 @@ function addHeight() {
   const s = state;
   const v = Number(s.zbInput.value);
   if (s.zbInput.value.trim() === '' || !Number.isFinite(v)) return s.ctx.toast('Type a joint height in feet, e.g. 0.4967.', 'error');
-  if (Math.abs(v) > 20) return s.ctx.toast('A joint height beyond ±20 ft is outside the structure.', 'error');
+  const problem = rangeProblem(s.jointZ, v, 'A joint height z_B');
+  if (problem) return s.ctx.toast(problem, 'error');
   if (!s.heights.includes(v)) s.heights.push(v);
   s.zbInput.value = '';
   renderChips();
@@ -99,7 +107,10 @@ async function runAll() {
   const p = { roll_from_deg: Number(s.from.value), roll_to_deg: Number(s.to.value), step_deg: Number(s.step.value), count: Math.round(Number(s.count.value)) };
   if (![p.roll_from_deg, p.roll_to_deg, p.step_deg, p.count].every(Number.isFinite)) return ctx.toast('Roll range, step and eigenvalue count must all be numbers.', 'error');
   if (p.roll_to_deg <= p.roll_from_deg) return ctx.toast('"Roll to" must be larger than "roll from".', 'error');
-  if (p.step_deg <= 0) return ctx.toast('The roll step must be positive.', 'error');
+  for (const [key, label] of [['roll_from_deg', '"Roll from"'], ['roll_to_deg', '"Roll to"'], ['step_deg', 'The roll step'], ['count', 'The eigenvalue count']]) {
+    const problem = rangeProblem(paramSchema(s.schema, key), p[key], label);
+    if (problem) return ctx.toast(problem, 'error');
+  }
   if (!s.heights.length) return ctx.toast('Add at least one joint height z_B.', 'error');
   s.runBtn.disabled = true;
   clear(s.msg);
