@@ -68,7 +68,7 @@ std::string maneuver_validation_markdown() {
   const ManeuverResult shape = simulate({{"shape_control", true}});
   const ManeuverResult both = simulate({{"shape_control", true}, {"control", "natural"}});
   const ManeuverResult sched = simulate({{"shape_control", true}, {"control", "natural"}, {"gain_schedule", json::object()}});
-  md << "| mode mainly excited, no gravity correction (Fig. 13a) | " << paper.at("dominant_mode_fig13a").get<int>() << " | "
+  md << "| mode mainly excited, no gravity correction (Fig. 13a) | " << paper.at("mainly_excited_mode_fig13a").get<int>() << " | "
      << none.summary.dominant_mode << " | - |\n";
   md << "| roll error at 8 s with the rigid-body gravity correction (Fig. 12a) | of the order of the maneuver angle | "
      << fmt("%.1f deg", rad2deg(corrected.summary.rotation_error_at_end.x())) << " | - |\n";
@@ -96,7 +96,7 @@ std::string maneuver_validation_markdown() {
   const double h5 = std::abs(mean_hub_x(sched.history, 4.5, 5.0)), h7 = std::abs(mean_hub_x(sched.history, 6.5, 7.0));
   const double f5 = std::abs(mean_hub_x(both.history, 4.5, 5.0)), f7 = std::abs(mean_hub_x(both.history, 6.5, 7.0));
   md << "| gain schedule: steady hub x_O rotation (mean 6.5-7 s / 4.5-5 s) (Fig. 16c) | below "
-     << fmt("%g", paper.at("gain_schedule").at("error_ratio_within_2s_below").get<double>()) << " | " << fmt("%.3f", h7 / h5)
+     << fmt("%g", paper.at("gain_schedule").at("steady_error_ratio_after_2s_below").get<double>()) << " | " << fmt("%.3f", h7 / h5)
      << " (without the schedule: " << fmt("%.3f", f7 / f5) << ") | - |\n";
 
   // Closed-form control checks (Eqs. 22-32).
