@@ -122,7 +122,10 @@ inline json normalize_params(const std::vector<ParamDecl>& decls, const json& pa
   }
   json out = json::object();
   for (const auto& d : decls) {
-    if (params.contains(d.key))
+    // null = absent for a parameter whose absent form is null: the normalized spec writes it so,
+    // and a normalized spec must be accepted again (resubmitting a stored job).
+    const bool given = params.contains(d.key) && !(params.at(d.key).is_null() && d.when_absent == WhenAbsent::Null);
+    if (given)
       out[d.key] = normalize_value(d, params.at(d.key), join_path(path, d.key));
     else if (d.default_value)
       out[d.key] = *d.default_value;
