@@ -41,7 +41,7 @@ int appendage_local(const FloatingSystem& fs, const std::string& where) {
   } else if (auto t = tags.find(where); t != tags.end()) {
     mesh_node = t->second;
   }
-  if (mesh_node < 0 || app.local_of[mesh_node] < 0) throw InputError("params.actuators", "no appendage node at " + where);
+  if (mesh_node < 0 || app.local_of[mesh_node] < 0) throw InputError("actuators", "no appendage node at " + where);
   return app.local_of[mesh_node];
 }
 
@@ -59,7 +59,7 @@ ActuatorInfluence actuator_influence(const QuasimodalModel& model, const std::ve
   out.mass.resize(actuators.size());
   for (size_t j = 0; j < actuators.size(); ++j) {
     const Actuator& a = actuators[j];
-    if (a.direction < 0 || a.direction > 2) throw InputError("params.actuators", "direction must be 0, 1 or 2");
+    if (a.direction < 0 || a.direction > 2) throw InputError("actuators", "direction must be 0, 1 or 2");
     const bool force = a.kind == Actuator::Kind::Force;
     if (a.location == "joint") {
       out.modal.col(j) = (force ? joint : beta).row(a.direction).transpose();

@@ -31,7 +31,7 @@ struct ActuatorInfluence {
   std::vector<std::string> names;
 };
 
-// Throws InputError ("params.actuators") for an unknown location.
+// Throws InputError ("actuators") for an unknown location.
 ActuatorInfluence actuator_influence(const QuasimodalModel& model, const std::vector<Actuator>& actuators);
 
 }  // namespace scole

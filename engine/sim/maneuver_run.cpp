@@ -13,14 +13,14 @@ namespace scole {
 namespace {
 
 const ManeuverSimulationSpec& validated(const QuasimodalModel& plant, const ManeuverSimulationSpec& s) {
-  if (!(s.duration > 0) || !std::isfinite(s.duration)) throw InputError("params.duration_s", "must be a positive number");
-  if (!(s.output_dt > 0) || !std::isfinite(s.output_dt)) throw InputError("params.output_dt_s", "must be a positive number");
+  if (!(s.duration > 0) || !std::isfinite(s.duration)) throw InputError("duration_s", "must be a positive number");
+  if (!(s.output_dt > 0) || !std::isfinite(s.output_dt)) throw InputError("output_dt_s", "must be a positive number");
   const FeedbackSpec& f = s.feedback;
   if (f.controlled_modes < 0 || f.controlled_modes > plant.size())
-    throw InputError("params.controlled_modes", "must be between 0 and the number of modes (" + std::to_string(plant.size()) + ")");
-  if (f.rigid_body_modes < 0) throw InputError("params.rigid_body_modes", "must be >= 0");
+    throw InputError("controlled_modes", "must be between 0 and the number of modes (" + std::to_string(plant.size()) + ")");
+  if (f.rigid_body_modes < 0) throw InputError("rigid_body_modes", "must be >= 0");
   if (f.schedule && !control_law(f.law).uses_gain_schedule)
-    throw InputError("params.gain_schedule", "the gain schedule lowers natural control's R: it needs control = natural");
+    throw InputError("gain_schedule", "the gain schedule lowers natural control's R: it needs control = natural");
   return s;
 }
 
@@ -45,7 +45,7 @@ const DiscreteActuators* discrete_of(const std::vector<std::unique_ptr<ManeuverC
   const DiscreteActuators* found = nullptr;
   for (const auto& c : cs)
     if (const DiscreteActuators* d = c->discrete_actuators()) {
-      if (found) throw InputError("params.control", "only one contribution may command discrete actuators");
+      if (found) throw InputError("control", "only one contribution may command discrete actuators");
       found = d;
     }
   return found;

@@ -48,8 +48,8 @@ Matrix3d rigid_rotation_geometric_stiffness(const Matrix3d& Pi, const Matrix3d& 
 
 QuasimodalModel::QuasimodalModel(const FloatingSystem& fs, const QuasimodalSetup& setup, const ProgressFn& progress)
     : fs_(fs), axis_(setup.axis.normalized()) {
-  if (!fs.has_body()) throw InputError("model", "the maneuver needs the shuttle (a rigid body)");
-  if (!(setup.axis.norm() > 0)) throw InputError("params.axis", "the maneuver axis must be a nonzero vector");
+  if (!fs.has_body()) throw InputError("", "the maneuver needs the shuttle (a rigid body)");
+  if (!(setup.axis.norm() > 0)) throw InputError("axis", "the maneuver axis must be a nonzero vector");
   report_progress(progress, 0.0, "premaneuver modes");
   const ModalResult mr = modal_analysis(fs, setup.modal);
   eq_ = mr.static_state;
@@ -129,7 +129,7 @@ QuasimodalModel::QuasimodalModel(const FloatingSystem& fs, const QuasimodalSetup
 
   // Gravity stiffness vs angle (Eqs. 9e-9f: the C0 g terms and the geometric stiffness).
   const double from = std::min(setup.theta_from, 0.0), to = std::max(setup.theta_to, 0.0);
-  if (!(setup.table_step > 0) || !std::isfinite(from) || !std::isfinite(to)) throw InputError("params", "bad angle range");
+  if (!(setup.table_step > 0) || !std::isfinite(from) || !std::isfinite(to)) throw InputError("angle_deg", "the gravity-stiffness table needs a finite angle range and a positive step");
   table_step_ = setup.table_step;
   table_from_ = from;
   const int n = std::max(2, static_cast<int>(std::ceil((to - from) / table_step_ - 1e-9)) + 1);

@@ -286,7 +286,7 @@ TEST(ManeuverSimulation, BadSpecsNameTheField) {
     simulate_maneuver(*lab().model, s);
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_EQ(e.field, "params.duration_s");
+    EXPECT_EQ(e.field, "duration_s");
   }
   s = roll20();
   s.feedback.controlled_modes = 13;

@@ -26,7 +26,7 @@ const std::vector<ControlLawEntry>& control_laws() {
 const ControlLawEntry& control_law(FeedbackLaw law) {
   for (const ControlLawEntry& e : control_laws())
     if (e.law == law) return e;
-  throw InputError("params.control", "no such control law (" + std::to_string(static_cast<int>(law)) + ")");
+  throw InputError("control", "no such control law (" + std::to_string(static_cast<int>(law)) + ")");
 }
 
 }  // namespace scole
