@@ -120,7 +120,7 @@ TEST_P(Golden, ResultsEqualTheRecordedOnes) {
   if (std::getenv("SCOLE_UPDATE_GOLDEN")) {
     fs::create_directories(kGoldenDir);
     std::ofstream(file) << json({{"spec", c.spec}, {"result", result}}).dump() << "\n";
-    GTEST_SKIP() << "recorded " << file;
+    // No skip: what was written is read back and compared below like any recorded result.
   }
   std::ifstream in(file);
   ASSERT_TRUE(in) << "no recorded result " << file << " (record with SCOLE_UPDATE_GOLDEN=1)";
