@@ -1,5 +1,6 @@
 #include "api/model_spec.hpp"
 
+#include "api/node_ref.hpp"
 #include "api/validate.hpp"
 #include "engine/fem/mesh.hpp"
 
@@ -91,7 +92,7 @@ Vector3d parse_vec3(const json& v, const std::string& path, const Range& r) {
 json vec3_normalized(const Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 ModelSpec parse_custom(const json& m, const std::string& path) {
-  reject_unknown_keys(m, path, {"nodes", "members", "lumped_masses", "supports", "gravity"});
+  reject_unknown_keys(m, path, {"nodes", "node_names", "members", "lumped_masses", "supports", "gravity"});
   ModelSpec spec;
   spec.is_lab = false;
   Structure& s = spec.custom;
@@ -101,13 +102,17 @@ ModelSpec parse_custom(const json& m, const std::string& path) {
   if (!nodes.is_array() || nodes.size() < 2) throw invalid_field(path + ".nodes", "must be an array of at least 2 [x,y,z] points");
   if (nodes.size() > 5000) throw invalid_field(path + ".nodes", "at most 5000 nodes");
   for (size_t i = 0; i < nodes.size(); ++i) s.nodes.push_back(parse_vec3(nodes[i], path + ".nodes[" + std::to_string(i) + "]", kCoordinate));
-  const int n = static_cast<int>(s.nodes.size());
-  auto node_index = [&](const json& v, const std::string& p) {
-    if (!v.is_number_integer()) throw invalid_field(p, "must be a node index (integer)");
-    const long k = v.get<long>();
-    if (k < 0 || k >= n) throw invalid_field(p, "node index out of range 0.." + std::to_string(n - 1));
-    return static_cast<int>(k);
-  };
+  if (m.contains("node_names")) {
+    const json& names = require_object(m.at("node_names"), path + ".node_names");
+    for (auto it = names.begin(); it != names.end(); ++it) {
+      const std::string p = path + ".node_names." + it.key();
+      if (it.key().empty() || it.key().size() > kMaxGroupLength)
+        throw invalid_field(p, "a name has 1 to " + std::to_string(kMaxGroupLength) + " characters");
+      if (!it.value().is_number_integer()) throw invalid_field(p, "must be a node index (integer)");
+      s.node_tags[it.key()] = resolve_node_ref(it.value(), p, s);
+    }
+  }
+  auto node_index = [&](const json& v, const std::string& p) { return resolve_node_ref(v, p, s); };
   const json& members = m.at("members");
   if (!members.is_array() || members.empty()) throw invalid_field(path + ".members", "must be a non-empty array");
   long total = 0;
@@ -168,8 +173,10 @@ ModelSpec parse_custom(const json& m, const std::string& path) {
                             {"EA", mem.section.EA}, {"mass_per_length", mem.section.mass_per_length},
                             {"Ixx_over_m", mem.section.Ixx_over_m}, {"elements", mem.elements}, {"group", mem.group}});
   for (const LumpedMass& lm : s.lumped_masses) norm_masses.push_back({{"node", lm.node}, {"mass", lm.mass}});
-  spec.normalized = {{"nodes", norm_nodes}, {"members", norm_members}, {"lumped_masses", norm_masses},
-                     {"supports", s.supports}, {"gravity", vec3_normalized(s.gravity)}};
+  json norm_names = json::object();
+  for (const auto& [name, index] : s.node_tags) norm_names[name] = index;
+  spec.normalized = {{"nodes", norm_nodes}, {"node_names", norm_names}, {"members", norm_members},
+                     {"lumped_masses", norm_masses}, {"supports", s.supports}, {"gravity", vec3_normalized(s.gravity)}};
   return spec;
 }
 
@@ -188,7 +195,6 @@ ModelSpec parse_model(const json& model) {
 }
 
 json model_schema() {
-  const json integer = {{"type", "integer"}};
   auto ints = [](int lo, int hi, int def) { return json{{"type", "integer"}, {"minimum", lo}, {"maximum", hi}, {"default", def}}; };
   const LabParams L = lab_defaults();
   const json overrides = {
@@ -213,8 +219,8 @@ json model_schema() {
   const json member = {{"type", "object"},
                        {"required", {"from", "to", "EI", "GJ", "EA", "mass_per_length"}},
                        {"properties",
-                        {{"from", integer},
-                         {"to", integer},
+                        {{"from", node_ref_schema()},
+                         {"to", node_ref_schema()},
                          {"EI", number_schema(kStiffness)},
                          {"GJ", number_schema(kStiffness)},
                          {"EA", number_schema(kAxialStiffness)},
@@ -232,9 +238,11 @@ json model_schema() {
       {"required", {"nodes", "members"}},
       {"properties",
        {{"nodes", {{"type", "array"}, {"items", vec3(kCoordinate)}, {"minItems", 2}, {"maxItems", 5000}}},
+        {"node_names", {{"type", "object"}, {"description", "names for nodes (name -> node index); any node reference may use the name"},
+                        {"additionalProperties", {{"type", "integer"}, {"minimum", 0}}}}},
         {"members", {{"type", "array"}, {"items", member}, {"minItems", 1}}},
-        {"lumped_masses", {{"type", "array"}, {"items", {{"type", "object"}, {"properties", {{"node", integer}, {"mass", number_schema(kLumpedMass)}}}}}}},
-        {"supports", {{"type", "array"}, {"items", integer}}},
+        {"lumped_masses", {{"type", "array"}, {"items", {{"type", "object"}, {"properties", {{"node", node_ref_schema()}, {"mass", number_schema(kLumpedMass)}}}}}}},
+        {"supports", {{"type", "array"}, {"items", node_ref_schema()}}},
         {"gravity", vec3(kGravityComponent)}}}};
   return {{"description",
            "Omit for the laboratory SCOLE; {\"preset\":\"lab\",\"overrides\":{...}}; or a custom structure "

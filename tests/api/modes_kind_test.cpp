@@ -57,6 +57,30 @@ TEST(ModesKind, RejectsBadCustomStructures) {
   EXPECT_EQ(error_field({{"kind", "modes"}, {"model", beam}, {"params", {{"case", "cantilever"}}}}), "params.case");
 }
 
+TEST(ModesKind, NodesMayBeReferencedByName) {
+  json beam = {{"nodes", {{0, 0, 0}, {10, 0, 0}}},
+               {"node_names", {{"root", 0}, {"tip", 1}}},
+               {"members", {{{"from", "root"}, {"to", "tip"}, {"EI", 1648}, {"GJ", 1263}, {"EA", 3.97e6}, {"mass_per_length", 0.0139}}}},
+               {"lumped_masses", {{{"node", "tip"}, {"mass", 0.1}}}},
+               {"supports", {"root"}}};
+  const json n = api::normalize_spec({{"kind", "modes"}, {"model", beam}});
+  EXPECT_EQ(n["model"]["members"][0]["from"], 0);
+  EXPECT_EQ(n["model"]["members"][0]["to"], 1);
+  EXPECT_EQ(n["model"]["lumped_masses"][0]["node"], 1);
+  EXPECT_EQ(n["model"]["supports"][0], 0);
+  EXPECT_EQ(n["model"]["node_names"]["tip"], 1);
+  EXPECT_EQ(api::normalize_spec(n), n);  // the normalized form is accepted as it is
+  json bad = beam;
+  bad["supports"] = {"base"};
+  EXPECT_EQ(error_field({{"kind", "modes"}, {"model", bad}}), "model.supports[0]");
+  bad = beam;
+  bad["node_names"]["tip"] = 9;
+  EXPECT_EQ(error_field({{"kind", "modes"}, {"model", bad}}), "model.node_names.tip");
+  bad = beam;
+  bad["node_names"]["tip"] = "root";
+  EXPECT_EQ(error_field({{"kind", "modes"}, {"model", bad}}), "model.node_names.tip");
+}
+
 TEST(ModesKind, NormalizesDefaultsSoEqualSpecsHashEqual) {
   const json a = api::normalize_spec({{"kind", "modes"}});
   const json b = api::normalize_spec({{"kind", "modes"}, {"model", {{"preset", "lab"}}}, {"params", {{"case", "actual"}, {"count", 20}}}});
