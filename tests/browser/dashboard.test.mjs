@@ -243,6 +243,39 @@ await check('model view: cantilever case at 180 deg roll', async () => {
   await shot('model-cantilever');
 }, { skipIf: hasModes ? '' : 'the server has no "modes" kind yet' });
 
+await check('model view: a custom structure posted as JSON is drawn and animated; a bad field is named', async () => {
+  await page.goto(`${base}/#/model?structure=custom`);
+  await page.waitForSelector('#model-json:not([hidden])');
+  await page.evaluate(() => localStorage.removeItem('scole.model.custom'));
+  await page.click('#model-json-example');
+  await page.click('#model-compute');
+  await page.waitForSelector('#mode-table tbody tr[data-mode="0"]', { timeout: 60000 });
+  const nodes = Number(await page.getAttribute('#model-viewport', 'data-nodes'));
+  assert(nodes >= 3, `viewport has ${nodes} nodes for the example cantilever`);
+  const f1 = Number(await page.textContent('#mode-table tbody tr[data-mode="0"] td.num'));
+  assert(f1 > 0.5 && f1 < 5, `first mode of the 9-ft cantilever with a tip mass is ${f1} Hz`);
+  await page.click('#mode-table tbody tr[data-mode="0"]');
+  assert(/Mode 1/.test(await page.textContent('#mode-title')), 'mode 1 not selected');
+  assert((await drawnColours('#model-viewport canvas')) > 30, '3D canvas blank for the custom structure');
+  await shot('model-custom');
+  // the text survives a reload (localStorage) and a bad value is named by the server
+  const text = JSON.parse(await page.inputValue('#model-json'));
+  text.members[0].EI = -5;
+  await page.fill('#model-json', JSON.stringify(text));
+  await page.reload();
+  await page.waitForSelector('#model-json:not([hidden])');
+  assert(JSON.parse(await page.inputValue('#model-json')).members[0].EI === -5, 'custom structure lost on reload');
+  await page.click('#model-compute');
+  await page.waitForSelector('.model-status .notice.error', { timeout: 30000 });
+  const msg = await page.textContent('.model-status .notice.error');
+  assert(msg.includes('members[0].EI'), `the error does not name the field: "${msg}"`);
+  await page.fill('#model-json', '{"nodes": [[0,0,0]');
+  await page.click('#model-compute');
+  await page.waitForSelector('#model-json-error');
+  assert(/line 1, column/.test(await page.textContent('#model-json-error')), 'a JSON syntax error names no position');
+  await page.click('#model-json-example');
+}, { skipIf: hasModes ? '' : 'the server has no "modes" kind yet' });
+
 await check('model view without physics: plain-words notice', async () => {
   await page.goto(`${base}/#/model`);
   await page.waitForSelector('.notice.warn');

@@ -17,10 +17,63 @@ export const CASE_LABELS = {
 
 let state = null;
 
-function modesSpec({ caseName, roll, count }) {
-  const params = { case: caseName, count };
-  if (caseName === 'cantilever') params.roll_deg = roll;
-  return { kind: 'modes', model: { preset: 'lab' }, params };
+// A structure of one's own: kept in this browser (localStorage) so it survives a reload.
+export const CUSTOM_KEY = 'scole.model.custom';
+// The example a new user starts from: a 9-ft cantilever tube (the lab mast's section) with a tip
+// mass, clamped at node 0 (docs/structure-format.md documents every key).
+export const CUSTOM_EXAMPLE = {
+  nodes: [[0, 0, 0], [0, 0, 4.5], [0, 0, 9]],
+  node_names: { base: 0, tip: 2 },
+  members: [
+    { from: 'base', to: 1, EI: 1648, GJ: 1263, EA: 3.97e6, mass_per_length: 0.01391, group: 'mast' },
+    { from: 1, to: 'tip', EI: 1648, GJ: 1263, EA: 3.97e6, mass_per_length: 0.01391, group: 'mast' },
+  ],
+  lumped_masses: [{ node: 'tip', mass: 0.05 }],
+  supports: ['base'],
+};
+
+// Which structure: the lab preset (with its cases), another named preset, or a custom JSON.
+function modesSpec({ structure, caseName, roll, count, custom }) {
+  if (structure === 'custom') return { kind: 'modes', model: custom, params: { count } };
+  const params = { case: structure === 'lab' ? caseName : 'actual', count };
+  if (structure === 'lab' && caseName === 'cantilever') params.roll_deg = roll;
+  return { kind: 'modes', model: { preset: structure }, params };
+}
+
+// The presets the server lists (lab first), then "custom".
+function structureOptions(ctx) {
+  const models = (ctx.presets?.models || []).filter((m) => m && typeof m.name === 'string');
+  const opts = models.map((m) => ({ value: m.name, label: m.name === 'lab' ? 'Laboratory SCOLE (lab)' : `${m.name}: ${m.summary || ''}`.replace(/: $/, '') }));
+  if (!opts.some((o) => o.value === 'lab')) opts.unshift({ value: 'lab', label: 'Laboratory SCOLE (lab)' });
+  opts.push({ value: 'custom', label: 'Custom structure (JSON)' });
+  return opts;
+}
+
+// Parses the text area; a syntax error names the line and column.
+export function parseCustom(text) {
+  try {
+    const v = JSON.parse(text);
+    if (!v || typeof v !== 'object' || Array.isArray(v)) return { error: 'The structure must be a JSON object {nodes, members, ...}.' };
+    return { value: v };
+  } catch (e) {
+    const m = /position (\d+)/.exec(e.message);
+    if (!m) return { error: `Not valid JSON: ${e.message}` };
+    const before = text.slice(0, Number(m[1]));
+    const line = before.split('\n').length, col = Number(m[1]) - before.lastIndexOf('\n');
+    return { error: `Not valid JSON at line ${line}, column ${col}: ${e.message}` };
+  }
+}
+
+function loadCustomText() {
+  try {
+    const t = localStorage.getItem(CUSTOM_KEY);
+    if (t) return t;
+  } catch { /* storage off: start from the example */ }
+  return JSON.stringify(CUSTOM_EXAMPLE, null, 2);
+}
+
+function saveCustomText(text) {
+  try { localStorage.setItem(CUSTOM_KEY, text); } catch { /* storage off or full: the text area keeps it */ }
 }
 
 async function mount(root, ctx) {
@@ -37,6 +90,30 @@ async function mount(root, ctx) {
   const defaults = schemaDefaults(schema);
   state.defaults = defaults;
   const cases = choiceOptions(paramSchema(schema, 'case'), CASE_LABELS);
+  const structures = structureOptions(ctx);
+  const structureSel = el('select', { id: 'model-structure', 'aria-label': 'Structure' }, structures.map((c) => el('option', { value: c.value }, c.label)));
+  const customText = el('textarea', { id: 'model-json', rows: '14', spellcheck: 'false', class: 'code',
+    'aria-label': 'Custom structure as JSON (ft, slug, lb, s)' });
+  customText.value = loadCustomText();
+  customText.addEventListener('input', () => saveCustomText(customText.value));
+  const customFile = el('input', { type: 'file', id: 'model-json-file', accept: '.json,application/json', 'aria-label': 'Load a structure file' });
+  customFile.addEventListener('change', async () => {
+    const f = customFile.files?.[0];
+    if (!f) return;
+    if (f.size > 1024 * 1024) return ctx.toast('The file is larger than the server accepts (1 MiB).', 'error');
+    customText.value = await f.text();
+    saveCustomText(customText.value);
+    compute();
+  });
+  const customBox = el('div', { class: 'custom-structure', id: 'model-custom', hidden: true },
+    el('label', { for: 'model-json' }, 'Structure (JSON: nodes, members, lumped_masses, supports, …; units ft, slug, lb, s)'),
+    customText,
+    el('div', { class: 'row' }, customFile,
+      el('button', { type: 'button', class: 'btn small ghost', id: 'model-json-example', onclick: () => {
+        customText.value = JSON.stringify(CUSTOM_EXAMPLE, null, 2);
+        saveCustomText(customText.value);
+      } }, 'Example')),
+    el('p', { class: 'hint small muted' }, 'The format: docs/structure-format.md. The server checks it and names the field of any error.'));
   const caseSel = el('select', { id: 'model-case', 'aria-label': 'Case' }, cases.map((c) => el('option', { value: c.value }, c.label)));
   if (defaults.case !== undefined) caseSel.value = defaults.case;
   const roll = el('input', { type: 'number', id: 'model-roll', value: String(defaults.roll_deg ?? 0), step: '1', ...inputBounds(paramSchema(schema, 'roll_deg')), disabled: true });
@@ -53,11 +130,17 @@ async function mount(root, ctx) {
     rollPresets.hidden = roll.disabled;
     compute();
   });
+  structureSel.addEventListener('change', () => {
+    showStructureControls();
+    if (structureSel.value !== 'custom') compute();
+  });
   rollPresets.hidden = true;
   const controls = el('section', { class: 'card' },
     el('header', { class: 'card-head' }, el('h3', {}, 'Case')),
     el('div', { class: 'card-body' },
-      el('div', { class: 'field' }, el('label', { for: 'model-case' }, 'Configuration'), caseSel),
+      el('div', { class: 'field' }, el('label', { for: 'model-structure' }, 'Structure'), structureSel),
+      customBox,
+      el('div', { class: 'field', id: 'model-case-field' }, el('label', { for: 'model-case' }, 'Configuration'), caseSel),
       el('div', { class: 'row' },
         el('div', { class: 'field' }, el('label', { for: 'model-roll' }, labelWithUnit('Roll angle θ', paramSchema(schema, 'roll_deg'))), roll),
         el('div', { class: 'field' }, el('label', { for: 'model-count' }, 'Modes'), count)),
@@ -111,7 +194,7 @@ async function mount(root, ctx) {
   const vpCard = el('section', { class: 'card viewport-card' }, viewport, titleBox, viewBtns, legend, factBar);
   root.append(el('div', { class: 'split' }, controls, vpCard));
 
-  Object.assign(state, { cableBtn, caseSel, roll, count, computeBtn, job, status, modeTable, info, viewport, titleBox, factRange, factOut, factHint, animBtn });
+  Object.assign(state, { structureSel, customText, customBox, cableBtn, caseSel, roll, count, computeBtn, job, status, modeTable, info, viewport, titleBox, factRange, factOut, factHint, animBtn });
 
   if (!webglAvailable()) {
     clear(viewport, el('div', { class: 'empty' }, 'This browser cannot draw 3D graphics (WebGL is off or unsupported). The mode list and frequencies still work.'));
@@ -125,19 +208,33 @@ async function mount(root, ctx) {
   }
   // deep link: #/model?case=cantilever&roll=180&mode=6 (mode: 1-based index or "static")
   const q = new URLSearchParams(location.hash.split('?')[1] || '');
+  if (structures.some((c) => c.value === q.get('structure'))) structureSel.value = q.get('structure');
   if (cases.some((c) => c.value === q.get('case'))) caseSel.value = q.get('case');
   roll.disabled = caseSel.value !== 'cantilever';
   rollPresets.hidden = roll.disabled;
   if (q.has('roll') && Number.isFinite(Number(q.get('roll')))) roll.value = q.get('roll');
   if (q.has('count') && Number.isFinite(Number(q.get('count')))) count.value = q.get('count');
   state.wantMode = q.get('mode');
+  showStructureControls();
   if (ctx.hasKind('modes')) compute();
+}
+
+// The lab's cases apply to the lab only; the text area to a custom structure only.
+function showStructureControls() {
+  const s = state;
+  const structure = s.structureSel.value;
+  s.customBox.hidden = structure !== 'custom';
+  s.root.querySelector('#model-case-field').hidden = structure !== 'lab';
+  const lab = structure === 'lab';
+  s.roll.disabled = !lab || s.caseSel.value !== 'cantilever';
 }
 
 function writeLink() {
   const s = state;
-  const q = new URLSearchParams({ case: s.caseSel.value });
-  if (s.caseSel.value === 'cantilever') q.set('roll', s.roll.value);
+  const q = new URLSearchParams();
+  if (s.structureSel.value !== 'lab') q.set('structure', s.structureSel.value);
+  else q.set('case', s.caseSel.value);
+  if (s.structureSel.value === 'lab' && s.caseSel.value === 'cantilever') q.set('roll', s.roll.value);
   if (s.count.value !== String(s.defaults.count)) q.set('count', s.count.value);
   if (s.selected !== null && s.selected !== undefined) q.set('mode', s.selected === 'static' ? 'static' : String(s.selected + 1));
   history.replaceState(null, '', `#/model?${q}`);
@@ -151,20 +248,31 @@ async function compute() {
     ctx.toast('The server does not offer the "modes" computation yet.', 'error');
     return;
   }
+  const structure = s.structureSel.value;
   const caseName = s.caseSel.value;
   const roll = Number(s.roll.value);
   const count = Math.round(Number(s.count.value));
   if (!Number.isFinite(count) || count < 1) return ctx.toast('The number of modes must be a whole number of at least 1.', 'error');
-  if (caseName === 'cantilever' && !Number.isFinite(roll)) return ctx.toast('The roll angle must be a number of degrees.', 'error');
-  const spec = modesSpec({ caseName, roll, count });
+  if (structure === 'lab' && caseName === 'cantilever' && !Number.isFinite(roll)) return ctx.toast('The roll angle must be a number of degrees.', 'error');
+  let custom = null;
+  if (structure === 'custom') {
+    const parsed = parseCustom(s.customText.value);
+    if (parsed.error) {
+      clear(s.status, el('div', { class: 'notice error', id: 'model-json-error' }, parsed.error));
+      return;
+    }
+    custom = parsed.value;
+  }
+  const spec = modesSpec({ structure, caseName, roll, count, custom });
   const run = ++s.run;
   s.computeBtn.disabled = true;
   clear(s.status);
-  s.job.start(`Computing modes: ${s.caseSel.selectedOptions[0].textContent}${caseName === 'cantilever' ? `, θ = ${roll}°` : ''}`);
+  const label = structure === 'lab' ? s.caseSel.selectedOptions[0].textContent : s.structureSel.selectedOptions[0].textContent;
+  s.job.start(`Computing modes: ${label}${structure === 'lab' && caseName === 'cantilever' ? `, θ = ${roll}°` : ''}`);
   try {
     const { result } = await ctx.runCached(spec, { onUpdate: (j) => run === s.run && s.job.update(j), onSubmitted: (id) => s.job.submitted(id) });
     if (run !== s.run || state !== s) return;
-    s.caseLabel = caseName + (caseName === 'cantilever' ? `-roll${roll}` : '');
+    s.caseLabel = structure !== 'lab' ? structure : caseName + (caseName === 'cantilever' ? `-roll${roll}` : '');
     showResult(result);
   } catch (e) {
     if (run !== s.run || state !== s) return;
