@@ -13,6 +13,9 @@
 // A contribution's power is that of its load: v . (force + X_beta^T moment), computed by the
 // run from 1-2 (ManeuverRun::powers), so a new contribution needs no energy code of its own.
 // Commands act through the actuators, whose outputs are states: their power is the actuators'.
+// With several contributions commanding the modal actuators (shape control and a modal law), a
+// run recording powers integrates each one's share of the actuator outputs (Eq. 19 is linear),
+// so each is reported under its own name.
 //
 // Contributions are built per run (they may keep preallocated scratch) and must not allocate in
 // 1-3: the right-hand side is evaluated thousands of times (tests/engine/alloc/).
@@ -56,6 +59,8 @@ class ManeuverContribution {
   virtual std::string name() const = 0;
   // True when it loads the structure itself (1 or 2), so its power is reported.
   virtual bool applies_load() const { return false; }
+  // True when add_commands commands the modal actuators (its power is then their share).
+  virtual bool commands_modal_actuators() const { return false; }
 
   // Times in (0, duration) where its load or command jumps: the integrator restarts there.
   virtual void add_break_times(double /*duration*/, std::vector<double>& /*times*/) const {}

@@ -54,6 +54,7 @@ class ShapeControl final : public ManeuverContribution {
   explicit ShapeControl(const ManeuverSimulationSpec& s)
       : gain_(-s.plan.a / s.plan.b), whole_(s.shape_reference == ManeuverSimulationSpec::ShapeReference::Undeformed) {}
   std::string name() const override { return "shape control (Figs. 14, 15)"; }
+  bool commands_modal_actuators() const override { return true; }
   void add_commands(const ManeuverPoint& p, Eigen::VectorXd& modal, Eigen::VectorXd&) override {
     modal -= gain_ * (whole_ ? p.gravity_load : p.gravity_change);
   }

@@ -53,11 +53,25 @@ const DiscreteActuators* discrete_of(const std::vector<std::unique_ptr<ManeuverC
 
 int discrete_count(const DiscreteActuators* d) { return d ? static_cast<int>(d->influence.mass.size()) : 0; }
 
+std::vector<int> modal_commanders_of(const std::vector<std::unique_ptr<ManeuverContribution>>& cs) {
+  std::vector<int> out;
+  for (std::size_t i = 0; i < cs.size(); ++i)
+    if (cs[i]->commands_modal_actuators()) out.push_back(static_cast<int>(i));
+  return out;
+}
+
+// Share blocks only where powers are recorded and there is something to split: the plain run's
+// state (and so its recorded results) stays as it was.
+int share_count(const ManeuverSimulationSpec& s, const std::vector<int>& commanders) {
+  return s.record_power && commanders.size() > 1 ? static_cast<int>(commanders.size()) - 1 : 0;
+}
+
 }  // namespace
 
 ManeuverWorkspace::ManeuverWorkspace(int k, int n)
     : gravity_change(k), gravity_load(k), force(k), load(k), acceleration(k), scratch(k), modal_command(k),
-      discrete_command(n), control_force(k), gyroscopic(k, k), stiffness(k, k), follower(k, k), term_force(k) {}
+      discrete_command(n), control_force(k), gyroscopic(k, k), stiffness(k, k), follower(k, k), term_force(k),
+      share_command(k) {}
 
 ManeuverRun::ManeuverRun(const QuasimodalModel& plant, const ManeuverSimulationSpec& spec)
     : plant_(plant),
@@ -65,8 +79,10 @@ ManeuverRun::ManeuverRun(const QuasimodalModel& plant, const ManeuverSimulationS
       plan_(plan_spec(plant, spec_)),
       contributions_(contributions_of(plant, spec_)),
       discrete_(discrete_of(contributions_)),
+      modal_commanders_(modal_commanders_of(contributions_)),
+      shares_(share_count(spec_, modal_commanders_)),
       moment_input_(plant.moment_input()),
-      layout_(plant.size(), discrete_count(discrete_)),
+      layout_(plant.size(), discrete_count(discrete_), shares_),
       ws_(plant.size(), discrete_count(discrete_)) {}
 
 Eigen::VectorXd ManeuverRun::initial_state() const {
@@ -135,9 +151,23 @@ void ManeuverRun::rhs(double t, const Eigen::VectorXd& y, Eigen::VectorXd& ydot)
   evaluate_loads(p);
   ws_.modal_command.setZero();
   ws_.discrete_command.setZero();
-  for (const auto& c : contributions_) c->add_commands(p, ws_.modal_command, ws_.discrete_command);
-
   const double a = spec_.plan.a, b = spec_.plan.b;
+  const int k = plant_.size();
+  int share = 0;
+  for (std::size_t i = 0; i < contributions_.size(); ++i) {
+    const auto& c = contributions_[i];
+    if (share < shares_ && static_cast<int>(i) == modal_commanders_[share]) {
+      ws_.share_command.setZero();
+      c->add_commands(p, ws_.share_command, ws_.discrete_command);
+      ws_.modal_command += ws_.share_command;
+      const StateBlock block{layout_.modal_actuator_shares.start + share * k, k};
+      block.of(ydot) = a * block.of(y) + b * ws_.share_command;
+      ++share;
+    } else {
+      c->add_commands(p, ws_.modal_command, ws_.discrete_command);
+    }
+  }
+
   const auto f = layout_.modal_actuators.of(y);
   layout_.u.of(ydot) = layout_.v.of(y);
   layout_.v.of(ydot) = ws_.acceleration;
@@ -181,7 +211,9 @@ void ManeuverRun::finish(ManeuverHistory& h) const {
 }
 
 std::vector<std::string> ManeuverRun::power_terms() const {
-  std::vector<std::string> names = {"modal actuators", "gravity load"};
+  std::vector<std::string> names;
+  for (int i : modal_commanders_) names.push_back("modal actuators: " + contributions_[i]->name());
+  names.push_back("gravity load");
   if (layout_.discrete_actuators.size > 0) names.push_back("discrete actuators");
   for (const auto& c : contributions_)
     if (c->applies_load()) names.push_back(c->name());
@@ -198,7 +230,14 @@ void ManeuverRun::powers(double t, const Eigen::VectorXd& y, Eigen::Ref<Eigen::V
   evaluate_loads(p);
   const auto u = p.u(), v = p.v();
   int j = 0;
-  out(j++) = v.dot(layout_.modal_actuators.of(y));
+  // Each commander's share of the actuator outputs; the last one's is what the others leave.
+  const int k = plant_.size();
+  double shared = 0;
+  for (int s = 0; s < shares_; ++s) {
+    out(j) = v.dot(StateBlock{layout_.modal_actuator_shares.start + s * k, k}.of(y));
+    shared += out(j++);
+  }
+  if (!modal_commanders_.empty()) out(j++) = v.dot(layout_.modal_actuators.of(y)) - shared;
   out(j++) = v.dot(ws_.gravity_load);
   if (layout_.discrete_actuators.size > 0) {
     ws_.scratch.noalias() = discrete_->influence.modal * layout_.discrete_actuators.of(y);

@@ -27,8 +27,8 @@ struct ManeuverWorkspace {
   Eigen::VectorXd modal_command, discrete_command, control_force;  // k, n_discrete, k
   Vector3d shuttle_moment = Vector3d::Zero();
   Eigen::MatrixXd gyroscopic, stiffness, follower;  // k x k
-  // For powers(): one contribution's load at a time.
-  Eigen::VectorXd term_force;
+  // For powers(): one contribution's load at a time; and one commander's modal command.
+  Eigen::VectorXd term_force, share_command;
   ManeuverWorkspace(int modes, int discrete);
 };
 
@@ -69,6 +69,8 @@ class ManeuverRun {
   MinTimeManeuver plan_;
   std::vector<std::unique_ptr<ManeuverContribution>> contributions_;
   const DiscreteActuators* discrete_ = nullptr;  // owned by a contribution
+  std::vector<int> modal_commanders_;            // contributions commanding the modal actuators
+  int shares_ = 0;                               // of them, those with a share block (all but the last)
   Eigen::MatrixXd moment_input_;                 // X_beta^T, k x 3
   ManeuverStateLayout layout_;
   ManeuverWorkspace ws_;

@@ -350,17 +350,49 @@ TEST(ManeuverEnergy, BalanceTermByTermWithEveryModalContribution) {
   s.shape_control = true;
   s.feedback.law = FeedbackLaw::Natural;
   s.feedback.schedule = GainSchedule{};
-  std::set<std::string> terms = {"modal actuators", "gravity load", "maneuver moment (Eq. 7, shuttle)", "gravity correction (Fig. 12a)"};
+  const std::string shape = "modal actuators: shape control (Figs. 14, 15)";
+  const std::string law = "modal actuators: " + control_law(FeedbackLaw::Natural).make(*lab().model, s)->name();
+  std::set<std::string> terms = {shape, law, "gravity load", "maneuver moment (Eq. 7, shuttle)", "gravity correction (Fig. 12a)"};
   terms.insert(kTimeVarying.begin(), kTimeVarying.end());
   const ManeuverResult r = check_energy_balance(*lab().model, s, terms);
-  // Shape control's actuators work against the gravity load they cancel.
-  EXPECT_LT(work_of(r.history, term(r.history, "modal actuators")) * work_of(r.history, term(r.history, "gravity load")), 0.0);
+  const ManeuverHistory& h = r.history;
+  // Shape control's actuators work against the gravity load they cancel; natural control takes
+  // energy out of the vibration.
+  const double shape_work = work_of(h, term(h, shape)), gravity_work = work_of(h, term(h, "gravity load")),
+               law_work = work_of(h, term(h, law));
+  EXPECT_LT(shape_work * gravity_work, 0.0);
+  EXPECT_LT(law_work, 0.0);
+  std::cout << "[ figures ] work over the run: shape control " << shape_work << ", natural control " << law_work
+            << ", gravity load " << gravity_work << " ft lb\n";
+  // Recording the split integrates the shares as extra states (Eq. 19 is linear): the motion is
+  // the plain run's to within the integration tolerance.
+  ManeuverSimulationSpec plain = s;
+  plain.output_dt = 0.001;
+  const ManeuverHistory hp = simulate_maneuver(*lab().model, plain).history;
+  ASSERT_EQ(hp.energy.size(), h.energy.size());
+  double worst = 0, peak = 0;
+  for (std::size_t i = 0; i < h.energy.size(); ++i) {
+    worst = std::max(worst, std::abs(h.energy[i] - hp.energy[i]));
+    peak = std::max(peak, std::abs(hp.energy[i]));
+  }
+  EXPECT_LT(worst, 1e-6 * peak);
+}
+
+TEST(ManeuverEnergy, AModalLawAloneIsReportedUnderItsName) {
+  ManeuverSimulationSpec s = roll20();
+  s.feedback.law = FeedbackLaw::PolePlacement;
+  const std::string law = "modal actuators: " + control_law(FeedbackLaw::PolePlacement).make(*lab().model, s)->name();
+  std::set<std::string> terms = {law, "gravity load", "maneuver moment (Eq. 7, shuttle)"};
+  terms.insert(kTimeVarying.begin(), kTimeVarying.end());
+  const ManeuverResult r = check_energy_balance(*lab().model, s, terms);
+  // One commander: no share states, the plain run's layout.
+  EXPECT_EQ(ManeuverRun(*lab().model, s).layout().modal_actuator_shares.size, 0);
 }
 
 TEST(ManeuverEnergy, BalanceWithDiscreteActuatorsAndDistributedForces) {
   ManeuverSimulationSpec d = roll20();
   d.feedback.law = FeedbackLaw::Decentralized;
-  std::set<std::string> terms = {"modal actuators", "gravity load", "discrete actuators", "maneuver moment (Eq. 7, shuttle)"};
+  std::set<std::string> terms = {"gravity load", "discrete actuators", "maneuver moment (Eq. 7, shuttle)"};
   terms.insert(kTimeVarying.begin(), kTimeVarying.end());
   const ManeuverResult r = check_energy_balance(*lab().model, d, terms);
   // The collocated feedback only takes energy out of the vibration.
@@ -369,7 +401,7 @@ TEST(ManeuverEnergy, BalanceWithDiscreteActuatorsAndDistributedForces) {
   ManeuverSimulationSpec e = roll20();
   e.actuation = ManeuverActuation::Distributed;
   e.time_varying_terms = false;
-  const ManeuverResult q = check_energy_balance(*lab().model, e, {"modal actuators", "gravity load", "maneuver forces (Eq. 12, distributed)"});
+  const ManeuverResult q = check_energy_balance(*lab().model, e, {"gravity load", "maneuver forces (Eq. 12, distributed)"});
   EXPECT_EQ(q.history.power.row(term(q.history, "maneuver forces (Eq. 12, distributed)")).cwiseAbs().maxCoeff(), 0.0);
 }
 

@@ -20,6 +20,7 @@ class ModalFeedback final : public ManeuverContribution {
       for (int level = 1; level < static_cast<int>(levels_.size()); ++level)
         times.push_back(schedule_->t_start + (level - 1) * schedule_->sample_dt);
   }
+  bool commands_modal_actuators() const override { return true; }
   void add_commands(const ManeuverPoint& p, Eigen::VectorXd& modal, Eigen::VectorXd&) override {
     const std::vector<ModalGains>& g = levels_[schedule_ ? schedule_->level_at(p.t) : 0];
     const auto u = p.u(), v = p.v();
