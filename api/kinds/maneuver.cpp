@@ -160,6 +160,8 @@ json run_plan(const json& spec, const ProgressFn& progress) {
   const auto e = plan.terminal_error();
   out["terminal_error"] = {{"angle_rad", e.angle}, {"rate_rad_s", e.rate}, {"moment_ft_lb", e.moment}};
   if (s.sample_dt > 0) {  // Fig. 11 plots the continuous and the discrete switching together
+    out["sampled"] = {{"sample_dt_s", s.sample_dt}, {"sample_count", plan.sample_count()},
+                      {"command_levels_ft_lb", plan.command_levels()}};
     MinTimeManeuverSpec c = s;
     c.sample_dt = 0;
     const MinTimeManeuver cont(c);
@@ -225,7 +227,8 @@ json degrees_json(const Vector3d& rad) { return {rad2deg(rad.x()), rad2deg(rad.y
 
 // The engine's summary (engine/sim/maneuver_summary.hpp), as the result's "summary".
 json summary_json(const ManeuverSummary& s) {
-  return {{"peak_energy", s.peak_energy}, {"peak_energy_time_s", s.peak_energy_time}, {"dominant_mode", s.dominant_mode},
+  return {{"termination", s.completed() ? "completed" : "failed"}, {"message", s.message},
+          {"peak_energy", s.peak_energy}, {"peak_energy_time_s", s.peak_energy_time}, {"dominant_mode", s.dominant_mode},
           {"final_energy", s.final_energy}, {"rotation_error_deg_at_end", degrees_json(s.rotation_error_at_end)},
           {"rotation_error_deg_at_maneuver_end", degrees_json(s.rotation_error_at_maneuver_end)},
           {"hub_rotation_x_rad_at_end", s.hub_rotation_x_at_end}, {"steady_shuttle_moment_x_ft_lb", s.steady_shuttle_moment_x},

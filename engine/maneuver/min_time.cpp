@@ -1,7 +1,11 @@
 #include "engine/maneuver/min_time.hpp"
 
+#include <glpk.h>
+
 #include <Eigen/Dense>
 #include <algorithm>
+#include <memory>
+#include <optional>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -18,7 +22,7 @@ struct State { double theta, omega, F; };
 void validate(const MinTimeManeuverSpec& s) {
   const std::pair<const char*, double> fields[] = {{"angle_rad", s.angle_rad}, {"inertia", s.inertia},
                                                    {"moment_max", s.moment_max}, {"a", s.a},
-                                                   {"b", s.b}, {"sample_dt", s.sample_dt}};
+                                                   {"b", s.b}, {"sample_dt_s", s.sample_dt}};
   for (const auto& [name, v] : fields)
     if (!std::isfinite(v)) throw InputError(name, "must be a finite number");
   if (std::abs(s.angle_rad) > 2 * kPi) throw InputError("angle_rad", "must be within +-2 pi");
@@ -26,7 +30,7 @@ void validate(const MinTimeManeuverSpec& s) {
   if (s.moment_max <= 0) throw InputError("moment_max", "must be positive");
   if (s.a >= 0) throw InputError("a", "the actuator pole (Eq. 19) must be negative (stable)");
   if (s.b == 0) throw InputError("b", "the actuator input gain (Eq. 19) must be nonzero");
-  if (s.sample_dt < 0) throw InputError("sample_dt", "must be >= 0 (0 = continuous switching)");
+  if (s.sample_dt < 0) throw InputError("sample_dt_s", "must be >= 0 (0 = continuous switching)");
 }
 
 // phi_k(z) = sum_n z^n / (n + k)!, k = 1..3 (phi_1 = expm1(z) / z): the repeated integrals of
@@ -93,12 +97,62 @@ void newton(const Plant& p, double theta_f, double u1, double T, double f_max, d
                          std::to_string(r.norm()) + " after " + std::to_string(iter) + " iterations)");
 }
 
-// The sample at or nearest t on the grid of period dt > 0 (the ZOH command changes only there). A
-// grid finer than t's own resolution (t / dt above 2^52, or overflowing to inf for a subnormal dt,
-// which made every switch time inf - inf = NaN) leaves t as it is: no representable time moves.
-double on_sample_grid(double t, double dt) {
-  const double samples = t / dt;
-  return samples < 0x1p52 ? std::round(samples) * dt : t;
+// The terminal state (theta, omega, F) of N held samples as a linear map of the commands:
+// column k is the response at N T to a unit command over sample k from rest, i.e. the one-sample
+// response carried on by N - 1 - k zero-input samples (the system is linear and time-invariant).
+Eigen::MatrixXd sampled_response(const Plant& p, int N, double T) {
+  Eigen::MatrixXd G(3, N);
+  State x = propagate(p, {0, 0, 0}, 1.0, T);
+  if (p.instant) x.F = 0;  // the output falls with the command after the last sample
+  for (int k = N - 1; k >= 0; --k) {
+    G.col(k) = Eigen::Vector3d(x.theta, x.omega, x.F);
+    x = propagate(p, x, 0.0, T);
+    if (p.instant) x.F = 0;
+  }
+  return G;
+}
+
+// Some c with |c_k| <= 1 and G c = d (rows already scaled to O(1)), or nothing. GLPK's simplex
+// returns a vertex: at most `rows` commands strictly inside the bound (its basic columns); those
+// are re-solved from the terminal conditions with the others held exactly at +-1, so G c = d
+// holds to round-off rather than to the simplex's feasibility tolerance.
+std::optional<Eigen::VectorXd> sampled_commands(const Eigen::MatrixXd& G, const Eigen::VectorXd& d) {
+  const int rows = static_cast<int>(G.rows()), N = static_cast<int>(G.cols());
+  std::unique_ptr<glp_prob, void (*)(glp_prob*)> lp(glp_create_prob(), glp_delete_prob);
+  glp_add_rows(lp.get(), rows);
+  for (int r = 0; r < rows; ++r) glp_set_row_bnds(lp.get(), r + 1, GLP_FX, d(r), d(r));
+  glp_add_cols(lp.get(), N);
+  std::vector<int> ia(1), ja(1);
+  std::vector<double> ar(1);
+  ia.reserve(rows * N + 1), ja.reserve(rows * N + 1), ar.reserve(rows * N + 1);
+  for (int k = 0; k < N; ++k) {
+    glp_set_col_bnds(lp.get(), k + 1, GLP_DB, -1.0, 1.0);
+    for (int r = 0; r < rows; ++r) ia.push_back(r + 1), ja.push_back(k + 1), ar.push_back(G(r, k));
+  }
+  glp_load_matrix(lp.get(), static_cast<int>(ar.size()) - 1, ia.data(), ja.data(), ar.data());
+  glp_smcp parm;
+  glp_init_smcp(&parm);
+  parm.msg_lev = GLP_MSG_OFF;
+  parm.presolve = GLP_OFF;
+  if (glp_simplex(lp.get(), &parm) != 0) return std::nullopt;
+  if (glp_get_prim_stat(lp.get()) != GLP_FEAS) return std::nullopt;
+  Eigen::VectorXd c(N);
+  std::vector<int> inside;
+  for (int k = 0; k < N; ++k) {
+    c(k) = glp_get_col_prim(lp.get(), k + 1);
+    if (glp_get_col_stat(lp.get(), k + 1) == GLP_BS) inside.push_back(k);
+    else c(k) = glp_get_col_stat(lp.get(), k + 1) == GLP_NU ? 1.0 : -1.0;
+  }
+  Eigen::MatrixXd GB(rows, inside.size());
+  for (std::size_t j = 0; j < inside.size(); ++j) GB.col(j) = G.col(inside[j]);
+  Eigen::VectorXd held = c;
+  for (int k : inside) held(k) = 0;
+  const Eigen::VectorXd cb = GB.completeOrthogonalDecomposition().solve(d - G * held);
+  for (std::size_t j = 0; j < inside.size(); ++j) c(inside[j]) = cb(j);
+  // Near-infeasible N: the simplex accepts a bound violated within its tolerance (1e-7); the
+  // exact solve then says so.
+  if (c.cwiseAbs().maxCoeff() > 1 + 1e-9 || (G * c - d).norm() > 1e-11) return std::nullopt;
+  return c;
 }
 
 }  // namespace
@@ -132,22 +186,65 @@ MinTimeManeuver::MinTimeManeuver(const MinTimeManeuverSpec& spec) : spec_(spec) 
     }
   }
   const double t[4] = {0, tau[0], tau[0] + tau[1], tau[0] + tau[1] + tau[2]};
+  if (spec.sample_dt > 0 && spec.angle_rad != 0) {
+    solve_sampled(t[3]);
+    return;
+  }
   const double us[4] = {u1, -u1, u1, 0};
   State x{0, 0, 0};
   for (int k = 0; k < 4; ++k) {
-    // ZOH: the command can only change on a sample.
-    const double tk = spec.sample_dt > 0 ? on_sample_grid(t[k], spec.sample_dt) : t[k];
-    // Continuous: propagate by the solved durations, not differences of times (exact end state).
-    if (k > 0) x = propagate(plant, x, us[k - 1], spec.sample_dt > 0 ? tk - seg_[k - 1].t : tau[k - 1]);
+    // Propagate by the solved durations, not differences of times (exact end state).
+    if (k > 0) x = propagate(plant, x, us[k - 1], tau[k - 1]);
     if (plant.instant) x.F = -spec.b * us[k] / spec.a;  // the output jumps with the command
-    seg_[k] = {tk, x.theta, x.omega, x.F / spec.inertia, x.F, us[k]};
+    seg_.push_back({t[k], x.theta, x.omega, x.F / spec.inertia, x.F, us[k]});
   }
   switches_ = {seg_[1].t, seg_[2].t};
 }
 
+void MinTimeManeuver::solve_sampled(double continuous_time) {
+  const MinTimeManeuverSpec& spec = spec_;
+  const Plant plant{spec.a, spec.b, spec.inertia, spec.instantaneous_actuator};
+  const double T = spec.sample_dt;
+  // The continuous optimum is the infimum over every command, held ones included: N T >= it.
+  const double fewest = continuous_time / T;
+  if (fewest < kMinManeuverSamples)
+    throw InputError("sample_dt_s", "too coarse for this maneuver: the continuous minimum time is " + std::to_string(continuous_time) +
+                                        " s, so at most " + std::to_string(continuous_time / kMinManeuverSamples) + " s (" +
+                                        std::to_string(kMinManeuverSamples) + " samples)");
+  if (fewest > kMaxManeuverSamples)
+    throw InputError("sample_dt_s", "finer than " + std::to_string(kMaxManeuverSamples) +
+                                        " samples over the maneuver: give 0 for continuous switching");
+  // Terminal conditions theta = theta_f, omega = 0 and (with a lag) F = 0, scaled to O(1); the
+  // commands in units of U.
+  const int rows = plant.instant ? 2 : 3;
+  const Eigen::Vector3d scale(1 / std::abs(spec.angle_rad), continuous_time / 2 / std::abs(spec.angle_rad), 1 / output_bound());
+  const Eigen::Vector3d target(spec.angle_rad, 0, 0);
+  const int first = std::max(1, static_cast<int>(std::ceil(fewest - 1e-9)));
+  for (int N = first; N <= std::min(kMaxManeuverSamples, first + 64); ++N) {
+    const Eigen::MatrixXd G = (scale.asDiagonal() * sampled_response(plant, N, T) * u_).topRows(rows);
+    const std::optional<Eigen::VectorXd> c = sampled_commands(G, target.cwiseProduct(scale).head(rows));
+    if (!c) continue;
+    levels_.resize(N);
+    for (int k = 0; k < N; ++k) levels_[k] = u_ * (*c)(k);
+    // Segments where the held level changes; the state propagated sample by sample.
+    State x{0, 0, 0};
+    for (int k = 0; k <= N; ++k) {
+      const double u = k < N ? levels_[k] : 0.0;
+      if (k > 0) x = propagate(plant, x, levels_[k - 1], T);
+      if (plant.instant) x.F = -spec.b * u / spec.a;
+      if (k == 0 || k == N || u != levels_[k - 1]) seg_.push_back({k * T, x.theta, x.omega, x.F / spec.inertia, x.F, u});
+    }
+    for (std::size_t i = 1; i + 1 < seg_.size(); ++i) switches_.push_back(seg_[i].t);
+    return;
+  }
+  throw NumericalError("sampled min-time maneuver: no command sequence reaches the target within 64 samples of the continuous optimum");
+}
+
 ManeuverSample MinTimeManeuver::at(double t) const {
   if (!(t >= 0)) throw InputError("t", "must be >= 0");
-  const ManeuverSample& s = seg_[t >= seg_[3].t ? 3 : t >= seg_[2].t ? 2 : t >= seg_[1].t ? 1 : 0];
+  // The last segment starting at or before t.
+  const auto after = std::upper_bound(seg_.begin(), seg_.end(), t, [](double x, const ManeuverSample& s) { return x < s.t; });
+  const ManeuverSample& s = *std::prev(after);
   const Plant plant{spec_.a, spec_.b, spec_.inertia, spec_.instantaneous_actuator};
   const State x = propagate(plant, {s.theta, s.omega, s.moment}, s.command, t - s.t);
   return {t, x.theta, x.omega, x.F / spec_.inertia, x.F, s.command};
@@ -162,7 +259,7 @@ std::vector<ManeuverSample> MinTimeManeuver::sample(int n) const {
 }
 
 MinTimeManeuver::TerminalError MinTimeManeuver::terminal_error() const {
-  const ManeuverSample& s = seg_[3];
+  const ManeuverSample& s = seg_.back();
   return {s.theta - spec_.angle_rad, s.omega, s.moment};
 }
 

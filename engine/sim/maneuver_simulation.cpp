@@ -1,12 +1,21 @@
 #include "engine/sim/maneuver_simulation.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "engine/common/errors.hpp"
 #include "engine/sim/maneuver_run.hpp"
 
 namespace scole {
+
+namespace {
+std::string seconds_text(double t) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", t);
+  return buf;
+}
+}  // namespace
 
 ManeuverResult simulate_maneuver(const QuasimodalModel& model, const ManeuverSimulationSpec& spec, const ProgressFn& progress) {
   ManeuverRun run(model, spec);
@@ -69,7 +78,7 @@ ManeuverResult simulate_maneuver(const QuasimodalModel& model, const ManeuverSim
   result.summary = summarize_maneuver(model, h, s.output_dt);
   result.summary.termination = termination;
   result.summary.message = termination == ManeuverTermination::Completed
-                               ? "integrated to " + std::to_string(s.duration) + " s: " + std::to_string(h.stats.steps) + " steps, " +
+                               ? "integrated to " + seconds_text(s.duration) + " s: " + std::to_string(h.stats.steps) + " steps, " +
                                      std::to_string(h.stats.rhs_evaluations) + " right-hand sides, " + std::to_string(breaks.size()) + " restarts"
                                : message;
   return result;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "api/errors.hpp"
+#include "api/job_failure.hpp"
 #include "api/job_kind.hpp"
 
 using nlohmann::json;
@@ -32,6 +33,28 @@ TEST(ManeuverPlanKind, PaperCaseReachesTheTargetAndReportsBothSwitchings) {
   EXPECT_NEAR(r["continuous"]["samples"]["theta_deg"].back().get<double>(), 20.0, 1e-6);
   EXPECT_EQ(r["samples"]["t_s"].size(), 11u);
   EXPECT_EQ(r["paper"]["final_time_s"], 4.77);
+  // The sampled plan (issue 9 item 2): whole samples, at rest on the target, not faster than continuous.
+  const int n = r["sampled"]["sample_count"];
+  EXPECT_EQ(r["sampled"]["command_levels_ft_lb"].size(), static_cast<std::size_t>(n));
+  EXPECT_NEAR(r["final_time_s"].get<double>(), n * 0.05, 1e-9);
+  EXPECT_GE(r["final_time_s"].get<double>(), r["continuous"]["final_time_s"].get<double>());
+  EXPECT_LT(std::abs(r["terminal_error"]["angle_rad"].get<double>()), 1e-8);
+  EXPECT_LT(std::abs(r["terminal_error"]["moment_ft_lb"].get<double>()), 1e-8);
+}
+
+// A hold too coarse for the maneuver (fewer than 4 samples within the continuous optimum) is
+// found when the plan is solved; the job fails as a 400 naming the parameter.
+TEST(ManeuverPlanKind, ASampleTimeTooCoarseForTheManeuverIsA400NamingIt) {
+  const json spec = normalize_spec({{"kind", "maneuver-plan"}, {"params", {{"angle_deg", 1}, {"sample_dt_s", 0.5}}}});
+  try {
+    run_spec(spec);
+    FAIL() << "accepted";
+  } catch (...) {
+    const JobFailure f = job_failure_of(std::current_exception(), spec);
+    EXPECT_EQ(f.http_status, 400);
+    EXPECT_EQ(f.field, "params.sample_dt_s");
+    EXPECT_NE(f.message.find("too coarse"), std::string::npos) << f.message;
+  }
 }
 
 TEST(ManeuverPlanKind, BadParamsNameTheField) {
