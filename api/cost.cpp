@@ -82,7 +82,8 @@ std::string mesh_advice(const ModelSpec& m) {
 ModelSize model_size(const ModelSpec& model) {
   const Structure s = model.is_lab ? build_lab_structure(model.lab) : model.custom;
   long nodes = static_cast<long>(s.nodes.size());
-  for (const Member& mem : s.members) nodes += std::max(0, mem.elements - 1);
+  // An automatic count (engine/analysis/element_count.hpp) is estimated at its starting mesh.
+  for (const Member& mem : s.members) nodes += std::max(0, (mem.elements == kAutoElements ? kStartElements : mem.elements) - 1);
   return {static_cast<int>(nodes), static_cast<int>(6 * nodes)};
 }
 

@@ -133,7 +133,9 @@ ModelSpec parse_custom(const json& m, const std::string& path) {
     mem.section.EA = get_number(mj, "EA", p, 0, kAxialStiffness);
     mem.section.mass_per_length = get_number(mj, "mass_per_length", p, 0, kMassPerLength);
     mem.section.Ixx_over_m = get_number(mj, "Ixx_over_m", p, 1e-4, kIxxOverM);
-    mem.elements = get_int(mj, "elements", p, 4, 1, kMaxElementsPerMember);
+    // Absent or "auto": chosen for the modes wanted (engine/analysis/element_count.hpp).
+    const bool auto_elements = !mj.contains("elements") || mj.at("elements") == "auto";
+    mem.elements = auto_elements ? kAutoElements : get_int(mj, "elements", p, kAutoElements, 1, kMaxElementsPerMember);
     mem.group = "member";
     if (mj.contains("group")) {
       const json& g = mj.at("group");
@@ -141,7 +143,7 @@ ModelSpec parse_custom(const json& m, const std::string& path) {
         throw invalid_field(p + ".group", "must be a name (a string of at most " + std::to_string(kMaxGroupLength) + " characters)");
       mem.group = g.get<std::string>();
     }
-    total += mem.elements;
+    total += std::max(1, mem.elements);
     s.members.push_back(mem);
   }
   if (total > kMaxElements) throw invalid_field(path + ".members", "more than " + std::to_string(kMaxElements) + " elements in all");
@@ -171,7 +173,8 @@ ModelSpec parse_custom(const json& m, const std::string& path) {
   for (const Member& mem : s.members)
     norm_members.push_back({{"from", mem.from}, {"to", mem.to}, {"EI", mem.section.EI}, {"GJ", mem.section.GJ},
                             {"EA", mem.section.EA}, {"mass_per_length", mem.section.mass_per_length},
-                            {"Ixx_over_m", mem.section.Ixx_over_m}, {"elements", mem.elements}, {"group", mem.group}});
+                            {"Ixx_over_m", mem.section.Ixx_over_m},
+                            {"elements", mem.elements == kAutoElements ? json("auto") : json(mem.elements)}, {"group", mem.group}});
   for (const LumpedMass& lm : s.lumped_masses) norm_masses.push_back({{"node", lm.node}, {"mass", lm.mass}});
   json norm_names = json::object();
   for (const auto& [name, index] : s.node_tags) norm_names[name] = index;
@@ -226,7 +229,13 @@ json model_schema() {
                          {"EA", number_schema(kAxialStiffness)},
                          {"mass_per_length", number_schema(kMassPerLength)},
                          {"Ixx_over_m", number_schema(kIxxOverM, 1e-4)},
-                         {"elements", ints(1, kMaxElementsPerMember, 4)},
+                         {"elements",
+                          {{"description",
+                            "finite elements along the member; \"auto\" (the default): as many as the requested modes need "
+                            "(element length h with k h <= 1 for bending waves, <= 0.15 for axial and torsion waves at the "
+                            "highest requested frequency; the result's \"mesh\" reports the counts)"},
+                           {"default", "auto"},
+                           {"anyOf", {json{{"type", "integer"}, {"minimum", 1}, {"maximum", kMaxElementsPerMember}}, {{"type", "string"}, {"enum", {"auto"}}}}}}},
                          {"group", {{"type", "string"}, {"maxLength", kMaxGroupLength}, {"default", "member"}}}}}};
   const json lab = {{"type", "object"},
                     {"title", "lab"},

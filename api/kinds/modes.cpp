@@ -8,6 +8,7 @@
 #include "api/model_spec.hpp"
 #include "api/param_table.hpp"
 #include "api/validate.hpp"
+#include "engine/analysis/element_count.hpp"
 #include "engine/common/errors.hpp"
 #include "engine/model/lab_data.hpp"
 
@@ -31,19 +32,56 @@ const ParamTable<ModalOptions>& modes_params() {
     ParamTable<ModalOptions> t;
     t.choice("case", lab_case_names(), "actual", "");
     t.number("roll_deg", kRollDeg, 0.0, "deg", "cantilever only: roll of gravity about x_O");
-    t.integer("count", 1, kMaxModes, 20, "", "", [](ModalOptions& o) -> int& { return o.eigen.count; });
+    t.integer("count", 1, kMaxModes, 20, "",
+              "modes to compute, lowest first. At most the structure's degrees of freedom: a larger count given "
+              "explicitly is refused (400 naming params.count, with the number); the default is lowered to it. "
+              "Rigid-body modes (|eigenvalue| <= 1e-12 ||K||/||M||) are reported as exactly 0 Hz, stable",
+              [](ModalOptions& o) -> int& { return o.eigen.count; });
     t.boolean("include_shapes", true, "");
     return t;
   }();
   return table;
 }
 
+// The structure and options a modes job analyses (the lab case built, or the custom structure).
+LabCaseModel case_model(const ModelSpec& model, const std::string& case_name, double roll) {
+  LabCaseModel lc;
+  if (model.is_lab) {
+    lc = build_lab_case(*parse_lab_case(case_name), model.lab, model.system, roll, model.joint_placement);
+    lc.modal.lab_descriptions = true;
+  } else {
+    lc.structure = model.custom;
+    lc.options = model.system;
+  }
+  return lc;
+}
+
+bool has_automatic_elements(const Structure& s) {
+  for (const Member& m : s.members)
+    if (m.elements == kAutoElements) return true;
+  return false;
+}
+
 json normalize_modes(const json& spec) {
   const ModelSpec model = parse_model(model_of(spec));
-  const json out = modes_params().normalize(params_of(spec));
+  const json& raw = params_of(spec);
+  json out = modes_params().normalize(raw);
   const std::string c = out["case"];
   if (!model.is_lab && c != "actual") throw invalid_field("params.case", "a custom structure supports only the case 'actual'");
   if (out["roll_deg"].get<double>() != 0.0 && c != "cantilever") throw invalid_field("params.roll_deg", "applies to the 'cantilever' case only");
+  // A structure has as many modes as degrees of freedom. An explicit count above that is refused;
+  // the default count is lowered to it (the normalized spec says so). Automatic element counts
+  // refine the mesh until it has enough (engine/analysis/element_count.hpp).
+  const LabCaseModel lc = case_model(model, c, out["roll_deg"].get<double>());
+  if (!has_automatic_elements(lc.structure)) {
+    const int dofs = FloatingSystem(lc.structure, lc.options).dofs();
+    if (out["count"].get<int>() > dofs) {
+      if (raw.is_object() && raw.contains("count"))
+        throw invalid_field("params.count", "the structure has " + std::to_string(dofs) + " degrees of freedom, so at most " +
+                                                std::to_string(dofs) + " modes (more elements per member give more)");
+      out["count"] = dofs;
+    }
+  }
   enforce_budget(modes_cost(model, out["count"].get<int>(), out["include_shapes"].get<bool>()));
   return {{"kind", "modes"}, {"model", model.normalized}, {"params", out}};
 }
@@ -53,17 +91,12 @@ json run_modes(const json& spec, const ProgressFn& progress) {
   const json& p = spec.at("params");
   const std::string case_name = p.at("case").get<std::string>();
   const double roll = p.at("roll_deg").get<double>();
-  LabCaseModel lc;
-  if (model.is_lab) {
-    lc = build_lab_case(*parse_lab_case(case_name), model.lab, model.system, roll, model.joint_placement);
-  } else {
-    lc.structure = model.custom;
-    lc.options = model.system;
-  }
+  LabCaseModel lc = case_model(model, case_name, roll);
   modes_params().apply(p, lc.modal);
   lc.modal.eigen.method = model.eigen_method;
-  const FloatingSystem system(lc.structure, lc.options);
-  const ModalResult r = modal_analysis(system, lc.modal, progress);
+  const ConvergedModes cm = modes_with_converged_mesh(lc.structure, lc.options, lc.modal, progress);
+  const FloatingSystem& system = *cm.system;
+  const ModalResult& r = cm.result;
 
   json out;
   out["case"] = case_name;
@@ -78,6 +111,7 @@ json run_modes(const json& spec, const ProgressFn& progress) {
     eig.push_back(m.eigenvalue);
     json mj = {{"index", k + 1}, {"frequency_hz", m.frequency_hz}, {"eigenvalue", m.eigenvalue},
                {"stable", m.stable}, {"description", m.description}};
+    if (!model.is_lab) mj["rigid_body"] = m.rigid;
     if (shapes) {
       mj["shape"] = nodal_json(m.shape);
       mj["shuttle_motion"] = shuttle_motion_json(system, m.shape);
@@ -105,6 +139,22 @@ json run_modes(const json& spec, const ProgressFn& progress) {
   out["static"] = st;
   out["solver"] = {{"eigen", r.method == EigenMethod::Dense ? "dense" : "shift-invert"}, {"stiffness_asymmetry", r.asymmetry},
                    {"dofs", r.dofs}};
+  if (!model.is_lab) {
+    // Custom structures: the rigid-mode threshold and how the element counts were chosen.
+    out["solver"]["rigid_mode_threshold"] = r.rigid_threshold;
+    const ElementChoice& ch = cm.choice;
+    json mesh = {{"elements_per_member", ch.per_member}, {"elements", ch.total}, {"automatic", ch.automatic}};
+    if (ch.automatic) {
+      mesh["solves"] = ch.solves;
+      mesh["converged"] = ch.converged;
+      mesh["criterion_frequency_hz"] = ch.criterion_frequency_hz;
+      mesh["criterion"] =
+          "members without 'elements': element length h with k h <= " + number_text(kBendingKh) + " for bending (k = (w^2 m/EI)^(1/4)) and <= " +
+          number_text(kBarKh) + " for axial and torsion waves, w the highest requested mode (estimated frequency error below 0.1 %)";
+      if (!ch.converged) mesh["warning"] = "the element limits stopped the refinement: the highest modes may not be converged";
+    }
+    out["mesh"] = mesh;
+  }
   out["timing_ms"] = {{"assembly", r.assembly_ms}, {"static", r.static_ms}, {"eigen", r.eigen_ms}, {"total", r.total_ms}};
   return out;
 }

@@ -81,6 +81,10 @@ class FloatingSystem {
   StaticState solve_held(const Matrix3d& orientation) const;
 
   LinearSystem linearize(const StaticState& st) const;
+  // Size of linearize()'s system (free degrees of freedom), known before any static solve.
+  int dofs() const {
+    return static_cast<int>(gnd_free_.size()) + (has_body() ? (structure_.joint ? 0 : 3) + 3 + static_cast<int>(P_.cols()) : 0);
+  }
   // Condensed 3x3 static stiffness of the rotations (Eq. 13b with q condensed out).
   // `consistent` uses the deformed first moment whatever the option (the exact Newton tangent).
   Matrix3d rotational_stiffness(const StaticState& st, bool consistent = false) const;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "engine/analysis/mode_description.hpp"
+#include "engine/common/errors.hpp"
 
 namespace scole {
 
@@ -12,6 +13,18 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 }  // namespace
+
+int modal_dof_count(const LinearSystem& lin, const ModalOptions& opt, std::vector<int>* condensed) {
+  std::vector<int> c;
+  if (opt.condense_massless_ground)
+    for (int i = 0; i < lin.n_ground; ++i) {
+      // The joint's translations carry the body's mass; every other cable DOF is massless.
+      if (std::abs(lin.M.coeff(i, i)) == 0.0) c.push_back(i);
+    }
+  const int n = lin.size() - static_cast<int>(c.size());
+  if (condensed) *condensed = std::move(c);
+  return n;
+}
 
 double signed_frequency_hz(double lambda) {
   const double f = std::sqrt(std::abs(lambda)) / (2.0 * kPi);
@@ -38,11 +51,13 @@ ModalResult modal_analysis(const FloatingSystem& system, const ModalOptions& opt
   const double knorm = lin.K.norm();
   out.asymmetry = knorm > 0 ? (lin.K - SparseMatrix(lin.K.transpose())).norm() / knorm : 0.0;
   std::vector<int> condense;
-  if (opt.condense_massless_ground)
-    for (int i = 0; i < lin.n_ground; ++i) {
-      // The joint's translations carry the body's mass; every other cable DOF is massless.
-      if (std::abs(lin.M.coeff(i, i)) == 0.0) condense.push_back(i);
-    }
+  const int solvable = modal_dof_count(lin, opt, &condense);
+  if (opt.eigen.count > solvable)
+    throw InputError("count", std::to_string(opt.eigen.count) + " modes asked for, but the structure has " + std::to_string(solvable) +
+                                  " degrees of freedom (at most " + std::to_string(solvable) + " modes)" +
+                                  " - ask for fewer, or mesh the members finer");
+  const double mnorm = lin.M.norm();
+  out.rigid_threshold = mnorm > 0 ? kRigidModeTolerance * Ks.norm() / mnorm : 0.0;
   out.assembly_ms = ms_since(t);
 
   report_progress(progress, 0.5, "eigensolution");
@@ -54,17 +69,19 @@ ModalResult modal_analysis(const FloatingSystem& system, const ModalOptions& opt
   out.eigenvalues = er.eigenvalues;
 
   report_progress(progress, 0.9, "mode shapes");
-  for (int k = 0; k < er.eigenvalues.size(); ++k) {
+  for (int k = 0; k < out.eigenvalues.size(); ++k)
+    if (std::abs(out.eigenvalues(k)) <= out.rigid_threshold) out.eigenvalues(k) = 0.0;  // round-off zero: rigid-body mode
+  if (!opt.lab_descriptions) canonical_cluster_basis(system, out.static_state, out.eigenvalues, out.rigid_threshold, out.vectors);
+  for (int k = 0; k < out.eigenvalues.size(); ++k) {
     Mode m;
-    m.eigenvalue = er.eigenvalues(k);
-    // Round-off zero: a rigid-body mode of a free or suspended structure.
-    const double scale = std::max(1.0, std::abs(er.eigenvalues(er.eigenvalues.size() - 1)));
-    if (std::abs(m.eigenvalue) < 1e-10 * scale) m.eigenvalue = out.eigenvalues(k) = 0.0;
+    m.eigenvalue = out.eigenvalues(k);
+    m.rigid = m.eigenvalue == 0.0;
     m.frequency_hz = signed_frequency_hz(m.eigenvalue);
     m.stable = m.eigenvalue >= 0.0;
-    const Eigen::VectorXd x = er.vectors.col(k);
+    const Eigen::VectorXd x = out.vectors.col(k);
     m.shape = system.nodal_shape(out.static_state, x);
-    m.description = describe_mode(system, lin, x, m.eigenvalue, m.shape);
+    m.description = opt.lab_descriptions ? describe_lab_mode(system, lin, x, m.eigenvalue, m.shape)
+                                         : describe_mode(system, lin, x, m.eigenvalue, m.shape);
     out.modes.push_back(std::move(m));
   }
   out.total_ms = ms_since(t0);

@@ -1,6 +1,8 @@
 #include "engine/analysis/mode_description.hpp"
 
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <map>
 
 namespace scole {
@@ -46,8 +48,8 @@ std::string cable_mode_name(const Mesh& mesh, const std::vector<NodalVector>& sh
 
 }  // namespace
 
-std::string describe_mode(const FloatingSystem& system, const LinearSystem& lin, const Eigen::VectorXd& x,
-                          double eigenvalue, const std::vector<NodalVector>& shape) {
+std::string describe_lab_mode(const FloatingSystem& system, const LinearSystem& lin, const Eigen::VectorXd& x,
+                              double eigenvalue, const std::vector<NodalVector>& shape) {
   const Mesh& mesh = system.mesh();
   const GroupEnergy ge = element_energies(mesh, shape);
   const double lam = std::abs(eigenvalue);
@@ -113,6 +115,288 @@ std::string describe_mode(const FloatingSystem& system, const LinearSystem& lin,
   }
   if (cable > 0.2 * ge.total) what += ", with cable motion";
   return what;
+}
+
+}  // namespace scole
+
+// ---------------------------------------------------------------------------------------------
+// Any structure.
+
+namespace scole {
+
+namespace {
+
+std::vector<char> nodes_on_members(const Mesh& mesh) {
+  std::vector<char> used(mesh.nodes.size(), 0);
+  for (const Element& e : mesh.elements) used[e.a] = used[e.b] = 1;
+  return used;
+}
+
+// A number for a description: 4 significant digits, round-off zeros as 0.
+std::string short_number(double v, double scale) {
+  if (std::abs(v) <= 1e-9 * std::max(1.0, scale)) v = 0.0;
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+// "x", "y", "z" for a direction along an axis, else "(0.6, 0.8, 0)"; the sign made positive on
+// the largest component.
+std::string direction_text(Vector3d d) {
+  d.normalize();
+  int k = 0;
+  d.cwiseAbs().maxCoeff(&k);
+  if (d(k) < 0) d = -d;
+  if (d(k) > 1.0 - 1e-6) return k == 0 ? "x" : k == 1 ? "y" : "z";
+  return "(" + short_number(d.x(), 1) + ", " + short_number(d.y(), 1) + ", " + short_number(d.z(), 1) + ")";
+}
+
+// Elastic strain energy of one element split by deformation: the local stiffness is block
+// diagonal in axial (ux), torsion (rx), bending in the local x-y plane (uy, rz) and in the
+// local x-z plane (uz, ry), so the parts add up to the element's whole strain energy.
+enum Part { kAxial = 0, kTorsion = 1, kBendingY = 2, kBendingZ = 3 };
+const char* const kPartText[] = {"axial", "torsion", "bending in the members' local x-y plane (motion along local y)",
+                                 "bending in the members' local x-z plane (motion along local z)"};
+
+std::array<double, 4> element_parts(const Mesh& mesh, const Element& e, const std::vector<NodalVector>& shape) {
+  const Matrix3d R = beam_local_axes(mesh.nodes[e.a], mesh.nodes[e.b]);
+  Vector12d d;
+  d << shape[e.a], shape[e.b];
+  const Vector12d dl = beam_transformation(R) * d;
+  const Vector12d f = beam_local_stiffness(e.section, mesh.length(e)) * dl;
+  static constexpr int part_of[12] = {kAxial, kBendingY, kBendingZ, kTorsion, kBendingZ, kBendingY,
+                                      kAxial, kBendingY, kBendingZ, kTorsion, kBendingZ, kBendingY};
+  std::array<double, 4> out{0, 0, 0, 0};
+  for (int i = 0; i < 12; ++i) out[part_of[i]] += 0.5 * dl(i) * f(i);
+  return out;
+}
+
+std::string percent(double fraction) { return std::to_string(static_cast<int>(std::lround(100 * fraction))) + " %"; }
+
+}  // namespace
+
+MassProperties mesh_mass_properties(const Mesh& mesh) {
+  MassProperties p;
+  Vector3d first = Vector3d::Zero();
+  Matrix3d second = Matrix3d::Zero();  // sum of own inertias about own centres
+  std::vector<std::pair<double, Vector3d>> points;
+  for (const Element& e : mesh.elements) {
+    const double L = mesh.length(e), m = e.section.mass_per_length * L;
+    const Vector3d ax = (mesh.nodes[e.b] - mesh.nodes[e.a]) / L;
+    second += m * L * L / 12.0 * (Matrix3d::Identity() - ax * ax.transpose()) + m * e.section.Ixx_over_m * ax * ax.transpose();
+    points.emplace_back(m, 0.5 * (mesh.nodes[e.a] + mesh.nodes[e.b]));
+  }
+  for (size_t i = 0; i < mesh.lumped_mass.size(); ++i)
+    if (mesh.lumped_mass[i] > 0) points.emplace_back(mesh.lumped_mass[i], mesh.nodes[i]);
+  for (const auto& [m, r] : points) {
+    p.mass += m;
+    first += m * r;
+  }
+  if (p.mass <= 0) return p;
+  p.center = first / p.mass;
+  p.inertia = second;
+  for (const auto& [m, r] : points) {
+    const Vector3d d = r - p.center;
+    p.inertia += m * (d.squaredNorm() * Matrix3d::Identity() - d * d.transpose());
+  }
+  return p;
+}
+
+RigidFit fit_rigid_motion(const Mesh& mesh, const std::vector<NodalVector>& shape, const Vector3d& about) {
+  const std::vector<char> used = nodes_on_members(mesh);
+  // Rotations weighted by a length of the structure so both kinds of equation have one unit.
+  Vector3d lo = Vector3d::Constant(1e300), hi = Vector3d::Constant(-1e300);
+  for (size_t i = 0; i < mesh.nodes.size(); ++i)
+    if (used[i]) {
+      lo = lo.cwiseMin(mesh.nodes[i]);
+      hi = hi.cwiseMax(mesh.nodes[i]);
+    }
+  const double rho = std::max(1e-3, 0.5 * (hi - lo).norm());
+  Eigen::Matrix<double, 6, 6> N = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix<double, 6, 1> b = Eigen::Matrix<double, 6, 1>::Zero();
+  for (size_t i = 0; i < mesh.nodes.size(); ++i) {
+    if (!used[i]) continue;
+    Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
+    A.block<3, 3>(0, 0).setIdentity();
+    A.block<3, 3>(0, 3) = -skew(mesh.nodes[i] - about);  // theta x r
+    A.block<3, 3>(3, 3) = rho * Matrix3d::Identity();
+    Eigen::Matrix<double, 6, 1> y;
+    y << shape[i].head<3>(), rho * shape[i].tail<3>();
+    N += A.transpose() * A;
+    b += A.transpose() * y;
+  }
+  const Eigen::Matrix<double, 6, 1> a = N.ldlt().solve(b);
+  return {a.head<3>(), a.tail<3>()};
+}
+
+std::string describe_mode(const FloatingSystem& system, const LinearSystem& lin, const Eigen::VectorXd& x,
+                          double eigenvalue, const std::vector<NodalVector>& shape) {
+  const Mesh& mesh = system.mesh();
+  if (eigenvalue == 0.0) {
+    const MassProperties mp = mesh_mass_properties(mesh);
+    const Vector3d c = system.has_body() ? system.joint() : mp.center;
+    const RigidFit f = fit_rigid_motion(mesh, shape, c);
+    double size = 0;
+    for (const Vector3d& p : mesh.nodes) size = std::max(size, (p - c).norm());
+    size = std::max(size, 1e-3);
+    if (f.rotation.norm() * size <= 1e-6 * f.translation.norm())
+      return "rigid-body translation along " + direction_text(f.translation);
+    const Vector3d th = f.rotation;
+    const Vector3d p0 = c + th.cross(f.translation) / th.squaredNorm();  // the axis' point nearest c
+    std::string text = "rigid-body rotation about " + direction_text(th) + " through (" + short_number(p0.x(), size) + ", " +
+                       short_number(p0.y(), size) + ", " + short_number(p0.z(), size) + ")";
+    const double along = std::abs(f.translation.dot(th.normalized()));
+    if (along > 1e-3 * f.translation.norm() + 1e-9 * size * th.norm()) text += " with a translation along it";
+    return text;
+  }
+
+  // Elastic: the member group with the most strain energy, and its dominant deformation.
+  std::map<std::string, std::array<double, 4>> groups;
+  double total = 0;
+  for (const Element& e : mesh.elements) {
+    const std::array<double, 4> p = element_parts(mesh, e, shape);
+    auto& g = groups.try_emplace(e.group, std::array<double, 4>{0, 0, 0, 0}).first->second;
+    for (int i = 0; i < 4; ++i) {
+      g[i] += p[i];
+      total += p[i];
+    }
+  }
+  // Twice the whole potential energy of the mode (elastic + preload + anything else), x^T K x = lambda x^T M x.
+  const double whole = 0.5 * std::abs(eigenvalue) * x.dot(lin.M * x);
+  std::string prefix;
+  if (!(total > 0.5 * whole)) {
+    prefix = system.gravity().norm() > 0 ? "pendulum or string motion under the gravity preload (geometric stiffness)"
+                                          : "stiffness mostly outside the members' elastic energy";
+    if (!(total > 1e-6 * whole)) return prefix;
+    prefix += "; ";
+  }
+  std::string best;
+  double best_e = -1;
+  for (const auto& [name, p] : groups) {
+    const double e = p[0] + p[1] + p[2] + p[3];
+    if (e > best_e) {
+      best_e = e;
+      best = name;
+    }
+  }
+  const std::array<double, 4>& p = groups.at(best);
+  int k = 0;
+  for (int i = 1; i < 4; ++i)
+    if (p[i] > p[k]) k = i;
+  std::string what = kPartText[k];
+  const double bending = p[kBendingY] + p[kBendingZ];
+  if ((k == kBendingY || k == kBendingZ) && std::min(p[kBendingY], p[kBendingZ]) > 0.25 * bending)
+    what = "bending in both local planes (y " + percent(p[kBendingY] / best_e) + ", z " + percent(p[kBendingZ] / best_e) + ")";
+  else if (p[k] < 0.75 * best_e) {
+    // A mix: name the runner-up too.
+    int k2 = k == 0 ? 1 : 0;
+    for (int i = 0; i < 4; ++i)
+      if (i != k && p[i] > p[k2]) k2 = i;
+    what += " with " + std::string(kPartText[k2]);
+  }
+  std::string g = "member group '" + best + "'";
+  if (groups.size() > 1) g += " (" + percent(best_e / total) + " of the strain energy)";
+  return prefix + g + ": " + what;
+}
+
+void canonical_cluster_basis(const FloatingSystem& system, const StaticState& st, const Eigen::VectorXd& lam,
+                             double /*rigid_threshold*/, Eigen::MatrixXd& V) {
+  if (system.has_body()) return;  // the body's inertia is not in the mesh; its modes stay as solved
+  const Mesh& mesh = system.mesh();
+  const int n = static_cast<int>(lam.size());
+  int k = 0;
+  while (k < n) {
+    int e = k + 1;
+    if (lam(k) == 0.0) {
+      while (e < n && lam(e) == 0.0) ++e;
+    } else {
+      while (e < n && lam(e) != 0.0 && std::abs(lam(e) - lam(e - 1)) <= 1e-8 * std::abs(lam(e))) ++e;
+    }
+    const int r = e - k;
+    if (lam(k) == 0.0) {
+      // Rigid cluster: fit each vector's rigid motion about the mass centre (a = [t; theta]),
+      // then pick, in order, translations x, y, z and rotations about the principal axes.
+      const MassProperties mp = mesh_mass_properties(mesh);
+      Eigen::MatrixXd A(6, r);
+      for (int j = 0; j < r; ++j) {
+        const RigidFit f = fit_rigid_motion(mesh, system.nodal_shape(st, V.col(k + j)), mp.center);
+        A.col(j) << f.translation, f.rotation;
+      }
+      Eigen::Matrix<double, 6, 6> G = Eigen::Matrix<double, 6, 6>::Zero();
+      G.block<3, 3>(0, 0) = mp.mass * Matrix3d::Identity();
+      G.block<3, 3>(3, 3) = mp.inertia;
+      Matrix3d axes = Matrix3d::Identity();
+      const Matrix3d Jn = mp.inertia / std::max(mp.inertia.trace(), 1e-300);
+      if ((Jn - Matrix3d(Jn.diagonal().asDiagonal())).norm() > 1e-9) {
+        Eigen::SelfAdjointEigenSolver<Matrix3d> es(mp.inertia);
+        const Matrix3d P = es.eigenvectors();
+        std::vector<char> taken(3, 0);
+        for (int ax = 0; ax < 3; ++ax) {  // the principal axis nearest x, then y, then z
+          int best = -1;
+          for (int c = 0; c < 3; ++c)
+            if (!taken[c] && (best < 0 || std::abs(P(ax, c)) > std::abs(P(ax, best)))) best = c;
+          taken[best] = 1;
+          axes.col(ax) = P(ax, best) < 0 ? Vector3d(-P.col(best)) : Vector3d(P.col(best));
+        }
+      }
+      const Eigen::MatrixXd AtG = A.transpose() * G;
+      const Eigen::MatrixXd gram = AtG * A;  // ~ identity for mass-normalised rigid vectors
+      const Eigen::LDLT<Eigen::MatrixXd> gram_ldlt(gram);
+      std::vector<Eigen::VectorXd> basis;
+      std::vector<Eigen::VectorXd> candidates;
+      for (int c = 0; c < 6; ++c) {
+        Eigen::Matrix<double, 6, 1> t = Eigen::Matrix<double, 6, 1>::Zero();
+        if (c < 3) t(c) = 1.0;
+        else t.tail<3>() = axes.col(c - 3);
+        candidates.push_back(gram_ldlt.solve(AtG * t));
+      }
+      for (double accept : {0.5, 1e-3}) {
+        for (const Eigen::VectorXd& cand : candidates) {
+          if (static_cast<int>(basis.size()) == r) break;
+          Eigen::VectorXd v = cand;
+          const double norm0 = std::sqrt(v.dot(gram * v));
+          if (!(norm0 > 0)) continue;
+          v /= norm0;
+          for (const auto& b : basis) v -= b * (b.dot(gram * v));
+          const double nv = std::sqrt(std::max(0.0, v.dot(gram * v)));
+          bool dup = false;
+          for (const auto& b : basis) dup = dup || std::abs(b.dot(gram * cand)) > (1 - 1e-12) * norm0;
+          if (nv > accept && !dup) basis.push_back(v / nv);
+        }
+      }
+      if (static_cast<int>(basis.size()) == r) {
+        Eigen::MatrixXd C(r, r);
+        for (int j = 0; j < r; ++j) C.col(j) = basis[j];
+        // Gram-Schmidt was in the gram metric; in Z's own metric (M-orthonormal) C is orthonormal
+        // when the vectors are rigid (gram = I). Re-orthonormalise exactly in that metric.
+        Eigen::HouseholderQR<Eigen::MatrixXd> qr(C);
+        Eigen::MatrixXd Rq = qr.matrixQR().topRows(r).triangularView<Eigen::Upper>();
+        Eigen::MatrixXd Cq = C * Rq.inverse();  // = the orthogonal factor
+        for (int j = 0; j < r; ++j)
+          if (Rq(j, j) < 0) Cq.col(j) = -Cq.col(j);
+        V.middleCols(k, r) = V.middleCols(k, r) * Cq;
+      }
+    } else if (r > 1) {
+      // Degenerate elastic cluster: rotate it to diagonalise sum_i (1 ux^2 + 2 uy^2 + 3 uz^2).
+      std::vector<std::vector<NodalVector>> shapes;
+      for (int j = 0; j < r; ++j) shapes.push_back(system.nodal_shape(st, V.col(k + j)));
+      Eigen::MatrixXd W = Eigen::MatrixXd::Zero(r, r);
+      for (size_t i = 0; i < mesh.nodes.size(); ++i)
+        for (int a = 0; a < r; ++a)
+          for (int b = 0; b < r; ++b)
+            for (int d = 0; d < 3; ++d) W(a, b) += (d + 1) * shapes[a][i](d) * shapes[b][i](d);
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(W);
+      V.middleCols(k, r) = Eigen::MatrixXd(V.middleCols(k, r) * es.eigenvectors());
+    }
+    // Signs: the largest component positive, for every mode of a cluster.
+    if (r > 1 || lam(k) == 0.0)
+      for (int j = k; j < e; ++j) {
+        Eigen::Index i = 0;
+        V.col(j).cwiseAbs().maxCoeff(&i);
+        if (V(i, j) < 0) V.col(j) = -V.col(j);
+      }
+    k = e;
+  }
 }
 
 }  // namespace scole

@@ -21,20 +21,21 @@ Mesh build_mesh(const Structure& s) {
     if (m.to < 0 || m.to >= n) throw InputError(f + ".to", "node index out of range");
     if (m.from == m.to) throw InputError(f + ".to", "a member must join two different nodes");
     if ((s.nodes[m.to] - s.nodes[m.from]).norm() < 1e-9) throw InputError(f, "zero-length member");
-    if (m.elements < 1 || m.elements > kMaxElementsPerMember)
+    if (m.elements != kAutoElements && (m.elements < 1 || m.elements > kMaxElementsPerMember))
       throw InputError(f + ".elements", "must be between 1 and " + std::to_string(kMaxElementsPerMember));
-    total += m.elements;
+    total += m.elements == kAutoElements ? kStartElements : m.elements;
   }
   if (total > kMaxElements) throw InputError("members", "more than " + std::to_string(kMaxElements) + " elements in all");
 
   for (size_t i = 0; i < s.members.size(); ++i) {
     const Member& m = s.members[i];
     const Vector3d a = s.nodes[m.from], b = s.nodes[m.to];
+    const int count = m.elements == kAutoElements ? kStartElements : m.elements;
     int prev = m.from;
-    for (int k = 1; k <= m.elements; ++k) {
+    for (int k = 1; k <= count; ++k) {
       int next = m.to;
-      if (k < m.elements) {
-        mesh.nodes.push_back(a + (b - a) * (double(k) / m.elements));
+      if (k < count) {
+        mesh.nodes.push_back(a + (b - a) * (double(k) / count));
         next = static_cast<int>(mesh.nodes.size()) - 1;
       }
       mesh.elements.push_back({prev, next, m.section, m.group, static_cast<int>(i)});

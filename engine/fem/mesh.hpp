@@ -26,6 +26,10 @@ struct Mesh {
 // Limits on problem size, checked before anything is allocated.
 inline constexpr int kMaxElements = 4000;
 inline constexpr int kMaxElementsPerMember = 500;
+// Member::elements == kAutoElements: the count is chosen for the modes wanted
+// (engine/analysis/element_count.hpp); build_mesh alone uses kStartElements for it.
+inline constexpr int kAutoElements = 0;
+inline constexpr int kStartElements = 4;
 
 // Throws InputError (naming "members[i]...") for degenerate input.
 Mesh build_mesh(const Structure& s);
