@@ -48,7 +48,6 @@ LabCaseModel case_model(const ModelSpec& model, const std::string& case_name, do
   LabCaseModel lc;
   if (model.is_lab) {
     lc = build_lab_case(*parse_lab_case(case_name), model.lab, model.system, roll, model.joint_placement);
-    lc.modal.lab_descriptions = true;
   } else {
     lc.structure = model.custom;
     lc.options = model.system;
@@ -73,8 +72,13 @@ json normalize_modes(const json& spec) {
   // the default count is lowered to it (the normalized spec says so). Automatic element counts
   // refine the mesh until it has enough (engine/analysis/element_count.hpp).
   const LabCaseModel lc = case_model(model, c, out["roll_deg"].get<double>());
+  int dofs = kMaxModes;
   if (!has_automatic_elements(lc.structure)) {
-    const int dofs = FloatingSystem(lc.structure, lc.options).dofs();
+    try {
+      dofs = FloatingSystem(lc.structure, lc.options).dofs();
+    } catch (const NumericalError&) {
+      // A structure the engine cannot factorise fails when run, with its own error.
+    }
     if (out["count"].get<int>() > dofs) {
       if (raw.is_object() && raw.contains("count"))
         throw invalid_field("params.count", "the structure has " + std::to_string(dofs) + " degrees of freedom, so at most " +

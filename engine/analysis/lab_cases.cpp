@@ -41,6 +41,7 @@ LabCaseModel build_lab_case(LabCase c, const LabParams& params, const SystemOpti
     p.joint_z = mc.z() + kPaperJointAboveTrueMassCenter;
   }
   m.options = base;
+  m.modal.lab_descriptions = true;  // Table 4's wording, eigenvectors as solved
   switch (c) {
     case LabCase::Actual: break;
     case LabCase::MasslessCable:

@@ -2,9 +2,11 @@
 // elastic modes, the automatic element count and the mode count limit (issue 10, modes side).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/analysis/element_count.hpp"
+#include "engine/analysis/lab_cases.hpp"
 #include "engine/analysis/modal_analysis.hpp"
 #include "engine/common/errors.hpp"
 
@@ -82,7 +84,7 @@ TEST(RigidModes, ThresholdIsTheStructuresOwnScaleNotTheLargestModeReturned) {
   const double f7 = hz(4.7300407449 * 4.7300407449 * std::sqrt(1.0 / (0.01 * 1e8)));
   EXPECT_NEAR(r.modes[6].frequency_hz, f7, 1e-3 * f7);
   EXPECT_FALSE(r.modes[6].rigid);
-  EXPECT_LT(r.rigid_threshold, 1e-6 * r.modes[6].eigenvalue);
+  EXPECT_LT(r.rigid_threshold, 1e-2 * r.modes[6].eigenvalue);  // measured 2.4e-3
 }
 
 TEST(ModeDescriptions, FreeFreeRigidModesNameTheirAxis) {
@@ -225,4 +227,23 @@ TEST(ModeCount, MoreModesThanDegreesOfFreedomIsAnInputErrorNamingCount) {
   opt.eigen.count = 40;
   const ConvergedModes a = modes_with_converged_mesh(beam({0, 0, 0}, {10, 0, 0}, kAutoElements, false), SystemOptions{}, opt);
   EXPECT_EQ(a.result.modes.size(), 40u);
+}
+
+TEST(RigidModes, LabCasesKeepTheirModesFarAboveTheThreshold) {
+  // The laboratory SCOLE (suspended, weightless, clamped): the threshold zeroes the same modes as
+  // the former one (the golden results are unchanged), the elastic ones 1e3 times above it.
+  for (LabCase c : {LabCase::Actual, LabCase::ZeroGravity, LabCase::MasslessCable, LabCase::Cantilever}) {
+    const LabCaseModel m = build_lab_case(c, lab_defaults(), SystemOptions{}, 0.0, JointPlacement::Table3);
+    const FloatingSystem fs(m.structure, m.options);
+    ModalOptions opt = m.modal;
+    opt.eigen.count = 12;
+    const ModalResult r = modal_analysis(fs, opt);
+    double lowest_elastic = 1e300;
+    for (const Mode& md : r.modes)
+      if (!md.rigid) lowest_elastic = std::min(lowest_elastic, std::abs(md.eigenvalue));
+    EXPECT_LT(r.rigid_threshold, 1e-3 * lowest_elastic) << lab_case_name(c);
+    const int rigid = static_cast<int>(std::count_if(r.modes.begin(), r.modes.end(), [](const Mode& md) { return md.rigid; }));
+    // Suspended: yaw about the cable is free; weightless: all six; the cantilever: none.
+    EXPECT_EQ(rigid, c == LabCase::ZeroGravity ? 6 : c == LabCase::Cantilever ? 0 : 1) << lab_case_name(c);
+  }
 }

@@ -80,10 +80,15 @@ json our_spec(const Case& c) {
 
 // The deck: every member in `per_member` B32R elements (2 per_member + 1 nodes).
 std::string calculix_deck(const Case& c, int per_member) {
+  // CalculiX reads at most 20 characters per field: 12 significant digits, round-off zeros as 0.
+  auto num = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.12g", std::abs(v) < 1e-12 ? 0.0 : v);
+    return std::string(buf);
+  };
   std::ostringstream out;
-  out.precision(15);
   out << "** " << c.title << "\n*NODE, NSET=NALL\n";
-  for (size_t i = 0; i < c.nodes.size(); ++i) out << i + 1 << ", " << c.nodes[i][0] << ", " << c.nodes[i][1] << ", " << c.nodes[i][2] << "\n";
+  for (size_t i = 0; i < c.nodes.size(); ++i) out << i + 1 << ", " << num(c.nodes[i][0]) << ", " << num(c.nodes[i][1]) << ", " << num(c.nodes[i][2]) << "\n";
   int next_node = static_cast<int>(c.nodes.size()) + 1, next_el = 1;
   std::ostringstream elements, sections;
   for (size_t k = 0; k < c.members.size(); ++k) {
@@ -93,7 +98,8 @@ std::string calculix_deck(const Case& c, int per_member) {
     std::vector<int> ids = {m.from + 1};
     for (int j = 1; j < 2 * per_member; ++j) {
       const double s = double(j) / (2 * per_member);
-      out << next_node << ", " << a[0] + s * (b[0] - a[0]) << ", " << a[1] + s * (b[1] - a[1]) << ", " << a[2] + s * (b[2] - a[2]) << "\n";
+      out << next_node << ", " << num(a[0] + s * (b[0] - a[0])) << ", " << num(a[1] + s * (b[1] - a[1])) << ", " << num(a[2] + s * (b[2] - a[2]))
+          << "\n";
       ids.push_back(next_node++);
     }
     ids.push_back(m.to + 1);
@@ -103,8 +109,8 @@ std::string calculix_deck(const Case& c, int per_member) {
     const double d[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
     const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
     const bool vertical = std::abs(d[2]) > 0.9 * len;
-    sections << "*MATERIAL, NAME=MAT" << k << "\n*ELASTIC\n" << m.tube.E << ", 0.0\n*DENSITY\n" << m.tube.rho << "\n";
-    sections << "*BEAM SECTION, ELSET=M" << k << ", MATERIAL=MAT" << k << ", SECTION=PIPE\n" << m.tube.ro << ", " << m.tube.t << "\n"
+    sections << "*MATERIAL, NAME=MAT" << k << "\n*ELASTIC\n" << num(m.tube.E) << ", 0.0\n*DENSITY\n" << num(m.tube.rho) << "\n";
+    sections << "*BEAM SECTION, ELSET=M" << k << ", MATERIAL=MAT" << k << ", SECTION=PIPE\n" << num(m.tube.ro) << ", " << num(m.tube.t) << "\n"
              << (vertical ? "1, 0, 0" : "0, 0, 1") << "\n";
   }
   out << elements.str();
@@ -112,15 +118,15 @@ std::string calculix_deck(const Case& c, int per_member) {
   out << "*ELSET, ELSET=EALL\n";
   for (size_t k = 0; k < c.members.size(); ++k) out << "M" << k << "\n";
   out << sections.str();
-  for (size_t k = 0; k < c.masses.size(); ++k) out << "*MASS, ELSET=PM" << k << "\n" << c.masses[k].second << "\n";
+  for (size_t k = 0; k < c.masses.size(); ++k) out << "*MASS, ELSET=PM" << k << "\n" << num(c.masses[k].second) << "\n";
   if (!c.supports.empty()) {
     out << "*BOUNDARY\n";
     for (int s : c.supports) out << s + 1 << ", 1, 6\n";
   }
   const double g = std::sqrt(c.gravity[0] * c.gravity[0] + c.gravity[1] * c.gravity[1] + c.gravity[2] * c.gravity[2]);
   if (g > 0) {
-    out << "*STEP, NLGEOM\n*STATIC\n*DLOAD\nEALL, GRAV, " << g << ", " << c.gravity[0] / g << ", " << c.gravity[1] / g << ", "
-        << c.gravity[2] / g << "\n*END STEP\n*STEP, PERTURBATION\n";
+    out << "*STEP, NLGEOM\n*STATIC\n*DLOAD\nEALL, GRAV, " << num(g) << ", " << num(c.gravity[0] / g) << ", " << num(c.gravity[1] / g) << ", "
+        << num(c.gravity[2] / g) << "\n*END STEP\n*STEP, PERTURBATION\n";
   } else {
     out << "*STEP\n";
   }
