@@ -41,7 +41,7 @@ TEST(ModesCustom, FreeBeamRigidModesAreZeroAndStable) {
 
 TEST(ModesCustom, DefaultElementCountConvergesModeNine) {
   // 9-ft cantilever: mode 9 (5th bending) within 0.5 % of closed form with the default;
-  // "elements": 4 is honoured (and 12.5 % high).
+  // "elements": 4 is honoured (and 14 % high).
   const double b5 = 14.1371654913, f9 = b5 * b5 * std::sqrt(1648 / (0.01391 * std::pow(9.0, 4))) / (2 * kPi);
   json model = {{"nodes", {{0, 0, 0}, {9, 0, 0}}}, {"members", {tube(0, 1)}}, {"supports", {0}}};
   const json norm = scole::api::normalize_spec(spec_of(model, {{"count", 10}}));

@@ -177,7 +177,7 @@ TEST(ModeDescriptions, PreloadedPendulumSaysSo) {
 
 TEST(ElementCount, AutomaticCountConvergesTheRequestedModes) {
   // A 9-ft cantilever (the mast tube), 10 modes: mode 9 is the 5th bending mode. Four elements
-  // per member (the former fixed default) put it 12.5 % high.
+  // per member (the former fixed default) put it 14 % high.
   const double L = 9.0, b5 = 14.1371654913;
   const double f9 = hz(b5 * b5 * std::sqrt(kSteel.EI / (kSteel.mass_per_length * std::pow(L, 4))));
   ModalOptions opt;
