@@ -1,5 +1,6 @@
 #include "api/model_spec.hpp"
 
+#include "api/model_body.hpp"
 #include "api/node_ref.hpp"
 #include "api/validate.hpp"
 #include "engine/fem/mesh.hpp"
@@ -92,7 +93,7 @@ Vector3d parse_vec3(const json& v, const std::string& path, const Range& r) {
 json vec3_normalized(const Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 ModelSpec parse_custom(const json& m, const std::string& path) {
-  reject_unknown_keys(m, path, {"nodes", "node_names", "members", "lumped_masses", "supports", "gravity"});
+  reject_unknown_keys(m, path, {"nodes", "node_names", "members", "lumped_masses", "supports", "gravity", "rigid_body", "suspension"});
   ModelSpec spec;
   spec.is_lab = false;
   Structure& s = spec.custom;
@@ -163,7 +164,7 @@ ModelSpec parse_custom(const json& m, const std::string& path) {
     for (size_t i = 0; i < sp.size(); ++i) s.supports.push_back(node_index(sp[i], path + ".supports[" + std::to_string(i) + "]"));
   }
   s.gravity = m.contains("gravity") ? parse_vec3(m.at("gravity"), path + ".gravity", kGravityComponent) : Vector3d::Zero();
-  if (s.gravity.norm() > 0 && s.supports.empty())
+  if (s.gravity.norm() > 0 && s.supports.empty() && !m.contains("rigid_body"))
     throw invalid_field(path + ".supports", "a structure under gravity needs at least one support");
   // Normalized: written from the parsed values (every default out), never a copy of the input.
   json norm_nodes = json::array(), norm_members = json::array(), norm_masses = json::array();
@@ -177,6 +178,7 @@ ModelSpec parse_custom(const json& m, const std::string& path) {
   for (const auto& [name, index] : s.node_tags) norm_names[name] = index;
   spec.normalized = {{"nodes", norm_nodes}, {"node_names", norm_names}, {"members", norm_members},
                      {"lumped_masses", norm_masses}, {"supports", s.supports}, {"gravity", vec3_normalized(s.gravity)}};
+  parse_body_and_suspension(m, path, spec);  // api/model_body.cpp: rigid_body, suspension
   return spec;
 }
 
@@ -186,9 +188,16 @@ ModelSpec parse_model(const json& model) {
   if (model.is_null()) return parse_lab(json::object(), "model");
   require_object(model, "model");
   if (model.contains("preset")) {
-    if (!model.at("preset").is_string() || model.at("preset").get<std::string>() != "lab")
-      throw invalid_field("model.preset", "unknown preset (available: lab)");
-    return parse_lab(model, "model");
+    if (!model.at("preset").is_string()) throw invalid_field("model.preset", "must be a preset name (a string)");
+    const std::string name = model.at("preset").get<std::string>();
+    if (name == "lab") return parse_lab(model, "model");
+    if (auto preset = named_preset(name)) {  // api/model_body.cpp
+      reject_unknown_keys(model, "model", {"preset"});
+      return *preset;
+    }
+    std::string known = "lab";
+    for (const auto& n : model_preset_names()) known += ", " + n;
+    throw invalid_field("model.preset", "unknown preset (available: " + known + ")");
   }
   if (model.empty()) return parse_lab(json::object(), "model");
   return parse_custom(model, "model");
@@ -232,7 +241,7 @@ json model_schema() {
                     {"title", "lab"},
                     {"properties", {{"preset", {{"type", "string"}, {"enum", {"lab"}}}},
                                     {"overrides", {{"type", "object"}, {"properties", overrides}}}}}};
-  const json custom = {
+  json custom = {
       {"type", "object"},
       {"title", "custom"},
       {"required", {"nodes", "members"}},
@@ -244,11 +253,15 @@ json model_schema() {
         {"lumped_masses", {{"type", "array"}, {"items", {{"type", "object"}, {"properties", {{"node", node_ref_schema()}, {"mass", number_schema(kLumpedMass)}}}}}}},
         {"supports", {{"type", "array"}, {"items", node_ref_schema()}}},
         {"gravity", vec3(kGravityComponent)}}}};
+  for (const auto& el : body_schema_properties().items()) custom["properties"][el.key()] = el.value();  // api/model_body.cpp
+  json named = {{"type", "object"}, {"title", "named preset"}, {"required", {"preset"}},
+                {"properties", {{"preset", {{"type", "string"}, {"enum", model_preset_names()}}}}}};
   return {{"description",
-           "Omit for the laboratory SCOLE; {\"preset\":\"lab\",\"overrides\":{...}}; or a custom structure "
-           "{nodes, members, lumped_masses, supports, gravity}. Units: ft, slug, lb, s."},
+           "Omit for the laboratory SCOLE; {\"preset\":\"lab\",\"overrides\":{...}}; a named preset {\"preset\":\"orbit\"} or "
+           "{\"preset\":\"bus-arrays\"}; or a custom structure {nodes, members, lumped_masses, supports, gravity, rigid_body, suspension}. "
+           "Units: ft, slug, lb, s."},
           {"type", "object"},
-          {"anyOf", {lab, custom}}};
+          {"anyOf", {lab, named, custom}}};
 }
 
 }  // namespace scole::api

@@ -1,6 +1,7 @@
 #include "api/presets.hpp"
 
 #include "api/job_kind.hpp"
+#include "api/model_body.hpp"
 #include "api/reference.hpp"
 
 namespace scole::api {
@@ -14,6 +15,31 @@ json default_params(const json& schema) {
     for (auto it = schema["properties"].begin(); it != schema["properties"].end(); ++it)
       if (it.value().is_object() && it.value().contains("default")) params[it.key()] = it.value()["default"];
   return params;
+}
+
+// The named model presets' scenarios (api/model_body.cpp): each preset through the kinds it is for.
+json preset_scenarios() {
+  auto scenario = [](const std::string& preset, const std::string& kind, const std::string& name, const std::string& summary, json params) {
+    return json{{"name", preset + "/" + kind + "/" + name},
+                {"kind", kind},
+                {"summary", summary},
+                {"spec", {{"kind", kind}, {"model", {{"preset", preset}}}, {"params", std::move(params)}}}};
+  };
+  const json tip_actuators = json::array({{{"type", "force"}, {"at", "tip_right"}, {"direction", "x"}},
+                                          {{"type", "force"}, {"at", "tip_left"}, {"direction", "x"}},
+                                          {{"type", "force"}, {"at", "mid_right"}, {"direction", "x"}},
+                                          {{"type", "force"}, {"at", "mid_left"}, {"direction", "x"}},
+                                          {{"type", "torque"}, {"at", "joint"}, {"direction", "z"}}});
+  return json::array(
+      {scenario("orbit", "modes", "free-floating", "the SCOLE in orbit: six rigid-body modes (zero), then the elastic ones", {{"count", 12}}),
+       scenario("orbit", "maneuver", "roll-natural-control", "20-deg roll of the SCOLE in orbit (no cable, zero g), natural control",
+                {{"control", "natural"}, {"duration_s", 6.0}}),
+       scenario("bus-arrays", "maneuver-plan", "yaw", "minimum-time 20-deg yaw of the bus with its arrays (its own inertia about z)",
+                {{"axis", "yaw"}}),
+       scenario("bus-arrays", "maneuver", "yaw-decentralized",
+                "20-deg yaw slew of the bus, decentralized control with thrusters at the arrays' tips and middles and a yaw torquer on the bus",
+                {{"axis", "yaw"}, {"control", "decentralized"}, {"actuators", tip_actuators}, {"output_node", "tip_right"},
+                 {"duration_s", 8.0}, {"modes", 12}})});
 }
 
 }  // namespace
@@ -59,13 +85,16 @@ json presets_document() {
                      {"example", {{"kind", k.name}, {"params", default_params(k.params_schema)}}}});
     for (auto& s : scenarios_of(k)) scenarios.push_back(std::move(s));
   }
+  for (auto& s : preset_scenarios()) scenarios.push_back(std::move(s));
   const json& paper = paper_values();
   json lab = {{"name", "lab"},
               {"summary", "The laboratory SCOLE of the paper: shuttle plate, mast, reflector antenna, "
                           "suspended by a cable through a universal joint (Tables 1-3)"},
               {"units", paper.value("units", json::object())},
               {"default", true}};
-  return {{"models", json::array({lab})}, {"kinds", kinds}, {"scenarios", scenarios}};
+  json models = json::array({lab});
+  for (const auto& m : model_presets_json()) models.push_back(m);
+  return {{"models", models}, {"kinds", kinds}, {"scenarios", scenarios}};
 }
 
 }  // namespace scole::api

@@ -3,6 +3,7 @@
 #include "api/errors.hpp"
 #include "api/geometry_json.hpp"
 #include "api/job_kind.hpp"
+#include "api/model_body.hpp"
 #include "api/model_spec.hpp"
 #include "api/param_table.hpp"
 #include "api/validate.hpp"
@@ -37,9 +38,15 @@ const ParamTable<NoEngineSpec>& equilibrium_params() {
 
 json normalize_equilibrium(const json& spec) {
   const ModelSpec model = parse_model(model_of(spec));
-  if (!model.is_lab) throw invalid_field("model", "equilibrium applies to the lab preset (a suspended structure)");
   const json& p = params_of(spec);
   json out = equilibrium_params().normalize(p);
+  if (!model.is_lab && !model.custom.body) {
+    // Clamped (or free-free) members: no rigid body to orient or free.
+    if (out["roll_deg"].get<double>() != 0 || out["pitch_deg"].get<double>() != 0 || p.contains("axis") || p.contains("angle_deg"))
+      throw invalid_field(p.contains("axis") || p.contains("angle_deg") ? "params.axis" : out["roll_deg"].get<double>() != 0 ? "params.roll_deg" : "params.pitch_deg",
+                          "a structure without a rigid_body has no orientation to hold (its supports hold it)");
+    if (out["free"].get<bool>()) throw invalid_field("params.free", "a structure without a rigid_body has no orientation to free");
+  }
   if (p.contains("axis") || p.contains("angle_deg")) {
     if (p.contains("roll_deg") || p.contains("pitch_deg"))
       throw invalid_field("params.axis", "give either roll_deg/pitch_deg or axis/angle_deg");
@@ -57,7 +64,13 @@ json normalize_equilibrium(const json& spec) {
 json run_equilibrium(const json& spec, const ProgressFn& progress) {
   const ModelSpec model = parse_model(spec.at("model"));
   const json& p = spec.at("params");
-  const LabCaseModel lc = build_lab_case(LabCase::Actual, model.lab, model.system, 0.0, model.joint_placement);
+  LabCaseModel lc;
+  if (model.is_lab) {
+    lc = build_lab_case(LabCase::Actual, model.lab, model.system, 0.0, model.joint_placement);
+  } else {
+    lc.structure = model.custom;
+    lc.options = model.system;
+  }
   const FloatingSystem fs(lc.structure, lc.options);
   Matrix3d R;
   if (p.contains("axis")) {
@@ -77,10 +90,22 @@ json run_equilibrium(const json& spec, const ProgressFn& progress) {
               {"holding_moment_magnitude", st.holding_moment.norm()},
               {"iterations", st.iterations},
               {"converged", st.converged},
-              {"true_mass_center", v3(fs.joint() + st.first_moment / fs.floating_mass())},
+              {"true_mass_center", fs.has_body() ? v3(fs.joint() + st.first_moment / fs.floating_mass()) : json(nullptr)},
               {"joint", v3(fs.joint())},
               {"deflection", nodal_json(fs.nodal_deflection(st))},
               {"units", {{"holding_moment", "ft lb, body axes"}, {"lengths", "ft, body axes"}}}};
+  if (!model.is_lab) {
+    // What kind of equilibrium this is (the lab's is always "suspended").
+    const Support sup = support_of(fs.structure());
+    out["support"] = support_name(sup);
+    if (sup == Support::FreeFloating || sup == Support::FreeFree)
+      out["note"] = "zero gravity, nothing holds it: the undeformed structure is an equilibrium at any orientation (the state is trivial)";
+    else if (sup == Support::Clamped)
+      out["note"] = "clamped at its supports: the static deflection under gravity (no rigid body, orientation fixed)";
+    else
+      out["note"] = p["free"].get<bool>() ? "suspended: Newton on the body's orientation (yaw about gravity fixed) until no moment acts at the joint"
+                                          : "suspended, held at the given orientation: holding_moment is what holds it there";
+  }
   write_geometry(out, fs);
   report_progress(progress, 1.0, "done");
   return out;

@@ -10,7 +10,9 @@
 #include "api/job_kind.hpp"
 #include "api/kinds/maneuver_params.hpp"
 #include "api/kinds/maneuver_run.hpp"
+#include "api/model_body.hpp"
 #include "api/model_spec.hpp"
+#include "api/node_ref.hpp"
 #include "api/param_table.hpp"
 #include "api/reference.hpp"
 #include "api/validate.hpp"
@@ -122,7 +124,121 @@ const ParamTable<ManeuverSimulationSpec>& maneuver_params() {
   return table;
 }
 
-Vector3d axis_of(const json& p) { return p.at("axis") == "pitch" ? Vector3d::UnitY() : Vector3d::UnitX(); }
+Vector3d axis_of(const json& p) { return axis_vector(p.at("axis")); }
+
+// ---- custom structures: the model's own inertia, actuators and output node on named nodes ----
+
+// A custom model's maneuver needs its rigid body (free-floating or suspended).
+void require_body(const ModelSpec& model, const char* kind) {
+  if (model.is_lab) return;
+  if (!model.custom.body)
+    throw invalid_field("model.rigid_body", std::string(kind) + " slews a rigid body: this structure has none (it is " +
+                                                support_name(support_of(model.custom)) + ")");
+}
+
+// The structure the maneuver simulates: the paper neglects the cable's mass (Sec. IX.B).
+LabCaseModel maneuver_case(const ModelSpec& model) {
+  if (model.is_lab) return build_lab_case(LabCase::MasslessCable, model.lab, model.system, 0.0, model.joint_placement);
+  LabCaseModel m{massless_cable(model.custom), model.system, {}};
+  m.modal.condense_massless_ground = model.custom.joint.has_value();
+  return m;
+}
+
+// The floating part's inertia about the reference point (suspended: the joint; free-floating:
+// by default the mass centre), as the maneuver's plant computes it.
+Matrix3d model_inertia(const ModelSpec& model) {
+  const LabCaseModel m = maneuver_case(model);
+  const FloatingSystem fs(m.structure, m.options);
+  const LinearSystem lin = fs.linearize(fs.solve_held(Matrix3d::Identity()));
+  return Matrix3d(lin.M.toDense().block(lin.offset_rotation(), lin.offset_rotation(), 3, 3));
+}
+
+// The structure node references resolve against (the lab's tags or the custom node names).
+Structure reference_structure(const ModelSpec& model) { return model.is_lab ? build_lab_structure(model.lab) : model.custom; }
+
+// Nodes an actuator or the output may sit on: those of the members the rigid body carries.
+bool carried_by_body(const Structure& s, int node) {
+  if (s.joint && node == s.joint->ground_node) return false;
+  for (const Member& m : s.members)
+    if (m.group != "cable" && (m.from == node || m.to == node)) return true;
+  return false;
+}
+
+// params.actuators: [{"type": "force" | "torque", "at": "joint" | node, "direction": "x" | "y" | "z"}].
+json normalize_actuators(const json& a, const Structure& s) {
+  const std::string path = "params.actuators";
+  if (!a.is_array() || a.empty() || a.size() > 200) throw invalid_field(path, "must be an array of 1 to 200 actuators");
+  json out = json::array();
+  for (size_t i = 0; i < a.size(); ++i) {
+    const std::string p = path + "[" + std::to_string(i) + "]";
+    const json& e = require_object(a[i], p);
+    reject_unknown_keys(e, p, {"type", "at", "direction"});
+    for (const char* k : {"type", "at", "direction"})
+      if (!e.contains(k)) throw invalid_field(p + "." + k, "missing");
+    const std::string type = get_choice(e, "type", p, "force", {"force", "torque"});
+    const std::string dir = get_choice(e, "direction", p, "x", {"x", "y", "z"});
+    json at;
+    if (e.at("at").is_string() && e.at("at").get<std::string>() == "joint") {
+      at = "joint";
+    } else {
+      const int n = resolve_node_ref(e.at("at"), p + ".at", s);
+      if (!carried_by_body(s, n)) throw invalid_field(p + ".at", "must be \"joint\" or a node of the members the rigid body carries");
+      at = n;
+    }
+    out.push_back({{"type", type}, {"at", at}, {"direction", dir}});
+  }
+  return out;
+}
+
+std::vector<Actuator> actuators_of(const json& a) {
+  std::vector<Actuator> out;
+  for (const auto& e : a) {
+    Actuator act;
+    act.kind = e.at("type") == "torque" ? Actuator::Kind::Moment : Actuator::Kind::Force;
+    act.location = e.at("at").is_string() ? std::string("joint") : "node:" + std::to_string(e.at("at").get<int>());
+    act.direction = e.at("direction") == "y" ? 1 : e.at("direction") == "z" ? 2 : 0;
+    out.push_back(act);
+  }
+  return out;
+}
+
+// The paper's actuator list needs the lab's node tags.
+bool has_paper_actuator_nodes(const Structure& s) {
+  for (const char* t : {"mast_base", "mast_tip", "hub", "vertex_3", "vertex_4", "vertex_5"})
+    if (!s.node_tags.count(t)) return false;
+  return true;
+}
+
+// The keys the parameter table does not see: a vector axis, actuators and the output node
+// (normalized here, against the model's structure), taken out of `p` and returned.
+json take_extras(json& p, const ModelSpec& model) {
+  json extra = json::object();
+  if (!p.is_object()) return extra;
+  const json axis = take_vector_axis(p, "params.axis");
+  if (!axis.is_null()) extra["axis"] = axis;
+  const Structure s = reference_structure(model);
+  if (p.contains("actuators")) {
+    if (!p.at("actuators").is_null()) extra["actuators"] = normalize_actuators(p.at("actuators"), s);
+    p.erase("actuators");
+  }
+  if (p.contains("output_node")) {
+    if (!p.at("output_node").is_null()) {
+      const int n = resolve_node_ref(p.at("output_node"), "params.output_node", s);
+      if (!carried_by_body(s, n)) throw invalid_field("params.output_node", "must be a node of the members the rigid body carries");
+      extra["output_node"] = n;
+    }
+    p.erase("output_node");
+  }
+  return extra;
+}
+
+// The normalized params as the table reads them (a vector axis named, the extras left out).
+json table_view(const json& p) {
+  json t = with_named_axis(p);
+  t.erase("actuators");
+  t.erase("output_node");
+  return t;
+}
 
 json samples_json(const std::vector<ManeuverSample>& s) {
   json t = json::array(), th = json::array(), w = json::array(), al = json::array(), m = json::array(), c = json::array();
@@ -138,18 +254,28 @@ json samples_json(const std::vector<ManeuverSample>& s) {
 }
 
 json normalize_plan(const json& spec) {
+  json p = params_of(spec);
+  const json axis = take_vector_axis(p, "params.axis");
+  json out = maneuver_plan_params().normalize(p);
+  if (!axis.is_null()) out["axis"] = axis;
   if (spec.contains("model") && !spec.at("model").is_null()) {
     const ModelSpec model = parse_model(spec.at("model"));
-    if (!model.is_lab) throw invalid_field("model", "the maneuver plan applies to the lab preset");
+    // A custom model's inertia about the axis is the plan's (the lab's normalized spec keeps no model: I_B is the paper's).
+    if (!model.is_lab) {
+      require_body(model, "the maneuver plan");
+      return {{"kind", "maneuver-plan"}, {"model", model.normalized}, {"params", out}};
+    }
   }
-  return {{"kind", "maneuver-plan"}, {"params", maneuver_plan_params().normalize(params_of(spec))}};
+  return {{"kind", "maneuver-plan"}, {"params", out}};
 }
 
 json run_plan(const json& spec, const ProgressFn& progress) {
   const json& p = spec.at("params");
-  MinTimeManeuverSpec s = plan_spec(p);
+  MinTimeManeuverSpec s = plan_spec(with_named_axis(p));
   const Vector3d axis = axis_of(p);
-  s.inertia = p.at("inertia_slug_ft2").is_null() ? axis.dot(lab::inertia_about_joint() * axis) : p.at("inertia_slug_ft2").get<double>();
+  const bool custom = spec.contains("model");
+  const Matrix3d I = custom ? model_inertia(parse_model(spec.at("model"))) : lab::inertia_about_joint();
+  s.inertia = p.at("inertia_slug_ft2").is_null() ? axis.dot(I * axis) : p.at("inertia_slug_ft2").get<double>();
   report_progress(progress, 0.1, "switching times");
   const MinTimeManeuver plan(s);
   const int n = p.at("samples");
@@ -167,14 +293,25 @@ json run_plan(const json& spec, const ProgressFn& progress) {
                          {"samples", samples_json(cont.sample(n))}};
   }
   out["units"] = {{"time", "s"}, {"angle", "deg"}, {"moment", "ft lb"}, {"inertia", "slug ft^2"}};
+  if (custom) out["axis_vector"] = {axis.x(), axis.y(), axis.z()};
   return out;
 }
 
 json normalize_maneuver(const json& spec) {
   const ModelSpec model = parse_model(model_of(spec));
-  if (!model.is_lab) throw invalid_field("model", "the maneuver simulation applies to the lab preset (a suspended structure)");
-  const json& p = params_of(spec);
+  require_body(model, "the maneuver");
+  json p = params_of(spec);
+  const json extra = take_extras(p, model);
   json out = maneuver_params().normalize(p);
+  for (const auto& e : extra.items()) out[e.key()] = e.value();
+  if (!model.is_lab) {
+    // A free-floating structure has six rigid-body modes (three translations, three rotations).
+    if (!p.contains("rigid_body_modes") && support_of(model.custom) == Support::FreeFloating) out["rigid_body_modes"] = 6;
+    if (out["control"] == "decentralized" && !extra.contains("actuators") && !has_paper_actuator_nodes(model.custom))
+      throw invalid_field("params.actuators", "decentralized control on this structure needs actuators (the paper's list names the lab's nodes)");
+  }
+  if (extra.contains("actuators") && out["control"] != "decentralized")
+    throw invalid_field("params.actuators", "places decentralized control's actuators: needs control = decentralized");
   // Rules across fields.
   const int modes = out["modes"];
   if (!p.contains("controlled_modes")) out["controlled_modes"] = std::min(out["controlled_modes"].get<int>(), modes);
@@ -248,13 +385,14 @@ ManeuverSimulation simulate_maneuver_spec(const json& spec, const ProgressFn& pr
   const json& p = spec.at("params");
   ManeuverSimulation out;
   // The paper neglects the cable's mass for the maneuver (Sec. IX.B): the mass matrix is constant.
-  out.lab = build_lab_case(LabCase::MasslessCable, model.lab, model.system, 0.0, model.joint_placement);
+  out.lab = maneuver_case(model);
   out.system = std::make_unique<const FloatingSystem>(out.lab.structure, out.lab.options);
   QuasimodalSetup& qs = out.setup;
   qs.modal = out.lab.modal;
   qs.modal.eigen.count = p.at("modes");
   qs.modal.eigen.method = model.eigen_method;
   qs.axis = axis_of(p);
+  if (p.contains("output_node")) qs.output_node = p.at("output_node").get<int>();
   const double angle = deg2rad(p.at("angle_deg").get<double>());
   qs.theta_from = std::min(0.0, angle);
   qs.theta_to = std::max(0.0, angle);
@@ -263,7 +401,8 @@ ManeuverSimulation simulate_maneuver_spec(const json& spec, const ProgressFn& pr
   };
   out.model = std::make_unique<const QuasimodalModel>(*out.system, qs, sub(0.0, 0.25));
   const auto t1 = std::chrono::steady_clock::now();
-  out.spec = simulation_spec(p);
+  out.spec = simulation_spec(table_view(p));
+  if (p.contains("actuators")) out.spec.feedback.actuators = actuators_of(p.at("actuators"));
   out.result = simulate_maneuver(*out.model, out.spec, sub(0.25, 0.98));
   const auto t2 = std::chrono::steady_clock::now();
   out.model_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
@@ -303,6 +442,15 @@ json run_maneuver(const json& spec, const ProgressFn& progress) {
   out["maneuver"] = {{"final_time_s", h.maneuver_end}, {"paper_final_time_s", kPaperManeuverEnd},
                      {"inertia_slug_ft2", qs.axis.dot(qm.inertia_about_joint() * qs.axis)}};
   out["summary"] = summary_json(r.summary);
+  if (!spec.at("model").contains("preset") || spec.at("model").at("preset") != "lab") {
+    // Custom structures and named presets: what the outputs refer to.
+    const auto hub = fs.structure().node_tags.find("hub");
+    const json node = p.contains("output_node") ? json(p.at("output_node")) : hub != fs.structure().node_tags.end() ? json(hub->second) : json(nullptr);
+    out["output_node"] = node;
+    out["support"] = support_name(support_of(fs.structure()));
+    out["maneuver"]["axis_vector"] = {qs.axis.x(), qs.axis.y(), qs.axis.z()};
+    out["maneuver"]["reference_point"] = vec3_json(fs.joint());
+  }
 
   // Time-lapse (Fig. 12): the perturbation's nodal shape at the requested times (body axes).
   json snaps = json::array();
@@ -325,6 +473,22 @@ json run_maneuver(const json& spec, const ProgressFn& progress) {
 
 json maneuver_schema() {
   json schema = maneuver_params().schema();
+  widen_axis_schema(schema);
+  schema["properties"]["actuators"] = {
+      {"description", "decentralized control's collocated actuator/sensor pairs (default: the paper's 19 on the lab's nodes): "
+                      "type force (lb) or torque (ft lb), at \"joint\" (the rigid body's reference point) or a node (index or name) "
+                      "of the members the rigid body carries, direction x, y or z (body axes)"},
+      {"type", "array"},
+      {"items", {{"type", "object"},
+                 {"required", {"type", "at", "direction"}},
+                 {"properties", {{"type", {{"type", "string"}, {"enum", {"force", "torque"}}}},
+                                 {"at", {{"oneOf", json::array({{{"type", "string"}, {"enum", {"joint"}}}, node_ref_schema()})}}},
+                                 {"direction", {{"type", "string"}, {"enum", {"x", "y", "z"}}}}}}}},
+      {"minItems", 1},
+      {"maxItems", 200}};
+  schema["properties"]["output_node"] = {
+      {"description", "the node whose rotation is reported as hub_rotation_rad (default: the node named \"hub\"; none: zeros)"},
+      {"oneOf", json::array({{{"type", "null"}}, node_ref_schema()})}};
   schema["x-scenarios"] = json::array({
       {{"name", "fig12a-rigid-gravity-correction"}, {"summary", "maneuver moments with the rigid-body gravity correction, no vibration control"}, {"params", {{"gravity_correction", true}}}},
       {{"name", "fig12b-no-correction"}, {"summary", "maneuver without gravity correction, no vibration control (Fig. 13a)"}, {"params", json::object()}},
@@ -344,11 +508,13 @@ json maneuver_schema() {
 
 JobKind maneuver_plan_job_kind() {
   JobKind k;
+  // (the schema's "axis" widened below: a name or a vector)
   k.name = "maneuver-plan";
   k.summary = "Minimum-time single-axis rigid maneuver with first-order actuators (Eq. 19, Fig. 11)";
   k.normalize = normalize_plan;
   k.run = run_plan;
   k.params_schema = maneuver_plan_params().schema();
+  widen_axis_schema(k.params_schema);
   k.params_schema["x-scenarios"] = json::array({{{"name", "fig11-20deg-roll"}, {"summary", "20-deg roll, M_max = 5 ft lb, a = -10, b = 1, continuous and 0.05 s sampling"},
                                                  {"params", {{"sample_dt_s", 0.05}}}}});
   k.engine_defaults = [] { return maneuver_plan_params().engine_defaults(); };

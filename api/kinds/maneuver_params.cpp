@@ -1,5 +1,6 @@
 #include "api/kinds/maneuver_params.hpp"
 
+#include "api/validate.hpp"
 #include "engine/common/geometry.hpp"
 
 namespace scole::api {
@@ -20,7 +21,7 @@ const ParamTable<MinTimeManeuverSpec>& plan_params() {
   static const ParamTable<S> table = [] {
     ParamTable<S> t;
     t.number("angle_deg", kAngleDeg, 20.0, "deg", "", &S::angle_rad, deg2rad, rad2deg);
-    t.choice("axis", {"roll", "pitch"}, "roll", "body axis x_O (roll) or y_O (pitch)");
+    t.choice("axis", {"roll", "pitch", "yaw"}, "roll", "body axis x_O (roll), y_O (pitch) or z_O (yaw); or a vector [x, y, z] in body axes");
     t.number("moment_max_ft_lb", kMomentMax, 5.0, "ft lb", "", &S::moment_max);
     t.number("actuator_a", kActuatorA, -10.0, "1/s", "Eq. 19: dF/dt = a F + b F_c", &S::a);
     t.number("actuator_b", kActuatorB, 1.0, "1/s", "", &S::b);
@@ -31,6 +32,44 @@ const ParamTable<MinTimeManeuverSpec>& plan_params() {
     return t;
   }();
   return table;
+}
+
+Vector3d axis_vector(const json& axis) {
+  if (axis.is_array()) return Vector3d(axis[0].get<double>(), axis[1].get<double>(), axis[2].get<double>()).normalized();
+  const std::string a = axis.get<std::string>();
+  return a == "pitch" ? Vector3d::UnitY() : a == "yaw" ? Vector3d::UnitZ() : Vector3d::UnitX();
+}
+
+json take_vector_axis(json& params, const std::string& path) {
+  if (!params.is_object() || !params.contains("axis") || !params.at("axis").is_array()) return nullptr;
+  const json& a = params.at("axis");
+  if (a.size() != 3) throw invalid_field(path, "must be \"roll\", \"pitch\", \"yaw\" or a vector [x, y, z] in body axes");
+  constexpr Range kComponent{-1e6, 1e6, 0, false, "body axes"};
+  const Vector3d v(checked_number(a[0], path + "[0]", kComponent), checked_number(a[1], path + "[1]", kComponent),
+                   checked_number(a[2], path + "[2]", kComponent));
+  if (v.norm() < 1e-12) throw invalid_field(path, "must not be the zero vector");
+  const Vector3d u = v.normalized();
+  params.erase("axis");
+  return {u.x(), u.y(), u.z()};
+}
+
+json with_named_axis(const json& params) {
+  json p = params;
+  if (p.contains("axis") && p.at("axis").is_array()) p["axis"] = "roll";
+  return p;
+}
+
+void widen_axis_schema(json& schema) {
+  if (!schema.contains("properties") || !schema["properties"].contains("axis")) return;
+  json named = schema["properties"]["axis"];
+  const json def = named.value("default", json("roll"));
+  named.erase("default");
+  const std::string description = named.value("description", std::string());
+  named.erase("description");
+  schema["properties"]["axis"] = {
+      {"description", description.empty() ? "rotation axis: a body axis name or a vector [x, y, z] in body axes (normalized)" : description},
+      {"default", def},
+      {"oneOf", json::array({named, {{"type", "array"}, {"items", {{"type", "number"}}}, {"minItems", 3}, {"maxItems", 3}}})}};
 }
 
 }  // namespace scole::api

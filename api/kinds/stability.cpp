@@ -6,6 +6,8 @@
 #include "api/errors.hpp"
 #include "api/geometry_json.hpp"
 #include "api/job_kind.hpp"
+#include "api/kinds/maneuver_params.hpp"
+#include "api/model_body.hpp"
 #include "api/model_spec.hpp"
 #include "api/param_table.hpp"
 #include "api/reference.hpp"
@@ -68,7 +70,8 @@ const ParamTable<StabilityOptions>& stability_params() {
     t.number("step_deg", kStepDeg, 1.0, "deg", "", &S::step_deg);
     t.integer("count", 1, 3, 3, "", "", &S::count);
     t.boolean("bending", true, "", &S::bending);
-    t.choice<Vector3d>("axis", {{"roll", Vector3d::UnitX()}, {"pitch", Vector3d::UnitY()}}, "roll", "", &S::axis);
+    t.choice<Vector3d>("axis", {{"roll", Vector3d::UnitX()}, {"pitch", Vector3d::UnitY()}, {"yaw", Vector3d::UnitZ()}}, "roll",
+                       "body axis of the sweep; or a vector [x, y, z] in body axes (normalized)", &S::axis);
     return t;
   }();
   return table;
@@ -76,9 +79,17 @@ const ParamTable<StabilityOptions>& stability_params() {
 
 json normalize_stability(const json& spec) {
   const ModelSpec model = parse_model(model_of(spec));
-  if (!model.is_lab) throw invalid_field("model", "stability sweeps apply to the lab preset (a suspended structure)");
-  const json& p = params_of(spec);
+  json p = params_of(spec);
+  if (!model.is_lab) {
+    if (support_of(model.custom) != Support::Suspended)
+      throw invalid_field("model.suspension", "a stability sweep needs a suspended structure (rigid_body + suspension, under gravity); this one is " +
+                                                  support_name(support_of(model.custom)));
+    if (p.is_object() && p.contains("joint_z") && !p.at("joint_z").is_null())
+      throw invalid_field("params.joint_z", "moves the lab's joint; a custom structure's joint is its suspension.joint_node");
+  }
+  const json vector_axis = take_vector_axis(p, "params.axis");
   json out = stability_params().normalize(p);
+  if (!vector_axis.is_null()) out["axis"] = vector_axis;
   // Either end alone never contradicts the other's default: -90..90 widened to include it.
   if (!p.contains("roll_from_deg")) out["roll_from_deg"] = std::min(out["roll_from_deg"].get<double>(), out["roll_to_deg"].get<double>());
   if (!p.contains("roll_to_deg")) out["roll_to_deg"] = std::max(out["roll_to_deg"].get<double>(), out["roll_from_deg"].get<double>());
@@ -93,9 +104,11 @@ json normalize_stability(const json& spec) {
 json run_stability(const json& spec, const ProgressFn& progress) {
   const ModelSpec model = parse_model(spec.at("model"));
   const json& p = spec.at("params");
-  const LabCaseModel lc = lab_with_joint(model, p);
+  const LabCaseModel lc = model.is_lab ? lab_with_joint(model, p) : LabCaseModel{model.custom, model.system, {}};
   const FloatingSystem fs(lc.structure, lc.options);
-  const StabilityResult r = stability_sweep(fs, stability_params().spec(p), progress);
+  StabilityOptions opt = stability_params().spec(with_named_axis(p));
+  opt.axis = axis_vector(p.at("axis"));
+  const StabilityResult r = stability_sweep(fs, opt, progress);
   json roll = json::array(), eig = json::array(), bend = json::array(), stable = json::array(), hold = json::array();
   for (const auto& pt : r.points) {
     roll.push_back(pt.roll_deg);
@@ -107,12 +120,22 @@ json run_stability(const json& spec, const ProgressFn& progress) {
   json ranges = json::array();
   for (const auto& [a, b] : r.stable_ranges_deg) ranges.push_back({a, b});
   const JointProposal jp = place_joint(fs, Matrix3d::Identity(), 0.0);
-  return {{"roll_deg", roll}, {"eigenvalues", eig}, {"bending_hz", bend}, {"stable", stable},
-          {"stable_ranges_deg", ranges}, {"holding_moment", hold}, {"joint", v3(fs.joint())},
-          {"joint_z", fs.joint().z()}, {"axis", p.at("axis")},
-          {"critical_joint_z_at_0_deg", jp.mass_center.z() + jp.critical_margin},
-          {"units", {{"eigenvalues", "rad^2/s^2 (quasi-static reduction onto the shuttle rotations)"},
-                     {"bending_hz", "Hz"}, {"holding_moment", "ft lb, body axes"}, {"joint", "ft, body axes"}}}};
+  json out = {{"roll_deg", roll}, {"eigenvalues", eig}, {"bending_hz", bend}, {"stable", stable},
+              {"stable_ranges_deg", ranges}, {"holding_moment", hold}, {"joint", v3(fs.joint())},
+              {"joint_z", fs.joint().z()}, {"axis", p.at("axis")},
+              {"critical_joint_z_at_0_deg", jp.mass_center.z() + jp.critical_margin},
+              {"units", {{"eigenvalues", "rad^2/s^2 (quasi-static reduction onto the shuttle rotations)"},
+                         {"bending_hz", "Hz"}, {"holding_moment", "ft lb, body axes"}, {"joint", "ft, body axes"}}}};
+  if (!model.is_lab) {
+    // Gravity need not be along -z: the critical joint as a point and as a height above the mass centre.
+    out["support"] = "suspended";
+    out["mass_center_at_0_deg"] = v3(jp.mass_center);
+    out["critical_margin_ft_at_0_deg"] = jp.critical_margin;
+    out["critical_joint_at_0_deg"] = v3(jp.mass_center - jp.critical_margin * jp.gravity_direction);
+    out["joint_above_mass_center_ft"] = (fs.joint() - jp.mass_center).dot(-jp.gravity_direction);
+    out["angle_deg"] = out["roll_deg"];  // the sweep angle about `axis` (named roll_deg for the lab's roll sweeps)
+  }
+  return out;
 }
 
 const ParamTable<NoEngineSpec>& placement_params() {
@@ -131,7 +154,9 @@ const ParamTable<NoEngineSpec>& placement_params() {
 
 json normalize_placement(const json& spec) {
   const ModelSpec model = parse_model(model_of(spec));
-  if (!model.is_lab) throw invalid_field("model", "joint placement applies to the lab preset");
+  if (!model.is_lab && support_of(model.custom) != Support::Suspended)
+    throw invalid_field("model.suspension", "joint placement needs a suspended structure (rigid_body + suspension, under gravity); this one is " +
+                                                support_name(support_of(model.custom)));
   json out = placement_params().normalize(params_of(spec));
   if (out["stable_from_deg"].is_null() != out["stable_to_deg"].is_null())
     throw invalid_field("params.stable_to_deg", "give both stable_from_deg and stable_to_deg, or neither");
@@ -145,7 +170,8 @@ json normalize_placement(const json& spec) {
 json run_placement(const json& spec, const ProgressFn& progress) {
   const ModelSpec model = parse_model(spec.at("model"));
   const json& p = spec.at("params");
-  const LabCaseModel lc = build_lab_case(LabCase::Actual, model.lab, model.system, 0.0, JointPlacement::Table3);
+  const LabCaseModel lc = model.is_lab ? build_lab_case(LabCase::Actual, model.lab, model.system, 0.0, JointPlacement::Table3)
+                                        : LabCaseModel{model.custom, model.system, {}};
   const FloatingSystem fs(lc.structure, lc.options);
   const Matrix3d R = roll_pitch_orientation(p.at("roll_deg").get<double>(), p.at("pitch_deg").get<double>());
   report_progress(progress, 0.1, "equilibrium");
@@ -157,12 +183,20 @@ json run_placement(const json& spec, const ProgressFn& progress) {
     // Lowest joint height (above the horizontal mass centre) stable over the requested roll range:
     // bisection on z with a 1-degree sweep at each trial.
     const double a = p.at("stable_from_deg"), b = p.at("stable_to_deg");
+    // The lab's joint moves along z; a custom structure's along -g (through the mass centre).
+    const Vector3d up = -jp.gravity_direction;
     auto stable_over = [&](double z) {
-      LabParams L = model.lab;
-      L.joint_x = jp.mass_center.x();
-      L.joint_y = jp.mass_center.y();
-      L.joint_z = z;
-      const LabCaseModel m = build_lab_case(LabCase::Actual, L, model.system, 0.0, JointPlacement::Table3);
+      LabCaseModel m;
+      if (model.is_lab) {
+        LabParams L = model.lab;
+        L.joint_x = jp.mass_center.x();
+        L.joint_y = jp.mass_center.y();
+        L.joint_z = z;
+        m = build_lab_case(LabCase::Actual, L, model.system, 0.0, JointPlacement::Table3);
+      } else {
+        // z - mc.z: the height above the mass centre along -g
+        m = {with_joint_at(model.custom, jp.mass_center + (z - jp.mass_center.z()) * up), model.system, {}};
+      }
       const FloatingSystem f(m.structure, m.options);
       StabilityOptions o;
       o.roll_from_deg = a;
@@ -183,6 +217,10 @@ json run_placement(const json& spec, const ProgressFn& progress) {
       (stable_over(mid) ? hi : lo) = mid;
     }
     out["joint_z_for_range"] = hi;
+    if (!model.is_lab) {
+      out["joint_height_for_range_ft"] = hi - jp.mass_center.z();  // above the mass centre, against gravity
+      out["joint_for_range"] = v3(jp.mass_center + (hi - jp.mass_center.z()) * up);
+    }
     out["stable_range_deg"] = {a, b};
   }
   return out;

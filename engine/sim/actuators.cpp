@@ -31,7 +31,15 @@ int appendage_local(const FloatingSystem& fs, const std::string& where) {
   const auto& tags = fs.structure().node_tags;
   const NodeSet& app = fs.appendage_set();
   int mesh_node = -1;
-  if (where.rfind("mast@", 0) == 0) {
+  if (where.rfind("node:", 0) == 0) {
+    // A structure node by index (structure nodes are the mesh's first nodes).
+    const std::string digits = where.substr(5);
+    if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos)
+      throw InputError("actuators", "bad node location " + where);
+    const int n = std::stoi(digits);
+    if (n < static_cast<int>(fs.structure().nodes.size())) mesh_node = n;
+  } else if (where.rfind("mast@", 0) == 0) {
+    if (!tags.count("mast_base") || !tags.count("mast_tip")) throw InputError("actuators", "no mast (mast_base, mast_tip) for " + where);
     const double f = std::stod(where.substr(5));
     const Vector3d base = fs.mesh().nodes[tags.at("mast_base")], tip = fs.mesh().nodes[tags.at("mast_tip")];
     const Vector3d target = base + f * (tip - base);

@@ -13,7 +13,10 @@ namespace scole {
 
 struct Actuator {
   enum class Kind { Force, Moment } kind = Kind::Force;
-  std::string location;   // "joint", a node tag ("mast_tip", "hub", "vertex_3"), or "mast@f" (fraction f of the mast from its base)
+  // "joint" (the rigid body's reference point), "node:<index>" (a structure node), a node tag or
+  // name ("mast_tip", "hub", "vertex_3", a custom structure's node_names), or "mast@f" (fraction f
+  // of the lab's mast from its base). Nodes must be carried by the rigid body (not the cable).
+  std::string location;
   int direction = 0;      // 0, 1, 2 = x_O, y_O, z_O
   std::string name() const;
 };

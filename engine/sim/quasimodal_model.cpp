@@ -122,10 +122,15 @@ QuasimodalModel::QuasimodalModel(const FloatingSystem& fs, const QuasimodalSetup
   // to the field X f), and the hub's rotation.
   const Matrix3d JB = Jc + body.mass * (c.squaredNorm() * Matrix3d::Identity() - c * c.transpose());
   shuttle_moment_ = body.mass * skew(c) * fs.joint_translation(eq_, X_) + JB * Xbeta_;
-  const auto hub = fs.structure().node_tags.find("hub");
+  int out_node = setup.output_node;
+  if (out_node < 0)
+    if (const auto hub = fs.structure().node_tags.find("hub"); hub != fs.structure().node_tags.end()) out_node = hub->second;
+  if (out_node >= static_cast<int>(fs.appendage_set().local_of.size())) throw InputError("output_node", "node index out of range");
   hub_rotation_ = Eigen::MatrixXd::Zero(3, k);
-  if (hub != fs.structure().node_tags.end() && fs.appendage_set().local_of[hub->second] >= 0)
-    hub_rotation_ = fs.appendage_motion(eq_, X_).middleRows(6 * fs.appendage_set().local_of[hub->second] + 3, 3);
+  if (out_node >= 0 && fs.appendage_set().local_of[out_node] >= 0)
+    hub_rotation_ = fs.appendage_motion(eq_, X_).middleRows(6 * fs.appendage_set().local_of[out_node] + 3, 3);
+  else if (setup.output_node >= 0)
+    throw InputError("output_node", "not a node of the structure carried by the rigid body");
 
   // Gravity stiffness vs angle (Eqs. 9e-9f: the C0 g terms and the geometric stiffness).
   const double from = std::min(setup.theta_from, 0.0), to = std::max(setup.theta_to, 0.0);

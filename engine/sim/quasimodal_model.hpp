@@ -34,6 +34,9 @@ struct QuasimodalSetup {
   Vector3d axis = Vector3d::UnitX();         // maneuver axis, body frame (roll)
   double theta_from = 0, theta_to = 0;       // rad: range of the gravity-stiffness table
   double table_step = 0.5 * 3.14159265358979323846 / 180.0;  // rad
+  // The structure node whose rotation is the "hub rotation" output; -1: the node tagged "hub"
+  // (the lab's antenna hub), none when there is no such node (the output is then zero).
+  int output_node = -1;
 };
 
 // For a rigid body of second moment Pi about B rotating by beta (displacement -p~ beta):
@@ -86,7 +89,7 @@ class QuasimodalModel {
   Eigen::MatrixXd moment_input() const { return Xbeta_.transpose(); }  // k x 3
   // Moment on the shuttle of the distributed force M X f that produces modal forces f.
   const Eigen::MatrixXd& shuttle_moment_of_modal_force() const { return shuttle_moment_; }  // 3 x k
-  // Rotation of the antenna hub (body axes, rad) per modal coordinate.
+  // Rotation of the output node (the antenna hub; QuasimodalSetup::output_node) per modal coordinate, body axes, rad.
   const Eigen::MatrixXd& hub_rotation() const { return hub_rotation_; }  // 3 x k
   // Where the shuttle rotations beta start in x (modes().middleRows(rotation_offset(), 3)
   // maps modal coordinates to the rigid-body rotation from the undeformed structure).
