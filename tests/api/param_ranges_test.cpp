@@ -196,6 +196,8 @@ TEST(ParamRanges, EveryNumberOfTheModelHasAMeaningfulEnforcedRange) {
     if (form["title"] == "lab") {
       collect(props["overrides"]["properties"], "modes", "model.overrides", {"model", "overrides"}, inputs);
       for (const auto& in : inputs) check_input(in, base_specs(*modes, {{"preset", "lab"}})), ++checked;
+    } else if (form["title"] == "named preset") {
+      continue;  // a name, no numbers
     } else {
       // A two-node cantilever; member fields go to members[0] (its own base per field).
       const json cantilever = {{"nodes", {{0, 0, 0}, {1, 0, 0}}},
@@ -224,7 +226,19 @@ TEST(ParamRanges, EveryNumberOfTheModelHasAMeaningfulEnforcedRange) {
       }
       std::vector<NumberInput> vectors;
       collect(props, "modes", "model", {"model"}, vectors);
-      for (const auto& in : vectors) check_input(in, base_specs(*modes, cantilever)), ++checked;
+      // The rigid body's and the suspension's numbers on a free-floating and a suspended structure.
+      json floating = {{"nodes", {{0, 0, 0}, {1, 0, 0}, {0, 0, 1}}},
+                       {"members", json::array({{{"from", 0}, {"to", 1}, {"EI", 1}, {"GJ", 1}, {"EA", 100}, {"mass_per_length", 0.01}}})},
+                       {"rigid_body", {{"mass", 1.0}, {"mass_center", {0, 0, 0}}, {"inertia", {1, 1, 1}}, {"attached_nodes", json::array({0})}}}};
+      json suspended = floating;
+      suspended["gravity"] = {0, 0, -32.174};
+      suspended["suspension"] = {{"joint_node", 2}, {"length", 2.0}};
+      std::vector<json> body_bases = base_specs(*modes, floating);
+      for (const auto& b : base_specs(*modes, suspended)) body_bases.push_back(b);
+      for (const auto& in : vectors) {
+        const bool body = !in.path.empty() && in.path.size() > 1 && (in.path[1] == "rigid_body" || in.path[1] == "suspension");
+        check_input(in, body ? body_bases : base_specs(*modes, cantilever)), ++checked;
+      }
     }
   }
   EXPECT_GE(checked, 13);  // 7 lab overrides, 5 member sections, the gravity vector
