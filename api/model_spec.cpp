@@ -164,7 +164,7 @@ ModelSpec parse_custom(const json& m, const std::string& path) {
     for (size_t i = 0; i < sp.size(); ++i) s.supports.push_back(node_index(sp[i], path + ".supports[" + std::to_string(i) + "]"));
   }
   s.gravity = m.contains("gravity") ? parse_vec3(m.at("gravity"), path + ".gravity", kGravityComponent) : Vector3d::Zero();
-  if (s.gravity.norm() > 0 && s.supports.empty() && !m.contains("rigid_body"))
+  if (s.gravity.norm() > 0 && s.supports.empty() && !m.contains("rigid_body") && !m.contains("suspension"))
     throw invalid_field(path + ".supports", "a structure under gravity needs at least one support");
   // Normalized: written from the parsed values (every default out), never a copy of the input.
   json norm_nodes = json::array(), norm_members = json::array(), norm_masses = json::array();

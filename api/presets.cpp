@@ -39,7 +39,7 @@ json preset_scenarios() {
        scenario("bus-arrays", "maneuver", "yaw-decentralized",
                 "20-deg yaw slew of the bus, decentralized control with thrusters at the arrays' tips and middles and a yaw torquer on the bus",
                 {{"axis", "yaw"}, {"control", "decentralized"}, {"actuators", tip_actuators}, {"output_node", "tip_right"},
-                 {"duration_s", 8.0}, {"modes", 12}})});
+                 {"duration_s", 20.0}, {"modes", 12}})});
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "api/errors.hpp"
 #include "api/job_kind.hpp"
@@ -195,6 +196,8 @@ TEST(CustomManeuver, FreeFloatingSlewEndsAtTheCommandedAngle) {
     th += 0.5 * dt * (w + w1);
     w = w1;
   }
+  std::printf("free-floating yaw slew: I_z %.4f slug ft^2, t_f %.4f s, integral of M/I %.6f deg, final rotation error %.3g deg\n", I,
+              r["maneuver"]["final_time_s"].get<double>(), th * 180 / kPi, r["summary"]["rotation_error_deg_at_end"][2].get<double>());
   EXPECT_LT(r["maneuver"]["final_time_s"].get<double>(), 14.0);
   EXPECT_NEAR(th * 180 / kPi, 20.0, 0.02);
   EXPECT_NEAR(w, 0.0, 1e-4);
@@ -218,6 +221,7 @@ TEST(CustomManeuver, DecentralizedControlOnNamedNodesDampsTheVibration) {
   EXPECT_EQ(closed["output_node"], 2);
   const double e_open = open["energy"].back().get<double>(), e_closed = closed["energy"].back().get<double>();
   EXPECT_GT(e_open, 0.0);
+  std::printf("bus yaw slew, final vibration energy: open loop %.4g, decentralized %.4g ft lb\n", e_open, e_closed);
   EXPECT_LT(e_closed, 0.2 * e_open) << "open " << e_open << ", closed " << e_closed;
   // The tip's rotation about z (the output node) shows the arrays' bending too.
   double peak = 0;
