@@ -237,6 +237,21 @@ TEST(CustomManeuver, ModalLawsRunOnAFreeFloatingStructure) {
   }
 }
 
+TEST(CustomManeuver, SuspendedStructureRollsAboutItsJoint) {
+  // hanging(0): inertia about the joint (x): body 2 + 10 * 1^2, beam 0.5 (3^3 - 1^3) / 3, tip 0.5 * 3^2.
+  const double Ix = 12 + 0.5 * 26 / 3 + 4.5;
+  const json plan = run({{"kind", "maneuver-plan"}, {"model", hanging(0.0)}, {"params", {{"angle_deg", 10}}}});
+  EXPECT_NEAR(plan["inertia_slug_ft2"].get<double>(), Ix, 1e-3 * Ix);
+  const json r = run({{"kind", "maneuver"}, {"model", hanging(0.0, 200.0)},
+                      {"params", {{"angle_deg", 10}, {"gravity_correction", true}, {"control", "natural"}, {"duration_s", 8.0}, {"modes", 8},
+                                  {"controlled_modes", 8}, {"output_node", "tip"}}}});
+  EXPECT_EQ(r["support"], "suspended");
+  EXPECT_NEAR(r["theta_deg"].back().get<double>(), 10.0, 1e-9);
+  EXPECT_NEAR(r["maneuver"]["inertia_slug_ft2"].get<double>(), Ix, 1e-3 * Ix);
+  EXPECT_EQ(r["output_node"], 2);
+  EXPECT_LT(std::abs(r["summary"]["rotation_error_deg_at_end"][0].get<double>()), 0.5);
+}
+
 // ---- refusals where a kind is meaningless ----
 
 TEST(CustomKinds, RefuseWhereMeaninglessNamingTheField) {
