@@ -28,6 +28,8 @@ find_package(PkgConfig REQUIRED)
 # Debian's cpp-httplib is a compiled library: its pkg-config Cflags carry the
 # OPENSSL/ZLIB/BROTLI defines that must match the .so (engineering-notes.md).
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+# MATLAB v5 .mat files of state-space results (server/mat_file.*): Debian's libmatio-dev.
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(spdlog CONFIG REQUIRED)
 

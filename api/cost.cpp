@@ -146,6 +146,21 @@ CostEstimate placement_cost(const ModelSpec& model, int angles_per_sweep) {
   return e;
 }
 
+CostEstimate state_space_cost(const ModelSpec& model, int modes, int inputs, int outputs, bool actuator_dynamics) {
+  const ModelSize sz = model_size(model);
+  CostEstimate e;
+  e.cpu_s = kStaticSPerDof125 * std::pow(sz.dof, 1.25);
+  add_eigen(e, model, sz.dof, modes);
+  // The modal result keeps every mode's shape (6 doubles per node); A, B, C, D are dense.
+  const double n = 2.0 * modes + (actuator_dynamics ? inputs : 0);
+  e.memory_mb += modes * sz.nodes * 6 * 8.0 / kMb;
+  e.result_mb = ((n + outputs) * (n + inputs) * kResultBytesPerNumber + modes * 200.0) / kMb;
+  add_result(e);
+  e.field = "params.modes";
+  e.advice = "fewer params.modes, or " + mesh_advice(model);
+  return e;
+}
+
 CostEstimate maneuver_cost(const ModelSpec& model, double angle_deg, int modes, int samples, int snapshots, int schedule_levels) {
   const ModelSize sz = model_size(model);
   CostEstimate e;

@@ -9,6 +9,7 @@
 //   shift-invert eigensolution of k modes, v = 2k + 20 vectors        ~ n v^2 time, n v memory
 //   dense eigensolution (eigen_solver "dense", or a small problem)    ~ n^3 time, n^2 memory
 //   mode shapes in a result                                           ~ k x nodes (130 bytes each)
+//   state-space A, B, C, D: (n + outputs) x (n + inputs) numbers, n = 2k (+ inputs)
 //   maneuver history                                                  ~ samples x (k + 3)^2 time, samples x (k + 20) bytes
 // and the result held as a json value (1.5 x its text) adds to the memory.
 #include <string>
@@ -44,6 +45,9 @@ ModelSize model_size(const ModelSpec& model);
 CostEstimate modes_cost(const ModelSpec& model, int count, bool shapes);
 CostEstimate stability_cost(const ModelSpec& model, int angles, bool bending);
 CostEstimate placement_cost(const ModelSpec& model, int angles_per_sweep);  // 0: no stable range asked
+// The modal analysis of `modes` modes (shapes kept in memory), and A, B, C, D of
+// n = 2 modes (+ inputs with actuator dynamics) states in the result.
+CostEstimate state_space_cost(const ModelSpec& model, int modes, int inputs, int outputs, bool actuator_dynamics);
 CostEstimate maneuver_cost(const ModelSpec& model, double angle_deg, int modes, int samples, int snapshots, int schedule_levels);
 
 }  // namespace scole::api

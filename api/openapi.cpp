@@ -67,7 +67,8 @@ json job_schema() {
             {"started_at", ts},
             {"finished_at", ts},
             {"updated_at", ts},
-            {"result_url", {{"type", "string"}, {"nullable", true}}}}}};
+            {"result_url", {{"type", "string"}, {"nullable", true}}},
+            {"result_mat_url", {{"type", "string"}, {"nullable", true}, {"description", "the MATLAB v5 file of a state-space result"}}}}}};
 }
 
 std::string lower(std::string s) {
@@ -95,7 +96,7 @@ json openapi_document(const std::vector<RouteDoc>& routes) {
       if (status >= 400)
         resp["content"] = {{"application/json", {{"schema", ref("Error")}}}};
       else if (!r.response_schema.empty())
-        resp["content"] = {{"application/json", {{"schema", ref(r.response_schema)}}}};
+        resp["content"] = {{r.response_media_type, {{"schema", ref(r.response_schema)}}}};
       responses[std::to_string(status)] = resp;
     }
     if (responses.empty()) responses["200"] = {{"description", "OK"}};
@@ -120,6 +121,7 @@ json openapi_document(const std::vector<RouteDoc>& routes) {
           {"limit", {{"type", "integer"}}},
           {"offset", {{"type", "integer"}}}}}}},
       {"Result", {{"type", "object"}, {"description", "the job kind's result JSON"}}},
+      {"MatFile", {{"type", "string"}, {"format", "binary"}, {"description", "a MATLAB v5 MAT-file (docs/state-space.md)"}}},
       {"Health", {{"type", "object"}}},
       {"Presets", {{"type", "object"}}},
       {"Reference", {{"type", "object"}, {"description", "the paper's published values"}}},

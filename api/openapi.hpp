@@ -23,6 +23,7 @@ struct RouteDoc {
   std::string request_schema;                // component schema name of the JSON body, or empty
   std::string response_schema;               // component schema name of the 2xx body, or empty
   std::vector<std::pair<int, std::string>> responses;  // status -> description
+  std::string response_media_type = "application/json";  // of the 2xx body (e.g. "application/x-matlab-data")
 };
 
 nlohmann::json openapi_document(const std::vector<RouteDoc>& routes);

@@ -96,6 +96,7 @@ if [ -n "$bin" ] && [ -x "$bin" ]; then
   rt=$(sh "$root/scripts/runtime-packages.sh" "$bin")
   echo "runtime packages of $bin: $(echo $rt)"
   check "runtime packages include libcpp-httplib0.11 and libsqlite3-0" bash -c "echo '$rt' | grep -qx libcpp-httplib0.11 && echo '$rt' | grep -qx libsqlite3-0"
+  check "runtime packages include libmatio11 (the state-space .mat files)" bash -c "echo '$rt' | grep -qx libmatio11"
   notinst=""
   for p in $rt; do dpkg-query -W -f='${Status}\n' "$p" 2>/dev/null | grep -q "install ok installed" || notinst="$notinst $p"; done
   check "every runtime package is a real, installed package (not:${notinst:- none})" test -z "$notinst"

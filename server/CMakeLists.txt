@@ -6,7 +6,7 @@ list(REMOVE_ITEM SERVER_SOURCES ${CLI_SOURCES})
 
 add_library(scole_server STATIC ${SERVER_SOURCES})
 target_include_directories(scole_server PUBLIC ${SCOLE_SOURCE_DIR})
-target_link_libraries(scole_server PUBLIC scole_api scole_db PkgConfig::HTTPLIB ZLIB::ZLIB spdlog::spdlog CLI11::CLI11 Threads::Threads)
+target_link_libraries(scole_server PUBLIC scole_api scole_db PkgConfig::HTTPLIB PkgConfig::MATIO ZLIB::ZLIB spdlog::spdlog CLI11::CLI11 Threads::Threads)
 # Fallback for --web when it is not given: the source tree's web/ folder.
 target_compile_definitions(scole_server PUBLIC SCOLE_DEFAULT_WEB_DIR="${SCOLE_SOURCE_DIR}/web")
 

@@ -1,6 +1,7 @@
 // `scole run SPEC.json|-`: validate a job spec, run it in this process, print the result.
 // Exit 0 with the result JSON on stdout; 2 with a JSON error body on stderr for a bad spec;
-// 1 for a failed computation (api::job_failure_of decides which).
+// 1 for a failed computation (api::job_failure_of decides which). --mat FILE also writes a
+// state-space result as a MATLAB v5 file (server/mat_file.hpp).
 #include <fstream>
 #include <iostream>
 #include <iterator>
@@ -11,6 +12,7 @@
 #include "api/job_kind.hpp"
 #include "api/json_input.hpp"
 #include "server/cli.hpp"
+#include "server/mat_file.hpp"
 
 namespace scole::cli {
 
@@ -20,6 +22,7 @@ struct RunOptions {
   std::string spec_path;
   bool compact = false;
   bool progress = false;
+  std::string mat_path;  // write the result as a .mat file too
 };
 
 int fail(int code, const nlohmann::json& body) {
@@ -54,6 +57,9 @@ int run(const RunOptions& o) {
   } catch (...) {
     return fail_with(std::current_exception(), spec);
   }
+  if (!o.mat_path.empty() && !server::has_mat_form(normalized.at("kind").get<std::string>()))
+    return fail(kExitUsage, api::error_body("no_mat_form", "--mat: a '" + normalized.at("kind").get<std::string>() +
+                                                               "' result has no .mat form (state-space has)", "--mat"));
   ProgressFn progress;
   if (o.progress)
     progress = [](double f, std::string_view stage) {
@@ -63,6 +69,12 @@ int run(const RunOptions& o) {
   api::set_dedicated_job_process(true);  // this process runs only this job
   try {
     const nlohmann::json result = api::run_spec(normalized, progress);
+    if (!o.mat_path.empty()) {
+      std::ofstream out(o.mat_path, std::ios::binary);
+      out << server::state_space_mat(result);
+      if (!out.flush())
+        return fail(kExitFailure, api::error_body("write_failed", "cannot write '" + o.mat_path + "'", "--mat"));
+    }
     std::cout << (o.compact ? result.dump() : result.dump(2)) << "\n";
     return kExitOk;
   } catch (...) {
@@ -82,6 +94,7 @@ Command add_run_command(CLI::App& parent) {
   sub->add_option("SPEC", opts->spec_path, "Job spec file, or - for standard input")->required();
   sub->add_flag("--compact", opts->compact, "Print the result on one line");
   sub->add_flag("--progress", opts->progress, "Print progress lines on stderr");
+  sub->add_option("--mat", opts->mat_path, "Also write the result as a MATLAB v5 .mat file (state-space jobs)");
   return {sub, [opts] { return run(*opts); }};
 }
 

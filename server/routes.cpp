@@ -22,6 +22,7 @@
 #include "db/sha256.hpp"
 #include "server/gzip.hpp"
 #include "server/job_queue.hpp"
+#include "server/mat_file.hpp"
 #include "server/service.hpp"
 #include "server/workers.hpp"
 
@@ -97,6 +98,7 @@ json job_json(const db::JobRecord& r, const WorkerPool* workers) {
       j["stage"] = live->stage;
     }
   j["result_url"] = r.status == db::kSucceeded ? json("/api/jobs/" + r.id + "/result") : json(nullptr);
+  j["result_mat_url"] = r.status == db::kSucceeded && has_mat_form(r.kind) ? json("/api/jobs/" + r.id + "/result.mat") : json(nullptr);
   return j;
 }
 
@@ -191,8 +193,8 @@ void get_job(Service& s, const httplib::Request& req, httplib::Response& res) {
   send_json(res, 200, job_json(must_get(s, req.matches[1]), &s.workers()));
 }
 
-void get_result(Service& s, const httplib::Request& req, httplib::Response& res) {
-  const auto rec = must_get(s, req.matches[1]);
+// 409 unless the job has succeeded (its result is stored).
+void require_succeeded(Service& s, const db::JobRecord& rec) {
   if (rec.status == db::kQueued || rec.status == db::kRunning) {
     double p = rec.progress;
     if (auto live = s.workers().live_progress(rec.id)) p = live->progress;
@@ -203,6 +205,11 @@ void get_result(Service& s, const httplib::Request& req, httplib::Response& res)
     throw ApiError(409, "job_failed",
                    "job " + rec.id + " failed: " + rec.error_code.value_or("") + ": " + rec.error_message.value_or(""));
   if (rec.status == db::kCancelled) throw ApiError(409, "job_cancelled", "job " + rec.id + " was cancelled");
+}
+
+void get_result(Service& s, const httplib::Request& req, httplib::Response& res) {
+  const auto rec = must_get(s, req.matches[1]);
+  require_succeeded(s, rec);
   // The client's Accept-Encoding, as the HTTP front end passes it on (it keeps httplib from
   // compressing by itself). Results are gzip or identity, never brotli: brotli at its default
   // quality took 10.7 s for a 4 MB result.
@@ -242,6 +249,19 @@ void get_result(Service& s, const httplib::Request& req, httplib::Response& res)
   res.status = 200;
   res.set_header("Content-Encoding", "gzip");
   res.set_content(db::gzip_compress(dump(part), 1), "application/json");  // per request: fast over small
+}
+
+// The result as a MATLAB v5 file (server/mat_file.hpp), for the kinds that have that form.
+void get_result_mat(Service& s, const httplib::Request& req, httplib::Response& res) {
+  const auto rec = must_get(s, req.matches[1]);
+  if (!has_mat_form(rec.kind))
+    throw ApiError(409, "no_mat_form", "job " + rec.id + " is a '" + rec.kind + "' job; a .mat file exists for state-space jobs only");
+  require_succeeded(s, rec);
+  auto body = s.store().result(rec.id);
+  if (!body) throw ApiError(500, "result_missing", "job " + rec.id + " succeeded but its result is not stored");
+  res.status = 200;
+  res.set_header("Content-Disposition", "attachment; filename=\"" + rec.kind + "-" + rec.id + ".mat\"");
+  res.set_content(state_space_mat(json::parse(*body)), "application/x-matlab-data");
 }
 
 void list_jobs(Service& s, const httplib::Request& req, httplib::Response& res) {
@@ -322,6 +342,12 @@ std::vector<Route> build_routes(Service& s) {
                      "", "Result",
                      {{200, "the result"}, {400, "unknown field"}, {404, "unknown job"}, {409, "not finished, failed or cancelled"}}},
                     bind(get_result)});
+  routes.push_back({{"GET", "/api/jobs/{id}/result.mat",
+                     "The result of a succeeded state-space job as a MATLAB v5 file (A, B, C, D, frequencies_hz, names; docs/state-space.md)",
+                     false, {}, "", "MatFile",
+                     {{200, "the .mat file"}, {404, "unknown job"}, {409, "not a state-space job, or not finished, failed or cancelled"}},
+                     "application/x-matlab-data"},
+                    bind(get_result_mat)});
   routes.push_back({{"GET", "/api/presets", "The lab model, the job kinds with their params_schema, named scenarios", false, {}, "",
                      "Presets", {{200, "presets"}}},
                     bind([](Service&, const httplib::Request&, httplib::Response& res) {

@@ -9,6 +9,7 @@ JobKind joint_placement_job_kind();    // kinds/stability.cpp
 JobKind equilibrium_job_kind();        // kinds/equilibrium.cpp
 JobKind maneuver_plan_job_kind();      // kinds/maneuver.cpp
 JobKind maneuver_job_kind();           // kinds/maneuver.cpp
+JobKind state_space_job_kind();        // kinds/state_space.cpp
 
 std::vector<JobKind> builtin_job_kinds() {
   std::vector<JobKind> kinds;
@@ -19,6 +20,7 @@ std::vector<JobKind> builtin_job_kinds() {
   kinds.push_back(equilibrium_job_kind());
   kinds.push_back(maneuver_plan_job_kind());
   kinds.push_back(maneuver_job_kind());
+  kinds.push_back(state_space_job_kind());
   kinds.push_back(selftest_job_kind());
   return kinds;
 }

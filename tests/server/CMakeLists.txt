@@ -8,3 +8,9 @@ add_dependencies(server_tests scole)
 # No Docker engine runs here: check statically that the Dockerfile installs exactly
 # scripts/debian-packages.txt and that its runtime stage has what `scole serve` needs.
 add_test(NAME dockerfile_check COMMAND bash ${SCOLE_SOURCE_DIR}/scripts/check-dockerfile.sh ${SCOLE_SOURCE_DIR} $<TARGET_FILE:scole>)
+
+# The state-space .mat read back by an independent reader (SciPy's loadmat) and checked against
+# a NumPy static solve and eigensolution; skipped (77) without SciPy.
+add_test(NAME state_space_mat_scipy
+         COMMAND sh ${SCOLE_SOURCE_DIR}/tests/server/state_space_mat_check.sh $<TARGET_FILE:scole> ${CMAKE_CURRENT_BINARY_DIR}/state_space_mat)
+set_tests_properties(state_space_mat_scipy PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
