@@ -104,7 +104,9 @@ json params_schema() {
        {{"name", "lab-actuator-dynamics"}, {"summary", "as lab, with the first-order actuators of Eq. 19 (a = -10, b = 1)"},
         {"params", {{"actuator_dynamics", true}}}},
        {{"name", "zero-gravity-flexible"}, {"summary", "the lab free in space, rigid-body modes dropped"},
-        {"params", {{"case", "zero-gravity"}, {"rigid_modes", "drop"}}}}});
+        {"params", {{"case", "zero-gravity"}, {"rigid_modes", "drop"}}}},
+       {{"name", "first-mode"}, {"summary", "the lowest mode alone (the suspension's pendulum mode), with its own damping ratio"},
+        {"params", {{"modes", 1}, {"damping_per_mode", {0.02}}}}}});
   return s;
 }
 

@@ -160,8 +160,9 @@ StateSpaceModel build_state_space(const ModalResult& modal, const StateSpaceSpec
   }
   for (int j = 0; j < no; ++j) out.C.block(j, from_rate[j] ? k : 0, 1, k) = Phi_s.row(j);
 
-  for (int m = 0; m < k; ++m) out.state_names.push_back("q" + std::to_string(chosen[m] + 1));
-  for (int m = 0; m < k; ++m) out.state_names.push_back("q" + std::to_string(chosen[m] + 1) + "_dot");
+  // (append, not "q" + std::string: GCC 12's -Wrestrict misfires on "q" + std::string.)
+  for (int m = 0; m < k; ++m) out.state_names.push_back(std::string("q").append(std::to_string(chosen[m] + 1)));
+  for (int m = 0; m < k; ++m) out.state_names.push_back(std::string("q").append(std::to_string(chosen[m] + 1)).append("_dot"));
   for (int j = 0; j < na; ++j) out.state_names.push_back("F:" + out.input_names[j]);
   return out;
 }
