@@ -50,6 +50,16 @@ def names(cell):
     return [str(c[0][0]) if c[0].size else "" for c in cell]
 
 
+def match_error(got, want, scale):
+    """Largest distance from each wanted eigenvalue to its nearest computed one (each used once), / scale."""
+    left = list(got)
+    worst = 0.0
+    for x in sorted(want, key=abs):
+        i = int(np.argmin([abs(g - x) for g in left]))
+        worst = max(worst, abs(left.pop(i) - x) / scale(x))
+    return worst
+
+
 def rel(a, b):
     return abs(a - b) / max(abs(b), 1e-300)
 
@@ -85,9 +95,7 @@ check(np.array_equal(A, np.array(result["A"])), "the .mat A is the JSON A, bit f
 w = 2 * np.pi * f_hz
 ev = np.linalg.eigvals(A)
 expected = np.concatenate([1j * w, -1j * w])
-got = np.sort_complex(ev)
-want = np.sort_complex(expected)
-err = np.max(np.abs(got - want) / np.abs(want))
+err = match_error(ev, expected, abs)
 check(err < 1e-8, f"eig(A) = +-i w of the {K_ALL} modes (max rel. error {err:.2e})")
 check(np.max(np.abs(ev.real)) < 1e-8 * np.max(w), "undamped: eig(A) on the imaginary axis")
 
@@ -130,9 +138,8 @@ zeta, a, b = 0.02, -10.0, 1.0
 mat, _ = run("cantilever-damped", {"kind": "state-space", "model": cantilever,
                                    "params": dict(ports, modes=6, damping=zeta, actuator_dynamics=True, actuator_a=a, actuator_b=b)})
 w6 = 2 * np.pi * mat["frequencies_hz"].ravel()
-want = np.sort_complex(np.concatenate([-zeta * w6 + 1j * w6 * np.sqrt(1 - zeta**2), -zeta * w6 - 1j * w6 * np.sqrt(1 - zeta**2), [a, a]]))
-got = np.sort_complex(np.linalg.eigvals(mat["A"]))
-err = np.max(np.abs(got - want) / np.abs(want))
+want = np.concatenate([-zeta * w6 + 1j * w6 * np.sqrt(1 - zeta**2), -zeta * w6 - 1j * w6 * np.sqrt(1 - zeta**2), [a, a]])
+err = match_error(np.linalg.eigvals(mat["A"]), want, abs)
 check(mat["A"].shape == (14, 14) and err < 1e-8, f"damped + actuators: eig(A) = -zeta w +- i w sqrt(1 - zeta^2) and a twice (max rel. {err:.1e})")
 check(names(mat["state_names"])[12:] == ["F:force_z@tip", "F:moment_y@tip"], "actuator states named")
 
@@ -141,12 +148,28 @@ mat, result = run("lab", {"kind": "state-space"})
 n = 20
 check(mat["A"].shape == (n, n) and mat["B"].shape == (n, 7) and mat["C"].shape == (7, n), f"lab: A {mat['A'].shape}, B {mat['B'].shape}")
 check(names(mat["input_names"])[0] == "force_x@mast_tip" and names(mat["output_names"])[-1] == "rotation_z@mast_base", "lab: default port names")
-w = 2 * np.pi * mat["frequencies_hz"].ravel()
+f_hz_lab = mat["frequencies_hz"].ravel()
+w = 2 * np.pi * f_hz_lab
 zeta = mat["damping"].ravel()
-want = np.sort_complex(np.concatenate([-zeta * w + 1j * w * np.sqrt(1 - zeta**2), -zeta * w - 1j * w * np.sqrt(1 - zeta**2)]))
-got = np.sort_complex(np.linalg.eigvals(mat["A"]))
-err = np.max(np.abs(got - want) / np.maximum(np.abs(want), 1e-12))
-check(err < 1e-8, f"lab: eig(A) = the damped modal poles (max rel. {err:.1e})")
+want = np.concatenate([-zeta * w + 1j * w * np.sqrt(1 - zeta**2), -zeta * w - 1j * w * np.sqrt(1 - zeta**2)])
+# Mode 1 (yaw about the cable, 0 Hz) is a double integrator: a Jordan block, whose computed
+# eigenvalues scatter by ~sqrt(eps |A|); so relative to the largest pole there.
+err = match_error(np.linalg.eigvals(mat["A"]), want, lambda x: np.max(np.abs(want)))
+check(f_hz_lab[0] == 0.0 and err < 1e-6, f"lab: eig(A) = the damped modal poles, mode 1 the yaw double integrator (max error / |pole|max {err:.1e})")
+# Without it (rigid_modes = drop): every pole to 1e-8 of itself, and a DC gain that is symmetric
+# (collocated ports: G = Phi_s W^-2 Phi_a^T with Phi_s = Phi_a) and positive semi-definite.
+mat_d, result_d = run("lab-drop", {"kind": "state-space", "params": {"rigid_modes": "drop"}})
+check(result_d["dropped_rigid_modes"] == [1], f"lab: dropped rigid modes {result_d['dropped_rigid_modes']}")
+wd = 2 * np.pi * mat_d["frequencies_hz"].ravel()
+zd = mat_d["damping"].ravel()
+want = np.concatenate([-zd * wd + 1j * wd * np.sqrt(1 - zd**2), -zd * wd - 1j * wd * np.sqrt(1 - zd**2)])
+err = match_error(np.linalg.eigvals(mat_d["A"]), want, abs)
+check(err < 1e-8, f"lab, rigid mode dropped: eig(A) = the damped modal poles (max rel. {err:.1e})")
+G = -mat_d["C"] @ np.linalg.solve(mat_d["A"], mat_d["B"]) + mat_d["D"]
+Phi = mat_d["B"][10:, :].T  # inputs x modes
+G_modal = Phi @ np.diag(1 / wd**2) @ Phi.T
+check(np.max(np.abs(G - G_modal)) < 1e-9 * np.max(np.abs(G_modal)), "lab: DC gain = Phi W^-2 Phi^T (collocated)")
+check(np.min(np.linalg.eigvalsh(0.5 * (G + G.T))) > -1e-12 * np.max(np.abs(G)), "lab: collocated DC gain positive semi-definite")
 check(np.allclose(mat["frequencies_hz"].ravel(), result["frequencies_hz"], rtol=0, atol=0), "lab: frequencies as in the JSON")
 # Collocation: C = [B^T, 0] for the default ports (displacement for a force, rotation for a moment).
 Bm, Cm = mat["B"], mat["C"]
