@@ -124,7 +124,8 @@ TEST_F(StateSpaceMatTest, ErrorsAreJsonAndNameTheProblem) {
   svc.reset();
   svc = std::make_unique<RunningService>(config_in(dir, 1));
   auto c1 = svc->client();
-  const std::string blocker = submit(c1, selftest_spec(2000, 10));
+  const std::string blocker = submit(c1, selftest_spec(1000, 20));  // 20 s unless cancelled
+  ASSERT_FALSE(blocker.empty());
   ASSERT_EQ(wait_for(c1, blocker, 20, "running")["status"], "running");
   const std::string queued = submit(c1, cantilever_spec());
   ASSERT_FALSE(queued.empty());
