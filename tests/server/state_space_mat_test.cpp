@@ -148,3 +148,25 @@ TEST(StateSpaceMatFile, RefusesWhatIsNotAStateSpaceResult) {
   EXPECT_TRUE(scole::server::has_mat_form("state-space"));
   EXPECT_FALSE(scole::server::has_mat_form("modes"));
 }
+
+TEST(StateSpaceMatCli, RunWritesTheMatFileOrRefusesAnotherKind) {
+  TempDir dir;
+  const std::string spec = dir.file("spec.json"), mat = dir.file("out.mat"), err = dir.file("err");
+  write_file(spec, cantilever_spec().dump());
+  const std::string exe = std::string("'") + SCOLE_EXE + "' run '" + spec + "' --compact --mat '" + mat + "' >/dev/null 2>'" + err + "'";
+  int st = std::system(exe.c_str());
+  ASSERT_TRUE(WIFEXITED(st));
+  EXPECT_EQ(WEXITSTATUS(st), 0);
+  std::ifstream in(mat, std::ios::binary);
+  std::string head(10, '\0');
+  in.read(head.data(), 10);
+  EXPECT_EQ(head, "MATLAB 5.0");
+  // Another kind has no .mat form: a usage error (exit 2) naming --mat, before anything runs.
+  write_file(spec, selftest_spec(1, 0).dump());
+  st = std::system(exe.c_str());
+  ASSERT_TRUE(WIFEXITED(st));
+  EXPECT_EQ(WEXITSTATUS(st), 2);
+  std::ifstream e(err);
+  const std::string text((std::istreambuf_iterator<char>(e)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("no_mat_form"), std::string::npos) << text;
+}
