@@ -141,7 +141,7 @@ function submit(spec) {
 
 const MIME = { '.html': 'text/html', '.js': 'text/javascript', '.css': 'text/css', '.svg': 'image/svg+xml', '.json': 'application/json', '.png': 'image/png' };
 const send = (res, code, body) => { res.writeHead(code, { 'Content-Type': 'application/json' }); res.end(JSON.stringify(body)); };
-const pub = (j) => { const { result, spec, ...rest } = j; return rest; };
+const pub = (j) => { const { result, ...rest } = j; return rest; }; // the real server's job carries its spec
 
 createServer((req, res) => {
   const url = new URL(req.url, 'http://x');

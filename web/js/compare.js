@@ -69,3 +69,26 @@ export function summarize(entries) {
   }
   return s;
 }
+
+// Stable roll ranges against the paper's statements (Sec. VIII, Fig. 10), flagged as the Tables
+// view flags frequencies. paper: reference.stability_fig10. ranges: [[a, b], ...] in deg.
+// z_B2: the range holding 0 deg vs the paper's (tolerance: the larger of the sweep step and 2 deg);
+// z_B1: the paper says the first two modes are unstable at 0 deg. -> {status, paper, ours, note}
+export function stabilityVerdict(z, ranges, paper, { stepDeg = 1, eps = 1e-9 } = {}) {
+  const tol = Math.max(stepDeg, 2);
+  const holds0 = (ranges || []).find(([a, b]) => a <= 0 && b >= 0) || null;
+  if (paper && Number.isFinite(paper.zB2) && Math.abs(z - paper.zB2) < eps && Array.isArray(paper.zB2_stable_roll_range_deg)) {
+    const [pa, pb] = paper.zB2_stable_roll_range_deg;
+    const text = `stable from ${pa}° to ${pb}°`;
+    if (!holds0) return { status: 'differs', paper: text, note: 'not stable at 0° here' };
+    const [a, b] = holds0;
+    const ok = Math.abs(a - pa) <= tol && Math.abs(b - pb) <= tol;
+    return { status: ok ? 'agrees' : 'differs', paper: text, note: ok ? `within ${tol}°` : `ends differ by ${Math.round(a - pa)}° and ${Math.round(b - pb)}° (tolerance ${tol}°)` };
+  }
+  if (paper && Number.isFinite(paper.zB1) && Math.abs(z - paper.zB1) < eps) {
+    const text = 'first two modes unstable at 0°';
+    const edge = holds0 && (Math.abs(holds0[0]) < eps || Math.abs(holds0[1]) < eps);
+    return { status: holds0 ? 'differs' : 'agrees', paper: text, note: holds0 ? (edge ? 'stable at 0° here (the edge of its stable range)' : 'stable at 0° here') : 'unstable at 0° here too' };
+  }
+  return { status: 'none', paper: '', note: '' };
+}

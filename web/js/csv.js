@@ -22,23 +22,31 @@ function modesCsv(r) {
   return toCsvRows(rows);
 }
 
-function stabilityCsv(r) {
-  const n = r.roll_deg.length;
-  const ne = Math.max(0, ...(r.eigenvalues || []).map((e) => (Array.isArray(e) ? e.length : 0)));
-  const nb = Math.max(0, ...(r.bending_hz || []).map((e) => (Array.isArray(e) ? e.length : 0)));
-  const head = ['roll_deg'];
-  for (let k = 0; k < ne; k++) head.push(`eigenvalue_${k + 1}_rad2_per_s2`);
-  for (let k = 0; k < nb; k++) head.push(`bending_${k + 1}_hz`);
-  head.push('stable');
-  const rows = [head];
-  for (let i = 0; i < n; i++) {
-    const row = [r.roll_deg[i]];
+const widthOf = (rows) => Math.max(0, ...(rows || []).map((e) => (Array.isArray(e) ? e.length : 0)));
+
+function stabilityRows(r, ne, nb, prefix = []) {
+  const rows = [];
+  for (let i = 0; i < r.roll_deg.length; i++) {
+    const row = [...prefix, r.roll_deg[i]];
     for (let k = 0; k < ne; k++) row.push(r.eigenvalues?.[i]?.[k]);
     for (let k = 0; k < nb; k++) row.push(r.bending_hz?.[i]?.[k]);
     row.push(r.stable?.[i]);
     rows.push(row);
   }
-  return toCsvRows(rows);
+  return rows;
+}
+
+function stabilityHead(ne, nb, prefix = []) {
+  const head = [...prefix, 'roll_deg'];
+  for (let k = 0; k < ne; k++) head.push(`eigenvalue_${k + 1}_rad2_per_s2`);
+  for (let k = 0; k < nb; k++) head.push(`bending_${k + 1}_hz`);
+  head.push('stable');
+  return head;
+}
+
+function stabilityCsv(r) {
+  const ne = widthOf(r.eigenvalues), nb = widthOf(r.bending_hz);
+  return toCsvRows([stabilityHead(ne, nb), ...stabilityRows(r, ne, nb)]);
 }
 
 // Maneuver simulation: one row per output time, modal energies last.
@@ -73,7 +81,7 @@ function flatten(value, path, out) {
   return out;
 }
 
-export function resultToCsv(kind, result) {
+function resultBody(kind, result) {
   if (result && typeof result === 'object') {
     if ((kind === 'modes' || (!kind && result.frequencies_hz)) && (result.modes || result.frequencies_hz)) return modesCsv(result);
     if ((kind === 'stability' || (!kind && result.roll_deg)) && Array.isArray(result.roll_deg)) return stabilityCsv(result);
@@ -81,4 +89,32 @@ export function resultToCsv(kind, result) {
     if (kind === 'maneuver-plan' && Array.isArray(result.samples?.t_s)) return planCsv(result);
   }
   return toCsvRows([['path', 'value'], ...flatten(result, '', [])]);
+}
+
+// Commented metadata lines that start every CSV: "# key: value" (job id, kind, spec, server
+// version, export time). Spreadsheet tools and pandas (comment='#') skip them.
+export function metaLines(meta = {}) {
+  const out = [];
+  for (const [k, v] of Object.entries(meta)) {
+    if (v === undefined || v === null || v === '') continue;
+    const text = typeof v === 'string' ? v : JSON.stringify(v);
+    out.push(`# ${k}: ${text.replace(/[\r\n]+/g, ' ')}`);
+  }
+  return out.length ? `${out.join('\n')}\n` : '';
+}
+
+// meta: {title, job_id, kind, spec, scole_version, exported} (any subset) -> the commented header.
+export function resultToCsv(kind, result, meta = null) {
+  return (meta ? metaLines({ kind, ...meta }) : '') + resultBody(kind, result);
+}
+
+// Several stability sweeps (one per joint height) as one table with one header: joint_z_ft first.
+// entries: [{joint_z, result, job_id}]
+export function stabilitySweepsCsv(entries, meta = {}) {
+  const ne = Math.max(0, ...entries.map((e) => widthOf(e.result.eigenvalues)));
+  const nb = Math.max(0, ...entries.map((e) => widthOf(e.result.bending_hz)));
+  const rows = [stabilityHead(ne, nb, ['joint_z_ft'])];
+  for (const e of entries) rows.push(...stabilityRows(e.result, ne, nb, [e.joint_z]));
+  const ids = entries.map((e) => `${e.joint_z} ft: ${e.job_id || '?'}`).join(', ');
+  return metaLines({ kind: 'stability', ...meta, jobs: ids }) + toCsvRows(rows);
 }

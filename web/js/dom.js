@@ -60,16 +60,17 @@ export function download(filename, text, type = 'application/json') {
 }
 
 // Progress bar: returns {node, set(fraction, text)}
-export function progressBar() {
+export function progressBar(name = 'Progress') {
   const fill = el('div', { class: 'progress-fill' });
-  const label = el('span', { class: 'progress-label' });
-  const node = el('div', { class: 'progress', role: 'progressbar', 'aria-valuemin': '0', 'aria-valuemax': '100' }, fill, label);
+  const label = el('span', { class: 'progress-label', 'aria-hidden': 'true' });
+  const node = el('div', { class: 'progress', role: 'progressbar', 'aria-label': name, 'aria-valuemin': '0', 'aria-valuemax': '100' }, fill, label);
   return {
     node,
     set(frac, text = '') {
       const p = Math.max(0, Math.min(1, Number(frac) || 0));
       fill.style.width = `${(p * 100).toFixed(1)}%`;
       node.setAttribute('aria-valuenow', (p * 100).toFixed(0));
+      if (text) node.setAttribute('aria-valuetext', text);
       label.textContent = text;
     },
   };

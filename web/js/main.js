@@ -11,7 +11,9 @@ const toasts = document.getElementById('toasts');
 
 // ---- shared context handed to every view -------------------------------------------
 const resultCache = new Map(); // JSON(spec) -> Promise<{job,result}>
+const jobCache = new Map(); // job id -> Promise<{job,result}>
 const listeners = new Set();
+let metaPromise = null;
 
 export const ctx = {
   api,
@@ -42,6 +44,21 @@ export const ctx = {
   cachedResult(spec) {
     return resultCache.get(JSON.stringify(spec)) || null;
   },
+  // A finished job and its result by id (a link, a reload, "Open" in Jobs): {job, result}.
+  fetchJob(id) {
+    if (!jobCache.has(id)) {
+      const p = (async () => {
+        const job = await api.job(id);
+        if (job.status !== 'succeeded') throw new ApiError(`Job ${String(id).slice(0, 12)} is ${job.status}; only a finished job's result can be shown.`, { status: 409, kind: 'http' });
+        return { job, result: await api.result(id) };
+      })().catch((e) => {
+        jobCache.delete(id);
+        throw e;
+      });
+      jobCache.set(id, p);
+    }
+    return jobCache.get(id);
+  },
   toast(message, kind = 'info', ms = 6000) {
     const t = el('div', { class: `toast ${kind}`, role: kind === 'error' ? 'alert' : 'status' }, message,
       el('button', { class: 'toast-close', 'aria-label': 'Dismiss', onclick: () => t.remove() }, '×'));
@@ -57,12 +74,20 @@ export const ctx = {
     listeners.add(fn);
     return () => listeners.delete(fn);
   },
-  async loadMeta() {
-    const [presets, reference] = await Promise.all([api.presets(), api.reference()]);
-    this.presets = presets;
-    this.kinds = kindsFromPresets(presets);
-    this.reference = reference;
-    return this;
+  // Presets and reference, loaded once (views and the health check share one request).
+  loadMeta() {
+    if (this.presets && this.reference) return Promise.resolve(this);
+    if (!metaPromise) {
+      metaPromise = Promise.all([api.presets(), api.reference()]).then(([presets, reference]) => {
+        this.presets = presets;
+        this.kinds = kindsFromPresets(presets);
+        this.reference = reference;
+        return this;
+      }).finally(() => {
+        metaPromise = null;
+      });
+    }
+    return metaPromise;
   },
 };
 window.scole = ctx; // handy from the browser console and for the browser tests
@@ -89,6 +114,7 @@ async function checkHealth(manual = false) {
   try {
     const h = await api.health();
     const v = h && (h.version || h.scole_version);
+    ctx.serverVersion = v || '';
     setStatus(true, v ? `Server ${v}` : 'Server online');
     if (!ctx.presets) await ctx.loadMeta().catch(() => {});
   } catch (e) {
@@ -100,16 +126,35 @@ async function checkHealth(manual = false) {
 
 // ---- routing -------------------------------------------------------------------------
 let current = null;
+// An address that names no view: say so (and offer the views) instead of showing another one.
+const notFound = {
+  id: 'not-found',
+  title: 'Not found',
+  mount(root) {
+    const id = location.hash.replace(/^#\/?/, '').split('?')[0];
+    root.append(el('div', { class: 'view-head' }, el('div', {}, el('h1', {}, 'Page not found'))),
+      el('div', { class: 'notice warn', id: 'not-found' },
+        el('span', {}, `There is no view called "${id}". The views are: `,
+          views.map((v, i) => [i ? ', ' : '', el('a', { href: `#/${v.id}` }, v.title)]), '.')));
+  },
+  unmount() {},
+};
+
 function route() {
-  const id = (location.hash.replace(/^#\/?/, '').split('?')[0] || views[0].id);
-  const view = views.find((v) => v.id === id) || views[0];
-  if (current?.view === view) return;
+  const raw = location.hash.replace(/^#\/?/, '').split('?')[0];
+  const id = raw || views[0].id;
+  const view = views.find((v) => v.id === id) || notFound;
   try {
     current?.view.unmount?.();
   } catch (e) {
     console.warn('unmount failed', e);
   }
-  for (const a of nav.querySelectorAll('a')) a.classList.toggle('active', a.dataset.view === view.id);
+  setMenu(false);
+  for (const a of nav.querySelectorAll('a')) {
+    a.classList.toggle('active', a.dataset.view === view.id);
+    if (a.dataset.view === view.id) a.setAttribute('aria-current', 'page');
+    else a.removeAttribute('aria-current');
+  }
   const root = el('div', { class: `view view-${view.id}` });
   main.replaceChildren(root);
   document.title = `${view.title} · SCOLE Lab`;
@@ -119,23 +164,27 @@ function route() {
   });
 }
 
-function buildNav() {
-  for (const v of views) nav.append(el('a', { href: `#/${v.id}`, dataset: { view: v.id } }, v.title));
+// Phone layout: the navigation collapses behind a menu button.
+const menuBtn = document.getElementById('nav-toggle');
+function setMenu(open) {
+  if (!menuBtn) return;
+  menuBtn.setAttribute('aria-expanded', String(open));
+  document.body.classList.toggle('menu-open', open);
 }
 
-async function start() {
+function buildNav() {
+  for (const v of views) nav.append(el('a', { href: `#/${v.id}`, dataset: { view: v.id } }, v.title));
+  menuBtn?.addEventListener('click', () => setMenu(menuBtn.getAttribute('aria-expanded') !== 'true'));
+  document.addEventListener('keydown', (e) => e.key === 'Escape' && setMenu(false));
+}
+
+// The shell and the view render at once; the views wait for the server's metadata themselves.
+function start() {
   buildNav();
-  await checkHealth();
-  if (ctx.online && !ctx.presets) {
-    try {
-      await ctx.loadMeta();
-    } catch (e) {
-      ctx.toast(ctx.errorText(e), 'error');
-    }
-  }
   window.addEventListener('hashchange', route);
   route();
   document.body.dataset.ready = 'true';
+  checkHealth();
 }
 
 start();

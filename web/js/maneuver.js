@@ -114,6 +114,26 @@ export function checkPlanParams(p, schema = null) {
   return '';
 }
 
+const CONTROL_SHORT = { 'pole-placement': 'pole placement', 'uniform-damping': 'uniform damping', decentralized: 'decentralized control' };
+
+// The form's keys: a run matches a scenario when these and the scenario's own params agree.
+const FORM_KEYS = ['control', 'shape_control', 'gravity_correction', 'R', 'gain_schedule', 'duration_s'];
+const same = (a, b) => JSON.stringify(a ?? null) === JSON.stringify(b ?? null) || (!a && !b);
+
+// The named scenario a run's params are (defaults filled in), or null: the paper figure it reproduces.
+export function matchScenario(scenarios, params = {}, defaults = {}) {
+  const val = (o, k) => (k in o ? o[k] : defaults[k]);
+  const usesR = (o) => (val(o, 'control') || 'none') === 'natural';
+  return (scenarios || []).find((sc) => {
+    const keys = new Set([...Object.keys(sc.params || {}), ...FORM_KEYS]);
+    for (const k of keys) {
+      if (k === 'R' && !usesR(params) && !usesR(sc.params || {})) continue;
+      if (!same(val(sc.params || {}, k), val(params, k))) return false;
+    }
+    return true;
+  }) || null;
+}
+
 // Short legend label of a run: "natural control + shape control", "no vibration control", ...
 // R and the duration are named when they differ from `defaults` (the kind's schemaDefaults).
 export function runLabel(params = {}, defaults = {}) {
@@ -121,7 +141,7 @@ export function runLabel(params = {}, defaults = {}) {
   const parts = [];
   if (c === 'none') parts.push('no vibration control');
   else if (c === 'natural') parts.push(`natural control${num(params.R) && params.R !== defaults.R ? ` R = ${params.R}` : ''}`);
-  else parts.push(c === 'pole-placement' ? 'pole placement' : 'uniform damping');
+  else parts.push(CONTROL_SHORT[c] || String(c).replace(/-/g, ' '));
   if (params.shape_control) parts.push('shape control');
   if (params.gravity_correction) parts.push('gravity correction');
   if (params.gain_schedule) parts.push('R scheduled');
@@ -246,4 +266,23 @@ export function nearestSnapshot(snapshots, t) {
     if (e < d) { d = e; best = i; }
   });
   return best;
+}
+
+// Keeps at most `max` overlaid runs: adds `run`, drops the oldest ones (never the new run nor the
+// selected one) and says which went. -> {runs, dropped}
+export function addRun(runs, run, max, current = null) {
+  const out = [...runs, run];
+  const dropped = [];
+  while (out.length > max) {
+    const k = out.findIndex((r) => r !== run && r !== current);
+    if (k < 0) break;
+    dropped.push(...out.splice(k, 1));
+  }
+  return { runs: out, dropped };
+}
+
+// The first colour no kept run uses (the palette is longer than the runs kept).
+export function pickColor(runs, palette) {
+  const used = new Set(runs.map((r) => r.color));
+  return palette.find((c) => !used.has(c)) || palette[runs.length % palette.length];
 }

@@ -73,3 +73,15 @@ export function choiceOptions(prop, labels = {}) {
   const values = Array.isArray(prop?.enum) && prop.enum.length ? prop.enum : Object.keys(labels);
   return values.map((value) => ({ value, label: labels[value] ?? String(value) }));
 }
+
+// What is wrong with the text of a number field, or '' (the schema's range and type; a whole
+// number is never rounded: "2.5" for an integer parameter is refused, not sent as 2 or 3).
+export function fieldProblem(prop, text, label) {
+  const t = String(text ?? '').trim();
+  const integer = prop?.type === 'integer';
+  if (t === '') return `${label} is empty: enter ${integer ? 'a whole number' : 'a number'} ${rangeText(prop)}.`;
+  const v = Number(t);
+  if (!Number.isFinite(v)) return `${label} must be ${integer ? 'a whole number' : 'a number'} ${rangeText(prop)}.`;
+  if (integer && !Number.isInteger(v)) return `${label} must be a whole number (${t} is not) ${rangeText(prop)}.`;
+  return rangeProblem(prop, v, label);
+}

@@ -3,6 +3,15 @@
 import { el } from './dom.js';
 
 export const PALETTE = ['#2563eb', '#dc2626', '#059669', '#d97706', '#7c3aed', '#0891b2', '#db2777', '#4b5563'];
+// Overlaid runs: as many distinct colours as runs can be kept (no colour is ever shared).
+export const RUN_COLORS = [...PALETTE, '#65a30d', '#9f1239', '#0f766e', '#a16207'];
+
+// The page's theme colours (light or dark, prefers-color-scheme) for the plots.
+function theme() {
+  const cs = typeof getComputedStyle === 'function' ? getComputedStyle(document.documentElement) : null;
+  const v = (name, d) => (cs?.getPropertyValue(name) || '').trim() || d;
+  return { panel: v('--panel', '#ffffff'), ink: v('--ink', '#1f2937'), grid: v('--plot-grid', '#e5e7eb'), line: v('--line-2', '#9ca3af') };
+}
 const FONT = 'Inter, "Segoe UI", system-ui, -apple-system, sans-serif';
 
 export function plotlyAvailable() {
@@ -35,14 +44,15 @@ export function axisTitle({ label, unit }) {
 }
 
 function axis(spec, extra = {}) {
+  const th = theme();
   return {
     title: { text: axisTitle(spec), font: { size: 13 } },
     zeroline: false,
-    gridcolor: '#e5e7eb',
-    linecolor: '#9ca3af',
+    gridcolor: th.grid,
+    linecolor: th.line,
     mirror: true,
     ticks: 'outside',
-    tickcolor: '#9ca3af',
+    tickcolor: th.line,
     automargin: true,
     ...extra,
   };
@@ -66,7 +76,7 @@ export function vline(x, { color = '#6b7280', dash = 'dash', xref = 'x', yref = 
 
 // Draws (or redraws) a line plot. x/y: {label, unit, extra}; y2 (optional): a second
 // y-axis on the right, for traces with yaxis: 'y2'.
-export async function linePlot(node, { traces, x, y, y2, title, shapes = [], annotations = [], filename = 'scole-plot', legend = true, height }) {
+export async function linePlot(node, { traces, x, y, y2, title, shapes = [], annotations = [], filename = 'scole-plot', legend = true, legendRight = false, height }) {
   const gen = (node._plotGen = (node._plotGen || 0) + 1);
   node.dataset.points = '0';
   if (!plotlyAvailable()) {
@@ -81,18 +91,21 @@ export async function linePlot(node, { traces, x, y, y2, title, shapes = [], ann
     window.Plotly.purge(node);
     node.replaceChildren();
   }
+  const th = theme();
   const layout = {
     title: title ? { text: title, font: { size: 14 }, x: 0.02, xanchor: 'left' } : undefined,
-    font: { family: FONT, size: 12, color: '#1f2937' },
-    paper_bgcolor: '#ffffff',
-    plot_bgcolor: '#ffffff',
-    margin: { l: 64, r: 16, t: title ? 40 : 16, b: 52 },
+    font: { family: FONT, size: 12, color: th.ink },
+    paper_bgcolor: th.panel,
+    plot_bgcolor: th.panel,
+    margin: { l: 64, r: 16, t: title ? 40 : 24, b: 52 },
     xaxis: axis(x, x.extra),
     yaxis: axis(y, y.extra),
     shapes,
     annotations,
     showlegend: legend,
-    legend: { orientation: 'h', x: 0, y: -0.2, yanchor: 'top', font: { size: 11 } },
+    // below the x-axis title (automargin makes room), or at the right for long lists
+    legend: legendRight ? { orientation: 'v', x: 1.02, xanchor: 'left', y: 1, yanchor: 'top', font: { size: 11 } }
+      : { orientation: 'h', x: 0, y: -0.28, yanchor: 'top', yref: 'paper', font: { size: 11 } },
     hovermode: 'closest',
     height,
     autosize: true,
@@ -109,6 +122,11 @@ export async function linePlot(node, { traces, x, y, y2, title, shapes = [], ann
     return { type: 'scatter', mode: 'lines', ...t, line, marker: { color: line.color, size: 5, ...(t.marker || {}) } };
   });
   await window.Plotly.react(node, styled, layout, config);
+  // the toolbar's buttons are links with a tooltip only: give them their names
+  for (const b of node.querySelectorAll('.modebar-btn')) {
+    if (b.dataset.title) b.setAttribute('aria-label', b.dataset.title);
+    b.setAttribute('role', 'button');
+  }
   if (!node._scoleResize && typeof ResizeObserver !== 'undefined') {
     // Plotly's "responsive" follows the window only; follow the card as well.
     let pending = 0;
@@ -123,9 +141,49 @@ export async function linePlot(node, { traces, x, y, y2, title, shapes = [], ann
   return node;
 }
 
-export function exportPng(node, filename) {
-  if (!plotlyAvailable() || !node || !node.data) return Promise.resolve();
-  return window.Plotly.downloadImage(node, { format: 'png', filename, scale: 2, width: node.clientWidth || 900, height: node.clientHeight || 500 });
+// A report-ready copy of a drawn plot: title on top, legend at the right, and under the plot a
+// caption (job id, kind, key params...), as {data, layout} for Plotly.toImage.
+export function figureForExport(node, { title = '', caption = [] } = {}, { width = 1100, height = 640 } = {}) {
+  const lines = (Array.isArray(caption) ? caption : [caption]).filter(Boolean);
+  const lay = node.layout || {};
+  const top = title ? 56 : 24;
+  const bottom = 70 + 17 * lines.length;
+  const plotH = height - top - bottom;
+  const layout = {
+    ...lay,
+    width, height, autosize: false,
+    paper_bgcolor: '#ffffff', plot_bgcolor: '#ffffff',
+    font: { ...(lay.font || {}), color: '#1f2937' },
+    title: title ? { text: title, font: { size: 17 }, x: 0.01, xanchor: 'left', y: 0.985, yanchor: 'top' } : undefined,
+    margin: { l: 74, r: lay.showlegend === false ? 30 : 250, t: top, b: bottom },
+    legend: { orientation: 'v', x: 1.02, xanchor: 'left', y: 1, yanchor: 'top', font: { size: 11 } },
+    annotations: [...(lay.annotations || []), ...lines.map((text, i) => ({
+      xref: 'paper', yref: 'paper', x: 0, xanchor: 'left', y: -(bottom - 8 - 17 * (lines.length - 1 - i)) / plotH, yanchor: 'bottom',
+      text, showarrow: false, align: 'left', font: { size: 11, color: '#374151' },
+    }))],
+  };
+  for (const k of ['xaxis', 'yaxis', 'yaxis2']) if (lay[k]) layout[k] = { ...lay[k], gridcolor: '#e5e7eb', linecolor: '#9ca3af', tickcolor: '#9ca3af', automargin: false };
+  return { data: node.data, layout };
+}
+
+export function downloadUrl(href, filename) {
+  const a = el('a', { href, download: filename, style: { display: 'none' } });
+  document.body.append(a);
+  a.click();
+  a.remove();
+}
+
+// Saves the plot as PNG or SVG with its title and caption.
+export async function exportFigure(node, format, filename, meta = {}) {
+  if (!plotlyAvailable() || !node || !node.data) return false;
+  const fig = figureForExport(node, meta);
+  const url = await window.Plotly.toImage(fig, { format, width: fig.layout.width, height: fig.layout.height, scale: format === 'png' ? 2 : 1 });
+  downloadUrl(url, `${filename}.${format}`);
+  return true;
+}
+
+export function exportPng(node, filename, meta) {
+  return exportFigure(node, 'png', filename, meta);
 }
 
 export function purge(node) {
@@ -135,12 +193,25 @@ export function purge(node) {
   if (plotlyAvailable()) window.Plotly.purge(node);
 }
 
-// A titled card holding a plot with its own "PNG" button.
-export function plotCard(title, filename, { subtitle } = {}) {
+// A titled card holding a plot with its own PNG and SVG buttons. meta() (optional) gives the
+// caption lines of the exported figure: [job id and kind, key params, ...].
+export function plotCard(title, filename, { subtitle, meta } = {}) {
   const plot = el('div', { class: 'plot' });
-  const btn = el('button', { class: 'btn small ghost', title: 'Save this plot as a PNG image', onclick: () => exportPng(plot, filename) }, 'Export PNG');
-  const card = el('section', { class: 'card plot-card' },
-    el('header', { class: 'card-head' }, el('div', {}, el('h3', {}, title), subtitle ? el('p', { class: 'muted small' }, subtitle) : null), btn),
-    plot);
-  return { card, plot, button: btn };
+  const card = el('section', { class: 'card plot-card' });
+  const save = (format) => {
+    const head = card.querySelector('h3')?.textContent || title;
+    const m = typeof meta === 'function' ? meta() : meta || {};
+    if (!plot.data) return;
+    exportFigure(plot, format, filename, { title: m.title || head, caption: m.caption || [] });
+  };
+  const png = el('button', { class: 'btn small ghost', title: 'Save this plot as a PNG image (title and caption included)', dataset: { export: 'png' }, onclick: () => save('png') }, 'PNG');
+  const svg = el('button', { class: 'btn small ghost', title: 'Save this plot as an SVG image (title and caption included)', dataset: { export: 'svg' }, onclick: () => save('svg') }, 'SVG');
+  card.append(el('header', { class: 'card-head' }, el('div', {}, el('h3', {}, title), subtitle ? el('p', { class: 'muted small' }, subtitle) : null),
+    el('div', { class: 'export-buttons', role: 'group', 'aria-label': `Export ${title}` }, png, svg)), plot);
+  return { card, plot, button: png, svgButton: svg };
+}
+
+// The caption line for a job: "job 1a2b… · maneuver · SCOLE 0.4.0"
+export function jobCaption(job, kind, version) {
+  return [job ? `job ${job}` : '', kind, version ? `SCOLE ${version}` : '', new Date().toISOString().slice(0, 10)].filter(Boolean).join(' · ');
 }

@@ -62,3 +62,16 @@ test('an engine with fewer modes leaves the rest missing', () => {
   const c = compareColumn(4, 'actual', t4.actual, t4.actual.slice(0, 5));
   assert.equal(summarize(c).missing, 15);
 });
+
+test('stabilityVerdict flags the paper disagreements of the issue (z_B2 -46..34, z_B1 stable at 0)', async () => {
+  const { stabilityVerdict } = await import('../js/compare.js');
+  const paper = { zB1: 0.490662, zB2: 0.493662, zB2_stable_roll_range_deg: [-35, 20] };
+  assert.equal(stabilityVerdict(0.493662, [[-46, 34]], paper, { stepDeg: 2 }).status, 'differs');
+  assert.equal(stabilityVerdict(0.493662, [[-36, 21]], paper, { stepDeg: 2 }).status, 'agrees');
+  assert.equal(stabilityVerdict(0.493662, [[10, 30]], paper).status, 'differs');
+  assert.equal(stabilityVerdict(0.490662, [[-20, 5]], paper).status, 'differs');
+  assert.equal(stabilityVerdict(0.490662, [[10, 40]], paper).status, 'agrees');
+  assert.equal(stabilityVerdict(0.490662, [[-20, 0]], paper).status, 'differs', 'stable at 0 deg, if only at the edge');
+  assert.match(stabilityVerdict(0.490662, [[-20, 0]], paper).note, /edge/);
+  assert.equal(stabilityVerdict(0.6, [[-20, 0]], paper).status, 'none');
+});

@@ -20,3 +20,23 @@ test('other results flatten to path,value', () => {
   const csv = resultToCsv('selftest', { steps: 3, nested: { a: [1, 2] } });
   assert.equal(csv, 'path,value\nsteps,3\nnested.a[0],1\nnested.a[1],2\n');
 });
+
+test('CSV metadata: commented lines first, then one header', async () => {
+  const { resultToCsv: toCsv, stabilitySweepsCsv, metaLines } = await import('../js/csv.js');
+  const csv = toCsv('stability', { roll_deg: [0], eigenvalues: [[1]], bending_hz: [[0.9]], stable: [true] }, { job_id: 'abc', spec: { kind: 'stability', params: { joint_z: 0.5 } }, scole_version: '1.2' });
+  const lines = csv.trim().split('\n');
+  assert.equal(lines[0], '# kind: stability');
+  assert.ok(lines.includes('# job_id: abc'));
+  assert.ok(lines.includes('# spec: {"kind":"stability","params":{"joint_z":0.5}}'));
+  assert.equal(lines.filter((l) => !l.startsWith('#'))[0], 'roll_deg,eigenvalue_1_rad2_per_s2,bending_1_hz,stable');
+  assert.equal(metaLines({ a: 'x\ny' }), '# a: x y\n');
+  const multi = stabilitySweepsCsv([
+    { joint_z: 0.49, job_id: 'j1', result: { roll_deg: [0, 1], eigenvalues: [[1, 2], [1, 2]], bending_hz: [[0.9], [0.9]], stable: [true, true] } },
+    { joint_z: 0.5, job_id: 'j2', result: { roll_deg: [0], eigenvalues: [[3]], bending_hz: [[0.8]], stable: [false] } },
+  ]).trim().split('\n');
+  const data = multi.filter((l) => !l.startsWith('#'));
+  assert.equal(data.filter((l) => l.startsWith('joint_z_ft')).length, 1, 'one header');
+  assert.equal(data[0], 'joint_z_ft,roll_deg,eigenvalue_1_rad2_per_s2,eigenvalue_2_rad2_per_s2,bending_1_hz,stable');
+  assert.equal(data[3], '0.5,0,3,,0.8,false');
+  assert.ok(multi.some((l) => l.includes('0.49 ft: j1')));
+});

@@ -2,7 +2,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import {
-  scenarioTitle, scenariosOf, paperNote, schemaDefaults, simulationParams, checkSimulationParams, checkPlanParams, runLabel,
+  scenarioTitle, scenariosOf, paperNote, schemaDefaults, simulationParams, checkSimulationParams, checkPlanParams, runLabel, matchScenario, addRun, pickColor,
   modeFrequencies, energySeries, logSafe, xyzSeries, steadyMoment, planCurves, phaseSeries, PHASE_PLOTS, planFacts, summaryRows,
   nearestSnapshot, controlOptions, gainScheduleDefaults, CONTROL_LABELS,
 } from '../js/maneuver.js';
@@ -242,4 +242,39 @@ test('maneuver and plan results as CSV', () => {
   assert.equal(p[3], 'continuous,0,0,0,0,0,50');
   assert.equal(p.length, 5);
   assert.equal(resultToCsv('maneuver-plan', { samples: plan.continuous.samples }).trim().split('\n')[1].split(',')[0], 'continuous');
+});
+
+test('runLabel names every control law from the params (decentralized is not "uniform damping")', () => {
+  assert.equal(runLabel({ control: 'decentralized' }), 'decentralized control');
+  assert.equal(runLabel({ control: 'uniform-damping', shape_control: true }), 'uniform damping + shape control');
+  assert.equal(runLabel({ control: 'pole-placement' }), 'pole placement');
+});
+
+test('matchScenario finds the paper figure a run reproduces, defaults filled in', () => {
+  const scenarios = [
+    { name: 'maneuver/fig12b-no-correction', title: 'Fig. 12b', params: { control: 'none', shape_control: false } },
+    { name: 'maneuver/fig15-shape-and-natural', title: 'Fig. 15', params: { control: 'natural', shape_control: true } },
+  ];
+  const d = { control: 'none', shape_control: false, gravity_correction: false, R: 0.01, duration_s: 10, gain_schedule: null };
+  assert.equal(matchScenario(scenarios, { control: 'natural', shape_control: true, R: 0.01, duration_s: 10 }, d)?.title, 'Fig. 15');
+  assert.equal(matchScenario(scenarios, { ...d }, d)?.title, 'Fig. 12b');
+  assert.equal(matchScenario(scenarios, { control: 'natural', shape_control: true, R: 0.02 }, d), null);
+  assert.equal(matchScenario(scenarios, { control: 'decentralized' }, d), null);
+});
+
+test('addRun keeps at most max runs, drops the oldest (not the selected one) and says so; colours stay unique', async () => {
+  const { RUN_COLORS } = await import('../js/plot.js');
+  let runs = [];
+  const all = [];
+  for (let n = 1; n <= 9; n++) {
+    const run = { n, color: pickColor(runs, RUN_COLORS) };
+    all.push(run);
+    const r = addRun(runs, run, 8, all[0]);
+    runs = r.runs;
+    if (n < 9) assert.equal(r.dropped.length, 0);
+    else assert.deepEqual(r.dropped.map((x) => x.n), [2], 'the oldest unselected run goes');
+  }
+  assert.equal(runs.length, 8);
+  assert.equal(new Set(runs.map((r) => r.color)).size, 8, 'no two kept runs share a colour');
+  assert.ok(RUN_COLORS.length > 8);
 });

@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { paramSchema, schemaDefaults, unitOf, labelWithUnit, numberBounds, inputBounds, rangeText, rangeProblem, choiceOptions } from '../js/params.js';
+import { paramSchema, schemaDefaults, unitOf, labelWithUnit, numberBounds, inputBounds, rangeText, rangeProblem, choiceOptions, fieldProblem } from '../js/params.js';
 
 // The forms the server publishes (api/param_table.hpp, api/validate.hpp number_schema).
 const schema = {
@@ -47,4 +47,16 @@ test('range problems in plain words, as the server checks them', () => {
 test('choice options: the schema\'s values, labelled', () => {
   assert.deepEqual(choiceOptions(paramSchema(schema, 'axis'), { roll: 'Roll (x_O)' }), [{ value: 'roll', label: 'Roll (x_O)' }, { value: 'pitch', label: 'pitch' }]);
   assert.deepEqual(choiceOptions({}, { a: 'A' }), [{ value: 'a', label: 'A' }]);
+});
+
+test('fieldProblem: empty, not a number, a fraction for a whole number, out of range; never rounds', () => {
+  const count = schema.properties.count;
+  assert.match(fieldProblem(count, '', 'Modes'), /Modes is empty: enter a whole number between 1 and 3/);
+  assert.match(fieldProblem(count, 'abc', 'Modes'), /must be a whole number/);
+  assert.match(fieldProblem(count, '2.5', 'Modes'), /must be a whole number \(2\.5 is not\) between 1 and 3/);
+  assert.match(fieldProblem(count, '4', 'Modes'), /between 1 and 3/);
+  assert.equal(fieldProblem(count, '3', 'Modes'), '');
+  assert.equal(fieldProblem(schema.properties.step_deg, ' 2.5 ', 'Step'), '');
+  assert.match(fieldProblem(schema.properties.sample_dt_s, '0.0001', 'dt'), /either 0 or at least 0.001/);
+  assert.equal(fieldProblem(schema.properties.sample_dt_s, '0', 'dt'), '');
 });

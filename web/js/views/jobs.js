@@ -5,6 +5,19 @@ import { ensureMeta, errorNotice } from './common.js';
 import { TERMINAL } from '../api.js';
 import { resultToCsv } from '../csv.js';
 import { paramSchema, unitOf } from '../params.js';
+import { writeHash, mountQuery } from '../store.js';
+
+// Where "Open" shows a finished job: the view that draws its kind (the result is re-fetched there).
+export function openHref(job) {
+  const id = encodeURIComponent(job.id);
+  switch (job.kind) {
+    case 'modes': return `#/model?job=${id}`;
+    case 'stability': return `#/stability?jobs=${id}`;
+    case 'maneuver': return `#/maneuver?open=${id}`;
+    case 'maneuver-plan': return `#/maneuver?plan=${id}`;
+    default: return '';
+  }
+}
 
 let state = null;
 const PAGE = 25;
@@ -17,22 +30,33 @@ async function mount(root, ctx) {
   const refreshBtn = el('button', { class: 'btn', id: 'jobs-refresh', onclick: () => refresh() }, 'Refresh');
   const selftest = el('button', { class: 'btn', id: 'jobs-selftest', onclick: () => runSelftest() }, 'Run self-test job');
   root.append(el('div', { class: 'view-head' },
-    el('div', {}, el('h2', {}, 'Jobs'), el('p', {}, 'Every computation is a job on the server: queued, running, then succeeded, failed or cancelled. Results stay in the server\'s database and can be downloaded here.')),
+    el('div', {}, el('h1', {}, 'Jobs'), el('p', {}, 'Every computation is a job on the server: queued, running, then succeeded, failed or cancelled. Results stay in the server\'s database and can be downloaded here.')),
     el('div', { class: 'row' }, status, kind, el('label', { class: 'row small', for: 'jobs-auto' }, auto, 'auto-refresh'), refreshBtn, selftest)));
   const msg = el('div', {});
   const body = el('tbody');
   const pager = el('div', { class: 'row', style: { justifyContent: 'space-between', padding: '10px 16px' } });
   root.append(msg, el('section', { class: 'card' }, el('div', { class: 'table-wrap' }, el('table', { class: 'data', id: 'jobs-table' },
-    el('thead', {}, el('tr', {}, ...['Job', 'Kind', 'Parameters', 'Status', 'Progress', 'Stage', 'Created', 'Duration', ''].map((h, i) => el('th', { class: i < 6 ? 'l' : '' }, h)))), body)), pager));
+    el('thead', {}, el('tr', {}, ...['Job', 'Kind', 'Parameters', 'Status', 'Progress', 'Stage', 'Created', 'Duration', ''].map((h, i) => el('th', { class: i < 6 ? 'l' : '' }, h || el('span', { class: 'sr-only' }, 'Actions'))))), body)), pager));
   Object.assign(state, { status, kind, auto, body, pager, msg, selftest });
-  status.addEventListener('change', () => { state.offset = 0; refresh(); });
-  kind.addEventListener('change', () => { state.offset = 0; refresh(); });
+  status.addEventListener('change', () => { state.offset = 0; writeLink(); refresh(); });
+  kind.addEventListener('change', () => { state.offset = 0; writeLink(); refresh(); });
+  const q = mountQuery('jobs');
+  const s0 = state;
   auto.addEventListener('change', () => schedule());
   if (await ensureMeta(ctx, el('div'), () => {})) {
     for (const k of ctx.kinds) kind.append(el('option', { value: k.name }, k.name));
   }
+  if (state !== s0) return;
+  if ([...status.options].some((o) => o.value === q.get('status'))) status.value = q.get('status');
+  if ([...kind.options].some((o) => o.value === q.get('kind'))) kind.value = q.get('kind');
   selftest.hidden = !ctx.hasKind('selftest');
+  writeLink();
   await refresh();
+}
+
+function writeLink() {
+  const s = state;
+  writeHash('jobs', { status: s.status.value, kind: s.kind.value });
 }
 
 function schedule() {
@@ -76,7 +100,10 @@ function render(data) {
   const total = Number.isFinite(data?.total) ? data.total : jobs.length;
   s.anyActive = jobs.some((j) => !TERMINAL.has(j.status));
   if (!jobs.length) {
-    clear(s.body, el('tr', {}, el('td', { colspan: '9', class: 'empty' }, 'No jobs yet. Computations started in the other views appear here.')));
+    const filtered = s.status.value || s.kind.value;
+    const what = [s.status.value, s.kind.value].filter(Boolean).join(' ');
+    clear(s.body, el('tr', {}, el('td', { colspan: '9', class: 'empty', id: 'jobs-empty' },
+      filtered ? `No ${what} jobs${s.offset ? ' on this page' : ''}.` : 'No jobs yet. Computations started in the other views appear here.')));
   } else {
     clear(s.body, jobs.map((j) => row(j)));
   }
@@ -91,7 +118,7 @@ function render(data) {
 
 function row(j) {
   const s = state;
-  const bar = progressBar();
+  const bar = progressBar(`Progress of job ${String(j.id).slice(0, 12)}`);
   bar.set(j.status === 'succeeded' ? 1 : j.progress || 0, `${Math.round((j.status === 'succeeded' ? 1 : j.progress || 0) * 100)}%`);
   const active = !TERMINAL.has(j.status);
   const err = j.error ? (typeof j.error === 'string' ? j.error : j.error.message || JSON.stringify(j.error)) : '';
@@ -107,6 +134,7 @@ function row(j) {
     el('td', {}, el('div', { class: 'row', style: { justifyContent: 'flex-end', flexWrap: 'nowrap' } },
       active ? el('button', { class: 'btn small danger', onclick: (e) => cancel(j, e.currentTarget) }, 'Cancel') : null,
       j.status === 'succeeded' ? [
+        openHref(j) ? el('a', { class: 'btn small primary', href: openHref(j), title: 'Show this result in its view', 'aria-label': `Open job ${String(j.id).slice(0, 12)} in its view` }, 'Open') : null,
         el('button', { class: 'btn small', title: 'Download the result as JSON', onclick: () => fetchResult(j, 'json') }, 'JSON'),
         el('button', { class: 'btn small', title: 'Download the result as CSV', onclick: () => fetchResult(j, 'csv') }, 'CSV'),
       ] : null)));
@@ -154,7 +182,7 @@ async function fetchResult(j, format) {
     const r = await s.ctx.api.result(j.id);
     const base = `scole-${j.kind || 'job'}-${j.id}`;
     if (format === 'json') download(`${base}.json`, JSON.stringify(r, null, 1), 'application/json');
-    else download(`${base}.csv`, resultToCsv(j.kind, r), 'text/csv');
+    else download(`${base}.csv`, resultToCsv(j.kind, r, { job_id: j.id, spec: j.spec, scole_version: s.ctx.serverVersion || '', created: j.created_at, exported: new Date().toISOString() }), 'text/csv');
   } catch (e) {
     s.ctx.toast(s.ctx.errorText(e), 'error');
   }

@@ -3,18 +3,20 @@
 // hub rotation, shuttle moments and control effort vs time, several runs overlaid, a summary
 // against the paper and a time-lapse of the perturbation on the 3D structure.
 import { el, clear, fmt, download } from '../dom.js';
-import { ensureMeta, kindMissing, jobPanel, errorNotice, remountView } from './common.js';
-import { linePlot, plotCard, hline, vline, purge, PALETTE } from '../plot.js';
+import { ensureMeta, kindMissing, jobPanel, errorNotice, remountView, numberField, checkFields, showServerFieldError } from './common.js';
+import { linePlot, plotCard, hline, vline, purge, PALETTE, RUN_COLORS, jobCaption } from '../plot.js';
+import { load, save, writeHash, mountQuery, idList } from '../store.js';
 import { resultToCsv } from '../csv.js';
 import { webglAvailable } from '../style3d.js';
 import { peakTranslation } from '../modeshape.js';
 import {
   PHASE_PLOTS, controlOptions, gainScheduleDefaults, scenariosOf, paperNote, schemaDefaults, simulationParams, checkSimulationParams,
-  checkPlanParams, runLabel, energySeries, xyzSeries, phaseSeries, planCurves, planFacts, summaryRows, nearestSnapshot,
+  checkPlanParams, runLabel, matchScenario, addRun as keepRuns, pickColor, energySeries, xyzSeries, phaseSeries, planCurves, planFacts, summaryRows, nearestSnapshot,
 } from '../maneuver.js';
 import { paramSchema, labelWithUnit, inputBounds, choiceOptions } from '../params.js';
 
-const MAX_RUNS = 8;
+export const MAX_RUNS = 8;
+const STORE = 'scole.maneuver';
 const MODE_COLORS = ['#0f766e', '#b45309', '#6d28d9', '#be123c', '#0369a1', '#4d7c0f', '#a21caf', '#c2410c', '#1d4ed8', '#15803d', '#9f1239', '#475569'];
 let state = null;
 
@@ -28,7 +30,7 @@ async function mount(root, ctx) {
   state = { ctx, root, alive: true, plots: [], runs: [], current: null, seq: 0, plan: null, planRun: 0, scene: null, timer: null, fact: 10 };
   const s = state;
   root.append(el('div', { class: 'view-head' },
-    el('div', {}, el('h2', {}, 'Maneuver'),
+    el('div', {}, el('h1', {}, 'Maneuver'),
       el('p', {}, 'A 20° roll of the laboratory structure about x_O in minimum time with first-order actuators (Eq. 19), then the appendage\'s response in the quasimodal equations (Eqs. 14-18): without vibration control, with natural control, pole placement, uniform damping or decentralized collocated control (Eq. 34), with or without the open-loop shape control that opposes gravity (total structural shape control by default).'))));
   if (!(await ensureMeta(ctx, root, () => remountView(root, ctx, { mount, unmount })))) return;
   if (state !== s) return;
@@ -53,12 +55,15 @@ async function mount(root, ctx) {
   const shape = check('maneuver-shape', 'Shape control (open-loop, opposes gravity)');
   const gravity = check('maneuver-gravity', 'Gravity correction of the maneuver moments (Fig. 12a)');
   const schedule = check('maneuver-schedule', `Gain schedule: R lowered ${pct(sched.decrease)} per ${sched.sample_dt_s} s to ${sched.R_to} from ${sched.start_s} s (Fig. 16)`);
-  const R = el('input', { type: 'number', id: 'maneuver-R', step: '0.001', ...inputBounds(paramSchema(simSchema, 'R')) });
-  const duration = el('input', { type: 'number', id: 'maneuver-duration', step: '1', ...inputBounds(paramSchema(simSchema, 'duration_s')) });
+  const Rf = numberField({ id: 'maneuver-R', label: 'R (Eq. 24a)', prop: paramSchema(simSchema, 'R'), step: '0.001' });
+  const durationF = numberField({ id: 'maneuver-duration', label: 'Duration', prop: paramSchema(simSchema, 'duration_s'), step: '1' });
+  const R = Rf.input, duration = durationF.input;
+  s.simFields = { R: Rf, duration_s: durationF };
   const runBtn = el('button', { class: 'btn primary', id: 'maneuver-run', onclick: () => runSimulation() }, 'Run maneuver');
   const job = jobPanel(ctx, { label: 'Maneuver simulation' });
   const msg = el('div', { id: 'maneuver-msg' });
   const runsBox = el('div', { id: 'maneuver-runs', class: 'runs' });
+  const runsNote = el('div', { id: 'maneuver-runs-note', 'aria-live': 'polite' });
   const simControls = el('section', { class: 'card' },
     el('header', { class: 'card-head' }, el('h3', {}, 'Simulation (Figs. 12-16)')),
     el('div', { class: 'card-body' },
@@ -66,33 +71,33 @@ async function mount(root, ctx) {
       field('maneuver-scenario', 'Scenario', scenario), note,
       field('maneuver-control', 'Vibration control', control),
       shape.node, gravity.node, schedule.node,
-      el('div', { class: 'row' },
-        field('maneuver-R', 'R (Eq. 24a)', R),
-        field('maneuver-duration', labelWithUnit('Duration', paramSchema(simSchema, 'duration_s')), duration)),
+      el('div', { class: 'row' }, Rf.node, durationF.node),
       el('div', { class: 'row' }, runBtn), job.node, msg),
     el('div', { class: 'card-body', style: { borderTop: '1px solid var(--line)' } },
       el('div', { class: 'row', style: { justifyContent: 'space-between', marginBottom: '6px' } },
         el('h3', {}, 'Runs'),
-        el('button', { class: 'btn small ghost', onclick: () => { s.runs = []; s.current = null; renderRuns(); } }, 'Clear')),
+        el('button', { class: 'btn small ghost', id: 'maneuver-clear', onclick: () => { s.runs = []; s.current = null; clear(s.runsNote); renderRuns(); } }, 'Clear')),
       el('p', { class: 'small muted', style: { marginBottom: '8px' } }, 'Ticked runs are overlaid on the energy, hub-rotation and effort plots; the selected one (bold) fills the moments, the summary and the 3D time-lapse.'),
-      runsBox,
+      runsBox, runsNote,
       el('div', { class: 'row', style: { marginTop: '10px' } },
-        el('button', { class: 'btn small', onclick: () => exportRun('csv') }, 'Download CSV'),
+        el('button', { class: 'btn small', id: 'maneuver-csv', onclick: () => exportRun('csv') }, 'Download CSV'),
         el('button', { class: 'btn small ghost', onclick: () => exportRun('json') }, 'Download JSON'))));
 
   // ---- simulation plots
-  const energy = plotCard('Energy vs time (Figs. 13-16a)', 'scole-maneuver-energy', { subtitle: `Total energy, measured from the undeformed structure (it starts at the static deflection's); per-mode shares of the selected run on request. Green dashed: maneuver end; purple dotted: the paper's ${paperText(s.paperEnd, 's')}.` });
+  const shownMeta = () => ({ caption: captionFor(s.runs.filter((r) => r.visible)) });
+  const currentMeta = () => ({ caption: captionFor(s.current ? [s.current] : []) });
+  const energy = plotCard('Energy vs time (Figs. 13-16a)', 'scole-maneuver-energy', { meta: shownMeta, subtitle: `Total energy, measured from the undeformed structure (it starts at the static deflection's); per-mode shares of the selected run on request. Green dashed: maneuver end; purple dotted: the paper's ${paperText(s.paperEnd, 's')}.` });
   energy.plot.id = 'maneuver-energy-plot';
   const logBox = check('energy-log', 'log scale');
   const modesBox = check('energy-modes', 'per-mode energies (selected run)');
   energy.card.insertBefore(el('div', { class: 'row plot-options' }, logBox.node, modesBox.node), energy.plot);
   logBox.box.addEventListener('change', () => renderRuns());
   modesBox.box.addEventListener('change', () => renderRuns());
-  const hub = plotCard('Hub rotation about x_O vs time (Figs. 15b, 16c)', 'scole-maneuver-hub-rotation', { subtitle: 'From the undeformed structure at the commanded attitude (the premaneuver static deflection included).' });
+  const hub = plotCard('Hub rotation about x_O vs time (Figs. 15b, 16c)', 'scole-maneuver-hub-rotation', { meta: shownMeta, subtitle: 'From the undeformed structure at the commanded attitude (the premaneuver static deflection included).' });
   hub.plot.id = 'maneuver-hub-plot';
-  const moment = plotCard('Command moments on the shuttle vs time (Fig. 14b)', 'scole-maneuver-shuttle-moments', { subtitle: `Selected run. Dashed: the rigid maneuver moment alone; dotted: the paper's steady ${paperText(s.paperMoment, 'ft lb')} with shape control.` });
+  const moment = plotCard('Command moments on the shuttle vs time (Fig. 14b)', 'scole-maneuver-shuttle-moments', { meta: currentMeta, subtitle: `Selected run. Dashed: the rigid maneuver moment alone; dotted: the paper's steady ${paperText(s.paperMoment, 'ft lb')} with shape control.` });
   moment.plot.id = 'maneuver-moment-plot';
-  const effort = plotCard('Modal control effort vs time (Fig. 16b)', 'scole-maneuver-effort', { subtitle: 'Running integral of the squared modal control forces.' });
+  const effort = plotCard('Modal control effort vs time (Fig. 16b)', 'scole-maneuver-effort', { meta: shownMeta, subtitle: 'Running integral of the squared modal control forces.' });
   effort.plot.id = 'maneuver-effort-plot';
   const summary = el('section', { class: 'card', id: 'maneuver-summary-card' });
 
@@ -124,7 +129,7 @@ async function mount(root, ctx) {
       el('label', { for: 'maneuver-fact' }, 'FACT'), factRange, factOut, factHint));
 
   root.append(el('div', { class: 'split' }, simControls,
-    el('div', { class: 'stack' }, el('div', { class: 'grid-2' }, energy.card, hub.card, moment.card, effort.card), summary, vpCard)));
+    el('div', { class: 'stack' }, el('div', { class: 'grid-plots', id: 'maneuver-plots' }, energy.card, hub.card, moment.card, effort.card), summary, vpCard)));
 
   // ---- plan (Fig. 11)
   const planSchema = ctx.kindInfo('maneuver-plan')?.params_schema;
@@ -132,13 +137,16 @@ async function mount(root, ctx) {
   s.planSchema = planSchema;
   s.planDefaults = schemaDefaults(planSchema);
   const pd = { ...s.planDefaults, ...(planScenario?.params || {}) };
-  const num = (id, key, step) => el('input', { type: 'number', id, value: String(pd[key] ?? ''), step, ...inputBounds(paramSchema(planSchema, key)) });
-  const planLabel = (text, key) => labelWithUnit(text, paramSchema(planSchema, key));
-  const angle = num('plan-angle', 'angle_deg', '1');
-  const mmax = num('plan-mmax', 'moment_max_ft_lb', '0.5');
-  const pa = num('plan-a', 'actuator_a', '1');
-  const pb = num('plan-b', 'actuator_b', '0.1');
-  const dt = num('plan-dt', 'sample_dt_s', '0.01');
+  const nf = (id, key, label, step, hint) => numberField({ id, label, prop: paramSchema(planSchema, key), value: pd[key], step, hint });
+  s.planFields = {
+    angle_deg: nf('plan-angle', 'angle_deg', 'Angle', '1'),
+    moment_max_ft_lb: nf('plan-mmax', 'moment_max_ft_lb', 'M_max', '0.5'),
+    actuator_a: nf('plan-a', 'actuator_a', 'Actuator a', '1'),
+    actuator_b: nf('plan-b', 'actuator_b', 'Actuator b', '0.1'),
+    sample_dt_s: nf('plan-dt', 'sample_dt_s', 'Sampling time', '0.01', '0 = continuous switching; > 0: switches on multiples of it, plotted against the continuous solution.'),
+  };
+  const pf = s.planFields;
+  const [angle, mmax, pa, pb, dt] = ['angle_deg', 'moment_max_ft_lb', 'actuator_a', 'actuator_b', 'sample_dt_s'].map((k) => pf[k].input);
   const boundLabels = { 'steady-output': 'steady actuator output ≤ M_max', command: 'command |F_c| ≤ M_max' };
   const bound = el('select', { id: 'plan-bound' },
     choiceOptions(paramSchema(planSchema, 'moment_bound'), boundLabels).map((o) => el('option', { value: o.value }, o.label)));
@@ -151,39 +159,42 @@ async function mount(root, ctx) {
     el('header', { class: 'card-head' }, el('h3', {}, 'Minimum-time plan (Fig. 11)')),
     el('div', { class: 'card-body' },
       ctx.hasKind('maneuver-plan') ? null : kindMissing(ctx, 'maneuver-plan'),
-      el('div', { class: 'row' }, field('plan-angle', planLabel('Angle', 'angle_deg'), angle), field('plan-mmax', planLabel('M_max', 'moment_max_ft_lb'), mmax)),
-      el('div', { class: 'row' }, field('plan-a', planLabel('Actuator a', 'actuator_a'), pa), field('plan-b', planLabel('Actuator b', 'actuator_b'), pb)),
+      el('div', { class: 'row' }, pf.angle_deg.node, pf.moment_max_ft_lb.node),
+      el('div', { class: 'row' }, pf.actuator_a.node, pf.actuator_b.node),
       field('plan-bound', 'Moment bound', bound),
-      field('plan-dt', planLabel('Sampling time', 'sample_dt_s'), dt, '0 = continuous switching; > 0: switches on multiples of it, plotted against the continuous solution.'),
+      pf.sample_dt_s.node,
       el('div', { class: 'row' }, planBtn,
-        el('button', { class: 'btn small ghost', onclick: () => (s.plan ? download('scole-maneuver-plan.csv', resultToCsv('maneuver-plan', s.plan), 'text/csv') : ctx.toast('Plan a maneuver first.', 'info')) }, 'Download CSV')),
+        el('button', { class: 'btn small ghost', id: 'plan-csv', onclick: () => (s.plan ? download('scole-maneuver-plan.csv', resultToCsv('maneuver-plan', s.plan, csvMeta(s.planJobId, { kind: 'maneuver-plan', params: s.planParams }, 'Minimum-time maneuver plan (Fig. 11)')), 'text/csv') : ctx.toast('Plan a maneuver first.', 'info')) }, 'Download CSV')),
       planJob.node, planMsg, facts));
+  const planMeta = () => ({ caption: [jobCaption(s.planJobId, 'maneuver-plan', ctx.serverVersion), paramsCaption(s.planParams)] });
   const planCards = PHASE_PLOTS.map((p) => {
-    const c = plotCard(`Fig. 11${p.title}`, `scole-fig11${p.id}`);
+    const c = plotCard(`Fig. 11${p.title}`, `scole-fig11${p.id}`, { meta: planMeta });
     c.plot.id = `fig11${p.id}-plot`;
     c.plot.classList.add('fig11-plot');
     return c;
   });
-  const planMoment = plotCard('Fig. 11 · Actuator moment and command vs time', 'scole-fig11-moment', { subtitle: 'Moment F (Eq. 19) on the left axis, command F_c on the right.' });
+  const planMoment = plotCard('Fig. 11 · Actuator moment and command vs time', 'scole-fig11-moment', { meta: planMeta, subtitle: 'Moment F (Eq. 19) on the left axis, command F_c on the right.' });
   planMoment.plot.id = 'fig11d-plot';
   planMoment.plot.classList.add('fig11-plot');
-  root.append(el('div', { class: 'split' }, planControls, el('div', { class: 'grid-2' }, ...planCards.map((c) => c.card), planMoment.card)));
+  root.append(el('div', { class: 'split' }, planControls, el('div', { class: 'grid-plots' }, ...planCards.map((c) => c.card), planMoment.card)));
 
-  Object.assign(s, { scenario, note, control, shape: shape.box, gravity: gravity.box, schedule: schedule.box, R, duration, runBtn, job, msg, runsBox,
+  Object.assign(s, { scenario, note, control, shape: shape.box, gravity: gravity.box, schedule: schedule.box, R, duration, runBtn, job, msg, runsBox, runsNote,
     logBox: logBox.box, modesBox: modesBox.box, energy, hub, moment, effort, summary, viewport, snapTitle, snapRange, playBtn, factRange, factOut, factHint,
     angle, mmax, pa, pb, dt, bound, planBtn, planJob, planMsg, facts, planCards, planMoment });
   s.plots = [energy.plot, hub.plot, moment.plot, effort.plot, ...planCards.map((c) => c.plot), planMoment.plot];
 
   scenario.addEventListener('change', () => fillForm());
   control.addEventListener('change', () => syncForm());
-  // deep link: #/maneuver?scenario=fig15-shape-and-natural
-  const q = new URLSearchParams(location.hash.split('?')[1] || '');
+  // deep link: #/maneuver?scenario=fig15-shape-and-natural&runs=ID,ID&sel=ID&plan=ID (open=ID: add a job's run)
+  const q = mountQuery('maneuver');
   const want = q.get('scenario');
   const pick = s.scenarios.find((sc) => sc.short === want || sc.name === want) || s.scenarios.find((sc) => /fig15/.test(sc.short)) || s.scenarios[0];
   scenario.value = pick.name;
-  fillForm();
+  fillForm({ keepLink: true });
   renderRuns();
   renderPlan();
+  const restoring = restoreRuns(q);
+  const planId = q.get('plan') || load(STORE, {})?.plan;
 
   if (webglAvailable()) {
     try {
@@ -197,7 +208,91 @@ async function mount(root, ctx) {
   } else {
     clear(viewport, el('div', { class: 'empty' }, 'This browser cannot draw 3D graphics (WebGL is off or unsupported). The plots still work.'));
   }
-  if (ctx.hasKind('maneuver-plan')) runPlan();
+  await restoring;
+  if (state !== s) return;
+  if (planId && (await restorePlan(planId))) return;
+  if (state === s && ctx.hasKind('maneuver-plan')) runPlan();
+}
+
+// ---- what survives a view switch, a reload, a shared link: job ids (URL and localStorage)
+function persist() {
+  const s = state;
+  if (!s || s.restoring) return;
+  save(STORE, {
+    seq: s.seq,
+    current: s.current?.id || null,
+    plan: s.planJobId || null,
+    runs: s.runs.filter((r) => r.id).map((r) => ({ id: r.id, n: r.n, visible: r.visible, color: r.color })),
+  });
+  const q = new URLSearchParams({ scenario: selectedScenario().short });
+  const ids = s.runs.filter((r) => r.id).map((r) => r.id);
+  if (ids.length) q.set('runs', ids.join(','));
+  if (s.current?.id) q.set('sel', s.current.id);
+  if (s.planJobId) q.set('plan', s.planJobId);
+  writeHash('maneuver', q);
+}
+
+async function restoreRuns(q) {
+  const s = state;
+  const stored = load(STORE, {}) || {};
+  const known = new Map((stored.runs || []).map((r) => [r.id, r]));
+  let ids = q.has('runs') ? idList(q.get('runs')) : (stored.runs || []).map((r) => r.id);
+  const open = q.get('open');
+  if (open && !ids.includes(open)) ids.push(open);
+  ids = ids.slice(-MAX_RUNS);
+  const sel = open || q.get('sel') || stored.current;
+  if (!ids.length) return;
+  s.restoring = true;
+  s.seq = Math.max(stored.seq || 0, 0);
+  s.msg.replaceChildren(el('div', { class: 'notice', id: 'maneuver-restoring' }, el('span', {}, el('span', { class: 'spinner' }), ` Reopening ${ids.length} run${ids.length > 1 ? 's' : ''} from the server…`)));
+  const got = await Promise.all(ids.map((id) => s.ctx.fetchJob(id).then((x) => x, (e) => ({ error: e, id }))));
+  if (state !== s) return;
+  clear(s.msg);
+  const failed = [];
+  got.forEach((g, k) => {
+    if (g.error) return failed.push(`${ids[k].slice(0, 12)}: ${s.ctx.errorText(g.error)}`);
+    if (g.job.kind !== 'maneuver') return failed.push(`${ids[k].slice(0, 12)} is a ${g.job.kind} job`);
+    const meta = known.get(ids[k]) || {};
+    addRun(g.job.spec || { kind: 'maneuver', params: {} }, g.result, null, { id: ids[k], n: meta.n, visible: meta.visible, color: meta.color, select: false, quiet: true });
+  });
+  s.restoring = false;
+  s.current = s.runs.find((r) => r.id === sel) || s.runs[s.runs.length - 1] || null;
+  if (failed.length) s.msg.append(el('div', { class: 'notice warn' }, `Some runs could not be reopened: ${failed.join('; ')}.`));
+  renderRuns();
+}
+
+async function restorePlan(id) {
+  const s = state;
+  try {
+    const { job, result } = await s.ctx.fetchJob(id);
+    if (state !== s) return true;
+    if (job.kind !== 'maneuver-plan') return false;
+    s.plan = result;
+    s.planJobId = id;
+    s.planParams = job.spec?.params || {};
+    for (const [k, f] of Object.entries(s.planFields)) if (s.planParams[k] !== undefined) f.input.value = String(s.planParams[k]);
+    if (s.planParams.moment_bound) s.bound.value = s.planParams.moment_bound;
+    renderPlan();
+    persist();
+    return true;
+  } catch {
+    return false; // gone from the server's database: plan afresh
+  }
+}
+
+// Caption lines of an exported figure: per run its job, label, paper figure.
+function captionFor(runs) {
+  const s = state;
+  if (!runs.length) return [];
+  return [jobCaption('', 'maneuver', s.ctx.serverVersion), ...runs.slice(0, 6).map((r) => `${runName(r)} · job ${r.id || '—'}${r.spec.params.R !== undefined && r.spec.params.control === 'natural' ? ` · R ${r.spec.params.R}` : ''} · ${r.spec.params.duration_s ?? ''} s`)];
+}
+
+function paramsCaption(p) {
+  return Object.entries(p || {}).filter(([, v]) => v !== null && typeof v !== 'object').map(([k, v]) => `${k} ${v}`).join(', ');
+}
+
+function csvMeta(jobId, spec, title) {
+  return { title, job_id: jobId || '', spec, scole_version: state.ctx.serverVersion || '', exported: new Date().toISOString() };
 }
 
 
@@ -207,7 +302,7 @@ function selectedScenario() {
 }
 
 // The form shows the scenario's values (the kind's defaults where the scenario is silent).
-function fillForm() {
+function fillForm({ keepLink = false } = {}) {
   const s = state;
   const sc = selectedScenario();
   const d = { ...s.simDefaults, ...sc.params };
@@ -221,8 +316,8 @@ function fillForm() {
   s.note.textContent = paper ? `Paper: ${paper}.` : '';
   s.note.hidden = !paper;
   syncForm();
-  const qs = new URLSearchParams({ scenario: sc.short });
-  history.replaceState(null, '', `#/maneuver?${qs}`);
+  for (const f of Object.values(s.simFields)) f.showError('');
+  if (!keepLink) persist();
 }
 
 function syncForm() {
@@ -254,9 +349,11 @@ async function runSimulation() {
   const s = state;
   const { ctx } = s;
   if (!ctx.hasKind('maneuver')) return ctx.toast('The server does not offer the "maneuver" computation yet.', 'error');
+  const fields = s.control.value === 'natural' ? s.simFields : { duration_s: s.simFields.duration_s };
+  if (!checkFields(fields)) return;
   const params = formParams();
   const problem = checkSimulationParams(params, s.simSchema);
-  if (problem) return ctx.toast(problem, 'error');
+  if (problem) return clear(s.msg, el('div', { class: 'notice error', role: 'alert' }, problem));
   const spec = { kind: 'maneuver', params };
   const key = JSON.stringify(spec);
   const had = s.runs.find((r) => r.key === key);
@@ -271,12 +368,12 @@ async function runSimulation() {
   clear(s.msg);
   s.job.start(`Simulating: ${runLabel(params, s.simDefaults)}`);
   try {
-    const { result } = await ctx.runCached(spec, { onUpdate: (j) => state === s && s.job.update(j), onSubmitted: (id) => s.job.submitted(id) });
+    const { job, result } = await ctx.runCached(spec, { onUpdate: (j) => state === s && s.job.update(j), onSubmitted: (id) => s.job.submitted(id) });
     if (state !== s) return;
-    addRun(spec, result, sc);
+    addRun(spec, result, sc, { id: job.id });
   } catch (e) {
     if (state !== s) return;
-    clear(s.msg, errorNotice(ctx, e, () => runSimulation()));
+    if (!showServerFieldError(e, s.simFields)) clear(s.msg, errorNotice(ctx, e, () => runSimulation()));
   } finally {
     if (state === s) {
       s.job.done();
@@ -285,19 +382,27 @@ async function runSimulation() {
   }
 }
 
-function addRun(spec, result, sc) {
+function addRun(spec, result, sc, { id = null, n, visible = true, color, select = true, quiet = false } = {}) {
   const s = state;
-  const n = ++s.seq;
-  const used = new Set(s.runs.map((r) => r.color));
-  const color = PALETTE.find((c) => !used.has(c)) || PALETTE[n % PALETTE.length];
-  const run = { key: JSON.stringify(spec), n, spec, result, color, visible: true, label: runLabel(spec.params, s.simDefaults), scenario: sc.title };
-  s.runs.push(run);
-  while (s.runs.length > MAX_RUNS) s.runs.splice(s.runs.findIndex((r) => r !== run), 1);
-  s.current = run;
-  renderRuns();
+  const params = spec.params || {};
+  const scen = matchScenario(s.scenarios, params, s.simDefaults) || null;
+  const num = Number.isInteger(n) ? n : ++s.seq;
+  s.seq = Math.max(s.seq, num);
+  const run = { id, key: JSON.stringify(spec), n: num, spec: { ...spec, params }, result, visible: visible !== false,
+    color: color && !s.runs.some((r) => r.color === color) ? color : pickColor(s.runs, RUN_COLORS),
+    label: runLabel(params, s.simDefaults), figure: scen?.title || '', scenario: scen ? scen.title : (sc && matchScenario([sc], params, s.simDefaults) ? sc.title : 'own settings') };
+  const { runs, dropped } = keepRuns(s.runs, run, MAX_RUNS, s.current);
+  s.runs = runs;
+  if (dropped.length && !quiet) {
+    const text = `Run ${dropped.map(runName).join(', ')} was dropped: at most ${MAX_RUNS} runs are kept. Remove runs you no longer need to choose which go.`;
+    clear(s.runsNote, el('div', { class: 'notice warn small dropped', role: 'status' }, text));
+  }
+  if (select) s.current = run;
+  if (!s.restoring) renderRuns();
 }
 
-const runName = (r) => `#${r.n} ${r.label}`;
+// Legend name: number, what the params say, the paper figure it reproduces.
+const runName = (r) => `#${r.n} ${r.label}${r.figure ? ` (${r.figure})` : ''}`;
 
 function renderRunList() {
   const s = state;
@@ -309,8 +414,8 @@ function renderRunList() {
     const box = el('input', { type: 'checkbox', checked: r.visible, 'aria-label': `Overlay run ${r.n}`, onchange: () => { r.visible = box.checked; renderRuns(); } });
     return el('div', { class: `run-row${r === s.current ? ' current' : ''}`, dataset: { run: String(r.n) } },
       box, el('span', { class: 'swatch', style: { background: r.color } }),
-      el('button', { class: 'run-name', title: `Select: ${runName(r)} (${r.scenario})`, onclick: () => { s.current = r; r.visible = true; renderRuns(); } },
-        runName(r), el('span', { class: 'muted' }, ` · ${r.scenario}`)),
+      el('button', { class: 'run-name', title: `Select: ${runName(r)}${r.id ? ` · job ${r.id}` : ''}`, 'aria-pressed': String(r === s.current), onclick: () => { s.current = r; r.visible = true; renderRuns(); } },
+        runName(r)),
       el('button', { class: 'run-remove', 'aria-label': `Remove run ${r.n}`, title: 'Remove', onclick: () => {
         s.runs = s.runs.filter((x) => x !== r);
         if (s.current === r) s.current = s.runs[s.runs.length - 1] || null;
@@ -341,6 +446,7 @@ function endShapes(run, paperEnd) {
 
 function renderRuns() {
   const s = state;
+  persist();
   renderRunList();
   const shown = s.runs.filter((r) => r.visible);
   const cur = s.current;
@@ -358,7 +464,10 @@ function renderRuns() {
         ...m, name: `#${cur.n} ${m.name}`, legendgroup: 'modes', line: { color: MODE_COLORS[k % MODE_COLORS.length], width: 1.1, dash: 'dot' },
       }));
     }
-    linePlot(s.energy.plot, { traces, ...marks, x: { label: 'Time t', unit: 's' }, y: { label: 'Energy', unit: 'ft lb', extra: log ? { type: 'log', exponentformat: 'power' } : {} }, filename: 'scole-maneuver-energy' });
+    const perMode = s.modesBox.checked && !!cur;
+    s.energy.card.classList.toggle('wide', perMode);
+    s.energy.plot.classList.toggle('tall', perMode);
+    linePlot(s.energy.plot, { traces, ...marks, legendRight: perMode, x: { label: 'Time t', unit: 's' }, y: { label: 'Energy', unit: 'ft lb', extra: log ? { type: 'log', exponentformat: 'power' } : {} }, filename: 'scole-maneuver-energy' });
     linePlot(s.hub.plot, {
       traces: shown.map((r) => ({ name: runName(r), x: r.result.time_s, y: r.result.hub_rotation_rad?.x || [], line: { color: r.color, width: r === cur ? 2.4 : 1.6 } })),
       ...marks, shapes: [...marks.shapes, hline(0)], x: { label: 'Time t', unit: 's' }, y: { label: 'Hub rotation about x_O', unit: 'rad' }, filename: 'scole-maneuver-hub-rotation',
@@ -503,7 +612,7 @@ function exportRun(format) {
   if (!r) return s.ctx.toast('Run a maneuver first.', 'info');
   const base = `scole-maneuver-${r.n}-${r.label.replace(/[^a-z0-9]+/gi, '-').replace(/-+$/, '')}`;
   if (format === 'json') download(`${base}.json`, JSON.stringify(r.result, null, 1));
-  else download(`${base}.csv`, resultToCsv('maneuver', r.result), 'text/csv');
+  else download(`${base}.csv`, resultToCsv('maneuver', r.result, csvMeta(r.id, r.spec, `Maneuver run ${runName(r)}`)), 'text/csv');
 }
 
 // ---- plan (Fig. 11)
@@ -511,24 +620,27 @@ async function runPlan() {
   const s = state;
   const { ctx } = s;
   if (!ctx.hasKind('maneuver-plan')) return ctx.toast('The server does not offer the "maneuver-plan" computation yet.', 'error');
-  const v = (input) => (input.value.trim() === '' ? NaN : Number(input.value));
-  const params = { angle_deg: v(s.angle), moment_max_ft_lb: v(s.mmax), actuator_a: v(s.pa), actuator_b: v(s.pb), moment_bound: s.bound.value, sample_dt_s: v(s.dt) };
+  const checked = checkFields(s.planFields);
+  if (!checked) return;
+  const params = { ...checked.values, moment_bound: s.bound.value };
   if (s.planDefaults.samples !== undefined) params.samples = s.planDefaults.samples;
   const problem = checkPlanParams(params, s.planSchema);
-  if (problem) return ctx.toast(problem, 'error');
+  if (problem) return clear(s.planMsg, el('div', { class: 'notice error', role: 'alert' }, problem));
   const run = ++s.planRun;
   s.planBtn.disabled = true;
   clear(s.planMsg);
   s.planJob.start(`Planning a ${params.angle_deg}° maneuver`);
   try {
-    const { result } = await ctx.runCached({ kind: 'maneuver-plan', params }, { onUpdate: (j) => run === s.planRun && s.planJob.update(j), onSubmitted: (id) => s.planJob.submitted(id) });
+    const { job, result } = await ctx.runCached({ kind: 'maneuver-plan', params }, { onUpdate: (j) => run === s.planRun && s.planJob.update(j), onSubmitted: (id) => s.planJob.submitted(id) });
     if (state !== s || run !== s.planRun) return;
     s.plan = result;
     s.planParams = params;
+    s.planJobId = job.id;
     renderPlan();
+    persist();
   } catch (e) {
     if (state !== s || run !== s.planRun) return;
-    clear(s.planMsg, errorNotice(ctx, e, () => runPlan()));
+    if (!showServerFieldError(e, s.planFields)) clear(s.planMsg, errorNotice(ctx, e, () => runPlan()));
   } finally {
     if (state === s && run === s.planRun) {
       s.planJob.done();

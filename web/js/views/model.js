@@ -1,7 +1,9 @@
 // Model view: the structure in 3D, any eigenmode animated with the paper's FACT scale,
 // the static deflection on its own, and a case selector.
 import { el, clear, fmt, download } from '../dom.js';
-import { ensureMeta, kindMissing, jobPanel, errorNotice, remountView } from './common.js';
+import { ensureMeta, kindMissing, jobPanel, errorNotice, remountView, numberField, showServerFieldError } from './common.js';
+import { writeHash, mountQuery } from '../store.js';
+import { resultToCsv } from '../csv.js';
 import { describeModes, peakTranslation } from '../modeshape.js';
 import { GROUP_STYLE, webglAvailable } from '../style3d.js';
 import { paramSchema, schemaDefaults, inputBounds, labelWithUnit, choiceOptions } from '../params.js';
@@ -78,11 +80,13 @@ function saveCustomText(text) {
 
 async function mount(root, ctx) {
   state = { ctx, root, scene: null, result: null, selected: null, fact: 0.75, run: 0, sceneMod: null };
+  const s0 = state;
   const head = el('div', { class: 'view-head' },
-    el('div', {}, el('h2', {}, 'Model'),
+    el('div', {}, el('h1', {}, 'Model'),
       el('p', {}, 'The laboratory SCOLE in its static equilibrium: shuttle plate with its lumped masses, the 10 ft mast, the hexagonal antenna and the 11 ft cable to the universal joint (★). Pick a mode to animate it; FACT scales the deformation as in the paper\'s figures (undeformed shape dashed).')));
   root.append(head);
   if (!(await ensureMeta(ctx, root, () => remountView(root, ctx, { mount, unmount })))) return;
+  if (state !== s0) return;
   if (!ctx.hasKind('modes')) root.append(kindMissing(ctx, 'modes'));
 
   // ---- controls
@@ -116,10 +120,14 @@ async function mount(root, ctx) {
     el('p', { class: 'hint small muted' }, 'The format: docs/structure-format.md. The server checks it and names the field of any error.'));
   const caseSel = el('select', { id: 'model-case', 'aria-label': 'Case' }, cases.map((c) => el('option', { value: c.value }, c.label)));
   if (defaults.case !== undefined) caseSel.value = defaults.case;
-  const roll = el('input', { type: 'number', id: 'model-roll', value: String(defaults.roll_deg ?? 0), step: '1', ...inputBounds(paramSchema(schema, 'roll_deg')), disabled: true });
+  const rollF = numberField({ id: 'model-roll', label: 'Roll angle θ', prop: paramSchema(schema, 'roll_deg'), value: defaults.roll_deg ?? 0, step: '1' });
+  const roll = rollF.input;
+  roll.disabled = true;
   const rollPresets = el('div', { class: 'seg' },
     [0, 180].map((v) => el('button', { type: 'button', onclick: () => { roll.value = String(v); compute(); } }, `${v}°`)));
-  const count = el('input', { type: 'number', id: 'model-count', value: String(defaults.count ?? ''), step: '1', ...inputBounds(paramSchema(schema, 'count')) });
+  const countF = numberField({ id: 'model-count', label: 'Modes', prop: paramSchema(schema, 'count'), value: defaults.count, step: '1' });
+  const count = countF.input;
+  state.fields = { roll_deg: rollF, count: countF };
   const computeBtn = el('button', { class: 'btn primary', id: 'model-compute', onclick: () => compute() }, 'Compute modes');
   const job = jobPanel(ctx, { label: 'Computing modes' });
   const status = el('div', { class: 'model-status' });
@@ -141,14 +149,13 @@ async function mount(root, ctx) {
       el('div', { class: 'field' }, el('label', { for: 'model-structure' }, 'Structure'), structureSel),
       customBox,
       el('div', { class: 'field', id: 'model-case-field' }, el('label', { for: 'model-case' }, 'Configuration'), caseSel),
-      el('div', { class: 'row' },
-        el('div', { class: 'field' }, el('label', { for: 'model-roll' }, labelWithUnit('Roll angle θ', paramSchema(schema, 'roll_deg'))), roll),
-        el('div', { class: 'field' }, el('label', { for: 'model-count' }, 'Modes'), count)),
+      el('div', { class: 'row' }, rollF.node, countF.node),
       el('div', { class: 'row', style: { marginTop: '-4px', marginBottom: '10px' } }, rollPresets,
         el('span', { class: 'hint small muted' }, 'Roll applies to the cantilever case (Table 5: 0° and 180°).')),
       el('div', { class: 'row' }, computeBtn),
       job.node, status),
-    el('div', { class: 'mode-list' }, el('table', { class: 'data', id: 'mode-table' },
+    // one composite widget: a single tab stop, arrow keys move the selection (roving tabindex)
+    el('div', { class: 'mode-list' }, el('table', { class: 'data', id: 'mode-table', role: 'grid', 'aria-label': 'Modes: arrow keys choose the mode shown in 3D' },
       el('thead', {}, el('tr', {}, el('th', {}, '#'), el('th', {}, 'f (Hz)'), el('th', { class: 'l' }, 'Description'))), modeTable)),
     info);
 
@@ -206,8 +213,9 @@ async function mount(root, ctx) {
       clear(viewport, errorNotice(ctx, new Error(`the 3D library failed to load (${e.message}); run \`npm ci\` in web/`)));
     }
   }
-  // deep link: #/model?case=cantilever&roll=180&mode=6 (mode: 1-based index or "static")
-  const q = new URLSearchParams(location.hash.split('?')[1] || '');
+  if (state !== s0) return;
+  // deep link: #/model?case=cantilever&roll=180&mode=6 (mode: 1-based index or "static"); job=ID reopens a job
+  const q = mountQuery('model');
   if (structures.some((c) => c.value === q.get('structure'))) structureSel.value = q.get('structure');
   if (cases.some((c) => c.value === q.get('case'))) caseSel.value = q.get('case');
   roll.disabled = caseSel.value !== 'cantilever';
@@ -216,7 +224,38 @@ async function mount(root, ctx) {
   if (q.has('count') && Number.isFinite(Number(q.get('count')))) count.value = q.get('count');
   state.wantMode = q.get('mode');
   showStructureControls();
-  if (ctx.hasKind('modes')) compute();
+  if (q.get('job') && (await openJob(q.get('job')))) return;
+  if (state === s0 && ctx.hasKind('modes')) compute();
+}
+
+// Jobs view "Open" (and a shared #/model?job=ID): the job's spec fills the form, its result is shown.
+async function openJob(id) {
+  const s = state;
+  try {
+    const { job, result } = await s.ctx.fetchJob(id);
+    if (state !== s) return true;
+    if (job.kind !== 'modes') throw new Error(`job ${id.slice(0, 12)} is a ${job.kind} job, not a modes job`);
+    const spec = job.spec || {};
+    const p = spec.params || {};
+    const preset = spec.model?.preset;
+    if (!preset && spec.model && typeof spec.model === 'object') {
+      s.structureSel.value = 'custom';
+      s.customText.value = JSON.stringify(spec.model, null, 2);
+      saveCustomText(s.customText.value);
+    } else if (preset && [...s.structureSel.options].some((o) => o.value === preset)) s.structureSel.value = preset;
+    if (p.case && [...s.caseSel.options].some((o) => o.value === p.case)) s.caseSel.value = p.case;
+    if (p.roll_deg !== undefined) s.roll.value = String(p.roll_deg);
+    if (p.count !== undefined) s.count.value = String(p.count);
+    showStructureControls();
+    s.jobId = id;
+    s.lastSpec = spec;
+    s.caseLabel = s.structureSel.value !== 'lab' ? s.structureSel.value : s.caseSel.value;
+    showResult(result);
+    return true;
+  } catch (e) {
+    if (state === s) clear(s.status, errorNotice(s.ctx, e));
+    return false;
+  }
 }
 
 // The lab's cases apply to the lab only; the text area to a custom structure only.
@@ -227,6 +266,7 @@ function showStructureControls() {
   s.root.querySelector('#model-case-field').hidden = structure !== 'lab';
   const lab = structure === 'lab';
   s.roll.disabled = !lab || s.caseSel.value !== 'cantilever';
+  s.fields.roll_deg.showError('');
 }
 
 function writeLink() {
@@ -237,7 +277,8 @@ function writeLink() {
   if (s.structureSel.value === 'lab' && s.caseSel.value === 'cantilever') q.set('roll', s.roll.value);
   if (s.count.value !== String(s.defaults.count)) q.set('count', s.count.value);
   if (s.selected !== null && s.selected !== undefined) q.set('mode', s.selected === 'static' ? 'static' : String(s.selected + 1));
-  history.replaceState(null, '', `#/model?${q}`);
+  if (s.jobId && s.structureSel.value !== 'custom') q.set('job', s.jobId); // a custom text lives in localStorage
+  writeHash('model', q);
 }
 
 
@@ -250,10 +291,10 @@ async function compute() {
   }
   const structure = s.structureSel.value;
   const caseName = s.caseSel.value;
-  const roll = Number(s.roll.value);
-  const count = Math.round(Number(s.count.value));
-  if (!Number.isFinite(count) || count < 1) return ctx.toast('The number of modes must be a whole number of at least 1.', 'error');
-  if (structure === 'lab' && caseName === 'cantilever' && !Number.isFinite(roll)) return ctx.toast('The roll angle must be a number of degrees.', 'error');
+  const count = s.fields.count.check();
+  const roll = structure === 'lab' && caseName === 'cantilever' ? s.fields.roll_deg.check() : Number(s.roll.value);
+  if (count === undefined) return s.count.focus();
+  if (roll === undefined) return s.roll.focus();
   let custom = null;
   if (structure === 'custom') {
     const parsed = parseCustom(s.customText.value);
@@ -264,19 +305,21 @@ async function compute() {
     custom = parsed.value;
   }
   const spec = modesSpec({ structure, caseName, roll, count, custom });
+  s.lastSpec = spec;
   const run = ++s.run;
   s.computeBtn.disabled = true;
   clear(s.status);
   const label = structure === 'lab' ? s.caseSel.selectedOptions[0].textContent : s.structureSel.selectedOptions[0].textContent;
   s.job.start(`Computing modes: ${label}${structure === 'lab' && caseName === 'cantilever' ? `, θ = ${roll}°` : ''}`);
   try {
-    const { result } = await ctx.runCached(spec, { onUpdate: (j) => run === s.run && s.job.update(j), onSubmitted: (id) => s.job.submitted(id) });
+    const { job, result } = await ctx.runCached(spec, { onUpdate: (j) => run === s.run && s.job.update(j), onSubmitted: (id) => s.job.submitted(id) });
     if (run !== s.run || state !== s) return;
+    s.jobId = job.id;
     s.caseLabel = structure !== 'lab' ? structure : caseName + (caseName === 'cantilever' ? `-roll${roll}` : '');
     showResult(result);
   } catch (e) {
     if (run !== s.run || state !== s) return;
-    clear(s.status, errorNotice(ctx, e, () => compute()));
+    if (!showServerFieldError(e, s.fields)) clear(s.status, errorNotice(ctx, e, () => compute()));
   } finally {
     if (run === s.run && state === s) {
       s.job.done();
@@ -303,12 +346,12 @@ function showResult(result) {
   // mode list
   const rows = [];
   const st = hasStatic(result);
-  rows.push(el('tr', { class: `clickable${st ? '' : ' disabled'}`, tabindex: '0', dataset: { mode: 'static' }, onclick: () => st && select('static'), onkeydown: (e) => keyNav(e, 'static') },
+  rows.push(el('tr', { class: `clickable${st ? '' : ' disabled'}`, tabindex: '-1', 'aria-selected': 'false', dataset: { mode: 'static' }, onclick: () => st && select('static'), onkeydown: (e) => keyNav(e, 'static') },
     el('td', {}, '—'), el('td', { class: 'num muted' }, '—'), el('td', { class: 'desc' }, st ? el('strong', {}, 'Static deflection (Fig. 4)') : el('span', { class: 'muted' }, 'No static deflection in this case'))));
   const modes = result.modes?.length ? result.modes : (result.frequencies_hz || []).map((f, i) => ({ index: i + 1, frequency_hz: f }));
   modes.forEach((m, k) => {
     const unstable = m.stable === false || m.frequency_hz < 0;
-    rows.push(el('tr', { class: 'clickable', tabindex: '0', dataset: { mode: String(k) }, onclick: () => select(k), onkeydown: (e) => keyNav(e, k) },
+    rows.push(el('tr', { class: 'clickable', tabindex: '-1', 'aria-selected': 'false', dataset: { mode: String(k) }, onclick: () => select(k), onkeydown: (e) => keyNav(e, k) },
       el('td', {}, String(m.index ?? k + 1)),
       el('td', { class: `num${unstable ? ' fail' : ''}` }, fmt(m.frequency_hz, 7)),
       el('td', { class: 'desc' }, s.descriptions[k]?.text || '', unstable ? el('span', { class: 'badge failed', style: { marginLeft: '6px' } }, 'unstable') : null)));
@@ -328,7 +371,9 @@ function showResult(result) {
       ...(result.shuttle?.lumped_masses || []).map((lm) => [el('dt', {}, `${lm.name} (slug)`), el('dd', {}, `${fmt(lm.mass, 5)} at ${(lm.position || []).map((x) => fmt(x, 4)).join(', ')}`)]),
       t.total !== undefined ? [el('dt', {}, 'Time (ms)'), el('dd', {}, `${fmt(t.total, 4)} total${t.eigen !== undefined ? `, ${fmt(t.eigen, 3)} eigen` : ''}`)] : null),
     el('div', { class: 'row', style: { marginTop: '10px' } },
-      el('button', { class: 'btn small ghost', onclick: () => download(`scole-modes-${s.caseLabel}.json`, JSON.stringify(result, null, 1)) }, 'Download JSON')));
+      el('button', { class: 'btn small ghost', onclick: () => download(`scole-modes-${s.caseLabel}.json`, JSON.stringify(result, null, 1)) }, 'Download JSON'),
+      el('button', { class: 'btn small ghost', id: 'model-csv', onclick: () => download(`scole-modes-${s.caseLabel}.csv`, resultToCsv('modes', result, {
+        title: `Natural frequencies: ${s.caseLabel}`, job_id: s.jobId || '', spec: s.lastSpec || '', scole_version: s.ctx.serverVersion || '', exported: new Date().toISOString() }), 'text/csv') }, 'Download CSV')));
   // default selection: first elastic mode (first with f > 0.5 Hz), as in the paper's Fig. 5
   let def = modes.findIndex((m) => m.frequency_hz > 0.5);
   if (def < 0) def = 0;
@@ -345,9 +390,10 @@ function keyNav(e, which) {
   if (e.key === 'Enter' || e.key === ' ') {
     e.preventDefault();
     tr.click();
-  } else if (e.key === 'ArrowDown' || e.key === 'ArrowUp') {
+  } else if (['ArrowDown', 'ArrowUp', 'Home', 'End'].includes(e.key)) {
     e.preventDefault();
-    const next = e.key === 'ArrowDown' ? tr.nextElementSibling : tr.previousElementSibling;
+    const next = e.key === 'ArrowDown' ? tr.nextElementSibling : e.key === 'ArrowUp' ? tr.previousElementSibling
+      : e.key === 'Home' ? tr.parentElement.firstElementChild : tr.parentElement.lastElementChild;
     if (next) {
       next.focus();
       next.click();
@@ -359,7 +405,14 @@ function select(which) {
   const s = state;
   s.selected = which;
   if (which !== null) writeLink();
-  for (const tr of s.modeTable.querySelectorAll('tr')) tr.classList.toggle('selected', tr.dataset.mode === String(which));
+  const rows = [...s.modeTable.querySelectorAll('tr')];
+  for (const tr of rows) {
+    const on = tr.dataset.mode === String(which);
+    tr.classList.toggle('selected', on);
+    tr.setAttribute('aria-selected', String(on));
+    tr.tabIndex = on ? 0 : -1;
+  }
+  if (!rows.some((tr) => tr.tabIndex === 0) && rows[0]) rows[0].tabIndex = 0;
   const r = s.result;
   const big = s.titleBox.querySelector('.big');
   const sub = s.titleBox.querySelector('.freq');

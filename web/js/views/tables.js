@@ -3,21 +3,23 @@
 import { el, clear, fmt, download } from '../dom.js';
 import { ensureMeta, kindMissing, jobPanel, errorNotice, remountView } from './common.js';
 import { TABLE4_COLUMNS, TABLE5_COLUMNS, compareColumn, summarize } from '../compare.js';
-import { toCsvRows } from '../csv.js';
+import { toCsvRows, metaLines } from '../csv.js';
 
 let state = null;
 
 const specFor = (col, count) => ({ kind: 'modes', model: { preset: 'lab' }, params: { ...col.spec, count } });
 
 async function mount(root, ctx) {
-  state = { ctx, root, results: {}, errors: {}, alive: true };
+  state = { ctx, root, results: {}, errors: {}, jobIds: {}, alive: true };
+  const s0 = state;
   root.append(el('div', { class: 'view-head' },
-    el('div', {}, el('h2', {}, 'Paper tables'),
+    el('div', {}, el('h1', {}, 'Paper tables'),
       el('p', {}, 'Natural frequencies of the paper (Tables 4 and 5, served by /api/reference) beside this engine\'s, from modes jobs. Δ is (ours − paper) / paper. Cells outside the tolerance are red. Entries the paper leaves empty are not compared.')),
     el('div', { class: 'row' },
       el('button', { class: 'btn primary', id: 'tables-compute', onclick: () => computeAll(true) }, 'Recompute all'),
       el('button', { class: 'btn', id: 'tables-csv', onclick: () => exportCsv() }, 'Download CSV'))));
   if (!(await ensureMeta(ctx, root, () => remountView(root, ctx, { mount, unmount })))) return;
+  if (state !== s0) return;
   if (!ctx.hasKind('modes')) root.append(kindMissing(ctx, 'modes'));
   state.job = jobPanel(ctx, { label: 'Computing' });
   state.msg = el('div', {});
@@ -57,13 +59,14 @@ async function computeAll(force) {
   let offline = null;
   await Promise.all(todo.map(async (col) => {
     try {
-      const { result } = await ctx.runCached(specFor(col, 20), {
+      const { job, result } = await ctx.runCached(specFor(col, 20), {
         force,
         onSubmitted: (id) => s.alive && s.job.submitted(id),
         onUpdate: (j) => { if (s.alive) { progress[col.key] = j.progress || 0; update(); } },
       });
       if (!s.alive) return;
       s.results[col.key] = result;
+      s.jobIds[col.key] = job.id;
     } catch (e) {
       if (!s.alive) return;
       s.errors[col.key] = ctx.errorText(e);
@@ -104,7 +107,7 @@ function buildTable(table, cols, paperCols, caption) {
     const ours = s.results[c.key]?.frequencies_hz;
     comps[c.key] = compareColumn(table, c.key, paper, ours || []);
   }
-  const groupRow = el('tr', {}, el('th', {}, ''));
+  const groupRow = el('tr', {}, el('td', { 'aria-hidden': 'true' }));
   let g = null;
   for (const c of cols) {
     if (c.group !== g) {
@@ -113,7 +116,7 @@ function buildTable(table, cols, paperCols, caption) {
       g = c.group;
     }
   }
-  const colRow = el('tr', {}, el('th', {}, ''));
+  const colRow = el('tr', {}, el('td', { 'aria-hidden': 'true' }));
   const subRow = el('tr', {}, el('th', { class: 'l' }, 'Mode'));
   for (const c of cols) {
     const err = s.errors[c.key];
@@ -183,7 +186,10 @@ function exportCsv() {
       s.last[key].comps[c.key].forEach((e, i) => rows.push([table, c.key, i + 1, e.paper, e.ours, e.diffPct, e.tol?.text, e.status]));
     }
   }
-  download('scole-tables-4-5.csv', toCsvRows(rows), 'text/csv');
+  const ids = [...TABLE4_COLUMNS, ...TABLE5_COLUMNS].map((c) => `${c.key}: ${s.jobIds[c.key] || '—'}`).join(', ');
+  download('scole-tables-4-5.csv', metaLines({
+    title: 'Paper Tables 4 and 5 beside this engine (modes jobs, 20 modes, lab preset)', kind: 'modes', jobs: ids,
+    scole_version: s.ctx.serverVersion || '', exported: new Date().toISOString() }) + toCsvRows(rows), 'text/csv');
 }
 
 function unmount() {
