@@ -199,12 +199,97 @@ const shot = async (name, opts = {}) => {
 };
 const plotPoints = (sel) => page.$$eval(sel, (els) => els.map((e) => Number(e.dataset.points || 0)));
 
+// ---- accessibility: axe-core from web/node_modules, injected into the page
+const requireWeb = createRequire(join(webDir, 'package.json'));
+let axePath = '';
+try { axePath = requireWeb.resolve('axe-core/axe.min.js'); } catch { /* reported by the check */ }
+async function axeFindings() {
+  if (!(await page.evaluate(() => !!window.axe))) await page.addScriptTag({ path: axePath });
+  const r = await page.evaluate(() => window.axe.run(document, { resultTypes: ['violations'] }));
+  return r.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical')
+    .map((v) => `${v.impact} ${v.id}: ${v.help} (${v.nodes.length}×, e.g. ${v.nodes[0]?.target?.join(' ')})`);
+}
+
+// A view is ready when its data is on screen (the views re-fetch their last results themselves).
+const READY = {
+  model: hasModes ? '#mode-table tbody tr[data-mode="0"]' : '.view-model .notice.warn',
+  tables: hasModes ? '#table5 .badge' : '#table4',
+  stability: hasStability ? '.fig10-plot .main-svg' : '.view-stability .notice.warn',
+  maneuver: hasPlan ? '#fig11a-plot .main-svg' : '.view-maneuver .notice.warn',
+  jobs: '#jobs-table tbody tr',
+};
+async function waitReady(id) {
+  await page.waitForSelector(READY[id], { timeout: 90000 });
+  if (id === 'tables' && hasModes) // all six cases, not only the first
+    await page.waitForFunction(() => document.querySelectorAll('#table4 .badge, #table5 .badge').length >= 6, null, { timeout: 90000 });
+}
+async function openView(id, { viaNav = false } = {}) {
+  if (viaNav) {
+    if (await page.isVisible('#nav-toggle')) await page.click('#nav-toggle');
+    await page.click(`#nav a[data-view="${id}"]`);
+  } else await page.evaluate((v) => { location.hash = `#/${v}`; }, id);
+  await page.waitForSelector(`.view-${id} h1`);
+  await waitReady(id);
+  if (id === 'maneuver' && hasManeuver) await page.waitForSelector('#maneuver-energy-plot .main-svg', { timeout: 60000 }).catch(() => {});
+  await framesDrawn();
+}
+// A reload aborts the page's requests in flight (net::ERR_ABORTED): expected, not an error.
+async function reloadPage() {
+  expectNetworkErrors = true;
+  try {
+    await page.reload({ waitUntil: 'load' });
+  } finally {
+    expectNetworkErrors = false;
+  }
+}
+const download = async (click) => {
+  const [d] = await Promise.all([page.waitForEvent('download'), click()]);
+  return { name: d.suggestedFilename(), path: await d.path() };
+};
+// Checks a CSV export: commented metadata lines first (with the wanted keys), then exactly one header.
+function checkCsv(text, { keys = [], header }) {
+  const lines = text.trim().split('\n');
+  assert(lines[0].startsWith('# '), `CSV does not start with a metadata line: "${lines[0]}"`);
+  for (const k of keys) assert(lines.some((l) => l.startsWith(`# ${k}: `) && l.length > k.length + 4), `CSV has no "# ${k}:" line`);
+  const data = lines.filter((l) => !l.startsWith('#'));
+  assert(data[0].startsWith(header), `CSV header is "${data[0]}"`);
+  assert(data.filter((l) => l.startsWith(header)).length === 1, 'CSV repeats its header');
+  assert(data.length > 1, 'CSV has no data rows');
+}
+
 await check('shell loads with five views and the server online', async () => {
   await page.goto(`${base}/`, { waitUntil: 'load' });
   await page.waitForSelector('body[data-ready="true"]');
   const links = await page.$$eval('#nav a', (a) => a.map((x) => x.textContent));
   assert(links.join(',') === 'Model,Tables,Stability,Maneuver,Jobs', `nav is ${links}`);
   await page.waitForSelector('#server-status.online');
+});
+
+await check('shell renders before the server data: navigation, heading and a waiting line', async () => {
+  let release;
+  const gate = new Promise((r) => (release = r));
+  await page.route('**/api/presets', async (route) => { await gate; await route.continue(); });
+  try {
+    await page.goto(`${base}/?fresh#/tables`, { waitUntil: 'load' }); // a new document (not a hash change)
+    await page.waitForSelector('#nav a[data-view="jobs"]');
+    await page.waitForSelector('.view-tables h1');
+    await page.waitForSelector('#meta-loading');
+  } finally {
+    release();
+  }
+  await page.waitForSelector('#meta-loading', { state: 'detached' });
+  await page.unroute('**/api/presets');
+  // back to the address the other checks use, once nothing is in flight (a new document aborts requests)
+  await waitReady('tables');
+  await page.goto(`${base}/#/tables`, { waitUntil: 'load' });
+  await waitReady('tables');
+});
+
+await check('an unknown route shows a not-found notice, not another view', async () => {
+  await page.evaluate(() => { location.hash = '#/no-such-view'; });
+  await page.waitForSelector('#not-found');
+  assert(/no view called "no-such-view"/.test(await page.textContent('#not-found')), 'notice does not name the route');
+  assert(!(await page.$('#nav a.active')), 'a view is marked active for an unknown route');
 });
 
 await check('model view: modes job, 3D structure drawn, mode animated with FACT', async () => {
@@ -243,6 +328,67 @@ await check('model view: cantilever case at 180 deg roll', async () => {
   await shot('model-cantilever');
 }, { skipIf: hasModes ? '' : 'the server has no "modes" kind yet' });
 
+await check('model view: the mode list is one tab stop; arrow keys move the selection', async () => {
+  await page.click('#mode-table tbody tr[data-mode="3"]');
+  const stops = await page.$$eval('#mode-table [tabindex="0"]', (e) => e.length);
+  assert(stops === 1, `${stops} tab stops in the mode list`);
+  await page.focus('#mode-table tbody tr[data-mode="3"]');
+  await page.keyboard.press('ArrowDown');
+  await page.waitForSelector('#mode-table tbody tr[data-mode="4"][aria-selected="true"]');
+  assert((await page.getAttribute('#mode-title', 'data-mode')) === '5', 'ArrowDown did not show mode 5');
+  const focused = await page.evaluate(() => document.activeElement?.dataset.mode);
+  assert(focused === '4', `focus on row ${focused}`);
+}, { skipIf: hasModes ? '' : 'the server has no "modes" kind yet' });
+
+await check('model view: case, roll and mode survive a view switch and a reload', async () => {
+  const want = await page.getAttribute('#mode-title', 'data-mode');
+  await openView('tables', { viaNav: true });
+  await openView('model', { viaNav: true });
+  const same = async (when) => {
+    await page.waitForFunction((m) => document.querySelector('#mode-title')?.dataset.mode === m, want, { timeout: 30000 })
+      .catch(async () => assert(false, `${when}: mode ${await page.getAttribute('#mode-title', 'data-mode')} shown, ${want} expected`));
+    assert(await page.inputValue('#model-case') === 'cantilever', `${when}: case is ${await page.inputValue('#model-case')}`);
+    assert(await page.inputValue('#model-roll') === '180', `${when}: roll is ${await page.inputValue('#model-roll')}`);
+  };
+  await same('after a view switch');
+  assert(/job=/.test(page.url()), `the address names no job: ${page.url()}`);
+  await reloadPage();
+  await page.waitForSelector(READY.model, { timeout: 60000 });
+  await same('after a reload');
+}, { skipIf: hasModes ? '' : 'the server has no "modes" kind yet' });
+
+await check('model view: field messages from params_schema; no rounding; a 400 goes to its field without Retry', async () => {
+  await page.fill('#model-count', '2.5');
+  await page.click('#model-compute');
+  await page.waitForSelector('#model-count-error:not([hidden])');
+  assert(/whole number \(2\.5 is not\)/.test(await page.textContent('#model-count-error')), `message: ${await page.textContent('#model-count-error')}`);
+  assert(await page.getAttribute('#model-count', 'aria-invalid') === 'true', 'field not marked invalid');
+  const max = Number(await page.getAttribute('#model-count', 'max'));
+  assert(Number.isFinite(max) && max >= 20, `Modes field has no schema maximum (${max})`);
+  await page.fill('#model-count', String(max + 1));
+  await page.click('#model-compute');
+  await page.waitForFunction((m) => document.querySelector('#model-count-error')?.textContent.includes(`and ${m}`), max);
+  await page.fill('#model-count', String(max));
+  await page.waitForSelector('#model-count-error', { state: 'hidden' });
+  // the server's refusal (400 naming params.count) is shown at the field, with no Retry
+  expectNetworkErrors = true;
+  await page.route('**/api/jobs', (route) => (route.request().method() === 'POST'
+    ? route.fulfill({ status: 400, contentType: 'application/json', body: JSON.stringify({ error: { code: 'invalid_field', message: 'params.count: must be at most 7 here', field: 'params.count' } }) })
+    : route.continue()));
+  try {
+    await page.fill('#model-count', '11');
+    await page.click('#model-compute');
+    await page.waitForFunction(() => /at most 7/.test(document.querySelector('#model-count-error')?.textContent || ''));
+    assert(!(await page.$('.model-status .notice.error button')), 'a Retry button for a refused request');
+  } finally {
+    await page.unroute('**/api/jobs');
+    expectNetworkErrors = false;
+  }
+  await page.fill('#model-count', '20');
+  await page.click('#model-compute');
+  await page.waitForSelector('#model-count-error', { state: 'hidden' });
+}, { skipIf: hasModes ? '' : 'the server has no "modes" kind yet' });
+
 await check('model view: a custom structure posted as JSON is drawn and animated; a bad field is named', async () => {
   await page.goto(`${base}/#/model?structure=custom`);
   await page.waitForSelector('#model-json:not([hidden])');
@@ -274,6 +420,10 @@ await check('model view: a custom structure posted as JSON is drawn and animated
   await page.waitForSelector('#model-json-error');
   assert(/line 1, column/.test(await page.textContent('#model-json-error')), 'a JSON syntax error names no position');
   await page.click('#model-json-example');
+  // back to the laboratory structure (the view keeps the last choice for the later checks)
+  await page.selectOption('#model-structure', 'lab');
+  await page.waitForSelector('#model-json', { state: 'hidden' });
+  await page.waitForFunction(() => /laboratory|Actual/.test(document.querySelector('#model-case')?.selectedOptions[0]?.textContent || '') && document.querySelector('#mode-table tbody tr[data-mode="0"]'), null, { timeout: 60000 });
 }, { skipIf: hasModes ? '' : 'the server has no "modes" kind yet' });
 
 await check('model view without physics: plain-words notice', async () => {
@@ -294,6 +444,16 @@ await check('tables view: Tables 4 and 5 with paper and engine values', async ()
   }
   await shot('tables', { fullPage: true });
 });
+
+await check('stability view: the default sweep runs when the view opens; the paper\'s statements flagged', async () => {
+  await page.goto(`${base}/#/stability`);
+  await page.waitForFunction(() => document.querySelectorAll('.fig10-plot').length >= 2 &&
+    [...document.querySelectorAll('.fig10-plot')].every((p) => Number(p.dataset.points) > 0), null, { timeout: 90000 });
+  const verdicts = await page.$$eval('#stable-ranges tbody tr', (r) => r.map((x) => x.dataset.verdict));
+  assert(verdicts.length === 2 && verdicts.every((v) => v === 'agrees' || v === 'differs'), `verdicts: ${verdicts}`);
+  const notes = await page.$$eval('.fig10-plot .annotation-text', (e) => e.map((x) => x.textContent).join(' | '));
+  assert(/paper: first two modes unstable at 0°/.test(notes) && /paper: stable -35° to 20°/.test(notes), `annotations: ${notes}`);
+}, { skipIf: hasStability ? '' : 'the server has no "stability" kind yet' });
 
 await check('stability view: sweep through the UI, Fig. 10 and Fig. 9 plotted', async () => {
   await page.goto(`${base}/#/stability`);
@@ -327,6 +487,30 @@ await check('stability view: the deformed reading of the gravity moment', async 
   const err = await page.$('#stability-view-errors .notice.error, .view-stability .notice.error');
   assert(!err, `error shown: ${err && (await err.textContent())}`);
   await shot('stability-deformed-reading', { fullPage: true });
+}, { skipIf: hasStability ? '' : 'the server has no "stability" kind yet' });
+
+await check('stability view: the sweep survives a view switch and a reload; CSV with metadata and one header', async () => {
+  const ids = new URL(page.url()).hash.split('jobs=')[1];
+  assert(ids && ids.split(',').length === 2, `the address holds no job ids: ${page.url()}`);
+  for (const when of ['view switch', 'reload']) {
+    if (when === 'reload') await reloadPage();
+    else { await openView('jobs', { viaNav: true }); await openView('stability', { viaNav: true }); }
+    await page.waitForFunction(() => /deformed S_B/.test(document.querySelector('#fig10')?.textContent || '') &&
+      [...document.querySelectorAll('.fig10-plot')].length === 2 && [...document.querySelectorAll('.fig10-plot')].every((p) => Number(p.dataset.points) > 0), null, { timeout: 30000 })
+      .catch(() => assert(false, `after a ${when}: the deformed sweep is not back`));
+    assert(await page.inputValue('#roll-step') === '5', `after a ${when}: step ${await page.inputValue('#roll-step')}`);
+    assert(await page.inputValue('#stability-reading') === 'deformed', `after a ${when}: reading not kept`);
+  }
+  const csv = await download(() => page.click('#stability-csv'));
+  checkCsv(readFileSync(csv.path, 'utf8'), { keys: ['title', 'spec', 'jobs', 'scole_version'], header: 'joint_z_ft,roll_deg' });
+  const zip = await download(() => page.click('#stability-pack'));
+  const bytes = readFileSync(zip.path);
+  assert(zip.name.endsWith('.zip') && bytes.readUInt32LE(0) === 0x04034b50, `not a zip: ${zip.name}`);
+  const names = bytes.toString('latin1');
+  for (const n of ['scole-fig9-bending-vs-roll.svg', 'scole-fig9-bending-vs-roll.png', 'scole-stability.csv'])
+    assert(names.includes(n), `the figure pack has no ${n}`);
+  // each name is in a local header and in the central directory: two panels, four names
+  assert((names.match(/scole-fig10[a-z]-eigenvalues-zB-[0-9.]+?\.svg/g) || []).length >= 4, 'the figure pack lacks the Fig. 10 panels');
 }, { skipIf: hasStability ? '' : 'the server has no "stability" kind yet' });
 
 // ---- Maneuver view: the plan (Fig. 11) and the simulation (Figs. 12-16)
@@ -433,7 +617,60 @@ await check('maneuver view: a second run overlaid (no control at all, Figs. 12b/
   await page.uncheck('#maneuver-runs .run-row[data-run="1"] input');
   await page.waitForFunction(() => document.getElementById('maneuver-energy-plot').dataset.traces === '1');
   await page.check('#maneuver-runs .run-row[data-run="1"] input');
+  await page.waitForFunction(() => document.getElementById('maneuver-energy-plot').dataset.traces === '2');
 }, { skipIf: hasManeuver ? '' : 'the server has no "maneuver" kind yet' });
+
+await check('maneuver view: runs labelled from their params with the paper figure, unique colours; grid layout; energy plot not squashed', async () => {
+  const names = await page.$$eval('#maneuver-runs .run-name', (b) => b.map((x) => x.textContent));
+  assert(/natural control \+ shape control \(Fig\. 15\)/.test(names[0]) && /no vibration control \(Fig\. 12b\)/.test(names[1]), `run names: ${names}`);
+  const legend = await page.$$eval('#maneuver-energy-plot .legendtext', (e) => e.map((x) => x.textContent));
+  assert(legend.some((t) => /Fig\. 15/.test(t)) && legend.some((t) => /Fig\. 12b/.test(t)), `legend: ${legend}`);
+  const colours = await page.$$eval('#maneuver-runs .run-row', (r) => r.map((x) => x.dataset.color));
+  assert(new Set(colours).size === colours.length, `colours: ${colours}`);
+  await page.setViewportSize({ width: 1280, height: 800 });
+  await framesDrawn();
+  const tops = await page.$$eval('#maneuver-plots > .card', (c) => c.map((x) => Math.round(x.getBoundingClientRect().top)));
+  assert(tops[0] === tops[1] && tops[2] === tops[3], `plots not in a two-column grid at 1280 px: tops ${tops}`);
+  await page.check('#energy-modes');
+  await page.waitForFunction(() => Number(document.querySelector('#maneuver-energy-plot').dataset.traces) > 3);
+  await page.waitForFunction(() => (document.querySelector('#maneuver-energy-plot')._fullLayout?._size?.h || 0) >= 300, null, { timeout: 5000 })
+    .catch(async () => assert(false, `energy plot area ${await page.$eval('#maneuver-energy-plot', (p) => p._fullLayout?._size?.h)} px high with the modes on`));
+  const lx = await page.$eval('#maneuver-energy-plot', (p) => p._fullLayout.legend.x);
+  assert(lx >= 1, `per-mode legend at x = ${lx} (over the axis title)`);
+  await page.uncheck('#energy-modes');
+  await page.setViewportSize({ width: 1600, height: 1000 });
+}, { skipIf: hasManeuver ? '' : 'the server has no "maneuver" kind yet' });
+
+await check('maneuver view: exports carry title and metadata (SVG/PNG caption with the job id, CSV comment lines)', async () => {
+  const id = await page.getAttribute('#maneuver-runs .run-row.current', 'data-id');
+  assert(id, 'the selected run has no job id');
+  const svg = await download(() => page.click('.plot-card:has(#maneuver-energy-plot) [data-export="svg"]'));
+  const text = readFileSync(svg.path, 'utf8');
+  assert(svg.name.endsWith('.svg') && text.includes('<svg'), `not an SVG: ${svg.name}`);
+  assert(text.includes('Energy vs time') && /job [0-9a-f-]{6,}/i.test(text) && text.includes('maneuver') && text.includes('Fig. 15'), 'the SVG lacks its title, job id, kind or figure');
+  const png = await download(() => page.click('.plot-card:has(#maneuver-moment-plot) [data-export="png"]'));
+  const head = readFileSync(png.path).subarray(0, 8).toString('hex');
+  assert(head === '89504e470d0a1a0a', `not a PNG (${head})`);
+  const csv = await download(() => page.click('#maneuver-csv'));
+  const body = readFileSync(csv.path, 'utf8');
+  checkCsv(body, { keys: ['kind', 'job_id', 'spec', 'scole_version'], header: 'time_s,' });
+  assert(body.includes(`# job_id: ${id}`), 'the CSV names another job');
+}, { skipIf: hasManeuver ? '' : 'the server has no "maneuver" kind yet' });
+
+await check('maneuver view: runs and plan survive a view switch and a reload', async () => {
+  const ids = await page.$$eval('#maneuver-runs .run-row', (r) => r.map((x) => x.dataset.id));
+  for (const when of ['view switch', 'reload']) {
+    if (when === 'reload') await reloadPage();
+    else { await openView('model', { viaNav: true }); await openView('maneuver', { viaNav: true }); }
+    await page.waitForFunction((n) => document.querySelectorAll('#maneuver-runs .run-row').length === n &&
+      ['maneuver-energy-plot', 'maneuver-hub-plot', 'maneuver-effort-plot'].every((p) => document.getElementById(p)?.dataset.traces === String(n)), ids.length, { timeout: 30000 })
+      .catch(async () => assert(false, `after a ${when}: ${await page.$$eval('#maneuver-runs .run-row', (r) => r.length)} runs (${ids.length} expected)`));
+    const back = await page.$$eval('#maneuver-runs .run-row', (r) => r.map((x) => x.dataset.id));
+    assert(back.join() === ids.join(), `after a ${when}: runs ${back}, expected ${ids}`);
+    await page.waitForSelector('#plan-facts dd[data-fact="final"]', { timeout: 30000 });
+    assert(await page.inputValue('#plan-dt') === '0.05', `after a ${when}: the plan's sampling time is ${await page.inputValue('#plan-dt')}`);
+  }
+}, { skipIf: hasManeuver && hasPlan ? '' : 'the server has no maneuver kinds yet' });
 
 await check('maneuver view without the maneuver kinds: plain-words notice', async () => {
   await page.goto(`${base}/#/maneuver`);
@@ -447,13 +684,16 @@ await check('maneuver view without the maneuver kinds: plain-words notice', asyn
 
 await check('maneuver view: bad input refused in plain words before a job is sent', async () => {
   await page.selectOption('#maneuver-scenario', 'maneuver/fig15-shape-and-natural');
+  const before = await page.$$eval('#maneuver-runs .run-row', (r) => r.length);
   await page.fill('#maneuver-R', '0');
   await page.click('#maneuver-run');
-  await page.waitForSelector('.toast.error');
-  const text = await page.textContent('.toast.error');
-  assert(/R must be a number between 0.000001 and/.test(text), `toast: ${text}`);
-  await page.click('.toast.error .toast-close');
+  await page.waitForSelector('#maneuver-R-error:not([hidden])');
+  const text = await page.textContent('#maneuver-R-error');
+  assert(/R \(Eq\. 24a\) must be a number between 0.000001 and/.test(text), `field message: ${text}`);
+  assert(!(await page.isDisabled('#maneuver-run')) && !(await page.isVisible('.view-maneuver .job-panel:not([hidden])')), 'a job was started');
+  assert((await page.$$eval('#maneuver-runs .run-row', (r) => r.length)) === before, 'a run was added');
   await page.fill('#maneuver-R', '0.01');
+  await page.waitForSelector('#maneuver-R-error', { state: 'hidden' });
 }, { skipIf: hasManeuver ? '' : 'the server has no "maneuver" kind yet' });
 
 await check('jobs view: list, CSV and JSON download, cancel', async () => {
@@ -473,6 +713,87 @@ await check('jobs view: list, CSV and JSON download, cancel', async () => {
   const [js] = await Promise.all([page.waitForEvent('download'), page.click('#jobs-table tbody tr[data-status="succeeded"] button:text("JSON")')]);
   JSON.parse(readFileSync(await js.path(), 'utf8'));
   await shot('jobs');
+});
+
+await check('jobs view: a filter with no match says so; the filter is kept in the address', async () => {
+  await page.selectOption('#jobs-status', 'failed');
+  await page.selectOption('#jobs-kind', 'selftest');
+  await page.waitForFunction(() => document.querySelector('#jobs-empty') || document.querySelector('#jobs-table tbody tr[data-status="failed"]'));
+  if (await page.$('#jobs-empty')) assert(/No failed selftest jobs/.test(await page.textContent('#jobs-empty')), `empty text: ${await page.textContent('#jobs-empty')}`);
+  assert(/status=failed/.test(page.url()) && /kind=selftest/.test(page.url()), `address: ${page.url()}`);
+  await page.selectOption('#jobs-status', '');
+  await page.selectOption('#jobs-kind', '');
+  await page.waitForSelector('#jobs-table tbody tr[data-status="succeeded"]');
+});
+
+await check('jobs view: "Open" reopens a maneuver result in its view, selected', async () => {
+  await page.selectOption('#jobs-kind', 'maneuver');
+  const row = await page.waitForSelector('#jobs-table tbody tr[data-status="succeeded"][data-kind="maneuver"]', { timeout: 20000 });
+  const id = await row.getAttribute('data-id');
+  await row.$eval('a.btn', (a) => a.click());
+  await page.waitForSelector('.view-maneuver');
+  await page.waitForSelector(`#maneuver-runs .run-row.current[data-id="${id}"]`, { timeout: 30000 });
+  await page.waitForFunction(() => Number(document.getElementById('maneuver-moment-plot')?.dataset.points) > 0, null, { timeout: 30000 });
+  await openView('jobs', { viaNav: true });
+  await page.selectOption('#jobs-kind', '');
+}, { skipIf: hasManeuver ? '' : 'the server has no "maneuver" kind yet' });
+
+const VIEWS = ['model', 'tables', 'stability', 'maneuver', 'jobs'];
+const docsShots = join(artifacts, 'docs');
+mkdirSync(docsShots, { recursive: true });
+
+await check('phone layout 390x844: no view scrolls sideways; the navigation is a menu', async () => {
+  await page.setViewportSize({ width: 390, height: 844 });
+  await page.goto(`${base}/#/model`);
+  await page.waitForSelector(READY.model, { timeout: 60000 });
+  assert(await page.isVisible('#nav-toggle'), 'no menu button at 390 px');
+  assert(!(await page.isVisible('#nav a[data-view="jobs"]')), 'the navigation links are shown without opening the menu');
+  await page.click('#nav-toggle');
+  assert(await page.getAttribute('#nav-toggle', 'aria-expanded') === 'true', 'menu button not expanded');
+  await page.waitForSelector('#nav a[data-view="jobs"]', { state: 'visible' });
+  await page.keyboard.press('Escape');
+  await page.waitForSelector('#nav a[data-view="jobs"]', { state: 'hidden' });
+  const wide = [];
+  for (const v of VIEWS) {
+    await openView(v, { viaNav: true });
+    await page.waitForSelector('#nav a[data-view="jobs"]', { state: 'hidden' });
+    const w = await page.evaluate(() => document.scrollingElement.scrollWidth);
+    if (w > 390) {
+      const culprits = await page.evaluate(() => [...document.querySelectorAll('body *')].filter((e) => e.getBoundingClientRect().right > 391 && !e.closest('.table-wrap, .modebar, svg'))
+        .slice(0, 4).map((e) => `${e.tagName.toLowerCase()}#${e.id}.${[...e.classList].join('.')} right=${Math.round(e.getBoundingClientRect().right)}`));
+      wide.push(`${v}: ${w} px (${culprits.join(', ')})`);
+    }
+    await shot(`docs/${v}-phone`);
+  }
+  assert(!wide.length, `pages wider than 390 px: ${wide.join('; ')}`);
+  await page.setViewportSize({ width: 1600, height: 1000 });
+});
+
+await check('accessibility: axe-core finds 0 serious and 0 critical issues in every view (light and dark theme)', async () => {
+  assert(axePath, 'axe-core is not installed in web/node_modules (npm ci in web/)');
+  await page.setViewportSize({ width: 1280, height: 800 });
+  const found = [];
+  for (const scheme of ['light', 'dark']) {
+    await page.emulateMedia({ colorScheme: scheme });
+    for (const v of VIEWS) {
+      await openView(v, { viaNav: true });
+      if (scheme === 'light') await shot(`docs/${v}-desktop`);
+      for (const f of await axeFindings()) found.push(`${scheme} ${v}: ${f}`);
+    }
+  }
+  await page.emulateMedia({ colorScheme: 'light' });
+  await page.setViewportSize({ width: 1600, height: 1000 });
+  assert(!found.length, `axe findings:\n    ${found.join('\n    ')}`);
+});
+
+await check('dark theme follows the system setting', async () => {
+  const light = await page.evaluate(() => getComputedStyle(document.body).backgroundColor);
+  assert(light.match(/\d+/g).slice(0, 3).map(Number).reduce((a, b) => a + b) > 600, `light page background ${light}`);
+  await page.emulateMedia({ colorScheme: 'dark' });
+  const bg = await page.evaluate(() => getComputedStyle(document.body).backgroundColor);
+  const [r, g, b] = bg.match(/\d+/g).map(Number);
+  assert(r + g + b < 150, `page background ${bg} in the dark theme`);
+  await page.emulateMedia({ colorScheme: 'light' });
 });
 
 await check('no console errors while the server is up', async () => {

@@ -77,6 +77,18 @@ function modes(params) {
   };
 }
 
+// A custom structure: its own nodes and members, synthetic frequencies (the 9-ft example's ~1.3 Hz first).
+function customModes(m, p) {
+  const names = m.node_names || {};
+  const ref = (r) => (typeof r === 'string' ? names[r] : r);
+  const nodes = m.nodes || [];
+  const elements = (m.members || []).map((e) => [ref(e.from), ref(e.to)]);
+  const freqs = Array.from({ length: Math.min(p.count || 6, 6) }, (_, i) => 1.3 * (i + 1) ** 2);
+  const shape = (i) => nodes.map((q, n) => [Math.sin((n / Math.max(1, nodes.length - 1)) * Math.PI * (i + 0.5)) * 0.1, 0, 0, 0, 0, 0]);
+  return { frequencies_hz: freqs, eigenvalues: freqs.map((f) => (2 * Math.PI * f) ** 2), modes: freqs.map((f, i) => ({ index: i + 1, frequency_hz: f, eigenvalue: (2 * Math.PI * f) ** 2, stable: true, shape: shape(i) })),
+    nodes, elements, element_groups: (m.members || []).map((e) => e.group || 'member'), node_tags: {}, static: { converged: true, iterations: 0, deflection: nodes.map(() => [0, 0, 0, 0, 0, 0]) } };
+}
+
 function stability(p, progress) {
   const roll = [];
   for (let a = p.roll_from_deg; a <= p.roll_to_deg + 1e-9; a += p.step_deg) roll.push(Number(a.toFixed(6)));
@@ -106,7 +118,8 @@ const MOCK_SCHEMAS = {
     roll_from_deg: { type: 'number', minimum: -180, maximum: 180, default: -90, 'x-unit': 'deg' },
     roll_to_deg: { type: 'number', minimum: -180, maximum: 180, default: 90, 'x-unit': 'deg' },
     step_deg: { type: 'number', minimum: 0.1, maximum: 90, default: 1, 'x-unit': 'deg' },
-    count: { type: 'integer', minimum: 1, maximum: 3, default: 3 } } },
+    count: { type: 'integer', minimum: 1, maximum: 3, default: 3 },
+    joint_reference: { type: 'string', enum: ['absolute', 'model-mass-center'], default: 'absolute' } } },
 };
 
 // ---- jobs
@@ -117,6 +130,9 @@ function submit(spec) {
   const kinds = physics ? ['modes', 'stability', 'selftest'] : ['selftest'];
   if (!spec || !kinds.includes(spec.kind)) return [400, { error: { code: 'unknown_kind', message: `unknown job kind "${spec?.kind}"`, field: 'kind' } }];
   const p = spec.params || {};
+  const custom = spec.model && typeof spec.model === 'object' && !spec.model.preset ? spec.model : null;
+  const badMember = (custom?.members || []).findIndex((m) => !(m.EI > 0));
+  if (custom && badMember >= 0) return [400, { error: { code: 'invalid_field', message: `model.members[${badMember}].EI must be positive`, field: `model.members[${badMember}].EI` } }];
   if (spec.kind === 'modes' && p.count !== undefined && (p.count < 1 || p.count > 60)) return [400, { error: { code: 'invalid_field', message: 'count must be between 1 and 60', field: 'params.count' } }];
   const job = { id: `j${String(++seq).padStart(6, '0')}`, kind: spec.kind, status: 'queued', progress: 0, stage: 'queued', created_at: now(), started_at: null, finished_at: null, error: null, spec };
   jobs.unshift(job);
@@ -131,7 +147,7 @@ function submit(spec) {
     job.stage = spec.kind === 'stability' ? `roll sweep ${k}/${steps}` : spec.kind === 'modes' ? ['assembly', 'static', 'eigen'][Math.min(2, k - 1)] : `step ${k}`;
     if (k >= steps) {
       job.status = 'succeeded'; job.finished_at = now(); job.stage = 'done';
-      job.result = spec.kind === 'modes' ? modes(p) : spec.kind === 'stability' ? stability({ roll_from_deg: -90, roll_to_deg: 90, step_deg: 1, count: 3, ...p }) : { steps: k };
+      job.result = spec.kind === 'modes' && custom ? customModes(custom, p) : spec.kind === 'modes' ? modes(p) : spec.kind === 'stability' ? stability({ roll_from_deg: -90, roll_to_deg: 90, step_deg: 1, count: 3, ...p }) : { steps: k };
       return;
     }
     setTimeout(tick, ms);

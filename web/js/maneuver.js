@@ -286,3 +286,8 @@ export function pickColor(runs, palette) {
   const used = new Set(runs.map((r) => r.color));
   return palette.find((c) => !used.has(c)) || palette[runs.length % palette.length];
 }
+
+// Numerical round-off printed as what it is: 0 (|x| below 1e-12 in the summary's ft, lb, s units;
+// the smallest physical figure the summary shows is ~1e-6).
+export const ROUNDOFF = 1e-12;
+export const cleanRoundoff = (x) => (num(x) && Math.abs(x) < ROUNDOFF ? 0 : x);

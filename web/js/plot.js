@@ -1,6 +1,7 @@
 // Plot helpers on top of Plotly (vendor/plotly.min.js, a global). Every axis carries
 // its unit: axis titles are built from {label, unit} and a missing unit is an error.
 import { el } from './dom.js';
+import { zip, dataUrlBytes } from './zip.js';
 
 export const PALETTE = ['#2563eb', '#dc2626', '#059669', '#d97706', '#7c3aed', '#0891b2', '#db2777', '#4b5563'];
 // Overlaid runs: as many distinct colours as runs can be kept (no colour is ever shared).
@@ -206,9 +207,39 @@ export function plotCard(title, filename, { subtitle, meta } = {}) {
   };
   const png = el('button', { class: 'btn small ghost', title: 'Save this plot as a PNG image (title and caption included)', dataset: { export: 'png' }, onclick: () => save('png') }, 'PNG');
   const svg = el('button', { class: 'btn small ghost', title: 'Save this plot as an SVG image (title and caption included)', dataset: { export: 'svg' }, onclick: () => save('svg') }, 'SVG');
+  card._export = { plot, filename, meta: () => {
+    const m = typeof meta === 'function' ? meta() : meta || {};
+    return { title: m.title || card.querySelector('h3')?.textContent || title, caption: m.caption || [] };
+  } };
   card.append(el('header', { class: 'card-head' }, el('div', {}, el('h3', {}, title), subtitle ? el('p', { class: 'muted small' }, subtitle) : null),
     el('div', { class: 'export-buttons', role: 'group', 'aria-label': `Export ${title}` }, png, svg)), plot);
   return { card, plot, button: png, svgButton: svg };
+}
+
+// Every drawn figure of a view (its plot cards) as SVG and PNG, plus `extra` files (CSV...), in
+// one zip: "the figure pack". Returns the number of figures.
+export async function figurePack(root, name, extra = []) {
+  const files = [];
+  const cards = [...root.querySelectorAll('.plot-card')].filter((c) => c._export?.plot?.data);
+  const seen = new Set();
+  for (const c of cards) {
+    const { plot, meta } = c._export;
+    let base = c._export.filename;
+    while (seen.has(base)) base += '-2';
+    seen.add(base);
+    const fig = figureForExport(plot, meta());
+    for (const format of ['svg', 'png']) {
+      const url = await window.Plotly.toImage(fig, { format, width: fig.layout.width, height: fig.layout.height, scale: format === 'png' ? 2 : 1 });
+      files.push({ name: `${base}.${format}`, data: dataUrlBytes(url) });
+    }
+  }
+  files.push(...extra);
+  if (!files.length) return 0;
+  const blob = new Blob([zip(files)], { type: 'application/zip' });
+  const url = URL.createObjectURL(blob);
+  downloadUrl(url, `${name}.zip`);
+  setTimeout(() => URL.revokeObjectURL(url), 2000);
+  return cards.length;
 }
 
 // The caption line for a job: "job 1a2b… · maneuver · SCOLE 0.4.0"

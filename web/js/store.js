@@ -30,7 +30,7 @@ export function hashQuery(hash = globalThis.location?.hash || '') {
 export function writeHash(view, query) {
   const q = query instanceof URLSearchParams ? query : new URLSearchParams(query || {});
   for (const [k, v] of [...q.entries()]) if (v === '' || v === 'undefined' || v === 'null') q.delete(k);
-  const s = q.toString();
+  const s = q.toString().replace(/%2C/gi, ','); // job id lists stay readable
   globalThis.history?.replaceState(null, '', `#/${view}${s ? `?${s}` : ''}`);
   save(`scole.${view}.query`, s);
 }

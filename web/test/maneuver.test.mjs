@@ -2,7 +2,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import {
-  scenarioTitle, scenariosOf, paperNote, schemaDefaults, simulationParams, checkSimulationParams, checkPlanParams, runLabel, matchScenario, addRun, pickColor,
+  scenarioTitle, scenariosOf, paperNote, schemaDefaults, simulationParams, checkSimulationParams, checkPlanParams, runLabel, matchScenario, addRun, pickColor, cleanRoundoff,
   modeFrequencies, energySeries, logSafe, xyzSeries, steadyMoment, planCurves, phaseSeries, PHASE_PLOTS, planFacts, summaryRows,
   nearestSnapshot, controlOptions, gainScheduleDefaults, CONTROL_LABELS,
 } from '../js/maneuver.js';
@@ -277,4 +277,12 @@ test('addRun keeps at most max runs, drops the oldest (not the selected one) and
   assert.equal(runs.length, 8);
   assert.equal(new Set(runs.map((r) => r.color)).size, 8, 'no two kept runs share a colour');
   assert.ok(RUN_COLORS.length > 8);
+});
+
+test('cleanRoundoff prints numerical noise as 0 and leaves real figures alone', () => {
+  assert.equal(cleanRoundoff(6.76e-28), 0);
+  assert.equal(cleanRoundoff(-3e-15), 0);
+  assert.equal(cleanRoundoff(1.2e-6), 1.2e-6);
+  assert.equal(cleanRoundoff(-26.1), -26.1);
+  assert.equal(cleanRoundoff(null), null);
 });

@@ -122,7 +122,7 @@ function row(j) {
   bar.set(j.status === 'succeeded' ? 1 : j.progress || 0, `${Math.round((j.status === 'succeeded' ? 1 : j.progress || 0) * 100)}%`);
   const active = !TERMINAL.has(j.status);
   const err = j.error ? (typeof j.error === 'string' ? j.error : j.error.message || JSON.stringify(j.error)) : '';
-  return el('tr', { dataset: { id: String(j.id), status: j.status } },
+  return el('tr', { dataset: { id: String(j.id), status: j.status, kind: j.kind || '' } },
     el('td', { class: 'l mono', title: String(j.id) }, String(j.id).slice(0, 12)),
     el('td', { class: 'l' }, j.kind || '—', j.cached ? el('span', { class: 'badge queued', title: 'Answered from an earlier identical job', style: { marginLeft: '6px' } }, 'cached') : null),
     el('td', { class: 'l small params', title: j.spec ? JSON.stringify(j.spec) : '' }, paramsText(j.spec)),

@@ -4,14 +4,14 @@
 // against the paper and a time-lapse of the perturbation on the 3D structure.
 import { el, clear, fmt, download } from '../dom.js';
 import { ensureMeta, kindMissing, jobPanel, errorNotice, remountView, numberField, checkFields, showServerFieldError } from './common.js';
-import { linePlot, plotCard, hline, vline, purge, PALETTE, RUN_COLORS, jobCaption } from '../plot.js';
+import { linePlot, plotCard, hline, vline, purge, PALETTE, RUN_COLORS, jobCaption, figurePack } from '../plot.js';
 import { load, save, writeHash, mountQuery, idList } from '../store.js';
 import { resultToCsv } from '../csv.js';
 import { webglAvailable } from '../style3d.js';
 import { peakTranslation } from '../modeshape.js';
 import {
   PHASE_PLOTS, controlOptions, gainScheduleDefaults, scenariosOf, paperNote, schemaDefaults, simulationParams, checkSimulationParams,
-  checkPlanParams, runLabel, matchScenario, addRun as keepRuns, pickColor, energySeries, xyzSeries, phaseSeries, planCurves, planFacts, summaryRows, nearestSnapshot,
+  checkPlanParams, runLabel, matchScenario, addRun as keepRuns, pickColor, cleanRoundoff, energySeries, xyzSeries, phaseSeries, planCurves, planFacts, summaryRows, nearestSnapshot,
 } from '../maneuver.js';
 import { paramSchema, labelWithUnit, inputBounds, choiceOptions } from '../params.js';
 
@@ -31,7 +31,8 @@ async function mount(root, ctx) {
   const s = state;
   root.append(el('div', { class: 'view-head' },
     el('div', {}, el('h1', {}, 'Maneuver'),
-      el('p', {}, 'A 20° roll of the laboratory structure about x_O in minimum time with first-order actuators (Eq. 19), then the appendage\'s response in the quasimodal equations (Eqs. 14-18): without vibration control, with natural control, pole placement, uniform damping or decentralized collocated control (Eq. 34), with or without the open-loop shape control that opposes gravity (total structural shape control by default).'))));
+      el('p', {}, 'A 20° roll of the laboratory structure about x_O in minimum time with first-order actuators (Eq. 19), then the appendage\'s response in the quasimodal equations (Eqs. 14-18): without vibration control, with natural control, pole placement, uniform damping or decentralized collocated control (Eq. 34), with or without the open-loop shape control that opposes gravity (total structural shape control by default).')),
+    el('div', { class: 'row' }, el('button', { class: 'btn', id: 'maneuver-pack', title: 'Every figure of this view as SVG and PNG (title and caption included) and the CSVs, in one zip', onclick: () => pack() }, 'Figure pack (zip)'))));
   if (!(await ensureMeta(ctx, root, () => remountView(root, ctx, { mount, unmount })))) return;
   if (state !== s) return;
   const ref = ctx.reference?.maneuver || {};
@@ -287,6 +288,15 @@ function captionFor(runs) {
   return [jobCaption('', 'maneuver', s.ctx.serverVersion), ...runs.slice(0, 6).map((r) => `${runName(r)} · job ${r.id || '—'}${r.spec.params.R !== undefined && r.spec.params.control === 'natural' ? ` · R ${r.spec.params.R}` : ''} · ${r.spec.params.duration_s ?? ''} s`)];
 }
 
+async function pack() {
+  const s = state;
+  const extra = [];
+  if (s.current) extra.push({ name: `scole-maneuver-run-${s.current.n}.csv`, data: resultToCsv('maneuver', s.current.result, csvMeta(s.current.id, s.current.spec, `Maneuver run ${runName(s.current)}`)) });
+  if (s.plan) extra.push({ name: 'scole-maneuver-plan.csv', data: resultToCsv('maneuver-plan', s.plan, csvMeta(s.planJobId, { kind: 'maneuver-plan', params: s.planParams }, 'Minimum-time maneuver plan (Fig. 11)')) });
+  const n = await figurePack(s.root, 'scole-maneuver-figures', extra);
+  if (!n) s.ctx.toast('No figures yet: run a maneuver or plan one first.', 'info');
+}
+
 function paramsCaption(p) {
   return Object.entries(p || {}).filter(([, v]) => v !== null && typeof v !== 'object').map(([k, v]) => `${k} ${v}`).join(', ');
 }
@@ -412,7 +422,7 @@ function renderRunList() {
   }
   clear(s.runsBox, s.runs.map((r) => {
     const box = el('input', { type: 'checkbox', checked: r.visible, 'aria-label': `Overlay run ${r.n}`, onchange: () => { r.visible = box.checked; renderRuns(); } });
-    return el('div', { class: `run-row${r === s.current ? ' current' : ''}`, dataset: { run: String(r.n) } },
+    return el('div', { class: `run-row${r === s.current ? ' current' : ''}`, dataset: { run: String(r.n), id: r.id || '', color: r.color } },
       box, el('span', { class: 'swatch', style: { background: r.color } }),
       el('button', { class: 'run-name', title: `Select: ${runName(r)}${r.id ? ` · job ${r.id}` : ''}`, 'aria-pressed': String(r === s.current), onclick: () => { s.current = r; r.visible = true; renderRuns(); } },
         runName(r)),
@@ -504,8 +514,8 @@ function renderRuns() {
 
 function cellText(v, unit) {
   if (v === null || v === undefined) return '—';
-  if (Array.isArray(v)) return `${v.map((x) => fmt(x, 3)).join(', ')}${unit ? ` ${unit}` : ''}`;
-  if (typeof v === 'number') return `${fmt(v, 4)}${unit ? ` ${unit}` : ''}`;
+  if (Array.isArray(v)) return `${v.map((x) => fmt(cleanRoundoff(x), 3)).join(', ')}${unit ? ` ${unit}` : ''}`;
+  if (typeof v === 'number') return `${fmt(cleanRoundoff(v), 4)}${unit ? ` ${unit}` : ''}`;
   return String(v);
 }
 

@@ -2,7 +2,7 @@
 // (the paper's Fig. 10), first two bending frequencies vs roll (Fig. 9), stable ranges shaded.
 import { el, clear, fmt, download } from '../dom.js';
 import { ensureMeta, kindMissing, jobPanel, errorNotice, remountView, numberField, checkFields, showServerFieldError } from './common.js';
-import { linePlot, plotCard, bands, hline, purge, PALETTE, jobCaption } from '../plot.js';
+import { linePlot, plotCard, bands, hline, purge, PALETTE, jobCaption, figurePack } from '../plot.js';
 import { stabilitySweepsCsv } from '../csv.js';
 import { paramSchema, schemaDefaults } from '../params.js';
 import { stabilityVerdict } from '../compare.js';
@@ -74,7 +74,8 @@ async function mount(root, ctx) {
       el('div', { class: 'row' }, F.roll_from_deg.node, F.roll_to_deg.node),
       el('div', { class: 'row' }, F.step_deg.node, F.count.node),
       readingField,
-      el('div', { class: 'row' }, runBtn, csvBtn), jobs, msg),
+      el('div', { class: 'row' }, runBtn, csvBtn,
+        el('button', { class: 'btn', id: 'stability-pack', title: 'Figs. 9 and 10 as SVG and PNG (title and caption included) and the CSV, in one zip', onclick: () => pack() }, 'Figure pack (zip)')), jobs, msg),
     el('div', { class: 'card-body' }, el('h2', { class: 'h3', style: { marginBottom: '6px' } }, 'Stable roll ranges against the paper'),
       el('div', { class: 'table-wrap' }, el('table', { class: 'data', id: 'stable-ranges' }, el('thead', {}, el('tr', {}, el('th', { class: 'l' }, 'z_B (ft)'), el('th', { class: 'l' }, 'Ours'), el('th', { class: 'l' }, 'Paper'), el('th', { class: 'l' }, 'Verdict'))), summary)),
       el('p', { class: 'small muted', style: { marginTop: '6px' } }, 'z_B2: the range holding 0° against the paper\'s, within the larger of the step and 2°. z_B1: the paper finds it unstable at 0°.')));
@@ -270,15 +271,26 @@ function renderPlots() {
   linePlot(s.fig9.plot, { traces, shapes: bands(lab[1].stable_ranges_deg), x: { label: 'Roll angle θ', unit: 'deg' }, y: { label: 'Bending frequency', unit: 'Hz' }, filename: 'scole-fig9' });
 }
 
+async function pack() {
+  const s = state;
+  if (!s.results.size) return s.ctx.toast('Run a sweep first.', 'info');
+  await figurePack(s.root, 'scole-stability-figures', [{ name: 'scole-stability.csv', data: sweepsCsv() }]);
+}
+
 function exportCsv() {
   const s = state;
   if (!s.results.size) return s.ctx.toast('Run a sweep first.', 'info');
+  download('scole-stability.csv', sweepsCsv(), 'text/csv');
+}
+
+function sweepsCsv() {
+  const s = state;
   const entries = s.heights.filter((z) => s.results.has(z)).map((z) => ({ joint_z: z, result: s.results.get(z), job_id: s.jobIds.get(z) }));
   const p = s.lastParams || {};
-  download('scole-stability.csv', stabilitySweepsCsv(entries, {
+  return stabilitySweepsCsv(entries, {
     title: 'Stability sweep: lowest eigenvalues and bending frequencies vs roll angle (Figs. 9, 10)',
     spec: { kind: 'stability', params: { ...p, step_deg: s.stepUsed ?? p.step_deg }, gravity_moment: s.readingUsed || 'paper' },
-    scole_version: s.ctx.serverVersion || '', exported: new Date().toISOString() }), 'text/csv');
+    scole_version: s.ctx.serverVersion || '', exported: new Date().toISOString() });
 }
 
 function unmount() {
