@@ -270,13 +270,16 @@ await check('shell renders before the server data: navigation, heading and a wai
   const gate = new Promise((r) => (release = r));
   await page.route('**/api/presets', async (route) => { await gate; await route.continue(); });
   try {
-    await page.goto(`${base}/?fresh#/tables`, { waitUntil: 'load' }); // a new document (not a hash change)
+    expectNetworkErrors = true; // a new document (not a hash change) aborts the old one's requests
+    await page.goto(`${base}/?fresh#/tables`, { waitUntil: 'load' });
+    expectNetworkErrors = false;
     await page.waitForSelector('#nav a[data-view="jobs"]');
     await page.waitForSelector('.view-tables h1');
     await page.waitForSelector('#meta-loading');
   } finally {
     release();
   }
+  expectNetworkErrors = false;
   await page.waitForSelector('#meta-loading', { state: 'detached' });
   await page.unroute('**/api/presets');
   // back to the address the other checks use, once nothing is in flight (a new document aborts requests)
@@ -402,19 +405,25 @@ await check('model view: a custom structure posted as JSON is drawn and animated
   assert(f1 > 0.5 && f1 < 5, `first mode of the 9-ft cantilever with a tip mass is ${f1} Hz`);
   await page.click('#mode-table tbody tr[data-mode="0"]');
   assert(/Mode 1/.test(await page.textContent('#mode-title')), 'mode 1 not selected');
-  assert((await drawnColours('#model-viewport canvas')) > 30, '3D canvas blank for the custom structure');
+  // a slender tube: ~30 colours where a blank view has 1 (the lab structure has > 100)
+  let colours = 0;
+  await eventually(async () => (colours = await canvasColours('#model-viewport canvas')) > 10);
+  assert(colours > 10, `3D canvas blank for the custom structure (${colours} colours)`);
   await shot('model-custom');
   // the text survives a reload (localStorage) and a bad value is named by the server
   const text = JSON.parse(await page.inputValue('#model-json'));
   text.members[0].EI = -5;
   await page.fill('#model-json', JSON.stringify(text));
-  await page.reload();
+  expectNetworkErrors = true; // the server's 400 for the bad EI: Chromium logs "Failed to load resource"
+  await reloadPage();
+  expectNetworkErrors = true;
   await page.waitForSelector('#model-json:not([hidden])');
   assert(JSON.parse(await page.inputValue('#model-json')).members[0].EI === -5, 'custom structure lost on reload');
   await page.click('#model-compute');
   await page.waitForSelector('.model-status .notice.error', { timeout: 30000 });
   const msg = await page.textContent('.model-status .notice.error');
   assert(msg.includes('members[0].EI'), `the error does not name the field: "${msg}"`);
+  expectNetworkErrors = false;
   await page.fill('#model-json', '{"nodes": [[0,0,0]');
   await page.click('#model-compute');
   await page.waitForSelector('#model-json-error');
@@ -730,9 +739,12 @@ await check('jobs view: "Open" reopens a maneuver result in its view, selected',
   await page.selectOption('#jobs-kind', 'maneuver');
   const row = await page.waitForSelector('#jobs-table tbody tr[data-status="succeeded"][data-kind="maneuver"]', { timeout: 20000 });
   const id = await row.getAttribute('data-id');
+  const kept = await page.evaluate(() => (JSON.parse(localStorage.getItem('scole.maneuver') || '{}').runs || []).map((r) => r.id));
   await row.$eval('a.btn', (a) => a.click());
   await page.waitForSelector('.view-maneuver');
   await page.waitForSelector(`#maneuver-runs .run-row.current[data-id="${id}"]`, { timeout: 30000 });
+  const runs = await page.$$eval('#maneuver-runs .run-row', (r) => r.map((x) => x.dataset.id));
+  assert(kept.length >= 2 && kept.every((k) => runs.includes(k)), `the kept runs ${kept} are not all back beside the opened one: ${runs}`);
   await page.waitForFunction(() => Number(document.getElementById('maneuver-moment-plot')?.dataset.points) > 0, null, { timeout: 30000 });
   await openView('jobs', { viaNav: true });
   await page.selectOption('#jobs-kind', '');

@@ -192,6 +192,7 @@ async function mount(root, ctx) {
   const pick = s.scenarios.find((sc) => sc.short === want || sc.name === want) || s.scenarios.find((sc) => /fig15/.test(sc.short)) || s.scenarios[0];
   scenario.value = pick.name;
   fillForm({ keepLink: true });
+  s.restoring = true; // nothing is saved until the stored runs are back (an empty list would overwrite them)
   renderRuns();
   renderPlan();
   const restoring = restoreRuns(q);
@@ -242,8 +243,10 @@ async function restoreRuns(q) {
   if (open && !ids.includes(open)) ids.push(open);
   ids = ids.slice(-MAX_RUNS);
   const sel = open || q.get('sel') || stored.current;
-  if (!ids.length) return;
-  s.restoring = true;
+  if (!ids.length) {
+    s.restoring = false;
+    return;
+  }
   s.seq = Math.max(stored.seq || 0, 0);
   s.msg.replaceChildren(el('div', { class: 'notice', id: 'maneuver-restoring' }, el('span', {}, el('span', { class: 'spinner' }), ` Reopening ${ids.length} run${ids.length > 1 ? 's' : ''} from the server…`)));
   const got = await Promise.all(ids.map((id) => s.ctx.fetchJob(id).then((x) => x, (e) => ({ error: e, id }))));
