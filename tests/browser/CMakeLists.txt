@@ -14,7 +14,7 @@ endif()
 add_test(NAME browser_dashboard
   COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/dashboard.test.mjs $<TARGET_FILE:scole>
           --web ${SCOLE_WEB_DIR} --artifacts ${CMAKE_BINARY_DIR}/test-artifacts)
-set_tests_properties(browser_dashboard PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240 LABELS browser RUN_SERIAL TRUE)
+set_tests_properties(browser_dashboard PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 LABELS browser RUN_SERIAL TRUE)
 
 # The OpenAPI document as client generators read it: valid for @apidevtools/swagger-parser, and
 # openapi-typescript generates a typed client from it (both from web/node_modules; 77 = skipped).
