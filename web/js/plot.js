@@ -77,7 +77,9 @@ export function vline(x, { color = '#6b7280', dash = 'dash', xref = 'x', yref = 
 
 // Draws (or redraws) a line plot. x/y: {label, unit, extra}; y2 (optional): a second
 // y-axis on the right, for traces with yaxis: 'y2'.
-export async function linePlot(node, { traces, x, y, y2, title, shapes = [], annotations = [], filename = 'scole-plot', legend = true, legendRight = false, height }) {
+// hovermode: 'x unified' (one readout of every curve at the cursor's x: time histories, sweeps) or
+// 'closest' (phase portraits).
+export async function linePlot(node, { traces, x, y, y2, title, shapes = [], annotations = [], filename = 'scole-plot', legend = true, legendRight = false, height, hovermode = 'x unified' }) {
   const gen = (node._plotGen = (node._plotGen || 0) + 1);
   node.dataset.points = '0';
   if (!plotlyAvailable()) {
@@ -107,7 +109,7 @@ export async function linePlot(node, { traces, x, y, y2, title, shapes = [], ann
     // below the x-axis title (automargin makes room), or at the right for long lists
     legend: legendRight ? { orientation: 'v', x: 1.02, xanchor: 'left', y: 1, yanchor: 'top', font: { size: 11 } }
       : { orientation: 'h', x: 0, y: -0.28, yanchor: 'top', yref: 'paper', font: { size: 11 } },
-    hovermode: 'closest',
+    hovermode,
     height,
     autosize: true,
   };

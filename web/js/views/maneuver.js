@@ -674,7 +674,7 @@ function renderPlan() {
     ? { ...t, mode: 'markers', marker: { size: 5, symbol: 'circle-open' }, line: { color: '#dc2626' } }
     : { ...t, line: { color: '#2563eb', width: 2 } });
   PHASE_PLOTS.forEach((p, k) => {
-    linePlot(s.planCards[k].plot, { traces: phaseSeries(plan, p).map(style), shapes: [hline(0)], x: p.x, y: p.y, filename: `scole-fig11${p.id}` });
+    linePlot(s.planCards[k].plot, { traces: phaseSeries(plan, p).map(style), shapes: [hline(0)], x: p.x, y: p.y, filename: `scole-fig11${p.id}`, hovermode: 'closest' });
   });
   const { discrete, continuous } = planCurves(plan);
   const traces = [];
