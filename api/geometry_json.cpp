@@ -23,6 +23,20 @@ void write_geometry(json& out, const FloatingSystem& system) {
   for (const auto& [k, v] : mesh.node_tags) tags[k] = v;
   if (tags.contains("cable_end")) tags["joint"] = tags["cable_end"];
   out["node_tags"] = tags;
+  // The custom format's node sets, springs and links, for plots (absent when there are none).
+  const Structure& st = system.structure();
+  if (!st.node_sets.empty()) {
+    json sets = json::object();
+    for (const auto& [name, list] : st.node_sets) sets[name] = list;
+    out["node_sets"] = sets;
+  }
+  if (!st.springs.empty() || !st.links.empty()) {
+    json springs = json::array(), links = json::array();
+    for (const auto& sp : st.springs) springs.push_back({sp.a, sp.b >= 0 ? json(sp.b) : json()});
+    for (const auto& l : st.links) links.push_back({l.master, l.slave});
+    out["springs"] = springs;
+    out["links"] = links;
+  }
   const auto& body = system.structure().body;
   if (body) {
     json masses = json::array();

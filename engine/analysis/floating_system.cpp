@@ -61,6 +61,9 @@ FloatingSystem::FloatingSystem(const Structure& s, const SystemOptions& opt) : s
   for (int n : app_nodes) in_app[n] = 1;
   std::vector<char> used(n_nodes, 0);
   for (const auto& e : mesh_.elements) used[e.a] = used[e.b] = 1;
+  for (const RigidLink& l : mesh_.links) used[l.master] = used[l.slave] = 1;  // links and springs join nodes too
+  for (const Spring& sp : mesh_.springs)
+    if (sp.b >= 0) used[sp.a] = used[sp.b] = 1;
   std::vector<int> gnd_nodes;
   for (int n = 0; n < n_nodes; ++n)
     if (used[n] && !in_app[n]) gnd_nodes.push_back(n);
@@ -72,8 +75,14 @@ FloatingSystem::FloatingSystem(const Structure& s, const SystemOptions& opt) : s
   for (int sp : s.supports)
     if (gnd_.local_of[sp] >= 0)
       for (int d = 0; d < 6; ++d) fixed[6 * gnd_.local_of[sp] + d] = 1;
+  for (const DofSupport& sp : s.dof_supports)
+    if (gnd_.local_of[sp.node] >= 0)
+      for (int d = 0; d < 6; ++d)
+        if (sp.dofs & (1u << d)) fixed[6 * gnd_.local_of[sp.node] + d] = 1;
   for (int i = 0; i < gnd_.dofs(); ++i)
     if (!fixed[i]) gnd_free_.push_back(i);
+  for (const RigidLink& l : s.links) ground_links_ = ground_links_ || (gnd_.local_of[l.slave] >= 0 && gnd_.local_of[l.master] >= 0);
+  if (ground_links_) Tg_ = constraint_map(mesh_, gnd_, fixed, gnd_free_);  // slaves leave eta
   if (s.joint) {
     if (!s.body) throw InputError("joint", "a universal joint needs a rigid body");
     const int local = gnd_.local_of[s.joint->ground_node];
@@ -150,8 +159,7 @@ FloatingSystem::FloatingSystem(const Structure& s, const SystemOptions& opt) : s
   }
   for (int e : app_.elements) {
     const Element& el = mesh_.elements[e];
-    const Matrix12d T = beam_transformation(beam_local_axes(mesh_.nodes[el.a], mesh_.nodes[el.b]));
-    unit_geometric_.push_back(T.transpose() * beam_local_geometric(el.section, mesh_.length(el), 1.0) * T);
+    unit_geometric_.push_back(element_geometric(mesh_, el, 1.0));
   }
   const Eigen::VectorXd rho = appendage_positions();
   appendage_mass_ = (rigidA_.leftCols(3).transpose() * (MA_ * rigidA_.leftCols(3)))(0, 0);
@@ -163,6 +171,10 @@ FloatingSystem::FloatingSystem(const Structure& s, const SystemOptions& opt) : s
   body_mass6_.block<3, 3>(3, 0) = body.mass * skew(c);
   body_mass6_.block<3, 3>(3, 3) = body.inertia_about_center + point_inertia(body.mass, c);
 
+}
+
+SparseMatrix FloatingSystem::reduce_ground(const SparseMatrix& A) const {
+  return ground_links_ ? SparseMatrix(Tg_.transpose() * A * Tg_) : submatrix(A, gnd_free_, gnd_free_);
 }
 
 Vector3d FloatingSystem::joint() const { return structure_.body ? structure_.body->reference_point : Vector3d::Zero(); }
@@ -224,12 +236,16 @@ void FloatingSystem::solve_ground(StaticState& st) const {
   Eigen::VectorXd f = MC_ * (rigid_field(mesh_, gnd_, Vector3d::Zero()).leftCols(3) * g);
   if (structure_.joint) f.segment<3>(6 * gnd_.local_of[structure_.joint->ground_node]) += floating_mass_ * g;
   if (g.norm() == 0.0) return;
-  if (structure_.supports.empty())
-    throw InputError("supports", "a structure under gravity needs at least one support");
+  if (!structure_.is_held())
+    throw InputError("supports", "a structure under gravity needs at least one support or grounded spring");
   Eigen::VectorXd ff(gnd_free_.size());
-  for (size_t i = 0; i < gnd_free_.size(); ++i) ff(i) = f(gnd_free_[i]);
-  const Eigen::VectorXd x = solve_spd(submatrix(KC_, gnd_free_, gnd_free_), ff, "the supported members");
-  for (size_t i = 0; i < gnd_free_.size(); ++i) st.ground(gnd_free_[i]) = x(i);
+  if (ground_links_) ff = Tg_.transpose() * f;
+  else
+    for (size_t i = 0; i < gnd_free_.size(); ++i) ff(i) = f(gnd_free_[i]);
+  const Eigen::VectorXd x = solve_spd(reduce_ground(KC_), ff, "the supported members");
+  if (ground_links_) st.ground = Tg_ * x;
+  else
+    for (size_t i = 0; i < gnd_free_.size(); ++i) st.ground(gnd_free_[i]) = x(i);
   st.ground_axial = preload(gnd_, element_axial_forces(mesh_, gnd_, st.ground, g), g, ground_mass_);
 }
 
@@ -332,7 +348,7 @@ LinearSystem FloatingSystem::linearize(const StaticState& st) const {
   // Ground (cable): elastic + preload geometric stiffness, consistent mass.
   SparseMatrix Kc = KC_;
   if (opt_.geometric_stiffness && !gnd_.elements.empty()) Kc += assemble_geometric(mesh_, gnd_, st.ground_axial);
-  const SparseMatrix Kcf = submatrix(Kc, gnd_free_, gnd_free_), Mcf = submatrix(MC_, gnd_free_, gnd_free_);
+  const SparseMatrix Kcf = reduce_ground(Kc), Mcf = reduce_ground(MC_);
   add_sparse(tk, 0, 0, Kcf);
   add_sparse(tkg, 0, 0, Kcf);
   add_sparse(tm, 0, 0, Mcf);
@@ -426,7 +442,9 @@ std::vector<Eigen::Matrix<double, 6, 1>> FloatingSystem::nodal_shape(const Stati
   const Matrix3d Rt = st.orientation.transpose();
   const int ng = static_cast<int>(gnd_free_.size());
   Eigen::VectorXd eta = Eigen::VectorXd::Zero(gnd_.dofs());
-  for (int i = 0; i < ng; ++i) eta(gnd_free_[i]) = x(i);
+  if (ground_links_) eta = Tg_ * x.head(ng);
+  else
+    for (int i = 0; i < ng; ++i) eta(gnd_free_[i]) = x(i);
   for (size_t i = 0; i < gnd_.nodes.size(); ++i) {
     out[gnd_.nodes[i]].head<3>() = Rt * eta.segment<3>(6 * i);
     out[gnd_.nodes[i]].tail<3>() = Rt * eta.segment<3>(6 * i + 3);

@@ -132,6 +132,9 @@ class FloatingSystem {
   Mesh mesh_;
   NodeSet app_, gnd_;
   std::vector<int> gnd_free_;          // ground-set local DOFs that are free, in eta order
+  SparseMatrix Tg_;                    // with rigid links: ground DOFs = Tg_ * eta (engine/fem constraint_map)
+  bool ground_links_ = false;
+  SparseMatrix reduce_ground(const SparseMatrix& A) const;  // A on eta
   std::vector<int> joint_eta_;         // eta indices of the joint translations (if any)
   SparseMatrix P_;                     // appendage constraint map q -> d_A
   SparseMatrix KA_, MA_, KC_, MC_;     // appendage (body axes) and ground (inertial) matrices

@@ -36,9 +36,9 @@ Matrix12d beam_local_stiffness(const BeamSection& s, double L) {
       6 * L, 4 * L2, -6 * L, 2 * L2,  //
       -12, -6 * L, 12, -6 * L,  //
       6 * L, 2 * L2, -6 * L, 4 * L2;
-  B *= s.EI / (L2 * L);
-  add_bending(K, B, UY, RZ, +1.0);
-  add_bending(K, B, UZ, RY, -1.0);
+  // Bending in the x-y plane (uy, rz) is about local z; in the x-z plane (uz, ry) about local y.
+  add_bending(K, B * (s.ei_z() / (L2 * L)), UY, RZ, +1.0);
+  add_bending(K, B * (s.ei_y() / (L2 * L)), UZ, RY, -1.0);
   return K;
 }
 
@@ -60,6 +60,17 @@ Matrix12d beam_local_mass(const BeamSection& s, double L) {
   B *= m / 420.0;
   add_bending(M, B, UY, RZ, +1.0);
   add_bending(M, B, UZ, RY, -1.0);
+  if (s.rotary_y > 0 || s.rotary_z > 0) {
+    // Rotary inertia of the Hermite beam: rho I / (30 L) [36 3L -36 3L; ...] per plane.
+    Eigen::Matrix4d R;
+    R << 36, 3 * L, -36, 3 * L,  //
+        3 * L, 4 * L2, -3 * L, -L2,  //
+        -36, -3 * L, 36, -3 * L,  //
+        3 * L, -L2, -3 * L, 4 * L2;
+    R /= 30.0 * L;
+    if (s.rotary_z > 0) add_bending(M, s.rotary_z * R, UY, RZ, +1.0);
+    if (s.rotary_y > 0) add_bending(M, s.rotary_y * R, UZ, RY, -1.0);
+  }
   return M;
 }
 
@@ -78,8 +89,19 @@ Matrix12d beam_local_geometric(const BeamSection& s, double L, double N) {
   return K;
 }
 
-Matrix3d beam_local_axes(const Vector3d& a, const Vector3d& b) {
+Matrix3d beam_local_axes(const Vector3d& a, const Vector3d& b, const Vector3d& y_hint) {
   const Vector3d ex = (b - a).normalized();
+  if (!y_hint.isZero()) {
+    const Vector3d y = y_hint - y_hint.dot(ex) * ex;
+    if (y.norm() > 1e-6 * y_hint.norm()) {
+      const Vector3d ey = y.normalized();
+      Matrix3d R;
+      R.row(0) = ex;
+      R.row(1) = ey;
+      R.row(2) = ex.cross(ey);
+      return R;
+    }
+  }
   // Reference vector: global z unless the element is (nearly) vertical, then global x.
   const Vector3d ref = std::abs(ex.z()) > 0.9 ? Vector3d::UnitX() : Vector3d::UnitZ();
   const Vector3d ey = ref.cross(ex).normalized();
@@ -89,6 +111,27 @@ Matrix3d beam_local_axes(const Vector3d& a, const Vector3d& b) {
   R.row(1) = ey;
   R.row(2) = ez;
   return R;
+}
+
+Matrix12d release_map(const Matrix12d& K, ReleaseMask ra, ReleaseMask rb) {
+  Matrix12d T = Matrix12d::Identity();
+  if (ra == 0 && rb == 0) return T;
+  int r[12], c[12], nr = 0, nc = 0;
+  for (int i = 0; i < 12; ++i) {
+    const bool released = (i < 6 ? ra : rb) & release_bit(i % 6);
+    (released ? r[nr++] : c[nc++]) = i;
+  }
+  Eigen::MatrixXd Krr(nr, nr), Krc(nr, nc);
+  for (int i = 0; i < nr; ++i) {
+    for (int j = 0; j < nr; ++j) Krr(i, j) = K(r[i], r[j]);
+    for (int j = 0; j < nc; ++j) Krc(i, j) = K(r[i], c[j]);
+  }
+  const Eigen::MatrixXd X = -Krr.ldlt().solve(Krc);
+  T.setZero();
+  for (int j = 0; j < nc; ++j) T(c[j], c[j]) = 1.0;
+  for (int i = 0; i < nr; ++i)
+    for (int j = 0; j < nc; ++j) T(r[i], c[j]) = X(i, j);
+  return T;
 }
 
 Matrix12d beam_transformation(const Matrix3d& R) {

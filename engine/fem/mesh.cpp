@@ -37,13 +37,28 @@ Mesh build_mesh(const Structure& s) {
         mesh.nodes.push_back(a + (b - a) * (double(k) / m.elements));
         next = static_cast<int>(mesh.nodes.size()) - 1;
       }
-      mesh.elements.push_back({prev, next, m.section, m.group, static_cast<int>(i)});
+      Element el{prev, next, m.section, m.group, static_cast<int>(i), m.orientation, 0, 0};
+      if (k == 1) el.releases_a = m.releases_from;
+      if (k == m.elements) el.releases_b = m.releases_to;
+      mesh.elements.push_back(el);
       prev = next;
     }
   }
-  mesh.lumped_mass.assign(mesh.nodes.size(), 0.0);
-  for (const auto& lm : s.lumped_masses) mesh.lumped_mass.at(lm.node) += lm.mass;
+  mesh.lumped_mass.assign(mesh.nodes.size(), Matrix6d::Zero());
+  for (const auto& lm : s.lumped_masses) mesh.lumped_mass.at(lm.node) += offset_mass_matrix(lm.mass, lm.inertia, lm.offset);
+  mesh.springs = s.springs;
+  mesh.links = s.links;
   return mesh;
+}
+
+Matrix6d offset_mass_matrix(double m, const Matrix3d& J, const Vector3d& r) {
+  Matrix6d M = Matrix6d::Zero();
+  M.topLeftCorner<3, 3>() = m * Matrix3d::Identity();
+  if (r.isZero() && J.isZero()) return M;  // a point mass on the node: translations only
+  M.topRightCorner<3, 3>() = -m * skew(r);
+  M.bottomLeftCorner<3, 3>() = m * skew(r);
+  M.bottomRightCorner<3, 3>() = J + m * (r.squaredNorm() * Matrix3d::Identity() - r * r.transpose());
+  return M;
 }
 
 std::vector<int> connected_nodes(const Mesh& mesh, const std::vector<int>& seeds, const std::vector<int>& barriers) {
@@ -51,6 +66,15 @@ std::vector<int> connected_nodes(const Mesh& mesh, const std::vector<int>& seeds
   for (const auto& e : mesh.elements) {
     adj[e.a].push_back(e.b);
     adj[e.b].push_back(e.a);
+  }
+  for (const auto& sp : mesh.springs)
+    if (sp.b >= 0) {
+      adj[sp.a].push_back(sp.b);
+      adj[sp.b].push_back(sp.a);
+    }
+  for (const auto& l : mesh.links) {
+    adj[l.master].push_back(l.slave);
+    adj[l.slave].push_back(l.master);
   }
   std::vector<char> seen(mesh.nodes.size(), 0);
   for (int b : barriers) seen[b] = 2;

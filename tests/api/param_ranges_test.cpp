@@ -200,7 +200,10 @@ TEST(ParamRanges, EveryNumberOfTheModelHasAMeaningfulEnforcedRange) {
       // A two-node cantilever; member fields go to members[0] (its own base per field).
       const json cantilever = {{"nodes", {{0, 0, 0}, {1, 0, 0}}},
                                {"members", {{{"from", 0}, {"to", 1}, {"EI", 1}, {"GJ", 1}, {"EA", 100}, {"mass_per_length", 0.01}}}},
-                               {"supports", {0}}};
+                               {"supports", {0}},
+                               // Units stated: any |g| within the components' range is taken (without, |g| must
+                               // look like Earth's in ft/s^2, docs/structure-format.md).
+                               {"gravity_units", "ft/s^2"}};
       collect(props["members"]["items"]["properties"], "modes", "model.members[0]", {}, inputs);
       for (const auto& in : inputs) {
         SCOPED_TRACE(in.label);
