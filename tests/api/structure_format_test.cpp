@@ -107,9 +107,9 @@ TEST(StructureFormatApi, TorsionAndAxialStiffnessDefaultToAThinRoundTube) {
 
 TEST(StructureFormatApi, LumpedMassesTakeInertiaAndOffset) {
   json s = cantilever();
-  s["lumped_masses"] = {{{"node", 1}, {"mass", 1.0}, {"inertia", {2.0, 0.5, 0.5}}, {"offset", {0, 0, 0.2}}, {"name", "payload"}}};
+  s["lumped_masses"] = {{{"node", 1}, {"mass", 1.0}, {"inertia", {0.8, 0.5, 0.5}}, {"offset", {0, 0, 0.2}}, {"name", "payload"}}};
   const json n = api::normalize_spec({{"kind", "modes"}, {"model", s}});
-  EXPECT_EQ(n["model"]["lumped_masses"][0]["inertia"][0], json({2.0, 0.0, 0.0}));
+  EXPECT_EQ(n["model"]["lumped_masses"][0]["inertia"][0], json({0.8, 0.0, 0.0}));
   EXPECT_EQ(n["model"]["lumped_masses"][0]["offset"], json({0.0, 0.0, 0.2}));
   EXPECT_EQ(api::normalize_spec(n), n);
   json bad = s;
@@ -269,9 +269,14 @@ TEST(StructureFormatApi, ValidationNamesTheField) {
   EXPECT_EQ(error_field(mech, &msg), "model");
   EXPECT_NE(msg.find("mechanism"), std::string::npos) << msg;
   EXPECT_NE(msg.find(" rx"), std::string::npos) << msg;
-  json hinge = {{"nodes", {{0, 0, 0}, {5, 0, 0}, {10, 0, 0}}}, {"members", {member(0, 1), member(1, 2)}}, {"supports", {0}}};
+  // A beam clamped at both ends with a hinge at node 1: released on one member, the node keeps
+  // the other's ry; released on both, nothing holds the node's ry.
+  json hinge = {{"nodes", {{0, 0, 0}, {5, 0, 0}, {10, 0, 0}}}, {"members", {member(0, 1), member(1, 2)}}, {"supports", {0, 2}}};
   hinge["members"][0]["releases"] = {{"to", {"ry"}}};
-  EXPECT_EQ(error_field(hinge), "(accepted)");  // one member released: the node keeps the other's ry
+  EXPECT_EQ(error_field(hinge), "(accepted)");
+  hinge["supports"] = {0};
+  EXPECT_EQ(error_field(hinge, &msg), "model");  // a hinge in a cantilever: the outer part swings
+  hinge["supports"] = {0, 2};
   hinge["members"][1]["releases"] = {{"from", {"ry"}}};
   EXPECT_EQ(error_field(hinge, &msg), "model");
   EXPECT_NE(msg.find("node 1 ry"), std::string::npos) << msg;

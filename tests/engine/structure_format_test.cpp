@@ -92,9 +92,8 @@ TEST(StructureFormat, OrientationOfAnInclinedMemberIsMadeNormalToIt) {
 }
 
 TEST(StructureFormat, RotaryInertiaLowersBendingTowardTimoshenkoRayleigh) {
-  // Rayleigh beam: rotary inertia lowers the frequencies; tiny for a slender beam, larger for
-  // higher modes. With rho I = m r^2, the first cantilever mode falls by ~ (beta r)^2 / 2 ... only
-  // check the direction and that 0 reproduces Euler-Bernoulli exactly.
+  // Rayleigh beam: rotary inertia lowers the bending frequencies, little for a slender beam's
+  // first mode (r/L = 0.01) and more for higher modes.
   const double L = 10, m = 0.01;
   Structure eb;
   eb.nodes = {{0, 0, 0}, {L, 0, 0}};
@@ -109,23 +108,24 @@ TEST(StructureFormat, RotaryInertiaLowersBendingTowardTimoshenkoRayleigh) {
 }
 
 TEST(StructureFormat, TipMassRotaryInertiaGivesTheTorsionPendulum) {
-  // A (nearly) massless cantilever with a tip inertia J about its axis: sqrt(GJ / (L J)).
-  const double L = 10, GJ = 500, J = 2, M = 1, EI = 1e5;
+  // A light cantilever with a tip inertia J about its axis: sqrt(GJ / (L J_eff)), J_eff = J plus a
+  // third of the member's own torsional inertia (Rayleigh, linear twist).
+  const double L = 10, GJ = 500, J = 2, M = 1, EI = 1e5, m = 1e-3, Ixx_over_m = 1e-2;
   for (bool full_tensor : {false, true}) {
     Structure s;
     s.nodes = {{0, 0, 0}, {L, 0, 0}};
-    s.members.push_back({0, 1, section(EI, GJ, 1e8, 1e-6), 4, "beam"});
+    s.members.push_back({0, 1, section(EI, GJ, 1e8, m, Ixx_over_m), 8, "beam"});
     s.supports = {0};
     LumpedMass tip{1, M, "tip"};
-    tip.inertia = Vector3d(J, 0.5, 0.5).asDiagonal();
+    tip.inertia = Vector3d(J, 1.5, 1.5).asDiagonal();
     if (full_tensor) {  // the same body, its principal axes turned about x: same torsion
       const Matrix3d Q = Eigen::AngleAxisd(0.3, Vector3d::UnitX()).toRotationMatrix();
       tip.inertia = Q * tip.inertia * Q.transpose();
     }
     s.lumped_masses.push_back(tip);
     const auto f = frequencies(s, 6);
-    const double torsion = hz(std::sqrt(GJ / (L * J)));
-    EXPECT_LT(nearest(f, torsion), 1e-5 * torsion);
+    const double torsion = hz(std::sqrt(GJ / (L * (J + m * L * Ixx_over_m / 3))));
+    EXPECT_LT(nearest(f, torsion), 1e-6 * torsion);
   }
 }
 
@@ -157,13 +157,14 @@ TEST(StructureFormat, OffsetMassUnderGravityAddsItsMomentToTheTipDeflection) {
 }
 
 TEST(StructureFormat, SpringsToGroundAndBetweenNodesAddToTheClosedForms) {
-  // Light cantilevers with tip masses M: beam stiffness kb = 3 EI / L^3.
-  const double L = 6, EI = 900, M = 0.5, k = 40, kr = 30, J = 0.2, GJ = 100;
-  const double kb = 3 * EI / std::pow(L, 3);
+  // Light cantilevers with tip masses M: beam stiffness kb = 3 EI / L^3, and (Rayleigh, the static
+  // tip-load shape) 33/140 of the member's mass added to the tip; torsion: a third of its inertia.
+  const double L = 6, EI = 900, M = 0.5, k = 40, kr = 30, J = 0.2, GJ = 100, m = 1e-3, r2 = 1e-2;
+  const double kb = 3 * EI / std::pow(L, 3), Me = M + 33.0 / 140 * m * L, Je = J + m * L * r2 / 3;
   {
     Structure s;
     s.nodes = {{0, 0, 0}, {L, 0, 0}};
-    s.members.push_back({0, 1, section(EI, GJ, 1e8, 1e-7), 8, "beam"});
+    s.members.push_back({0, 1, section(EI, GJ, 1e8, m, r2), 8, "beam"});
     s.supports = {0};
     LumpedMass tip{1, M, "tip"};
     tip.inertia = Vector3d(J, 0, 0).asDiagonal();
@@ -173,18 +174,19 @@ TEST(StructureFormat, SpringsToGroundAndBetweenNodesAddToTheClosedForms) {
     sp.stiffness = {0, k, 0, kr, 0, 0};  // ky and a torsion spring krx to the ground
     s.springs.push_back(sp);
     const auto f = frequencies(s, 4);
-    const double fz = hz(std::sqrt(kb / M)), fy = hz(std::sqrt((kb + k) / M)), ft = hz(std::sqrt((GJ / L + kr) / J));
-    EXPECT_LT(nearest(f, fz), 2e-5 * fz);
-    EXPECT_LT(nearest(f, fy), 2e-5 * fy);
-    EXPECT_LT(nearest(f, ft), 2e-5 * ft);
+    const double fz = hz(std::sqrt(kb / Me)), fy = hz(std::sqrt((kb + k) / Me)), ft = hz(std::sqrt((GJ / L + kr) / Je));
+    // Rayleigh's estimate is an upper bound within (m L / M)^2 ~ 1e-4 here.
+    EXPECT_LT(nearest(f, fz), 1e-5 * fz);
+    EXPECT_LT(nearest(f, fy), 1e-5 * fy);
+    EXPECT_LT(nearest(f, ft), 1e-5 * ft);
   }
   {
     // Two parallel cantilevers, tips joined by a spring in z: in phase sqrt(kb/M), out of phase
     // sqrt((kb + 2k)/M).
     Structure s;
     s.nodes = {{0, 0, 0}, {L, 0, 0}, {0, 1, 0}, {L, 1, 0}};
-    s.members.push_back({0, 1, section(EI, GJ, 1e8, 1e-7), 8, "a"});
-    s.members.push_back({2, 3, section(EI, GJ, 1e8, 1e-7), 8, "b"});
+    s.members.push_back({0, 1, section(EI, GJ, 1e8, m, r2), 8, "a"});
+    s.members.push_back({2, 3, section(EI, GJ, 1e8, m, r2), 8, "b"});
     s.supports = {0, 2};
     s.lumped_masses.push_back({1, M, "a"});
     s.lumped_masses.push_back({3, M, "b"});
@@ -194,9 +196,9 @@ TEST(StructureFormat, SpringsToGroundAndBetweenNodesAddToTheClosedForms) {
     sp.stiffness = {0, 0, k, 0, 0, 0};
     s.springs.push_back(sp);
     const auto f = frequencies(s, 4);
-    const double in = hz(std::sqrt(kb / M)), out = hz(std::sqrt((kb + 2 * k) / M));
-    EXPECT_LT(nearest(f, in), 2e-5 * in);
-    EXPECT_LT(nearest(f, out), 2e-5 * out);
+    const double in = hz(std::sqrt(kb / Me)), out = hz(std::sqrt((kb + 2 * k) / Me));
+    EXPECT_LT(nearest(f, in), 1e-5 * in);
+    EXPECT_LT(nearest(f, out), 1e-5 * out);
   }
 }
 
@@ -263,7 +265,9 @@ TEST(StructureFormat, RigidLinkMatchesAVeryStiffMember) {
   offset.lumped_masses[0].node = 1;
   offset.lumped_masses[0].offset = {0, 1.2, 1.6};
   const auto c = frequencies(offset, 6);
-  for (int k = 0; k < 6; ++k) EXPECT_NEAR(a[k], c[k], 1e-9 * c[k]) << "mode " << k + 1;
+  // The same matrices up to rounding; the dense solver resolves the lowest eigenvalues to ~eps
+  // times the largest (axial, ~1e10 rad^2/s^2), 1e-7 relative here.
+  for (int k = 0; k < 6; ++k) EXPECT_NEAR(a[k], c[k], 1e-6 * c[k]) << "mode " << k + 1;
 }
 
 TEST(StructureFormat, MechanismCheckReportsTheFreeDofsOnly) {
