@@ -1,7 +1,6 @@
 #include "engine/fem/structure_check.hpp"
 
-#include <Eigen/OrderingMethods>
-#include <Eigen/SparseQR>
+#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -128,12 +127,25 @@ std::vector<FreeDof> mechanism_dofs(const Structure& s) {
   for (int k = 0; k < S.outerSize(); ++k)
     for (SparseMatrix::InnerIterator it(S, k); it; ++it) it.valueRef() *= scale(keep[it.row()]) * scale(keep[it.col()]);
   S.makeCompressed();
-  Eigen::SparseQR<SparseMatrix, Eigen::COLAMDOrdering<int>> qr;
-  qr.setPivotThreshold(kMechanismTolerance);
-  qr.compute(S);
-  const int rank = static_cast<int>(qr.rank());
+  // Rank-revealing LDL^T of the semidefinite S (unit diagonal): in elimination order, the first
+  // pivot below the tolerance is a DOF that depends on the ones before it (a free direction);
+  // it is grounded (its diagonal raised by 1) and the factorisation repeated, until none is left.
+  Eigen::SimplicialLDLT<SparseMatrix> ldlt;
+  ldlt.analyzePattern(S);
   std::vector<int> dependent;
-  for (int k = rank; k < static_cast<int>(keep.size()); ++k) dependent.push_back(keep[qr.colsPermutation().indices()(k)]);
+  for (int round = 0; round < kMaxMechanismDofs; ++round) {
+    ldlt.factorize(S);  // stops at an exactly zero pivot (stored): the positions before it are valid
+    const Eigen::VectorXd& D = ldlt.vectorD();
+    const auto& position = ldlt.permutationP().indices();  // original index -> elimination position
+    int first = -1, first_pos = static_cast<int>(D.size());
+    for (int i = 0; i < static_cast<int>(keep.size()); ++i) {
+      const int pos = position(i);
+      if (pos < first_pos && !(D(pos) >= kMechanismTolerance)) first = i, first_pos = pos;
+    }
+    if (first < 0) break;
+    dependent.push_back(keep[first]);
+    S.coeffRef(first, first) += 1.0;
+  }
   std::sort(dependent.begin(), dependent.end());
   for (int c : dependent) free.push_back(dof_of(c));
   return free;

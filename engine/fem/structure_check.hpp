@@ -30,13 +30,17 @@ struct FreeDof {
   int dof = 0;   // 0..5 (global axes)
 };
 
-// Relative tolerance of the mechanism check: a DOF is free when its pivot in the
-// rank-revealing QR of the Jacobi-scaled stiffness (unit diagonal) falls below this.
+// Relative tolerance of the mechanism check: a DOF is free when its pivot in the LDL^T
+// factorisation of the Jacobi-scaled stiffness (unit diagonal) falls below this.
 inline constexpr double kMechanismTolerance = 1e-10;
+// The check reports at most this many free DOFs found by factorisation (besides the DOFs with
+// no stiffness at all).
+inline constexpr int kMaxMechanismDofs = 24;
 
 // The DOFs of a mechanism: the stiffness (one element per member, supports, springs and links
-// applied) is factorised by a column-pivoting sparse QR after Jacobi scaling; the DOFs of its
-// rank-deficient columns are returned (DOFs with no stiffness at all first). A structure the
+// applied) is Jacobi-scaled and factorised LDL^T (AMD order); the first pivot below
+// kMechanismTolerance marks a free DOF, which is grounded and the factorisation repeated
+// (a rank-revealing elimination). DOFs with no stiffness at all come first. A structure the
 // ground does not hold (no support, no grounded spring) legitimately has 6 rigid-body modes:
 // a reference node is held for the check, so that only a mechanism is reported.
 std::vector<FreeDof> mechanism_dofs(const Structure& s);

@@ -314,3 +314,27 @@ TEST(StructureFormat, PiecesAndCoincidentNodes) {
   EXPECT_EQ(structure_pieces(s).size(), 1u);
   EXPECT_FALSE(coincident_nodes(s, 1e-3).has_value());
 }
+
+TEST(StructureFormat, MechanismCheckRaisesNoFalseAlarmOnALargeFrame) {
+  // A 200-member helix of the lab's mast tube (members 0.54 ft, 1200 DOFs): clamped, and
+  // free-floating; neither is a mechanism. (A stiffness singular to working precision is reported
+  // like one: e.g. 1000 slack elements of the lab cable, EI/(EA L^2) ~ 1e-8, docs/structure-format.md.)
+  const BeamSection tube = section(1648.0, 1263.0, 3.9714e6, 0.01391, 8.302e-4);
+  Structure helix;
+  for (int i = 0; i <= 200; ++i) helix.nodes.push_back({10 * std::cos(0.05 * i), 10 * std::sin(0.05 * i), 0.2 * i});
+  for (int i = 0; i < 200; ++i) helix.members.push_back({i, i + 1, tube, 1, "tube"});
+  helix.supports = {0};
+  EXPECT_TRUE(mechanism_dofs(helix).empty());
+  helix.supports.clear();
+  EXPECT_TRUE(mechanism_dofs(helix).empty());
+  // A ball joint in its middle (every moment released on both sides of node 100): the node's
+  // rotations (held by nothing) and the outer half's swing about it.
+  helix.supports = {0};
+  const ReleaseMask ball = release_bit(3) | release_bit(4) | release_bit(5);
+  helix.members[99].releases_to = ball;
+  helix.members[100].releases_from = ball;
+  const auto free = mechanism_dofs(helix);
+  ASSERT_EQ(free.size(), 6u);
+  EXPECT_EQ(free[0].node, 100);
+  EXPECT_EQ(free[0].dof, 3);
+}
