@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
 
 #include "api/errors.hpp"
 #include "api/job_kind.hpp"
@@ -309,4 +311,18 @@ TEST(StructureFormatApi, GravityInTheWrongUnitsIsRefusedUnlessStated) {
   s = cantilever();
   s["gravity"] = {0, 0, -32.174};
   EXPECT_EQ(error_field(s), "(accepted)");
+}
+
+TEST(StructureFormatApi, TheDocumentedExampleIsAcceptedAndRuns) {
+  // The example of docs/structure-format.md (its first ```json block), so the document cannot drift.
+  std::ifstream in(std::string(SCOLE_SOURCE_DIR) + "/docs/structure-format.md");
+  ASSERT_TRUE(in.good());
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t a = text.find("```json\n"), b = text.find("```", a + 8);
+  ASSERT_NE(a, std::string::npos);
+  const json model = json::parse(text.substr(a + 8, b - a - 8));
+  EXPECT_EQ(error_field(model), "(accepted)");
+  const auto f = frequencies(model, 6);
+  ASSERT_EQ(f.size(), 6u);
+  for (double x : f) EXPECT_GT(x, 0);
 }
