@@ -13,6 +13,7 @@
 #include "api/node_ref.hpp"
 #include "api/param_table.hpp"
 #include "api/validate.hpp"
+#include "engine/common/errors.hpp"
 #include "engine/analysis/state_space.hpp"
 
 namespace scole::api {
@@ -298,12 +299,22 @@ json run_state_space(const json& spec, const ProgressFn& progress) {
     ss.outputs.push_back({kind, resolve_node_ref(o.at("node"), "params.outputs", lc.structure), direction_of(o.at("direction")),
                           o.at("name").get<std::string>()});
   }
-  lc.modal.eigen.count = state_space_modes_to_compute(ss);
   lc.modal.eigen.method = model.eigen_method;
   const FloatingSystem system(lc.structure, lc.options);
+  // Dropping rigid-body modes asks for up to six spare modes: never more than the structure has
+  // (the modes asked for themselves are still checked against it, naming params.modes).
+  lc.modal.eigen.count = std::min(state_space_modes_to_compute(ss), std::max(ss.modes, system.dofs()));
   ProgressFn modal_progress;
   if (progress) modal_progress = [&progress](double f, std::string_view stage) { return progress(0.9 * f, stage); };
-  const ModalResult r = modal_analysis(system, lc.modal, modal_progress);
+  // The modes the model needs are this kind's `modes` (the eigensolver calls them its count).
+  const ModalResult r = [&] {
+    try {
+      return modal_analysis(system, lc.modal, modal_progress);
+    } catch (const InputError& e) {
+      if (e.field == "count") throw InputError("modes", e.what());
+      throw;
+    }
+  }();
   report_progress(progress, 0.92, "state-space model");
   const StateSpaceModel m = build_state_space(r, ss);
 

@@ -186,8 +186,17 @@ MassProperties mesh_mass_properties(const Mesh& mesh) {
     second += m * L * L / 12.0 * (Matrix3d::Identity() - ax * ax.transpose()) + m * e.section.Ixx_over_m * ax * ax.transpose();
     points.emplace_back(m, 0.5 * (mesh.nodes[e.a] + mesh.nodes[e.b]));
   }
-  for (size_t i = 0; i < mesh.lumped_mass.size(); ++i)
-    if (mesh.lumped_mass[i] > 0) points.emplace_back(mesh.lumped_mass[i], mesh.nodes[i]);
+  // A lumped 6x6 nodal mass (mass m with rotary inertia J about its centre, offset r from the
+  // node): M = [m I, -m r~; m r~, J + m (|r|^2 I - r r^T)] (engine/fem/mesh.hpp).
+  for (size_t i = 0; i < mesh.lumped_mass.size(); ++i) {
+    const Eigen::Matrix<double, 6, 6>& M = mesh.lumped_mass[i];
+    const double m = M(0, 0);
+    if (!(m > 0)) continue;
+    const Matrix3d rx = -M.block<3, 3>(0, 3) / m;
+    const Vector3d r(rx(2, 1), rx(0, 2), rx(1, 0));
+    points.emplace_back(m, mesh.nodes[i] + r);
+    second += M.block<3, 3>(3, 3) - m * (r.squaredNorm() * Matrix3d::Identity() - r * r.transpose());
+  }
   for (const auto& [m, r] : points) {
     p.mass += m;
     first += m * r;

@@ -38,8 +38,11 @@ std::vector<std::vector<int>> structure_pieces(const Structure& s) {
     if (sp.b >= 0) join(sp.a, sp.b);
   for (const RigidLink& l : s.links) join(l.master, l.slave);
   // A rigid body joins the nodes clamped to it.
-  if (s.body)
+  // A rigid body joins the nodes clamped to it, and its universal joint the cable's end.
+  if (s.body && !s.body->attached_nodes.empty()) {
     for (int k : s.body->attached_nodes) join(k, s.body->attached_nodes.front());
+    if (s.joint) join(s.joint->ground_node, s.body->attached_nodes.front());
+  }
   const std::vector<char> used = structural_nodes(s);
   std::vector<std::vector<int>> pieces;
   std::vector<int> piece_of(n, -1);
@@ -100,6 +103,9 @@ std::vector<FreeDof> mechanism_dofs(const Structure& s) {
     for (int k : s.body->attached_nodes)
       if (set.local_of[k] >= 0)
         for (int d = 0; d < 6; ++d) fixed[6 * set.local_of[k] + d] = 1;
+    // The joint carries the cable's end with the body's translations (no moment).
+    if (s.joint && set.local_of[s.joint->ground_node] >= 0)
+      for (int d = 0; d < 3; ++d) fixed[6 * set.local_of[s.joint->ground_node] + d] = 1;
   } else if (!s.is_held() && !nodes.empty()) {
     // The rigid-body modes are no mechanism: hold the node with the most unreleased member ends.
     std::vector<int> ends(s.nodes.size(), 0);
