@@ -134,7 +134,8 @@ json model_schema() {
                     {"properties", {{"preset", {{"type", "string"}, {"enum", {"lab"}}}},
                                     {"overrides", {{"type", "object"}, {"properties", overrides}}}}}};
   json custom = structure_schema();
-  for (const auto& el : body_schema_properties().items()) custom["properties"][el.key()] = el.value();  // api/model_body.cpp
+  const json body = body_schema_properties();  // api/model_body.cpp (kept alive: items() refers to it)
+  for (const auto& el : body.items()) custom["properties"][el.key()] = el.value();
   json named = {{"type", "object"}, {"title", "named preset"}, {"required", {"preset"}},
                 {"properties", {{"preset", {{"type", "string"}, {"enum", model_preset_names()}}}}}};
   return {{"description",

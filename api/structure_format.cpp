@@ -536,7 +536,7 @@ json structure_schema() {
             {"gravity_units", {{"type", "string"}, {"enum", {"ft/s^2", "m/s^2", "g"}},
                                {"description", "units of gravity: stated, any |g| is taken (m/s^2 and g converted to ft/s^2)"}}},
             {"options", {{"type", "object"},
-                         {"properties", {{"uniform_preload_group", {{"type", {"string", "null"}}, {"default", nullptr},
+                         {"properties", {{"uniform_preload_group", {{"type", "string"}, {"nullable", true}, {"default", nullptr},
                                                                     {"description", "the lab's uniform-weight preload (the SCOLE mast's Table 5 option) on this member group; null: off (preload from the static solution)"}}}}}}}}}};
 }
 

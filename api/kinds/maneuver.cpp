@@ -489,9 +489,10 @@ json maneuver_schema() {
                                  {"direction", {{"type", "string"}, {"enum", {"x", "y", "z"}}}}}}}},
       {"minItems", 1},
       {"maxItems", 200}};
-  schema["properties"]["output_node"] = {
-      {"description", "the node whose rotation is reported as hub_rotation_rad (default: the node named \"hub\"; none: zeros)"},
-      {"oneOf", json::array({{{"type", "null"}}, node_ref_schema()})}};
+  json output_node = node_ref_schema();  // or null (OpenAPI 3.0: nullable)
+  output_node["nullable"] = true;
+  output_node["description"] = "the node whose rotation is reported as hub_rotation_rad (default: the node named \"hub\"; none: zeros)";
+  schema["properties"]["output_node"] = output_node;
   schema["x-scenarios"] = json::array({
       {{"name", "fig12a-rigid-gravity-correction"}, {"summary", "maneuver moments with the rigid-body gravity correction, no vibration control"}, {"params", {{"gravity_correction", true}}}},
       {{"name", "fig12b-no-correction"}, {"summary", "maneuver without gravity correction, no vibration control (Fig. 13a)"}, {"params", json::object()}},
