@@ -55,13 +55,14 @@ case "$mode" in
     mkdir -p build-fuzz/artifacts
     # New inputs go to the throw-away first folder; the corpus in the repository stays as it is.
     # -runs bounds the work (deterministic with -seed), -max_total_time bounds a slow machine.
-    "$bin" -seed=1 -runs="${SCOLE_FUZZ_RUNS:-20000}" -max_total_time=120 -max_len=4096 -timeout=10 \
+    # -error_exitcode=1: libFuzzer's default (77) is CTest's skip code, which reported a finding as a skip.
+    "$bin" -seed=1 -runs="${SCOLE_FUZZ_RUNS:-20000}" -max_total_time=120 -max_len=4096 -timeout=10 -error_exitcode=1 \
       -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix=build-fuzz/artifacts/ "$work" "$corpus"
     ;;
   run)
     build
     mkdir -p build-fuzz/corpus build-fuzz/artifacts
-    "$bin" -max_total_time="${2:-600}" -max_len=262144 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+    "$bin" -max_total_time="${2:-600}" -max_len=262144 -timeout=10 -error_exitcode=1 -rss_limit_mb=2048 -print_final_stats=1 \
       -artifact_prefix=build-fuzz/artifacts/ build-fuzz/corpus "$corpus"
     ;;
   *)

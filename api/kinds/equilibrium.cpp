@@ -1,3 +1,4 @@
+#include <limits>
 // Job kind "equilibrium": the static state (Eq. 13) with the shuttle held at a prescribed
 // orientation (roll, pitch, or an axis and angle), or free (Newton from that orientation).
 #include "api/errors.hpp"
@@ -53,7 +54,9 @@ json normalize_equilibrium(const json& spec) {
     if (!p.contains("axis")) throw invalid_field("params.axis", "must be [x, y, z] in body axes");
     const Vector3d axis(out["axis"][0].get<double>(), out["axis"][1].get<double>(), out["axis"][2].get<double>());
     if (axis.norm() < 1e-12) throw invalid_field("params.axis", "must not be zero");
-    out["axis"] = v3(axis.normalized());
+    // A unit vector stays as it is (dividing it by its norm again can move its last bit, and the
+    // normalized spec must normalize to itself).
+    out["axis"] = v3(std::abs(axis.norm() - 1.0) <= 4 * std::numeric_limits<double>::epsilon() ? axis : axis.normalized());
     if (!out.contains("angle_deg")) out["angle_deg"] = 0.0;
     out.erase("roll_deg");
     out.erase("pitch_deg");

@@ -35,6 +35,13 @@ TEST(NormalizeSpec, IsIdempotentForEveryPresetExampleAndScenario) {
 // Found by the fuzzer: the default stability and joint-placement specs normalize to
 // "joint_z": null and "stable_from_deg"/"stable_to_deg": null, which normalize then rejected
 // ("params.joint_z: must be a number").
+// Found by fuzz_spec_smoke (2026-12-21): an equilibrium axis that is already a unit vector was
+// divided by its norm again, which moved its last bit ([0.7071067811865475, 0, ...] -> ...476).
+TEST(NormalizeSpec, AUnitAxisIsKeptAsItIs) {
+  expect_idempotent({{"kind", "equilibrium"}, {"params", {{"axis", {0.7071067811865475, 0.0, 0.7071067811865475}}, {"angle_deg", 20.0}}}});
+  expect_idempotent({{"kind", "equilibrium"}, {"params", {{"axis", {1.0, 0.0, 1.0}}, {"angle_deg", 20.0}}}});
+}
+
 TEST(NormalizeSpec, OptionalFieldsWrittenAsNullAreAcceptedAgain) {
   expect_idempotent({{"kind", "stability"}});
   expect_idempotent({{"kind", "joint-placement"}});
