@@ -435,6 +435,20 @@ await check('model view: a custom structure posted as JSON is drawn and animated
   await page.waitForFunction(() => /laboratory|Actual/.test(document.querySelector('#model-case')?.selectedOptions[0]?.textContent || '') && document.querySelector('#mode-table tbody tr[data-mode="0"]'), null, { timeout: 60000 });
 }, { skipIf: hasModes ? '' : 'the server has no "modes" kind yet' });
 
+// A result that lands as the user follows a link rewrites the address (replaceState) before the
+// browser dispatches the hashchange: the link's state must win (seen in CI, where the count-20
+// job of the check before finished just as the custom-structure link was followed).
+await check('a link followed while a view rewrites its address opens what the link says', async () => {
+  await page.evaluate(() => {
+    location.hash = '#/model?structure=custom';
+    history.replaceState(null, '', '#/model?case=actual'); // the late write, before hashchange
+  });
+  await page.waitForSelector('#model-json', { state: 'visible', timeout: 15000 });
+  assert(await page.inputValue('#model-structure') === 'custom', `structure ${await page.inputValue('#model-structure')} shown, custom expected`);
+  await page.selectOption('#model-structure', 'lab');
+  await page.waitForSelector('#model-json', { state: 'hidden' });
+}, { skipIf: hasModes ? '' : 'the server has no "modes" kind yet' });
+
 await check('model view without physics: plain-words notice', async () => {
   await page.goto(`${base}/#/model`);
   await page.waitForSelector('.notice.warn');

@@ -140,8 +140,12 @@ const notFound = {
   unmount() {},
 };
 
-function route() {
-  const raw = location.hash.replace(/^#\/?/, '').split('?')[0];
+function route(event) {
+  // The address the user navigated to wins: a view's late replaceState (a result arriving as a
+  // link is followed) can rewrite location.hash before this hashchange is dispatched.
+  const target = event?.newURL ? new URL(event.newURL).hash : location.hash;
+  if (target !== location.hash) history.replaceState(null, '', target || location.pathname + location.search);
+  const raw = target.replace(/^#\/?/, '').split('?')[0];
   const id = raw || views[0].id;
   const view = views.find((v) => v.id === id) || notFound;
   try {
