@@ -320,6 +320,48 @@ await check('model view: modes job, 3D structure drawn, mode animated with FACT'
   await shot('model-static');
 }, { skipIf: hasModes ? '' : 'the server has no "modes" kind yet' });
 
+// Pixels at the yellow end of the amplitude colour map (#fde725); the part colours have none.
+const yellowPixels = (selector) => page.$eval(selector, (c) => {
+  const t = document.createElement('canvas'); t.width = 400; t.height = 300;
+  const g = t.getContext('2d'); g.drawImage(c, 0, 0, 400, 300);
+  const d = g.getImageData(0, 0, 400, 300).data; let n = 0;
+  for (let i = 0; i < d.length; i += 4) if (d[i] > 200 && d[i + 1] > 190 && d[i + 2] < 110) n++;
+  return n;
+});
+
+await check('model view: colour by amplitude; a node picked in 3D names its number, name and position', async () => {
+  await page.waitForSelector('#mode-table tbody tr[data-mode="0"]', { timeout: 60000 });
+  await page.click('#mode-table tbody tr[data-mode="6"]');
+  if ((await page.textContent('#anim-toggle')) === 'Pause') await page.click('#anim-toggle');
+  await framesDrawn();
+  assert((await yellowPixels('#model-viewport canvas')) === 0, 'yellow pixels before the amplitude colours are on');
+  await page.click('#model-color');
+  assert(await page.getAttribute('#model-color', 'aria-pressed') === 'true', 'colour toggle not pressed');
+  await page.waitForSelector('#model-amp-legend', { state: 'visible' });
+  const yellow = await eventually(async () => (await yellowPixels('#model-viewport canvas')) > 0);
+  assert(yellow, 'no pixel at the high end of the amplitude colour map');
+  await shot('model-amplitude');
+  // hover across the viewport until the readout names a node, then click it
+  const box = await (await page.$('#model-viewport canvas')).boundingBox();
+  let hit = null;
+  for (let y = 0.2; y <= 0.8 && !hit; y += 0.02) {
+    for (let x = 0.2; x <= 0.8 && !hit; x += 0.02) {
+      await page.mouse.move(box.x + x * box.width, box.y + y * box.height);
+      const tip = await page.$eval('.tooltip3d', (t) => (t.hidden ? '' : t.textContent));
+      if (/^Node \d+/.test(tip)) hit = { x: box.x + x * box.width, y: box.y + y * box.height, tip };
+    }
+  }
+  assert(hit, 'no node under the pointer anywhere in the middle of the 3D view');
+  assert(/\(-?[\d.]+, -?[\d.]+, -?[\d.]+\) ft/.test(hit.tip) && /amplitude \d+ % of max/.test(hit.tip), `node readout "${hit.tip}"`);
+  await page.mouse.click(hit.x, hit.y);
+  await page.waitForSelector('#model-node-info', { state: 'visible' });
+  const picked = await page.getAttribute('#model-viewport', 'data-picked-node');
+  assert((await page.textContent('#model-node-info')).startsWith(`Node ${picked}`), 'the pinned readout names another node');
+  await page.click('#model-color');
+  assert(await page.getAttribute('#model-color', 'aria-pressed') === 'false', 'colour toggle not released');
+  await page.click('#anim-toggle');
+}, { skipIf: hasModes ? '' : 'the server has no "modes" kind yet' });
+
 await check('model view: cantilever case at 180 deg roll', async () => {
   await page.selectOption('#model-case', 'cantilever');
   await page.fill('#model-roll', '180');

@@ -4,7 +4,7 @@
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { shapeRow, shuttleNode, elementPoints } from './modeshape.js';
-import { GROUP_STYLE } from './style3d.js';
+import { GROUP_STYLE, AMP_STOPS } from './style3d.js';
 
 const ZERO6 = [0, 0, 0, 0, 0, 0];
 
@@ -54,6 +54,17 @@ function starSprite() {
 
 const UP = new THREE.Vector3(0, 1, 0);
 
+// Colour of a relative amplitude t in [0, 1] on the AMP_STOPS map.
+const _ca = new THREE.Color(), _cb = new THREE.Color(), _cg = new THREE.Color();
+function amplitudeColor(t, out) {
+  const x = Math.min(1, Math.max(0, Number.isFinite(t) ? t : 0));
+  let k = 0;
+  while (k < AMP_STOPS.length - 2 && x > AMP_STOPS[k + 1][0]) k++;
+  const [t0, c0] = AMP_STOPS[k], [t1, c1] = AMP_STOPS[k + 1];
+  return out.copy(_ca.setHex(c0)).lerp(_cb.setHex(c1), (x - t0) / (t1 - t0));
+}
+const PICK_PX = 9; // a node is picked when the pointer is within this many pixels of it
+
 function gravityDirection(r) {
   const v = r.gravity_direction || r.gravity;
   if (Array.isArray(v) && v.length === 3 && Math.hypot(...v) > 0) return new THREE.Vector3(...v).normalize();
@@ -93,12 +104,15 @@ export class StructureScene {
     container.append(this.tip);
     this.ray = new THREE.Raycaster();
     this._move = (ev) => this.hover(ev);
+    this._click = (ev) => this.pick(ev);
     this.renderer.domElement.addEventListener('pointermove', this._move);
+    this.renderer.domElement.addEventListener('click', this._click);
     this.renderer.domElement.addEventListener('pointerleave', () => (this.tip.hidden = true));
     this.showCable = true;
     this.amplitude = 0; // displayed displacement = amplitude * field
     this.field = null; // [[ux,uy,uz,rx,ry,rz] per node]
     this.animate = true;
+    this.colorMode = 'part'; // 'part' (mast, antenna, cable colours) or 'amplitude'
     this.phaseHz = 0.6; // visual oscillation rate
     this.t0 = performance.now();
     this._resize = () => this.resize();
@@ -121,6 +135,7 @@ export class StructureScene {
       if (o.material) [].concat(o.material).forEach((m) => { m.map?.dispose?.(); m.dispose?.(); });
     });
     this.renderer.domElement.removeEventListener('pointermove', this._move);
+    this.renderer.domElement.removeEventListener('click', this._click);
     this.renderer.dispose();
     this.renderer.domElement.remove();
     this.tip.remove();
@@ -143,6 +158,9 @@ export class StructureScene {
     const groups = result.element_groups || [];
     this.elements = elements.map(([i, j], e) => ({ i, j, group: groups[e] || 'structure' }));
     this.b = shuttleNode(result);
+    // names of nodes (node_tags: joint, hub, mast_tip..., or a custom structure's node_names)
+    this.nodeNames = nodes.map(() => []);
+    for (const [name, i] of Object.entries(result.node_tags || {})) if (Number.isInteger(i) && this.nodeNames[i]) this.nodeNames[i].push(name);
 
     // undeformed: dashed lines
     const pts = [];
@@ -160,8 +178,10 @@ export class StructureScene {
     this.elements.forEach((el, k) => (byGroup[el.group] ||= []).push(k));
     this.instanced = Object.entries(byGroup).map(([group, list]) => {
       const st = GROUP_STYLE[group] || GROUP_STYLE.structure;
-      const mesh = new THREE.InstancedMesh(geo, new THREE.MeshStandardMaterial({ color: st.color, roughness: 0.45, metalness: 0.25 }), list.length * SEG);
-      mesh.userData = { group, list, radius: st.radius };
+      // white material: the colour of each piece is its instance colour (part or amplitude)
+      const mesh = new THREE.InstancedMesh(geo, new THREE.MeshStandardMaterial({ color: 0xffffff, roughness: 0.45, metalness: 0.25 }), list.length * SEG);
+      mesh.userData = { group, list, radius: st.radius, color: st.color };
+      for (let n = 0; n < list.length * SEG; n++) mesh.setColorAt(n, _cg.setHex(st.color));
       mesh.frustumCulled = false;
       this.tubes.add(mesh);
       return mesh;
@@ -249,8 +269,47 @@ export class StructureScene {
     this.setGravity(gravityDirection(result));
 
     this.setCableVisible(this.showCable);
+    this.picked = null;
     this.updateDeformed(0);
+    this.updateColors();
     this.fit();
+  }
+
+  // Per-node amplitude of the current field: |u| (translation), relative to its largest value.
+  nodeAmplitudes() {
+    if (!this.field) return null;
+    const a = this.nodes.map((_, i) => {
+      const u = shapeRow(this.field, i);
+      return Math.hypot(u[0], u[1], u[2]);
+    });
+    const max = Math.max(0, ...a);
+    return { value: a, max, relative: a.map((x) => (max > 0 ? x / max : 0)) };
+  }
+
+  // 'part': the parts' colours; 'amplitude': each piece coloured by the field's amplitude there.
+  setColorMode(mode) {
+    this.colorMode = mode === 'amplitude' ? 'amplitude' : 'part';
+    this.updateColors();
+  }
+
+  updateColors() {
+    if (!this.instanced) return;
+    const amp = this.colorMode === 'amplitude' ? this.nodeAmplitudes() : null;
+    for (const mesh of this.instanced) {
+      const { list, color } = mesh.userData;
+      let n = 0;
+      for (const k of list) {
+        const { i, j } = this.elements[k];
+        for (let q = 0; q < SEG; q++) {
+          if (amp) {
+            const t = (q + 0.5) / SEG;
+            amplitudeColor((1 - t) * amp.relative[i] + t * amp.relative[j], _cg);
+          } else _cg.setHex(color);
+          mesh.setColorAt(n++, _cg);
+        }
+      }
+      if (mesh.instanceColor) mesh.instanceColor.needsUpdate = true;
+    }
   }
 
   setField(field, amplitude, { animate = true, shuttleMotion = null } = {}) {
@@ -260,6 +319,7 @@ export class StructureScene {
     this.animate = animate;
     this.t0 = performance.now();
     this.updateDeformed(this.animate ? 0 : 1);
+    this.updateColors();
   }
 
   setAmplitude(a) {
@@ -352,17 +412,65 @@ export class StructureScene {
     else this.pivot.quaternion.identity();
   }
 
+  // The mesh node nearest to the pointer on screen (within PICK_PX), drawn where it is now.
+  nodeAt(ev) {
+    if (!this.nodes?.length) return null;
+    const rect = this.renderer.domElement.getBoundingClientRect();
+    const px = ev.clientX - rect.left, py = ev.clientY - rect.top;
+    this.root.updateMatrixWorld();
+    let best = null, bestD = PICK_PX;
+    const pos = this.currentPositions || this.nodes;
+    pos.forEach((p, i) => {
+      if (!this.showCable && this.isCableOnly(i)) return;
+      _v.copy(p).applyMatrix4(this.root.matrixWorld).project(this.camera);
+      if (_v.z > 1) return; // behind the camera
+      const d = Math.hypot((_v.x + 1) * rect.width / 2 - px, (1 - _v.y) * rect.height / 2 - py);
+      if (d < bestD) { bestD = d; best = i; }
+    });
+    return best;
+  }
+
+  isCableOnly(i) {
+    const touching = this.elements.filter((e) => e.i === i || e.j === i);
+    return touching.length > 0 && touching.every((e) => e.group === 'cable');
+  }
+
+  // Node number (0-based index in the result's nodes), names, position and amplitude.
+  nodeInfo(i) {
+    const p = this.nodes[i];
+    const groups = [...new Set(this.elements.filter((e) => e.i === i || e.j === i).map((e) => e.group))];
+    const amp = this.nodeAmplitudes();
+    return {
+      node: i,
+      names: this.nodeNames?.[i] || [],
+      groups,
+      position: [p.x, p.y, p.z],
+      amplitude: amp ? amp.relative[i] : null,
+      text: `Node ${i}${this.nodeNames?.[i]?.length ? ` (${this.nodeNames[i].join(', ')})` : ''} · ${groups.join('/') || 'free'} · (${[p.x, p.y, p.z].map((x) => x.toFixed(3)).join(', ')}) ft${amp ? ` · amplitude ${(amp.relative[i] * 100).toFixed(0)} % of max` : ''}`,
+    };
+  }
+
+  // Click: pick the node under the pointer (or clear); the container gets a 'nodepick' event.
+  pick(ev) {
+    const i = this.nodeAt(ev);
+    this.picked = i;
+    const info = i === null ? null : this.nodeInfo(i);
+    if (i === null) delete this.container.dataset.pickedNode;
+    else this.container.dataset.pickedNode = String(i);
+    this.container.dispatchEvent(new CustomEvent('nodepick', { detail: info }));
+  }
+
   hover(ev) {
-    if (!this.pickables?.length) return;
     const rect = this.renderer.domElement.getBoundingClientRect();
     const ndc = new THREE.Vector2(((ev.clientX - rect.left) / rect.width) * 2 - 1, -((ev.clientY - rect.top) / rect.height) * 2 + 1);
     this.ray.setFromCamera(ndc, this.camera);
-    const hit = this.ray.intersectObjects(this.pickables, false)[0];
-    if (!hit) {
+    const hit = this.pickables?.length ? this.ray.intersectObjects(this.pickables, false)[0] : null;
+    const node = hit ? null : this.nodeAt(ev);
+    if (!hit && node === null) {
       this.tip.hidden = true;
       return;
     }
-    this.tip.textContent = hit.object.userData.info;
+    this.tip.textContent = hit ? hit.object.userData.info : this.nodeInfo(node).text;
     this.tip.style.left = `${ev.clientX - rect.left + 14}px`;
     this.tip.style.top = `${ev.clientY - rect.top + 10}px`;
     this.tip.hidden = false;
@@ -440,9 +548,7 @@ export class StructureScene {
   bounds(withCable = false) {
     const box = new THREE.Box3();
     this.nodes.forEach((p, i) => {
-      const cableOnly = this.elements.some((e) => e.group === 'cable' && (e.i === i || e.j === i)) &&
-        !this.elements.some((e) => e.group !== 'cable' && (e.i === i || e.j === i));
-      if (withCable || !cableOnly) box.expandByPoint(p);
+      if (withCable || !this.isCableOnly(i)) box.expandByPoint(p);
     });
     for (const p of this.result?.shuttle?.outline || []) box.expandByPoint(new THREE.Vector3(...p));
     for (const lm of this.result?.shuttle?.lumped_masses || []) if (lm.position) box.expandByPoint(new THREE.Vector3(...lm.position).add(new THREE.Vector3(0, 0, 0.8)));

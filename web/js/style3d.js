@@ -7,6 +7,10 @@ export const GROUP_STYLE = {
   structure: { color: 0x64748b, radius: 0.05, label: 'Structure' },
 };
 
+// Amplitude colour map (0 = dark blue ... 1 = yellow, viridis-like stops): where a mode moves.
+export const AMP_STOPS = [[0, 0x440154], [0.25, 0x3b528b], [0.5, 0x21918c], [0.75, 0x5ec962], [1, 0xfde725]];
+export const AMPLITUDE_GRADIENT = `linear-gradient(90deg, ${AMP_STOPS.map(([t, c]) => `#${c.toString(16).padStart(6, '0')} ${t * 100}%`).join(', ')})`;
+
 export function webglAvailable() {
   try {
     const c = document.createElement('canvas');

@@ -5,7 +5,7 @@ import { ensureMeta, kindMissing, jobPanel, errorNotice, remountView, numberFiel
 import { writeHash, mountQuery } from '../store.js';
 import { resultToCsv } from '../csv.js';
 import { describeModes, peakTranslation } from '../modeshape.js';
-import { GROUP_STYLE, webglAvailable } from '../style3d.js';
+import { GROUP_STYLE, AMPLITUDE_GRADIENT, webglAvailable } from '../style3d.js';
 import { paramSchema, schemaDefaults, inputBounds, labelWithUnit, choiceOptions } from '../params.js';
 
 // The cases' labels; which cases exist comes from the modes kind's params_schema.
@@ -182,23 +182,43 @@ async function mount(root, ctx) {
     cableBtn.textContent = state.scene.showCable ? 'Hide cable' : 'Show cable';
     state.scene.fit(state.lastView || 'iso');
   } }, 'Hide cable');
+  const colorBtn = el('button', { class: 'btn small', id: 'model-color', 'aria-pressed': 'false', title: 'Colour the structure by the mode\'s amplitude instead of by part', onclick: () => {
+    if (!state.scene) return;
+    const on = state.scene.colorMode !== 'amplitude';
+    state.scene.setColorMode(on ? 'amplitude' : 'part');
+    colorBtn.setAttribute('aria-pressed', String(on));
+    colorBtn.textContent = on ? 'Colour by part' : 'Colour by amplitude';
+    partLegend.hidden = on;
+    ampLegend.hidden = !on;
+  } }, 'Colour by amplitude');
   const viewBtns = el('div', { class: 'overlay view-buttons' },
     el('div', { class: 'seg' }, [['iso', 'Iso'], ['front', 'x–z'], ['side', 'y–z'], ['top', 'Top']].map(([v, t]) =>
       el('button', { type: 'button', title: `View ${t}`, onclick: () => { state.lastView = v; state.scene?.fit(v); } }, t)),
       el('button', { type: 'button', title: 'Fit the whole structure, cable and ceiling anchor included', onclick: () => state.scene?.fit(state.lastView || 'iso', { withCable: true }) }, 'All')),
-    cableBtn,
+    cableBtn, colorBtn,
     el('button', { class: 'btn small', title: 'Save the 3D view as a PNG image', onclick: () => {
       if (!state.scene) return;
       const a = el('a', { href: state.scene.pngDataUrl(), download: `scole-model-${state.caseLabel || 'view'}.png` });
       document.body.append(a); a.click(); a.remove();
     } }, 'Export PNG'));
-  const legend = el('div', { class: 'overlay legend3d' },
+  const partLegend = el('div', { class: 'legend-parts' },
     ['mast', 'antenna', 'cable'].map((g) => [el('span', { class: 'swatch', style: { background: `#${GROUP_STYLE[g].color.toString(16).padStart(6, '0')}` } }), el('span', {}, GROUP_STYLE[g].label)]),
     el('span', { class: 'swatch', style: { background: '#7c3aed', height: '10px', width: '10px', borderRadius: '50%', marginTop: '3px' } }), el('span', {}, 'Lumped masses'),
     el('span', { style: { color: '#f59e0b', fontSize: '15px', lineHeight: '1' } }, '★'), el('span', {}, 'Universal joint'),
     el('span', { class: 'swatch', style: { background: 'repeating-linear-gradient(90deg,#64748b 0 5px,transparent 5px 8px)' } }), el('span', {}, 'Undeformed'),
     el('span', { style: { color: '#7c2d12', fontWeight: '700', lineHeight: '1' } }, 'g'), el('span', {}, 'Gravity (corner axes)'));
-  const vpCard = el('section', { class: 'card viewport-card' }, viewport, titleBox, viewBtns, legend, factBar);
+  const ampLegend = el('div', { class: 'legend-amplitude', id: 'model-amp-legend', hidden: true },
+    el('span', {}, 'Amplitude |u|'), el('span', { class: 'amp-bar', style: { background: AMPLITUDE_GRADIENT }, role: 'img', 'aria-label': 'colour scale from 0 (dark blue) to the largest displacement (yellow)' }),
+    el('span', { class: 'small' }, '0 … max'));
+  const legend = el('div', { class: 'overlay legend3d' }, partLegend, ampLegend);
+  // A clicked node: its number (index in the result's nodes), names, part, position, amplitude.
+  const nodeBox = el('div', { class: 'overlay node-info', id: 'model-node-info', hidden: true, role: 'status' });
+  viewport.addEventListener('nodepick', (e) => {
+    const info = e.detail;
+    nodeBox.hidden = !info;
+    if (info) clear(nodeBox, el('span', {}, info.text), el('button', { type: 'button', class: 'btn small ghost', 'aria-label': 'Close the node readout', onclick: () => { nodeBox.hidden = true; } }, '×'));
+  });
+  const vpCard = el('section', { class: 'card viewport-card' }, viewport, titleBox, viewBtns, legend, nodeBox, factBar);
   root.append(el('div', { class: 'split' }, controls, vpCard));
 
   Object.assign(state, { structureSel, customText, customBox, cableBtn, caseSel, roll, count, computeBtn, job, status, modeTable, info, viewport, titleBox, factRange, factOut, factHint, animBtn });
