@@ -248,3 +248,39 @@ export async function figurePack(root, name, extra = []) {
 export function jobCaption(job, kind, version) {
   return [job ? `job ${job}` : '', kind, version ? `SCOLE ${version}` : '', new Date().toISOString().slice(0, 10)].filter(Boolean).join(' · ');
 }
+
+// Linked cursors: hovering one plot of a group moves the readout of every other drawn plot of
+// the group to the same x (e.g. the time of the maneuver's histories, the roll of Fig. 9's
+// curves); onX(x) (optional) follows as well, e.g. a 3D time cursor. Plots drawn later join by
+// calling link again with the same group; returns a function that moves the cursor to an x.
+export function linkCursors(nodes, { onX } = {}) {
+  const group = nodes.filter(Boolean);
+  let moving = false;
+  const moveTo = (x, source = null) => {
+    if (!plotlyAvailable() || !Number.isFinite(x)) return;
+    moving = true;
+    try {
+      for (const n of group) {
+        if (n === source || !n.isConnected || !n._fullLayout) continue;
+        try { window.Plotly.Fx.hover(n, { xval: x }); } catch { /* a plot without that x: no readout */ }
+      }
+    } finally {
+      moving = false;
+    }
+    onX?.(x);
+  };
+  for (const n of group) {
+    if (!n.on || n._scoleLinked === group) continue;
+    n._scoleLinked = group;
+    n.on('plotly_hover', (ev) => {
+      if (moving || n._scoleLinked !== group) return;
+      const x = Number(ev?.points?.[0]?.x);
+      moveTo(x, n);
+    });
+    n.on('plotly_unhover', () => {
+      if (moving || n._scoleLinked !== group) return;
+      for (const m of group) if (m !== n && m._fullLayout) try { window.Plotly.Fx.unhover(m); } catch { /* gone */ }
+    });
+  }
+  return (x) => moveTo(x, null);
+}
