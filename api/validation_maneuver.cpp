@@ -80,19 +80,35 @@ std::string maneuver_validation_markdown() {
   auto vib = [&](const ManeuverResult& r) { return mean_kinetic(r.history, 6.0, 8.0); };
   const double k_none = vib(none);
   md << "| vibration (mean kinetic energy 6-8 s), natural control / none (Fig. 13b vs 13a) | reduced | " << fmt("%.1e", vib(natural) / k_none) << " | - |\n";
-  md << "| total energy at 8 s, natural control / none (Fig. 13: steady level reduced) | reduced | "
-     << fmt("%.3f", natural.summary.final_energy / none.summary.final_energy) << " | - |\n";
+  // The vibration energy (about the moving quasi-static equilibrium, the `energy` history).
+  auto mean_energy = [](const ManeuverHistory& h, double from, double to) {
+    return window_mean(h.t, [&](std::size_t i) { return h.energy[i]; }, from, to);
+  };
+  md << "| vibration energy at 8 s, natural control / none (Fig. 13b vs 13a: steady level reduced) | reduced | "
+     << fmt("%.2e", natural.summary.final_energy / none.summary.final_energy) << " | - |\n";
+  md << "| peak vibration energy, natural control / none (Fig. 13b vs 13a: fluctuations reduced) | reduced | "
+     << fmt("%.3f", natural.summary.peak_energy / none.summary.peak_energy) << " | - |\n";
+  const ManeuverResult none20 = simulate({{"modes", 20}});
+  md << "| vibration energy at 8 s, 20 / 12 modes, no control (convergence) | - | "
+     << fmt("%.4f", none20.summary.final_energy / none.summary.final_energy) << " (dominant mode " << none20.summary.dominant_mode
+     << " / " << none.summary.dominant_mode << "; from the undeformed: "
+     << fmt("%.3f", none20.summary.final_energy_from_undeformed / none.summary.final_energy_from_undeformed) << ") | - |\n";
   const ManeuverResult dec = simulate({{"control", "decentralized"}});
   md << "| vibration, decentralized collocated control (Eq. 34, the paper's 19 listed actuators) / none | (robust, Ref. 13) | "
      << fmt("%.1e", vib(dec) / k_none) << " | - |\n";
   const double m_shape = shape.summary.steady_shuttle_moment_x, paper_m_shape = paper.at("shape_control_steady_moment_ft_lb");
   md << "| steady moment on the shuttle with shape control (Fig. 14b) | about " << fmt("%.0f ft lb", paper_m_shape) << " | "
      << fmt("%.1f ft lb", m_shape) << " | " << fmt("%+.0f %%", (m_shape / paper_m_shape - 1) * 100) << " |\n";
+  const double tf_sim = none.history.maneuver_end, mid = 0.5 * (tf_sim + 8.0);
+  md << "| shape control alone: mean vibration energy " << fmt("%.1f", mid) << "-8 s / " << fmt("%.2f", tf_sim) << "-" << fmt("%.1f", mid)
+     << " s (Fig. 14a: \"the mean energy level rises only slightly\") | rises slightly (> 1) | "
+     << fmt("%.3f", mean_energy(shape.history, mid, 8.0) / mean_energy(shape.history, tf_sim, mid)) << " | - |\n";
   const ManeuverResult shape_pre = simulate({{"shape_control", true}, {"shape_reference", "premaneuver"}});
   md << "| the same, holding only the premaneuver deflection (`shape_reference: premaneuver`) | - | "
      << fmt("%.1f ft lb", shape_pre.summary.steady_shuttle_moment_x) << " | - |\n";
-  md << "| total energy at 8 s, shape + natural control / none (Fig. 15a) | virtually nullified | "
-     << fmt("%.1e", both.summary.final_energy / none.summary.final_energy) << " | - |\n";
+  md << "| vibration energy at 8 s, shape + natural control / none (Fig. 15a) | virtually nullified | "
+     << fmt("%.1e", both.summary.final_energy / none.summary.final_energy) << " (" << fmt("%.2e ft lb", both.summary.final_energy)
+     << ", peak " << fmt("%.3f ft lb", both.summary.peak_energy) << " at " << fmt("%.2f s", both.summary.peak_energy_time) << ") | - |\n";
   const double h5 = std::abs(mean_hub_x(sched.history, 4.5, 5.0)), h7 = std::abs(mean_hub_x(sched.history, 6.5, 7.0));
   const double f5 = std::abs(mean_hub_x(both.history, 4.5, 5.0)), f7 = std::abs(mean_hub_x(both.history, 6.5, 7.0));
   md << "| gain schedule: steady hub x_O rotation (mean 6.5-7 s / 4.5-5 s) (Fig. 16c) | below "
@@ -129,8 +145,11 @@ std::string maneuver_validation_markdown() {
      << fmt("%.6g", ud.g1) << ", " << fmt("%.6g", ud.g2) << ", " << fmt("%.6g", ud.g3) << " | - |\n";
   md << "\nThe paper's " << paper_tf_s << " lies between our two readings of M_max; the actuator's sampling and Ref. 2's discrete implementation are not\n"
      << "given. The shape-control moment is the shuttle's share of the distributed modal force M X f over 12 modes (total structural\n"
-     << "shape control); the paper's actuator distribution is not given. Energies are measured from the undeformed structure (the\n"
-     << "paper's x includes the static deflection), so they start at the premaneuver static deflection's energy.\n\n";
+     << "shape control); the paper's actuator distribution is not given. The vibration energy is the kinetic plus strain energy of\n"
+     << "the perturbation from the moving quasi-static equilibrium (the static shape at the current attitude, the shuttle held there,\n"
+     << "under gravity and shape control's force as its actuators realize it; docs/maneuver.md): zero before the maneuver and\n"
+     << "converged in the number of modes. The energy measured from the undeformed structure (`energy_from_undeformed`) starts at\n"
+     << "the static deflection's and grows with the modes kept (its high-mode content).\n\n";
   return md.str();
 }
 

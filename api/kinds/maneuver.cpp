@@ -366,7 +366,9 @@ json degrees_json(const Vector3d& rad) { return {rad2deg(rad.x()), rad2deg(rad.y
 json summary_json(const ManeuverSummary& s) {
   return {{"termination", s.completed() ? "completed" : "failed"}, {"message", s.message},
           {"peak_energy", s.peak_energy}, {"peak_energy_time_s", s.peak_energy_time}, {"dominant_mode", s.dominant_mode},
-          {"final_energy", s.final_energy}, {"rotation_error_deg_at_end", degrees_json(s.rotation_error_at_end)},
+          {"final_energy", s.final_energy}, {"final_energy_from_undeformed", s.final_energy_from_undeformed},
+          {"energy_round_off_ft_lb", kEnergyRoundOff * s.energy_scale}, {"moment_round_off_ft_lb", kMomentRoundOff * s.moment_scale},
+          {"rotation_error_deg_at_end", degrees_json(s.rotation_error_at_end)},
           {"rotation_error_deg_at_maneuver_end", degrees_json(s.rotation_error_at_maneuver_end)},
           {"hub_rotation_x_rad_at_end", s.hub_rotation_x_at_end}, {"steady_shuttle_moment_x_ft_lb", s.steady_shuttle_moment_x},
           {"paper_shape_control_moment_ft_lb", kPaperShapeMoment}, {"warnings", s.warnings}};
@@ -432,7 +434,7 @@ json run_maneuver(const json& spec, const ProgressFn& progress) {
   for (int i = 0; i < n; ++i) modal_energy.push_back(std::vector<double>(h.modal_energy.col(i).data(), h.modal_energy.col(i).data() + k));
   json theta = json::array();
   for (double x : h.theta) theta.push_back(rad2deg(x));
-  json out = {{"time_s", h.t}, {"theta_deg", theta}, {"energy", h.energy}, {"kinetic_energy", h.kinetic_energy}, {"modal_energy", modal_energy},
+  json out = {{"time_s", h.t}, {"theta_deg", theta}, {"energy", h.energy}, {"energy_from_undeformed", h.energy_from_undeformed}, {"kinetic_energy", h.kinetic_energy}, {"modal_energy", modal_energy},
               {"hub_rotation_rad", xyz_json(h.hub_rotation)}, {"shuttle_moment_ft_lb", xyz_json(h.shuttle_moment)},
               {"maneuver_moment_ft_lb", xyz_json(h.maneuver_moment)}, {"modal_effort", h.modal_effort}};
   if (!h.R.empty()) out["R"] = h.R;
@@ -468,7 +470,8 @@ json run_maneuver(const json& spec, const ProgressFn& progress) {
   out["solver"] = {{"integrator", "CVODE Adams"}, {"steps", h.stats.steps}, {"rhs_evaluations", h.stats.rhs_evaluations}};
   out["timing_ms"] = {{"model", ms.model_ms}, {"integration", ms.integration_ms},
                       {"total", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count()}};
-  out["units"] = {{"time", "s"}, {"angle", "deg"}, {"energy", "ft lb (mass-normalised modes; from the undeformed structure, so it starts at the static deflection's)"}, {"moment", "ft lb, body axes"},
+  out["units"] = {{"time", "s"}, {"angle", "deg"}, {"energy", "ft lb (mass-normalised modes): vibration energy, kinetic plus strain energy of the perturbation from the moving quasi-static equilibrium (the static shape at the current attitude, shuttle held, under gravity and the open-loop shape control as realized); zero before the maneuver"},
+                  {"energy_from_undeformed", "ft lb: the same sum measured from the undeformed structure (starts at the static deflection's energy)"}, {"moment", "ft lb, body axes"},
                   {"rotation", "rad, body axes, from the undeformed structure at the commanded attitude"}, {"modal_effort", "integral of |f|^2 dt, modal units"}};
   report_progress(progress, 1.0, "done");
   return out;

@@ -67,6 +67,10 @@ class ManeuverContribution {
   virtual void add_shuttle_moment(const ManeuverPoint& /*p*/, Vector3d& /*moment*/) {}
   virtual void add_modal_force(const ManeuverPoint& /*p*/, Eigen::VectorXd& /*force*/) {}
   virtual void add_commands(const ManeuverPoint& /*p*/, Eigen::VectorXd& /*modal*/, Eigen::VectorXd& /*discrete*/) {}
+  // The open-loop part of its commands (a function of the rigid motion only, not of the state:
+  // shape control): the vibration energy's quasi-static reference includes the actuators'
+  // realization of it (ManeuverRun::reference). Called outside the right-hand side.
+  virtual void add_open_loop_commands(const ManeuverPoint& /*p*/, Eigen::VectorXd& /*modal*/) {}
   // The discrete actuators it commands (their outputs become states), or null.
   virtual const DiscreteActuators* discrete_actuators() const { return nullptr; }
 

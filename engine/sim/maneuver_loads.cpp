@@ -58,6 +58,9 @@ class ShapeControl final : public ManeuverContribution {
   void add_commands(const ManeuverPoint& p, Eigen::VectorXd& modal, Eigen::VectorXd&) override {
     modal -= gain_ * (whole_ ? p.gravity_load : p.gravity_change);
   }
+  void add_open_loop_commands(const ManeuverPoint& p, Eigen::VectorXd& modal) override {
+    modal -= gain_ * (whole_ ? p.gravity_load : p.gravity_change);
+  }
 
  private:
   double gain_;

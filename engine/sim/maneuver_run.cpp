@@ -83,7 +83,93 @@ ManeuverRun::ManeuverRun(const QuasimodalModel& plant, const ManeuverSimulationS
       shares_(share_count(spec_, modal_commanders_)),
       moment_input_(plant.moment_input()),
       layout_(plant.size(), discrete_count(discrete_), shares_),
-      ws_(plant.size(), discrete_count(discrete_)) {}
+      ws_(plant.size(), discrete_count(discrete_)) {
+  const int k = plant.size();
+  for (Eigen::VectorXd* v : {&f_ol_, &ol_c0_, &ol_c1_, &ref_gravity_change_, &ref_gravity_load_, &ref_rhs_, &ref_rhs2_, &ref_u_, &ref_v_})
+    *v = Eigen::VectorXd::Zero(k);
+  ref_A_.resize(k, k);
+  ref_A2_.resize(k, k);
+  ref_kkt_ = Eigen::MatrixXd::Zero(k + 3, k + 3);
+  ref_y_ = initial_state();
+}
+
+// The open-loop commands at t (the rigid motion's attitude; the state does not enter).
+void ManeuverRun::open_loop_command(double t, Eigen::VectorXd& c) {
+  ManeuverSample rigid = plan_.at(t);
+  plant_.gravity_force_change(rigid.theta, ref_gravity_change_);
+  ref_gravity_load_ = ref_gravity_change_ + plant_.eigenvalues().cwiseProduct(plant_.static_deflection());
+  const ManeuverPoint p{t, rigid, Vector3d::Zero(), Vector3d::Zero(), ref_y_, layout_, ref_gravity_change_, ref_gravity_load_, ref_v_};
+  c.setZero();
+  for (const auto& ct : contributions_) ct->add_open_loop_commands(p, c);
+}
+
+// The static problem at t: the stiffness A and load of the quasimodal equations at rest at
+// theta(t), with the open-loop actuator output f_ol.
+void ManeuverRun::static_problem(double t, const Eigen::VectorXd& f_ol, Eigen::VectorXd& rhs, Eigen::MatrixXd& A) {
+  ManeuverSample rigid = plan_.at(t);
+  rigid.omega = rigid.alpha = 0;
+  const Eigen::VectorXd& lambda = plant_.eigenvalues();
+  plant_.gravity_force_change(rigid.theta, ref_gravity_change_);
+  ref_gravity_load_ = ref_gravity_change_ + lambda.cwiseProduct(plant_.static_deflection());
+  const ManeuverPoint p{t, rigid, Vector3d::Zero(), Vector3d::Zero(), ref_y_, layout_, ref_gravity_change_, ref_gravity_load_, ref_v_};
+  Vector3d moment = Vector3d::Zero();
+  for (const auto& c : contributions_) c->add_shuttle_moment(p, moment);
+  rhs = ref_gravity_load_ + f_ol;
+  for (const auto& c : contributions_) c->add_modal_force(p, rhs);
+  rhs.noalias() += moment_input_ * moment;
+  A.setZero();
+  if (spec_.time_varying_terms) {
+    plant_.stiffness_change(rigid.theta, Vector3d::Zero(), Vector3d::Zero(), spec_.actuation == ManeuverActuation::Shuttle, A);
+    plant_.follower_moment_stiffness(moment, ref_A2_);
+    A += ref_A2_;
+  }
+  A.diagonal() += lambda;
+}
+
+void ManeuverRun::reference(double t, const Eigen::VectorXd& u, const Eigen::VectorXd& v, Eigen::VectorXd& u_ref, Eigen::VectorXd& v_ref) {
+  const double a = spec_.plan.a, b = spec_.plan.b;
+  if (t <= 0 || t < ol_t_) {  // actuators at rest at t = 0
+    f_ol_.setZero();
+    ol_t_ = 0;
+  }
+  // f_ol' = a f_ol + b c(t), exactly for c linear over substeps of at most 1 ms.
+  if (t > ol_t_) {
+    const int steps = static_cast<int>(std::ceil((t - ol_t_) / 1e-3 - 1e-9));
+    const double h = (t - ol_t_) / steps, E = std::exp(a * h), phi1 = (E - 1) / a, phi2 = (phi1 - h) / (a * h);
+    open_loop_command(ol_t_, ol_c0_);
+    for (int j = 1; j <= steps; ++j) {
+      open_loop_command(j == steps ? t : ol_t_ + j * h, ol_c1_);
+      f_ol_ = E * f_ol_ + b * (phi1 * ol_c0_ + phi2 * (ol_c1_ - ol_c0_));
+      ol_c0_ = ol_c1_;
+    }
+    ol_t_ = t;
+  }
+  const int k = plant_.size();
+  const auto Xbeta = plant_.modes().middleRows(plant_.rotation_offset(), 3);
+  static_problem(t, f_ol_, ref_rhs_, ref_A_);
+  ref_kkt_.topLeftCorner(k, k) = ref_A_;
+  ref_kkt_.topRightCorner(k, 3) = Xbeta.transpose();
+  ref_kkt_.bottomLeftCorner(3, k) = Xbeta;
+  ref_kkt_.bottomRightCorner(3, 3).setZero();
+  // Minimum-norm where the held structure has no stiffness (a free-floating body's translations).
+  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> kkt;
+  kkt.setThreshold(1e-12);
+  kkt.compute(ref_kkt_);
+  Eigen::VectorXd r(k + 3);
+  r.head(k) = ref_rhs_;
+  r.tail(3) = Xbeta * u;  // held at the shuttle's actual attitude
+  u_ref = kkt.solve(r).head(k);
+  // Its rate with the attitude: A u' = rhs' - A' u with X_beta u' = X_beta v, rhs' and A' by
+  // central differences in theta(t), f_ol held (its build-up is a load step: what it sets off is vibration).
+  const double d = 1e-4, t0 = std::max(0.0, t - d), t1 = t + d;
+  static_problem(t1, f_ol_, ref_rhs2_, ref_A2_);
+  const Eigen::MatrixXd A1 = ref_A2_;
+  const Eigen::VectorXd rhs1 = ref_rhs2_;
+  static_problem(t0, f_ol_, ref_rhs2_, ref_A2_);
+  r.head(k) = (rhs1 - ref_rhs2_ - (A1 - ref_A2_) * u_ref) / (t1 - t0);
+  r.tail(3) = Xbeta * v;
+  v_ref = kkt.solve(r).head(k);
+}
 
 Eigen::VectorXd ManeuverRun::initial_state() const {
   Eigen::VectorXd y0 = Eigen::VectorXd::Zero(layout_.size);
@@ -188,7 +274,11 @@ void ManeuverRun::record_sample(int i, double t, const Eigen::VectorXd& y, Maneu
   const auto u = p.u(), v = p.v(), f = layout_.modal_actuators.of(y);
   h.t.push_back(t);
   h.theta.push_back(p.rigid.theta);
-  h.modal_energy.col(i) = 0.5 * (v.cwiseAbs2() + lambda.cwiseProduct(u.cwiseAbs2()));
+  h.modal_energy_from_undeformed.col(i) = 0.5 * (v.cwiseAbs2() + lambda.cwiseProduct(u.cwiseAbs2()));
+  h.energy_from_undeformed.push_back(h.modal_energy_from_undeformed.col(i).sum());
+  Eigen::VectorXd u_ref(u.size()), v_ref(u.size());
+  reference(t, u, v, u_ref, v_ref);
+  h.modal_energy.col(i) = 0.5 * ((v - v_ref).cwiseAbs2() + lambda.cwiseProduct((u - u_ref).cwiseAbs2()));
   h.energy.push_back(h.modal_energy.col(i).sum());
   h.kinetic_energy.push_back(0.5 * v.squaredNorm());
   h.u.col(i) = u;

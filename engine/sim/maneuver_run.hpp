@@ -55,7 +55,22 @@ class ManeuverRun {
   void record_sample(int i, double t, const Eigen::VectorXd& y, ManeuverHistory& h);
   void finish(ManeuverHistory& h) const;
 
-  // The terms whose powers add up to dE/dt, E = sum (u'^2 + lambda u^2) / 2, and their values at (t, y).
+  // The moving quasi-static equilibrium at t, the reference of the vibration energy: the static
+  // solution of the quasimodal equations at the current attitude, at rest (w = w' = 0),
+  //   [Lambda + Kbar_g(theta) + K_follower(M_s)] u_qs = X^T F_g(theta) + f_ol(t) + X_beta^T M_s
+  // with the shuttle held at its actual attitude (X_beta u_qs = X_beta u: theta(t) plus the
+  // rigid-body perturbation beta of the state (u, v); the hold's moment a Lagrange multiplier),
+  // so that the rigid-body error is not counted as vibration; M_s the contributions' moments at
+  // rest (the gravity correction) and f_ol the modal actuators' output of the open-loop commands
+  // (shape control) as Eq. 19 realizes it (from rest at t = 0). At t = 0 (premaneuver static
+  // equilibrium) u_qs = u, so the energy is zero before the maneuver. `v_ref`: du_qs/dt through
+  // the attitude (theta' and beta' = X_beta v; f_ol's build-up is a load step, not quasi-static
+  // motion). Outside the right-hand side: called in increasing t (record_sample), it integrates
+  // f_ol between calls.
+  void reference(double t, const Eigen::VectorXd& u, const Eigen::VectorXd& v, Eigen::VectorXd& u_ref, Eigen::VectorXd& v_ref);
+
+  // The terms whose powers add up to dE/dt, E = sum (u'^2 + lambda u^2) / 2 (the energy from the
+  // undeformed structure), and their values at (t, y).
   std::vector<std::string> power_terms() const;
   void powers(double t, const Eigen::VectorXd& y, Eigen::Ref<Eigen::VectorXd> out);
 
@@ -74,6 +89,13 @@ class ManeuverRun {
   Eigen::MatrixXd moment_input_;                 // X_beta^T, k x 3
   ManeuverStateLayout layout_;
   ManeuverWorkspace ws_;
+
+  // The quasi-static reference (reference()): its open-loop actuator output and buffers.
+  void open_loop_command(double t, Eigen::VectorXd& c);
+  void static_problem(double t, const Eigen::VectorXd& f_ol, Eigen::VectorXd& rhs, Eigen::MatrixXd& A);
+  double ol_t_ = 0;                    // f_ol_ holds the output at this time
+  Eigen::VectorXd f_ol_, ol_c0_, ol_c1_, ref_gravity_change_, ref_gravity_load_, ref_rhs_, ref_rhs2_, ref_u_, ref_v_, ref_y_;
+  Eigen::MatrixXd ref_A_, ref_A2_, ref_kkt_;
 };
 
 }  // namespace scole

@@ -30,6 +30,7 @@ ManeuverResult simulate_maneuver(const QuasimodalModel& model, const ManeuverSim
   ManeuverHistory& h = result.history;
   h.maneuver_end = run.plan().final_time();
   h.modal_energy.resize(k, n);
+  h.modal_energy_from_undeformed.resize(k, n);
   h.u.resize(k, n);
   h.hub_rotation.resize(3, n);
   h.shuttle_moment.resize(3, n);
@@ -64,6 +65,7 @@ ManeuverResult simulate_maneuver(const QuasimodalModel& model, const ManeuverSim
     result.summary.termination = ManeuverTermination::Failed;
     result.summary.message = e.what();
     h.modal_energy.conservativeResize(k, reached);
+    h.modal_energy_from_undeformed.conservativeResize(k, reached);
     h.u.conservativeResize(k, reached);
     h.hub_rotation.conservativeResize(3, reached);
     h.shuttle_moment.conservativeResize(3, reached);

@@ -69,9 +69,17 @@ struct ManeuverSimulationSpec {
 
 struct ManeuverHistory {
   std::vector<double> t, theta;            // s; commanded angle, rad
-  std::vector<double> energy;              // sum over modes of (u'^2 + lambda u^2)/2, ft lb (u from the undeformed structure)
+  // The vibration energy (Figs. 13-16): kinetic plus strain energy of the perturbation from the
+  // moving quasi-static equilibrium u_qs(t) (ManeuverRun::reference: the static shape at the
+  // current attitude, the shuttle held there, under the open-loop loads as applied),
+  // sum over modes of (e'^2 + lambda e^2)/2 with e = u - u_qs, ft lb; zero at rest before the maneuver.
+  std::vector<double> energy;
+  Eigen::MatrixXd modal_energy;            // the same per mode, modes x samples
+  // The energy measured from the undeformed structure, sum of (u'^2 + lambda u^2)/2: it starts
+  // at the static deflection's energy (its powers: `power`).
+  std::vector<double> energy_from_undeformed;
+  Eigen::MatrixXd modal_energy_from_undeformed;  // modes x samples
   std::vector<double> kinetic_energy;      // |u'|^2 / 2, the vibration's share, ft lb
-  Eigen::MatrixXd modal_energy;            // modes x samples
   Eigen::MatrixXd u;                       // modal coordinates from the undeformed structure, modes x samples
   Eigen::MatrixXd hub_rotation;            // antenna hub rotation from the undeformed, body axes, rad; 3 x samples
   Eigen::MatrixXd shuttle_moment;          // maneuver + the shuttle's share of the control force, ft lb
@@ -82,7 +90,7 @@ struct ManeuverHistory {
   double maneuver_end = 0;                 // s
   OdeStats stats;
   // With record_power: the power of each term (ft lb/s; names in power_terms), terms x samples.
-  // Their sum is dE/dt of `energy`: the actuators' outputs, the gravity load, each contribution
+  // Their sum is dE/dt of `energy_from_undeformed`: the actuators' outputs, the gravity load, each contribution
   // that loads the structure, and the time-varying plant terms (Gbar, Kbar, follower stiffness).
   std::vector<std::string> power_terms;
   Eigen::MatrixXd power;

@@ -24,6 +24,8 @@ double window_mean(const std::vector<double>& t, const std::function<double(std:
   return n > 0 ? s / n : std::numeric_limits<double>::quiet_NaN();
 }
 
+double round_off_to_zero(double x, double scale, double relative) { return std::abs(x) <= relative * scale ? 0.0 : x; }
+
 ManeuverSummary summarize_maneuver(const QuasimodalModel& model, const ManeuverHistory& h, double output_dt) {
   ManeuverSummary out;
   const int n = static_cast<int>(h.t.size());
@@ -36,7 +38,9 @@ ManeuverSummary summarize_maneuver(const QuasimodalModel& model, const ManeuverH
   out.peak_energy = h.energy[peak_i];
   out.peak_energy_time = h.t[peak_i];
   out.dominant_mode = dominant + 1;
-  out.final_energy = h.energy.back();
+  for (double e : h.energy_from_undeformed) out.energy_scale = std::max(out.energy_scale, e);
+  out.final_energy = round_off_to_zero(h.energy.back(), out.energy_scale, kEnergyRoundOff);
+  out.final_energy_from_undeformed = h.energy_from_undeformed.back();
   // What is left at the end (and at the end of the maneuver): the rigid-body rotation beta.
   const auto beta_of = model.modes().middleRows(model.rotation_offset(), 3);
   out.rotation_error_at_end = beta_of * h.u.col(n - 1);
@@ -48,7 +52,8 @@ ManeuverSummary summarize_maneuver(const QuasimodalModel& model, const ManeuverH
   const int last_second = std::max(0, n - 1 - static_cast<int>(std::round(1.0 / output_dt)));
   double steady = 0;
   for (int i = last_second; i < n; ++i) steady += h.shuttle_moment(0, i) / (n - last_second);
-  out.steady_shuttle_moment_x = steady;
+  for (int i = 0; i < n; ++i) out.moment_scale = std::max(out.moment_scale, std::abs(h.shuttle_moment(0, i)));
+  out.steady_shuttle_moment_x = round_off_to_zero(steady, out.moment_scale, kMomentRoundOff);
   // The perturbation equations are linear: say so when the result leaves their range.
   for (int i = 0; i < n; ++i) out.max_rigid_rotation = std::max(out.max_rigid_rotation, (beta_of * h.u.col(i)).norm());
   if (out.max_rigid_rotation > deg2rad(kFirstOrderRotationLimitDeg))

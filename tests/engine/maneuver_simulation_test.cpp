@@ -129,8 +129,8 @@ TEST(ManeuverSimulation, AYawAboutTheCableWithDistributedForcesExcitesNothing) {
   // it. Not exactly: Eq. 12's forces act on the nominal shape, so the centrifugal load on the
   // static deflection is left, and the equilibrium's 0.1-deg tilt turns gravity a little.
   double drift = 0;
-  for (double e : h.energy) drift = std::max(drift, std::abs(e - h.energy[0]));
-  EXPECT_LT(drift, 0.02 * (peak(roll.energy) - roll.energy[0]));
+  for (double e : h.energy_from_undeformed) drift = std::max(drift, std::abs(e - h.energy_from_undeformed[0]));
+  EXPECT_LT(drift, 0.02 * (peak(roll.energy_from_undeformed) - roll.energy_from_undeformed[0]));
   EXPECT_LT(peak(h.kinetic_energy), 1e-3 * peak(roll.kinetic_energy));
 }
 
@@ -144,6 +144,49 @@ TEST(ManeuverSimulation, UncorrectedRollMainlyExcitesModeSevenWithLittleRigidErr
   EXPECT_EQ(r.summary.peak_energy, peak(r.history.energy));
   std::cout << "[ figures ] uncorrected 20-deg roll: maneuver ends " << r.history.maneuver_end << " s (paper 4.77), peak energy "
             << r.summary.peak_energy << " ft lb, dominant mode " << r.summary.dominant_mode << "\n";
+}
+
+// Issue 9 item 3: the vibration energy about the moving quasi-static equilibrium.
+TEST(ManeuverVibrationEnergy, IsZeroAtRestBeforeTheManeuverAndKeepsTheUndeformedMeasureApart) {
+  for (bool shape : {false, true}) {
+    ManeuverSimulationSpec s = roll20();
+    s.shape_control = shape;
+    const ManeuverResult r = simulate_maneuver(*lab().model, s);
+    const ManeuverHistory& h = r.history;
+    // At t = 0 the structure rests in the premaneuver static equilibrium: the reference itself.
+    EXPECT_LE(h.energy[0], kEnergyRoundOff * r.summary.energy_scale) << shape;
+    EXPECT_EQ(round_off_to_zero(h.energy[0], r.summary.energy_scale, kEnergyRoundOff), 0.0) << shape;
+    EXPECT_NEAR(h.energy_from_undeformed[0], 0.5 * lab().model->eigenvalues().dot(lab().model->static_deflection().cwiseAbs2()), 1e-12);
+    EXPECT_NEAR(h.modal_energy.col(100).sum(), h.energy[100], 1e-12 * r.summary.energy_scale);
+    EXPECT_GT(r.summary.peak_energy, 0.0);
+    EXPECT_GT(r.summary.peak_energy_time, 0.0);  // not the static deflection's energy at 0 s
+    EXPECT_EQ(r.summary.final_energy_from_undeformed, h.energy_from_undeformed.back());
+  }
+}
+
+TEST(ManeuverVibrationEnergy, ConvergesWithTheNumberOfModes) {
+  // Measured from the undeformed structure, the energy at 8 s changed by +73 % from 12 to 20
+  // modes and the dominant mode from 7 to 13 (the static deflection's high-mode content). About
+  // the quasi-static equilibrium the quasi-static part drops out. Stated tolerance: 2 %, the
+  // dominant mode exactly; the uncorrected roll (Fig. 13a) and shape + natural control (Fig. 15).
+  QuasimodalSetup qs;
+  qs.modal = lab().lc.modal;
+  qs.modal.eigen.count = 20;
+  qs.theta_to = 20 * kDeg;
+  const QuasimodalModel m20(lab().fs, qs);
+  const ManeuverResult a = simulate_maneuver(*lab().model, roll20()), b = simulate_maneuver(m20, roll20());
+  EXPECT_NEAR(b.history.energy.back(), a.history.energy.back(), 0.02 * a.history.energy.back());
+  EXPECT_EQ(a.summary.dominant_mode, b.summary.dominant_mode);
+  EXPECT_NEAR(b.summary.peak_energy, a.summary.peak_energy, 0.02 * a.summary.peak_energy);
+  std::cout << "[ figures ] vibration energy at 8 s, 12 / 20 modes: " << a.history.energy.back() << " / " << b.history.energy.back()
+            << " ft lb, dominant mode " << a.summary.dominant_mode << " / " << b.summary.dominant_mode << "; from the undeformed "
+            << a.history.energy_from_undeformed.back() << " / " << b.history.energy_from_undeformed.back() << "\n";
+}
+
+TEST(ManeuverSummary, RoundOffIsReportedAsZero) {
+  EXPECT_EQ(round_off_to_zero(6.8e-28, 26.0, kMomentRoundOff), 0.0);
+  EXPECT_EQ(round_off_to_zero(-1e-3, 26.0, kMomentRoundOff), -1e-3);
+  EXPECT_EQ(round_off_to_zero(0.0, 0.0, kEnergyRoundOff), 0.0);
 }
 
 TEST(ManeuverSimulation, RigidGravityCorrectionOvercompensatesByTheOrderOfTheAngle) {
@@ -197,7 +240,12 @@ TEST(ManeuverSimulation, ShapeAndNaturalControlNullifyTheVibration) {
   s.feedback.law = FeedbackLaw::Natural;
   const ManeuverHistory both = simulate_maneuver(*lab().model, s).history;
   const ManeuverHistory none = simulate_maneuver(*lab().model, roll20()).history;
-  EXPECT_LT(both.energy.back(), 1e-3 * none.energy.back());
+  // The vibration energy (about the quasi-static equilibrium): shape control's load step at
+  // t = 0 sets the premaneuver deflection vibrating (its peak, 0.091 ft lb at 0.24 s); by 8 s it
+  // is 1/390 of that peak and 1.45 % of the uncontrolled run's (the rest is mostly the
+  // uncontrolled mode 11). Stated: 2 % and 5 %.
+  EXPECT_LT(both.energy.back(), 0.02 * peak(both.energy));
+  EXPECT_LT(both.energy.back(), 0.05 * none.energy.back());
   EXPECT_LT(std::abs(both.hub_rotation(0, both.t.size() - 1)), 0.01 * std::abs(none.hub_rotation(0, none.t.size() - 1)));
 }
 
@@ -315,7 +363,7 @@ ManeuverResult check_energy_balance(const QuasimodalModel& model, ManeuverSimula
     for (int i = 1; i < n; ++i) gross += 0.5 * (std::abs(h.power(j, i - 1)) + std::abs(h.power(j, i))) * s.output_dt;
   for (int i = 2; i < n; i += 2) {
     work += s.output_dt / 3 * (total(i - 2) + 4 * total(i - 1) + total(i));
-    worst = std::max(worst, std::abs(h.energy[i] - h.energy[0] - work));
+    worst = std::max(worst, std::abs(h.energy_from_undeformed[i] - h.energy_from_undeformed[0] - work));
   }
   // Stated tolerance: 1e-7 of the gross work (measured: ~1e-8; CVODE rtol 1e-8, and Simpson's
   // rule is only O(dt^2) at the kinks of the bang-bang switches).
@@ -478,7 +526,7 @@ TEST(ManeuverSummary, AFailedIntegrationIsReportedWithTheHistoryReached) {
   EXPECT_LT(h.t.size(), 401u);
   EXPECT_EQ(h.modal_energy.cols(), static_cast<Eigen::Index>(h.t.size()));
   EXPECT_EQ(h.shuttle_moment.cols(), static_cast<Eigen::Index>(h.t.size()));
-  EXPECT_EQ(r.summary.final_energy, h.energy.back());
+  EXPECT_EQ(r.summary.final_energy, round_off_to_zero(h.energy.back(), r.summary.energy_scale, kEnergyRoundOff));
   // A complete run says so.
   const ManeuverResult ok = simulate_maneuver(*lab().model, roll20());
   EXPECT_TRUE(ok.summary.completed());
