@@ -169,9 +169,14 @@ export function modeCount(result) {
 export const logSafe = (ys) => ys.map((y) => (num(y) && y > 0 ? y : null));
 
 // Energy vs time: the total, and optionally each mode's share. [{name, x, y, mode?}]
-export function energySeries(result, { perMode = false, log = false } = {}) {
+// `energy`: the vibration energy about the moving quasi-static equilibrium (values at or below
+// the summary's round-off threshold are 0); `undeformed: true` gives the energy measured from the
+// undeformed structure instead (no per-mode shares in the result).
+export function energySeries(result, { perMode = false, log = false, undeformed = false } = {}) {
   const t = result?.time_s || [];
-  const fix = (ys) => (log ? logSafe(ys) : ys.map((y) => (num(y) ? y : null)));
+  const eps = result?.summary?.energy_round_off_ft_lb;
+  const fix = (ys) => { const c = ys.map((y) => (num(y) ? belowRoundoff(y, eps) : null)); return log ? logSafe(c) : c; };
+  if (undeformed) return [{ name: 'from undeformed', x: t, y: fix(result?.energy_from_undeformed || []) }];
   const out = [{ name: 'total', x: t, y: fix(result?.energy || []) }];
   if (perMode) {
     const f = modeFrequencies(result);
@@ -247,12 +252,14 @@ export function summaryRows(result, reference) {
   const paperMoment = s.paper_shape_control_moment_ft_lb ?? reference?.maneuver?.shape_control_steady_moment_ft_lb;
   const paperMode = reference?.maneuver?.mainly_excited_mode_fig13a;
   const err = Array.isArray(s.rotation_error_deg_at_end) ? s.rotation_error_deg_at_end : null;
+  const eps = s.energy_round_off_ft_lb;
   return [
     { key: 'end', label: 'Maneuver ends', unit: 's', value: man.final_time_s, paper: paperEnd },
-    { key: 'dominant', label: 'Dominant mode at peak energy', unit: '', value: num(dom) ? `mode ${dom}${num(f[dom - 1]) ? ` (${f[dom - 1].toFixed(3)} Hz)` : ''}` : null, paper: num(paperMode) ? `mode ${paperMode} (Fig. 13a)` : undefined },
-    { key: 'peak', label: 'Peak energy', unit: 'ft lb', value: s.peak_energy, note: num(s.peak_energy_time_s) ? `at ${s.peak_energy_time_s} s` : '' },
-    { key: 'final-energy', label: 'Final energy', unit: 'ft lb', value: s.final_energy },
-    { key: 'steady', label: 'Steady shuttle moment about x_O', unit: 'ft lb', value: s.steady_shuttle_moment_x_ft_lb ?? steadyMoment(result), paper: paperMoment, note: 'paper: with shape control' },
+    { key: 'dominant', label: 'Dominant mode at peak vibration energy', unit: '', value: num(dom) ? `mode ${dom}${num(f[dom - 1]) ? ` (${f[dom - 1].toFixed(3)} Hz)` : ''}` : null, paper: num(paperMode) ? `mode ${paperMode} (Fig. 13a)` : undefined },
+    { key: 'peak', label: 'Peak vibration energy (about the quasi-static equilibrium)', unit: 'ft lb', value: belowRoundoff(s.peak_energy, eps), note: num(s.peak_energy_time_s) ? `at ${s.peak_energy_time_s} s` : '' },
+    { key: 'final-energy', label: 'Final vibration energy', unit: 'ft lb', value: belowRoundoff(s.final_energy, eps) },
+    { key: 'final-energy-undeformed', label: 'Final energy from the undeformed structure (incl. static deflection)', unit: 'ft lb', value: s.final_energy_from_undeformed },
+    { key: 'steady', label: 'Steady shuttle moment about x_O', unit: 'ft lb', value: belowRoundoff(s.steady_shuttle_moment_x_ft_lb ?? steadyMoment(result), s.moment_round_off_ft_lb), paper: paperMoment, note: 'paper: with shape control' },
     { key: 'hub', label: 'Hub rotation about x_O at the end', unit: 'rad', value: s.hub_rotation_x_rad_at_end },
     { key: 'error', label: 'Rotation error at the end (x, y, z)', unit: 'deg', value: err },
   ];
@@ -290,4 +297,7 @@ export function pickColor(runs, palette) {
 // Numerical round-off printed as what it is: 0 (|x| below 1e-12 in the summary's ft, lb, s units;
 // the smallest physical figure the summary shows is ~1e-6).
 export const ROUNDOFF = 1e-12;
+// The engine's own round-off thresholds (summary.energy_round_off_ft_lb, moment_round_off_ft_lb:
+// a fixed fraction of the run's energy / moment scale): a value at or below one is 0.
+export const belowRoundoff = (x, eps) => (num(x) && num(eps) && Math.abs(x) <= eps ? 0 : x);
 export const cleanRoundoff = (x) => (num(x) && Math.abs(x) < ROUNDOFF ? 0 : x);

@@ -3,7 +3,7 @@ import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import {
   scenarioTitle, scenariosOf, paperNote, schemaDefaults, simulationParams, checkSimulationParams, checkPlanParams, runLabel, matchScenario, addRun, pickColor, cleanRoundoff,
-  modeFrequencies, energySeries, logSafe, xyzSeries, steadyMoment, planCurves, phaseSeries, PHASE_PLOTS, planFacts, summaryRows,
+  modeFrequencies, energySeries, logSafe, xyzSeries, steadyMoment, planCurves, phaseSeries, PHASE_PLOTS, planFacts, summaryRows, belowRoundoff,
   nearestSnapshot, controlOptions, gainScheduleDefaults, CONTROL_LABELS,
 } from '../js/maneuver.js';
 import { resultToCsv } from '../js/csv.js';
@@ -285,4 +285,24 @@ test('cleanRoundoff prints numerical noise as 0 and leaves real figures alone', 
   assert.equal(cleanRoundoff(1.2e-6), 1.2e-6);
   assert.equal(cleanRoundoff(-26.1), -26.1);
   assert.equal(cleanRoundoff(null), null);
+});
+
+test('vibration energy: round-off below the summary\'s thresholds prints as 0, the undeformed measure on request (issue 13 item 6)', () => {
+  const r = {
+    time_s: [0, 1, 2], energy: [1.5e-19, 0.02, 6.8e-28], energy_from_undeformed: [0.178, 0.2, 0.19], modal_energy: [[1e-19, 5e-20], [0.01, 0.01], [6e-28, 8e-29]],
+    summary: { peak_energy: 0.02, peak_energy_time_s: 1, final_energy: 0, final_energy_from_undeformed: 0.19, energy_round_off_ft_lb: 2e-15,
+      steady_shuttle_moment_x_ft_lb: 6.76e-28, moment_round_off_ft_lb: 2.6e-11 },
+  };
+  const [total] = energySeries(r);
+  assert.deepEqual(total.y, [0, 0.02, 0]);
+  const modes = energySeries(r, { perMode: true, log: true });
+  assert.deepEqual(modes[1].y, [null, 0.01, null]);
+  assert.deepEqual(energySeries(r, { undeformed: true })[0].y, [0.178, 0.2, 0.19]);
+  const rows = Object.fromEntries(summaryRows(r, null).map((x) => [x.key, x]));
+  assert.equal(rows.steady.value, 0);
+  assert.match(rows.peak.label, /vibration/i);
+  assert.equal(rows.peak.note, 'at 1 s');
+  assert.equal(rows['final-energy-undeformed'].value, 0.19);
+  assert.equal(belowRoundoff(-1e-3, 2.6e-11), -1e-3);
+  assert.equal(belowRoundoff(1e-30, undefined), 1e-30);
 });

@@ -87,13 +87,15 @@ async function mount(root, ctx) {
   // ---- simulation plots
   const shownMeta = () => ({ caption: captionFor(s.runs.filter((r) => r.visible)) });
   const currentMeta = () => ({ caption: captionFor(s.current ? [s.current] : []) });
-  const energy = plotCard('Energy vs time (Figs. 13-16a)', 'scole-maneuver-energy', { meta: shownMeta, subtitle: `Total energy, measured from the undeformed structure (it starts at the static deflection's); per-mode shares of the selected run on request. Green dashed: maneuver end; purple dotted: the paper's ${paperText(s.paperEnd, 's')}.` });
+  const energy = plotCard('Energy vs time (Figs. 13-16a)', 'scole-maneuver-energy', { meta: shownMeta, subtitle: `Vibration energy: kinetic plus strain energy of the motion about the moving quasi-static equilibrium (the static shape at the current attitude), zero before the maneuver; per-mode shares of the selected run, or the energy measured from the undeformed structure (it starts at the static deflection's), on request. Green dashed: maneuver end; purple dotted: the paper's ${paperText(s.paperEnd, 's')}.` });
   energy.plot.id = 'maneuver-energy-plot';
   const logBox = check('energy-log', 'log scale');
   const modesBox = check('energy-modes', 'per-mode energies (selected run)');
-  energy.card.insertBefore(el('div', { class: 'row plot-options' }, logBox.node, modesBox.node), energy.plot);
+  const undeformedBox = check('energy-undeformed', 'from the undeformed structure');
+  energy.card.insertBefore(el('div', { class: 'row plot-options' }, logBox.node, modesBox.node, undeformedBox.node), energy.plot);
   logBox.box.addEventListener('change', () => renderRuns());
   modesBox.box.addEventListener('change', () => renderRuns());
+  undeformedBox.box.addEventListener('change', () => renderRuns());
   const hub = plotCard('Hub rotation about x_O vs time (Figs. 15b, 16c)', 'scole-maneuver-hub-rotation', { meta: shownMeta, subtitle: 'From the undeformed structure at the commanded attitude (the premaneuver static deflection included).' });
   hub.plot.id = 'maneuver-hub-plot';
   const moment = plotCard('Command moments on the shuttle vs time (Fig. 14b)', 'scole-maneuver-shuttle-moments', { meta: currentMeta, subtitle: `Selected run. Dashed: the rigid maneuver moment alone; dotted: the paper's steady ${paperText(s.paperMoment, 'ft lb')} with shape control.` });
@@ -180,7 +182,7 @@ async function mount(root, ctx) {
   root.append(el('div', { class: 'split' }, planControls, el('div', { class: 'grid-plots' }, ...planCards.map((c) => c.card), planMoment.card)));
 
   Object.assign(s, { scenario, note, control, shape: shape.box, gravity: gravity.box, schedule: schedule.box, R, duration, runBtn, job, msg, runsBox, runsNote,
-    logBox: logBox.box, modesBox: modesBox.box, energy, hub, moment, effort, summary, viewport, snapTitle, snapRange, playBtn, factRange, factOut, factHint,
+    logBox: logBox.box, modesBox: modesBox.box, undeformedBox: undeformedBox.box, energy, hub, moment, effort, summary, viewport, snapTitle, snapRange, playBtn, factRange, factOut, factHint,
     angle, mmax, pa, pb, dt, bound, planBtn, planJob, planMsg, facts, planCards, planMoment });
   s.plots = [energy.plot, hub.plot, moment.plot, effort.plot, ...planCards.map((c) => c.plot), planMoment.plot];
 
@@ -471,16 +473,17 @@ function renderRuns() {
   if (shown.length) {
     // energy: every ticked run's total, the selected run's modes on request
     const log = s.logBox.checked;
-    const traces = shown.map((r) => ({ ...energySeries(r.result, { log })[0], name: runName(r), line: { color: r.color, width: r === cur ? 2.6 : 1.8 } }));
-    if (s.modesBox.checked && cur) {
+    const undeformed = s.undeformedBox.checked;
+    const traces = shown.map((r) => ({ ...energySeries(r.result, { log, undeformed })[0], name: runName(r), line: { color: r.color, width: r === cur ? 2.6 : 1.8 } }));
+    if (s.modesBox.checked && cur && !undeformed) {
       energySeries(cur.result, { perMode: true, log }).slice(1).forEach((m, k) => traces.push({
         ...m, name: `#${cur.n} ${m.name}`, legendgroup: 'modes', line: { color: MODE_COLORS[k % MODE_COLORS.length], width: 1.1, dash: 'dot' },
       }));
     }
-    const perMode = s.modesBox.checked && !!cur;
+    const perMode = s.modesBox.checked && !!cur && !undeformed;
     s.energy.card.classList.toggle('wide', perMode);
     s.energy.plot.classList.toggle('tall', perMode);
-    linePlot(s.energy.plot, { traces, ...marks, legendRight: perMode, x: { label: 'Time t', unit: 's' }, y: { label: 'Energy', unit: 'ft lb', extra: log ? { type: 'log', exponentformat: 'power' } : {} }, filename: 'scole-maneuver-energy' });
+    linePlot(s.energy.plot, { traces, ...marks, legendRight: perMode, x: { label: 'Time t', unit: 's' }, y: { label: undeformed ? 'Energy from the undeformed structure' : 'Vibration energy', unit: 'ft lb', extra: log ? { type: 'log', exponentformat: 'power' } : {} }, filename: 'scole-maneuver-energy' });
     linePlot(s.hub.plot, {
       traces: shown.map((r) => ({ name: runName(r), x: r.result.time_s, y: r.result.hub_rotation_rad?.x || [], line: { color: r.color, width: r === cur ? 2.4 : 1.6 } })),
       ...marks, shapes: [...marks.shapes, hline(0)], x: { label: 'Time t', unit: 's' }, y: { label: 'Hub rotation about x_O', unit: 'rad' }, filename: 'scole-maneuver-hub-rotation',
