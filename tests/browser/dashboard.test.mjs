@@ -602,6 +602,12 @@ await check('maneuver view: Fig. 15 scenario as a job, energy, hub rotation, mom
   const steady = await page.$$eval('#maneuver-summary tr[data-key="steady"] td', (td) => td.map((x) => x.textContent));
   assert(/-26/.test(steady[1]) && Number.isFinite(Number.parseFloat(steady[2])), `steady moment row: ${steady}`);
   assert(/mode \d+/.test(await page.textContent('#maneuver-summary tr[data-key="dominant"] td:last-child')), 'no dominant mode');
+  // issue 13 item 6: the vibration energy (about the quasi-static equilibrium) is 0 at t = 0, so the
+  // summary's peak is not the static deflection's "at 0 s"; round-off prints as 0
+  const peakRow = await page.$$eval('#maneuver-summary tr[data-key="peak"] td', (td) => td.map((x) => x.textContent));
+  assert(/vibration/i.test(peakRow[0]) && !/at 0 s/.test(peakRow[2]) && Number.parseFloat(peakRow[2]) > 0, `peak energy row: ${peakRow}`);
+  const e0 = await page.$eval('#maneuver-energy-plot', (p) => p.data[0].y[0]);
+  assert(e0 === 0, `vibration energy at t = 0 plotted as ${e0}, not 0`);
   // log axis and per-mode energies
   await page.check('#energy-log');
   await page.waitForFunction(() => document.querySelector('#maneuver-energy-plot')._fullLayout?.yaxis?.type === 'log');
