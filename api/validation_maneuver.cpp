@@ -114,6 +114,28 @@ std::string maneuver_validation_markdown() {
   md << "| gain schedule: steady hub x_O rotation (mean 6.5-7 s / 4.5-5 s) (Fig. 16c) | below "
      << fmt("%g", paper.at("gain_schedule").at("steady_error_ratio_after_2s_below").get<double>()) << " | " << fmt("%.3f", h7 / h5)
      << " (without the schedule: " << fmt("%.3f", f7 / f5) << ") | - |\n";
+  // Fig. 16 with the paper's discrete collocated actuators and sensors (actuator_realization).
+  const json disc = {{"shape_control", true}, {"control", "natural"}, {"actuator_realization", "discrete"}};
+  const ManeuverResult disc12 = simulate(disc);
+  json disc24p = disc;
+  disc24p["modes"] = 24;
+  const ManeuverResult disc24 = simulate(disc24p);
+  disc24p["gain_schedule"] = json::object();
+  const ManeuverResult disc24s = simulate(disc24p);
+  const ManeuverResult dist24 = simulate({{"shape_control", true}, {"control", "natural"}, {"modes", 24}});
+  auto mean_unc = [](const ManeuverHistory& h) { return window_mean(h.t, [&](std::size_t i) { return h.uncontrolled_energy[i]; }, 6.0, 8.0); };
+  md << "| discrete actuators (19 pairs), 12 modes: rank of the influence matrix; steady hub x_O 6.5-7 s, discrete / distributed | - | "
+     << disc12.history.actuator_rank << " (exact allocation); " << fmt("%.4f", mean_hub_x(disc12.history, 6.5, 7.0) / mean_hub_x(both.history, 6.5, 7.0)) << " | - |\n";
+  md << "| discrete actuators, 24 modes: rank; uncontrolled-mode (10-24) vibration energy 6-8 s, discrete / distributed (spillover) | - | "
+     << disc24.history.actuator_rank << "; " << fmt("%.2e", mean_unc(disc24.history)) << " / "
+     << fmt("%.2e ft lb", window_mean(dist24.history.t, [&](std::size_t i) { return dist24.history.modal_energy.col(i).tail(24 - 9).sum(); }, 6.0, 8.0)) << " | - |\n";
+  const double d5 = std::abs(mean_hub_x(disc24.history, 4.5, 5.0)), d7 = std::abs(mean_hub_x(disc24.history, 6.5, 7.0));
+  const double s5 = std::abs(mean_hub_x(disc24s.history, 4.5, 5.0)), s7 = std::abs(mean_hub_x(disc24s.history, 6.5, 7.0));
+  md << "| discrete actuators, 24 modes: steady hub x_O error 4.5-5 s (distributed: " << fmt("%.4f rad", std::abs(mean_hub_x(dist24.history, 4.5, 5.0)))
+     << ") | a steady error | " << fmt("%.4f rad", d5) << " | - |\n";
+  md << "| discrete actuators, 24 modes, gain schedule (Fig. 16c): hub x_O 6.5-7 s / 4.5-5 s; / the unscheduled run at 6.5-7 s | below "
+     << fmt("%g", paper.at("gain_schedule").at("steady_error_ratio_after_2s_below").get<double>()) << " | " << fmt("%.3f", s7 / s5) << " (unscheduled: "
+     << fmt("%.3f", d7 / d5) << "); " << fmt("%.3f", s7 / d7) << " | - |\n";
 
   // Closed-form control checks (Eqs. 22-32).
   md << "\n| control check | closed form | ours | difference |\n|---|---|---|---|\n";

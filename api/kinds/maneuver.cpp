@@ -91,6 +91,12 @@ const ParamTable<ManeuverSimulationSpec>& maneuver_params() {
                         "keeping the premaneuver deflection",
                         &S::shape_reference);
     t.boolean("time_varying_terms", true, "Gbar(t), Kbar(t) of Eq. 17", &S::time_varying_terms);
+    using Realization = ManeuverSimulationSpec::ActuatorRealization;
+    t.choice<Realization>("actuator_realization", {{"distributed", Realization::Distributed}, {"discrete", Realization::Discrete}}, "distributed",
+                          "how shape control and the modal laws act and sense (Fig. 16): distributed (modal forces and measurements); "
+                          "discrete: through the paper's collocated actuator/sensor pairs (or `actuators`), modal forces realized by least "
+                          "squares and modal estimates from the sensors, so that the modes they cannot reach get spillover",
+                          &S::realization);
     t.choice<FeedbackLaw>("control",
                           {{"none", FeedbackLaw::None},
                            {"natural", FeedbackLaw::Natural},
@@ -311,9 +317,11 @@ json normalize_maneuver(const json& spec) {
     if (!p.contains("rigid_body_modes") && support_of(model.custom) == Support::FreeFloating) out["rigid_body_modes"] = 6;
     if (out["control"] == "decentralized" && !extra.contains("actuators") && !has_paper_actuator_nodes(model.custom))
       throw invalid_field("params.actuators", "decentralized control on this structure needs actuators (the paper's list names the lab's nodes)");
+    if (out["actuator_realization"] == "discrete" && !extra.contains("actuators") && !has_paper_actuator_nodes(model.custom))
+      throw invalid_field("params.actuators", "discrete actuators on this structure need actuators (the paper's list names the lab's nodes)");
   }
-  if (extra.contains("actuators") && out["control"] != "decentralized")
-    throw invalid_field("params.actuators", "places decentralized control's actuators: needs control = decentralized");
+  if (extra.contains("actuators") && out["control"] != "decentralized" && out["actuator_realization"] != "discrete")
+    throw invalid_field("params.actuators", "places the discrete actuators: needs control = decentralized or actuator_realization = discrete");
   // Rules across fields.
   const int modes = out["modes"];
   if (!p.contains("controlled_modes")) out["controlled_modes"] = std::min(out["controlled_modes"].get<int>(), modes);
@@ -438,6 +446,11 @@ json run_maneuver(const json& spec, const ProgressFn& progress) {
               {"hub_rotation_rad", xyz_json(h.hub_rotation)}, {"shuttle_moment_ft_lb", xyz_json(h.shuttle_moment)},
               {"maneuver_moment_ft_lb", xyz_json(h.maneuver_moment)}, {"modal_effort", h.modal_effort}};
   if (!h.R.empty()) out["R"] = h.R;
+  if (sim.realization == ManeuverSimulationSpec::ActuatorRealization::Discrete) {
+    out["uncontrolled_energy"] = h.uncontrolled_energy;
+    out["actuators"] = {{"count", static_cast<int>(sim.feedback.actuators.size())}, {"influence_rank", h.actuator_rank},
+                        {"allocation_exact", h.actuator_rank >= k}};
+  }
   const Eigen::VectorXd freqs = qm.frequencies_hz();
   const std::vector<double> f(freqs.data(), freqs.data() + k);
   out["modes"] = {{"frequencies_hz", f}, {"count", k}};
@@ -504,6 +517,10 @@ json maneuver_schema() {
       {{"name", "fig15-shape-and-natural"}, {"summary", "maneuver + shape + natural control (Figs. 12d, 15)"}, {"params", {{"shape_control", true}, {"control", "natural"}}}},
       {{"name", "fig16-gain-schedule"}, {"summary", "shape + natural control, R lowered 10 % per sample from 0.01 to 0.0005 from t = 5 s"},
        {"params", {{"shape_control", true}, {"control", "natural"}, {"gain_schedule", {{"start_s", 5.0}, {"R_to", 0.0005}, {"decrease", 0.1}, {"sample_dt_s", 0.01}}}}}},
+      {{"name", "fig16-discrete-actuators"},
+       {"summary", "Fig. 16 with the paper's 19 discrete collocated actuator/sensor pairs, 24 modes (12 would be allocated exactly), gain schedule from t = 5 s"},
+       {"params", {{"shape_control", true}, {"control", "natural"}, {"actuator_realization", "discrete"}, {"modes", 24},
+                   {"gain_schedule", {{"start_s", 5.0}, {"R_to", 0.0005}, {"decrease", 0.1}, {"sample_dt_s", 0.01}}}}}},
       {{"name", "uniform-damping"}, {"summary", "shape control + uniform damping (Eq. 32), rho = -1/s"}, {"params", {{"shape_control", true}, {"control", "uniform-damping"}}}},
       {{"name", "decentralized"}, {"summary", "shape control + decentralized collocated control (Eq. 34) with the paper's 19 listed actuators, rho = -1/s"},
        {"params", {{"shape_control", true}, {"control", "decentralized"}}}},

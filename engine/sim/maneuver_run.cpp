@@ -91,6 +91,18 @@ ManeuverRun::ManeuverRun(const QuasimodalModel& plant, const ManeuverSimulationS
   ref_A2_.resize(k, k);
   ref_kkt_ = Eigen::MatrixXd::Zero(k + 3, k + 3);
   ref_y_ = initial_state();
+  if (spec_.realization == ManeuverSimulationSpec::ActuatorRealization::Discrete) {
+    discrete_realization_ = true;
+    const Eigen::MatrixXd B = actuator_influence(plant, spec_.feedback.actuators).modal;  // k x n
+    // P = U_r U_r^T over the singular vectors of B above 1e-10 of the largest singular value.
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(B, Eigen::ComputeThinU);
+    const Eigen::VectorXd& sv = svd.singularValues();
+    while (actuator_rank_ < sv.size() && sv(actuator_rank_) > 1e-10 * sv(0)) ++actuator_rank_;
+    const Eigen::MatrixXd Ur = svd.matrixU().leftCols(actuator_rank_);
+    projection_ = Ur * Ur.transpose();
+    estimated_y_ = Eigen::VectorXd::Zero(layout_.size);
+    estimated_acceleration_ = Eigen::VectorXd::Zero(k);
+  }
 }
 
 // The open-loop commands at t (the rigid motion's attitude; the state does not enter).
@@ -101,6 +113,7 @@ void ManeuverRun::open_loop_command(double t, Eigen::VectorXd& c) {
   const ManeuverPoint p{t, rigid, Vector3d::Zero(), Vector3d::Zero(), ref_y_, layout_, ref_gravity_change_, ref_gravity_load_, ref_v_};
   c.setZero();
   for (const auto& ct : contributions_) ct->add_open_loop_commands(p, c);
+  if (discrete_realization_) c = (projection_ * c).eval();  // as the discrete actuators realize it
 }
 
 // The static problem at t: the stiffness A and load of the quasimodal equations at rest at
@@ -233,8 +246,18 @@ void ManeuverRun::evaluate_loads(const ManeuverPoint& p) {
 }
 
 void ManeuverRun::rhs(double t, const Eigen::VectorXd& y, Eigen::VectorXd& ydot) {
-  const ManeuverPoint p = point(t, y);
-  evaluate_loads(p);
+  const ManeuverPoint truth = point(t, y);
+  evaluate_loads(truth);
+  if (discrete_realization_) {
+    // The laws see the collocated sensors' modal estimates P u, P u', P u''.
+    estimated_y_ = y;
+    layout_.u.of(estimated_y_).noalias() = projection_ * layout_.u.of(y);
+    layout_.v.of(estimated_y_).noalias() = projection_ * layout_.v.of(y);
+    estimated_acceleration_.noalias() = projection_ * ws_.acceleration;
+  }
+  const ManeuverPoint p = discrete_realization_
+                              ? ManeuverPoint{t, truth.rigid, truth.w, truth.wdot, estimated_y_, layout_, ws_.gravity_change, ws_.gravity_load, estimated_acceleration_}
+                              : truth;
   ws_.modal_command.setZero();
   ws_.discrete_command.setZero();
   const double a = spec_.plan.a, b = spec_.plan.b;
@@ -245,6 +268,10 @@ void ManeuverRun::rhs(double t, const Eigen::VectorXd& y, Eigen::VectorXd& ydot)
     if (share < shares_ && static_cast<int>(i) == modal_commanders_[share]) {
       ws_.share_command.setZero();
       c->add_commands(p, ws_.share_command, ws_.discrete_command);
+      if (discrete_realization_) {
+        ws_.scratch.noalias() = projection_ * ws_.share_command;
+        ws_.share_command = ws_.scratch;
+      }
       ws_.modal_command += ws_.share_command;
       const StateBlock block{layout_.modal_actuator_shares.start + share * k, k};
       block.of(ydot) = a * block.of(y) + b * ws_.share_command;
@@ -254,6 +281,10 @@ void ManeuverRun::rhs(double t, const Eigen::VectorXd& y, Eigen::VectorXd& ydot)
     }
   }
 
+  if (discrete_realization_) {  // realized by the discrete actuators: B B^+ f_c (P idempotent: shares stay)
+    ws_.scratch.noalias() = projection_ * ws_.modal_command;
+    ws_.modal_command = ws_.scratch;
+  }
   const auto f = layout_.modal_actuators.of(y);
   layout_.u.of(ydot) = layout_.v.of(y);
   layout_.v.of(ydot) = ws_.acceleration;
@@ -280,6 +311,11 @@ void ManeuverRun::record_sample(int i, double t, const Eigen::VectorXd& y, Maneu
   reference(t, u, v, u_ref, v_ref);
   h.modal_energy.col(i) = 0.5 * ((v - v_ref).cwiseAbs2() + lambda.cwiseProduct((u - u_ref).cwiseAbs2()));
   h.energy.push_back(h.modal_energy.col(i).sum());
+  if (discrete_realization_) {
+    const int c = spec_.feedback.controlled_modes;
+    h.uncontrolled_energy.push_back(h.modal_energy.col(i).tail(u.size() - c).sum());
+    h.actuator_rank = actuator_rank_;
+  }
   h.kinetic_energy.push_back(0.5 * v.squaredNorm());
   h.u.col(i) = u;
   h.hub_rotation.col(i) = plant_.hub_rotation() * u;

@@ -90,6 +90,12 @@ class ManeuverRun {
   ManeuverStateLayout layout_;
   ManeuverWorkspace ws_;
 
+  // Discrete realization (ManeuverSimulationSpec::realization): the projection P = B B^+ (k x k)
+  // applied to the modal commands and, as the sensors' modal estimate, to what the laws see.
+  bool discrete_realization_ = false;
+  int actuator_rank_ = 0;
+  Eigen::MatrixXd projection_;
+  Eigen::VectorXd estimated_y_, estimated_acceleration_;
   // The quasi-static reference (reference()): its open-loop actuator output and buffers.
   void open_loop_command(double t, Eigen::VectorXd& c);
   void static_problem(double t, const Eigen::VectorXd& f_ol, Eigen::VectorXd& rhs, Eigen::MatrixXd& A);

@@ -58,6 +58,14 @@ struct ManeuverSimulationSpec {
   // out too) or the premaneuver static configuration (only the change of the load cancelled).
   enum class ShapeReference { Undeformed, Premaneuver } shape_reference = ShapeReference::Undeformed;
   bool time_varying_terms = true;  // Gbar(t), Kbar(t) of Eq. 17 (off: the constant premaneuver model)
+  // How the modal actuators and sensors of shape control and the modal laws are realized (Fig. 16):
+  // Distributed: modal forces and modal measurements as such (the paper's Figs. 12-15);
+  // Discrete: through the collocated actuator/sensor pairs `feedback.actuators` (the paper's list):
+  // a modal command f_c becomes actuator commands F_c = B^+ f_c (least squares, B = X^T b the
+  // influence matrix, k x n), realizing B B^+ f_c; the laws see the modal estimates from the
+  // sensors s = B^T u, u_est = (B^T)^+ s. Both are the projection P = B B^+ onto range(B): exact
+  // when rank B = k (the 19 pairs and 12 modes), spillover into the rest otherwise.
+  enum class ActuatorRealization { Distributed, Discrete } realization = ActuatorRealization::Distributed;
   FeedbackSpec feedback;
   double duration = 8.0;           // s
   double output_dt = 0.02;         // s
@@ -80,6 +88,10 @@ struct ManeuverHistory {
   std::vector<double> energy_from_undeformed;
   Eigen::MatrixXd modal_energy_from_undeformed;  // modes x samples
   std::vector<double> kinetic_energy;      // |u'|^2 / 2, the vibration's share, ft lb
+  // Discrete realization only: the vibration energy of the modes without feedback (those above
+  // controlled_modes): the spillover, ft lb; and the rank of the influence matrix B.
+  std::vector<double> uncontrolled_energy;
+  int actuator_rank = 0;
   Eigen::MatrixXd u;                       // modal coordinates from the undeformed structure, modes x samples
   Eigen::MatrixXd hub_rotation;            // antenna hub rotation from the undeformed, body axes, rad; 3 x samples
   Eigen::MatrixXd shuttle_moment;          // maneuver + the shuttle's share of the control force, ft lb

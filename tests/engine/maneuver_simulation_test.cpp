@@ -183,6 +183,55 @@ TEST(ManeuverVibrationEnergy, ConvergesWithTheNumberOfModes) {
             << a.history.energy_from_undeformed.back() << " / " << b.history.energy_from_undeformed.back() << "\n";
 }
 
+// Issue 9 item 4: Fig. 16 with discrete actuators and collocated sensors.
+TEST(ManeuverDiscreteActuators, TwelveModesAreAllocatedExactlyMoreModesGetSpillover) {
+  ManeuverSimulationSpec s = roll20();
+  s.shape_control = true;
+  s.feedback.law = FeedbackLaw::Natural;
+  ManeuverSimulationSpec d = s;
+  d.realization = ManeuverSimulationSpec::ActuatorRealization::Discrete;
+  // 19 pairs and 12 modes: B (12 x 19) has full rank, the least-squares allocation and the modal
+  // estimates are exact, the run is the distributed one to the integration tolerance.
+  const ManeuverHistory a = simulate_maneuver(*lab().model, s).history, b = simulate_maneuver(*lab().model, d).history;
+  EXPECT_EQ(b.actuator_rank, 12);
+  double worst = 0;
+  for (std::size_t i = 0; i < a.t.size(); ++i) worst = std::max(worst, std::abs(a.hub_rotation(0, i) - b.hub_rotation(0, i)));
+  EXPECT_LT(worst, 1e-6 * a.hub_rotation.row(0).cwiseAbs().maxCoeff());
+  EXPECT_TRUE(a.uncontrolled_energy.empty());
+  ASSERT_EQ(b.uncontrolled_energy.size(), b.t.size());
+  // 24 modes: rank 19 < 24, the actuators cannot realize every modal force, so the modes
+  // without feedback (10-24) get spillover and the shape is held only approximately.
+  QuasimodalSetup qs;
+  qs.modal = lab().lc.modal;
+  qs.modal.eigen.count = 24;
+  qs.theta_to = 20 * kDeg;
+  const QuasimodalModel m24(lab().fs, qs);
+  const ManeuverHistory a24 = simulate_maneuver(m24, s).history, d24 = simulate_maneuver(m24, d).history;
+  EXPECT_LE(d24.actuator_rank, 19);
+  const double spill = window_mean(d24.t, [&](size_t i) { return d24.uncontrolled_energy[i]; }, 6, 8);
+  double spill_distributed = 0;
+  for (int i = at_time(a24, 6.0); i < static_cast<int>(a24.t.size()); ++i)
+    spill_distributed += a24.modal_energy.col(i).tail(24 - 9).sum() / (a24.t.size() - at_time(a24, 6.0));
+  // Measured (24 modes): rank 18; uncontrolled-mode vibration energy 6-8 s 0.00762 ft lb
+  // (distributed: 0.00765, mostly shape control's load step at t = 0 in mode 11); the steady
+  // hub error is the discrete actuators' mark: 0.115 rad at 4.5-5 s (distributed 0.0011).
+  EXPECT_GT(spill, 0.0);
+  EXPECT_GT(std::abs(mean_hub_x(d24, 4.5, 5.0)), 10 * std::abs(mean_hub_x(a24, 4.5, 5.0)));
+  ManeuverSimulationSpec ds = d;
+  ds.feedback.schedule = GainSchedule{};
+  const ManeuverHistory s24 = simulate_maneuver(m24, ds).history;
+  const double e5 = std::abs(mean_hub_x(s24, 4.5, 5.0)), e7 = std::abs(mean_hub_x(s24, 6.5, 7.0));
+  const double f5 = std::abs(mean_hub_x(d24, 4.5, 5.0)), f7 = std::abs(mean_hub_x(d24, 6.5, 7.0));
+  std::cout << "[ figures ] discrete actuators, 24 modes: rank " << d24.actuator_rank << ", uncontrolled-mode energy 6-8 s " << spill
+            << " ft lb (distributed " << spill_distributed << "); steady hub x 4.5-5 s " << f5 << " rad; 6.5-7 s / 4.5-5 s with the schedule "
+            << e7 / e5 << ", without " << f7 / f5 << "; distributed hub x 6.5-7 s " << std::abs(mean_hub_x(a24, 6.5, 7.0)) << "\n";
+  // Fig. 16c: "the steady-state error is reduced by more than one-half within 2 s". Measured:
+  // 6.5-7 s vs 4.5-5 s 0.58 with the schedule (the unscheduled error grows, x 1.20), and against
+  // the unscheduled run at 6.5-7 s 0.49 (30 modes: 0.58 / 0.48, 40: 0.59 / 0.48).
+  EXPECT_LT(e7, 0.7 * e5);
+  EXPECT_LT(e7, 0.5 * f7);
+}
+
 TEST(ManeuverSummary, RoundOffIsReportedAsZero) {
   EXPECT_EQ(round_off_to_zero(6.8e-28, 26.0, kMomentRoundOff), 0.0);
   EXPECT_EQ(round_off_to_zero(-1e-3, 26.0, kMomentRoundOff), -1e-3);
