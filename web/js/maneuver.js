@@ -146,6 +146,8 @@ export function runLabel(params = {}, defaults = {}) {
   if (params.gravity_correction) parts.push('gravity correction');
   if (params.gain_schedule) parts.push('R scheduled');
   if (params.maneuver_actuation === 'distributed') parts.push('distributed actuation');
+  if (params.actuator_realization === 'discrete') parts.push('discrete actuators');
+  if (num(params.modes) && num(defaults.modes) && params.modes !== defaults.modes) parts.push(`${params.modes} modes`);
   if (params.time_varying_terms === false) parts.push('no time-varying terms');
   if (num(params.duration_s) && params.duration_s !== defaults.duration_s) parts.push(`${params.duration_s} s`);
   return parts.join(' + ');
@@ -171,12 +173,14 @@ export const logSafe = (ys) => ys.map((y) => (num(y) && y > 0 ? y : null));
 // Energy vs time: the total, and optionally each mode's share. [{name, x, y, mode?}]
 // `energy`: the vibration energy about the moving quasi-static equilibrium (values at or below
 // the summary's round-off threshold are 0); `undeformed: true` gives the energy measured from the
-// undeformed structure instead (no per-mode shares in the result).
-export function energySeries(result, { perMode = false, log = false, undeformed = false } = {}) {
+// undeformed structure instead (no per-mode shares in the result); `spillover: true` the
+// discrete-actuator runs' energy of the modes without feedback (empty for other runs).
+export function energySeries(result, { perMode = false, log = false, undeformed = false, spillover = false } = {}) {
   const t = result?.time_s || [];
   const eps = result?.summary?.energy_round_off_ft_lb;
   const fix = (ys) => { const c = ys.map((y) => (num(y) ? belowRoundoff(y, eps) : null)); return log ? logSafe(c) : c; };
   if (undeformed) return [{ name: 'from undeformed', x: t, y: fix(result?.energy_from_undeformed || []) }];
+  if (spillover) return Array.isArray(result?.uncontrolled_energy) ? [{ name: 'uncontrolled modes (spillover)', x: t, y: fix(result.uncontrolled_energy) }] : [];
   const out = [{ name: 'total', x: t, y: fix(result?.energy || []) }];
   if (perMode) {
     const f = modeFrequencies(result);
@@ -253,6 +257,8 @@ export function summaryRows(result, reference) {
   const paperMode = reference?.maneuver?.mainly_excited_mode_fig13a;
   const err = Array.isArray(s.rotation_error_deg_at_end) ? s.rotation_error_deg_at_end : null;
   const eps = s.energy_round_off_ft_lb;
+  const act = result?.actuators && typeof result.actuators === 'object' ? result.actuators : null;
+  const unc = Array.isArray(result?.uncontrolled_energy) ? result.uncontrolled_energy : [];
   return [
     { key: 'end', label: 'Maneuver ends', unit: 's', value: man.final_time_s, paper: paperEnd },
     { key: 'dominant', label: 'Dominant mode at peak vibration energy', unit: '', value: num(dom) ? `mode ${dom}${num(f[dom - 1]) ? ` (${f[dom - 1].toFixed(3)} Hz)` : ''}` : null, paper: num(paperMode) ? `mode ${paperMode} (Fig. 13a)` : undefined },
@@ -261,6 +267,8 @@ export function summaryRows(result, reference) {
     { key: 'final-energy-undeformed', label: 'Final energy from the undeformed structure (incl. static deflection)', unit: 'ft lb', value: s.final_energy_from_undeformed },
     { key: 'steady', label: 'Steady shuttle moment about x_O', unit: 'ft lb', value: belowRoundoff(s.steady_shuttle_moment_x_ft_lb ?? steadyMoment(result), s.moment_round_off_ft_lb), paper: paperMoment, note: 'paper: with shape control' },
     { key: 'hub', label: 'Hub rotation about x_O at the end', unit: 'rad', value: s.hub_rotation_x_rad_at_end },
+    { key: 'actuators', label: 'Discrete actuators (Fig. 16): count, rank of the influence matrix', unit: '', value: act ? `${act.count}, rank ${act.influence_rank}${act.allocation_exact ? ' (exact allocation)' : ''}` : null },
+    { key: 'spillover', label: 'Uncontrolled-mode vibration energy at the end (spillover)', unit: 'ft lb', value: unc.length ? belowRoundoff(unc[unc.length - 1], eps) : null },
     { key: 'error', label: 'Rotation error at the end (x, y, z)', unit: 'deg', value: err },
   ];
 }

@@ -306,3 +306,14 @@ test('vibration energy: round-off below the summary\'s thresholds prints as 0, t
   assert.equal(belowRoundoff(-1e-3, 2.6e-11), -1e-3);
   assert.equal(belowRoundoff(1e-30, undefined), 1e-30);
 });
+
+test('discrete actuators (Fig. 16): spillover series, summary rows and label', () => {
+  const r = { time_s: [0, 1], energy: [0, 1e-3], uncontrolled_energy: [0, 4e-4], actuators: { count: 19, influence_rank: 18, allocation_exact: false }, summary: { energy_round_off_ft_lb: 1e-15 } };
+  assert.deepEqual(energySeries(r, { spillover: true })[0].y, [0, 4e-4]);
+  assert.deepEqual(energySeries({ time_s: [0] }, { spillover: true }), []);
+  const rows = Object.fromEntries(summaryRows(r, null).map((x) => [x.key, x]));
+  assert.equal(rows.actuators.value, '19, rank 18');
+  assert.equal(rows.spillover.value, 4e-4);
+  assert.equal(Object.fromEntries(summaryRows({}, null).map((x) => [x.key, x])).spillover.value, null);
+  assert.match(runLabel({ control: 'natural', shape_control: true, actuator_realization: 'discrete', modes: 24 }, { modes: 12, R: 0.01 }), /discrete actuators \+ 24 modes/);
+});

@@ -480,6 +480,9 @@ function renderRuns() {
         ...m, name: `#${cur.n} ${m.name}`, legendgroup: 'modes', line: { color: MODE_COLORS[k % MODE_COLORS.length], width: 1.1, dash: 'dot' },
       }));
     }
+    if (cur && !undeformed) {  // Fig. 16 with discrete actuators: the spillover into the modes without feedback
+      energySeries(cur.result, { log, spillover: true }).forEach((m) => traces.push({ ...m, name: `#${cur.n} ${m.name}`, line: { color: cur.color, width: 1.4, dash: 'dash' } }));
+    }
     const perMode = s.modesBox.checked && !!cur && !undeformed;
     s.energy.card.classList.toggle('wide', perMode);
     s.energy.plot.classList.toggle('tall', perMode);
