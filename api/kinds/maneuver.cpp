@@ -91,6 +91,12 @@ const ParamTable<ManeuverSimulationSpec>& maneuver_params() {
                         "keeping the premaneuver deflection",
                         &S::shape_reference);
     t.boolean("time_varying_terms", true, "Gbar(t), Kbar(t) of Eq. 17", &S::time_varying_terms);
+    using Realization = ManeuverSimulationSpec::ActuatorRealization;
+    t.choice<Realization>("actuator_realization", {{"distributed", Realization::Distributed}, {"discrete", Realization::Discrete}}, "distributed",
+                          "how shape control and the modal laws act and sense (Fig. 16): distributed (modal forces and measurements); "
+                          "discrete: through the paper's collocated actuator/sensor pairs (or `actuators`), modal forces realized by least "
+                          "squares and modal estimates from the sensors, so that the modes they cannot reach get spillover",
+                          &S::realization);
     t.choice<FeedbackLaw>("control",
                           {{"none", FeedbackLaw::None},
                            {"natural", FeedbackLaw::Natural},
@@ -311,9 +317,11 @@ json normalize_maneuver(const json& spec) {
     if (!p.contains("rigid_body_modes") && support_of(model.custom) == Support::FreeFloating) out["rigid_body_modes"] = 6;
     if (out["control"] == "decentralized" && !extra.contains("actuators") && !has_paper_actuator_nodes(model.custom))
       throw invalid_field("params.actuators", "decentralized control on this structure needs actuators (the paper's list names the lab's nodes)");
+    if (out["actuator_realization"] == "discrete" && !extra.contains("actuators") && !has_paper_actuator_nodes(model.custom))
+      throw invalid_field("params.actuators", "discrete actuators on this structure need actuators (the paper's list names the lab's nodes)");
   }
-  if (extra.contains("actuators") && out["control"] != "decentralized")
-    throw invalid_field("params.actuators", "places decentralized control's actuators: needs control = decentralized");
+  if (extra.contains("actuators") && out["control"] != "decentralized" && out["actuator_realization"] != "discrete")
+    throw invalid_field("params.actuators", "places the discrete actuators: needs control = decentralized or actuator_realization = discrete");
   // Rules across fields.
   const int modes = out["modes"];
   if (!p.contains("controlled_modes")) out["controlled_modes"] = std::min(out["controlled_modes"].get<int>(), modes);
@@ -366,7 +374,9 @@ json degrees_json(const Vector3d& rad) { return {rad2deg(rad.x()), rad2deg(rad.y
 json summary_json(const ManeuverSummary& s) {
   return {{"termination", s.completed() ? "completed" : "failed"}, {"message", s.message},
           {"peak_energy", s.peak_energy}, {"peak_energy_time_s", s.peak_energy_time}, {"dominant_mode", s.dominant_mode},
-          {"final_energy", s.final_energy}, {"rotation_error_deg_at_end", degrees_json(s.rotation_error_at_end)},
+          {"final_energy", s.final_energy}, {"final_energy_from_undeformed", s.final_energy_from_undeformed},
+          {"energy_round_off_ft_lb", kEnergyRoundOff * s.energy_scale}, {"moment_round_off_ft_lb", kMomentRoundOff * s.moment_scale},
+          {"rotation_error_deg_at_end", degrees_json(s.rotation_error_at_end)},
           {"rotation_error_deg_at_maneuver_end", degrees_json(s.rotation_error_at_maneuver_end)},
           {"hub_rotation_x_rad_at_end", s.hub_rotation_x_at_end}, {"steady_shuttle_moment_x_ft_lb", s.steady_shuttle_moment_x},
           {"paper_shape_control_moment_ft_lb", kPaperShapeMoment}, {"warnings", s.warnings}};
@@ -432,10 +442,15 @@ json run_maneuver(const json& spec, const ProgressFn& progress) {
   for (int i = 0; i < n; ++i) modal_energy.push_back(std::vector<double>(h.modal_energy.col(i).data(), h.modal_energy.col(i).data() + k));
   json theta = json::array();
   for (double x : h.theta) theta.push_back(rad2deg(x));
-  json out = {{"time_s", h.t}, {"theta_deg", theta}, {"energy", h.energy}, {"kinetic_energy", h.kinetic_energy}, {"modal_energy", modal_energy},
+  json out = {{"time_s", h.t}, {"theta_deg", theta}, {"energy", h.energy}, {"energy_from_undeformed", h.energy_from_undeformed}, {"kinetic_energy", h.kinetic_energy}, {"modal_energy", modal_energy},
               {"hub_rotation_rad", xyz_json(h.hub_rotation)}, {"shuttle_moment_ft_lb", xyz_json(h.shuttle_moment)},
               {"maneuver_moment_ft_lb", xyz_json(h.maneuver_moment)}, {"modal_effort", h.modal_effort}};
   if (!h.R.empty()) out["R"] = h.R;
+  if (sim.realization == ManeuverSimulationSpec::ActuatorRealization::Discrete) {
+    out["uncontrolled_energy"] = h.uncontrolled_energy;
+    out["actuators"] = {{"count", static_cast<int>(sim.feedback.actuators.size())}, {"influence_rank", h.actuator_rank},
+                        {"allocation_exact", h.actuator_rank >= k}};
+  }
   const Eigen::VectorXd freqs = qm.frequencies_hz();
   const std::vector<double> f(freqs.data(), freqs.data() + k);
   out["modes"] = {{"frequencies_hz", f}, {"count", k}};
@@ -468,7 +483,8 @@ json run_maneuver(const json& spec, const ProgressFn& progress) {
   out["solver"] = {{"integrator", "CVODE Adams"}, {"steps", h.stats.steps}, {"rhs_evaluations", h.stats.rhs_evaluations}};
   out["timing_ms"] = {{"model", ms.model_ms}, {"integration", ms.integration_ms},
                       {"total", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count()}};
-  out["units"] = {{"time", "s"}, {"angle", "deg"}, {"energy", "ft lb (mass-normalised modes; from the undeformed structure, so it starts at the static deflection's)"}, {"moment", "ft lb, body axes"},
+  out["units"] = {{"time", "s"}, {"angle", "deg"}, {"energy", "ft lb (mass-normalised modes): vibration energy, kinetic plus strain energy of the perturbation from the moving quasi-static equilibrium (the static shape at the current attitude, shuttle held, under gravity and the open-loop shape control as realized); zero before the maneuver"},
+                  {"energy_from_undeformed", "ft lb: the same sum measured from the undeformed structure (starts at the static deflection's energy)"}, {"moment", "ft lb, body axes"},
                   {"rotation", "rad, body axes, from the undeformed structure at the commanded attitude"}, {"modal_effort", "integral of |f|^2 dt, modal units"}};
   report_progress(progress, 1.0, "done");
   return out;
@@ -501,6 +517,10 @@ json maneuver_schema() {
       {{"name", "fig15-shape-and-natural"}, {"summary", "maneuver + shape + natural control (Figs. 12d, 15)"}, {"params", {{"shape_control", true}, {"control", "natural"}}}},
       {{"name", "fig16-gain-schedule"}, {"summary", "shape + natural control, R lowered 10 % per sample from 0.01 to 0.0005 from t = 5 s"},
        {"params", {{"shape_control", true}, {"control", "natural"}, {"gain_schedule", {{"start_s", 5.0}, {"R_to", 0.0005}, {"decrease", 0.1}, {"sample_dt_s", 0.01}}}}}},
+      {{"name", "fig16-discrete-actuators"},
+       {"summary", "Fig. 16 with the paper's 19 discrete collocated actuator/sensor pairs, 24 modes (12 would be allocated exactly), gain schedule from t = 5 s"},
+       {"params", {{"shape_control", true}, {"control", "natural"}, {"actuator_realization", "discrete"}, {"modes", 24},
+                   {"gain_schedule", {{"start_s", 5.0}, {"R_to", 0.0005}, {"decrease", 0.1}, {"sample_dt_s", 0.01}}}}}},
       {{"name", "uniform-damping"}, {"summary", "shape control + uniform damping (Eq. 32), rho = -1/s"}, {"params", {{"shape_control", true}, {"control", "uniform-damping"}}}},
       {{"name", "decentralized"}, {"summary", "shape control + decentralized collocated control (Eq. 34) with the paper's 19 listed actuators, rho = -1/s"},
        {"params", {{"shape_control", true}, {"control", "decentralized"}}}},

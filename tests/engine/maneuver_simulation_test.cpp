@@ -129,8 +129,8 @@ TEST(ManeuverSimulation, AYawAboutTheCableWithDistributedForcesExcitesNothing) {
   // it. Not exactly: Eq. 12's forces act on the nominal shape, so the centrifugal load on the
   // static deflection is left, and the equilibrium's 0.1-deg tilt turns gravity a little.
   double drift = 0;
-  for (double e : h.energy) drift = std::max(drift, std::abs(e - h.energy[0]));
-  EXPECT_LT(drift, 0.02 * (peak(roll.energy) - roll.energy[0]));
+  for (double e : h.energy_from_undeformed) drift = std::max(drift, std::abs(e - h.energy_from_undeformed[0]));
+  EXPECT_LT(drift, 0.02 * (peak(roll.energy_from_undeformed) - roll.energy_from_undeformed[0]));
   EXPECT_LT(peak(h.kinetic_energy), 1e-3 * peak(roll.kinetic_energy));
 }
 
@@ -144,6 +144,98 @@ TEST(ManeuverSimulation, UncorrectedRollMainlyExcitesModeSevenWithLittleRigidErr
   EXPECT_EQ(r.summary.peak_energy, peak(r.history.energy));
   std::cout << "[ figures ] uncorrected 20-deg roll: maneuver ends " << r.history.maneuver_end << " s (paper 4.77), peak energy "
             << r.summary.peak_energy << " ft lb, dominant mode " << r.summary.dominant_mode << "\n";
+}
+
+// Issue 9 item 3: the vibration energy about the moving quasi-static equilibrium.
+TEST(ManeuverVibrationEnergy, IsZeroAtRestBeforeTheManeuverAndKeepsTheUndeformedMeasureApart) {
+  for (bool shape : {false, true}) {
+    ManeuverSimulationSpec s = roll20();
+    s.shape_control = shape;
+    const ManeuverResult r = simulate_maneuver(*lab().model, s);
+    const ManeuverHistory& h = r.history;
+    // At t = 0 the structure rests in the premaneuver static equilibrium: the reference itself.
+    EXPECT_LE(h.energy[0], kEnergyRoundOff * r.summary.energy_scale) << shape;
+    EXPECT_EQ(round_off_to_zero(h.energy[0], r.summary.energy_scale, kEnergyRoundOff), 0.0) << shape;
+    EXPECT_NEAR(h.energy_from_undeformed[0], 0.5 * lab().model->eigenvalues().dot(lab().model->static_deflection().cwiseAbs2()), 1e-12);
+    EXPECT_NEAR(h.modal_energy.col(100).sum(), h.energy[100], 1e-12 * r.summary.energy_scale);
+    EXPECT_GT(r.summary.peak_energy, 0.0);
+    EXPECT_GT(r.summary.peak_energy_time, 0.0);  // not the static deflection's energy at 0 s
+    EXPECT_EQ(r.summary.final_energy_from_undeformed, h.energy_from_undeformed.back());
+  }
+}
+
+TEST(ManeuverVibrationEnergy, ConvergesWithTheNumberOfModes) {
+  // Measured from the undeformed structure, the energy at 8 s changed by +73 % from 12 to 20
+  // modes and the dominant mode from 7 to 13 (the static deflection's high-mode content). About
+  // the quasi-static equilibrium the quasi-static part drops out. Stated tolerance: 2 %, the
+  // dominant mode exactly; the uncorrected roll (Fig. 13a) and shape + natural control (Fig. 15).
+  QuasimodalSetup qs;
+  qs.modal = lab().lc.modal;
+  qs.modal.eigen.count = 20;
+  qs.theta_to = 20 * kDeg;
+  const QuasimodalModel m20(lab().fs, qs);
+  const ManeuverResult a = simulate_maneuver(*lab().model, roll20()), b = simulate_maneuver(m20, roll20());
+  EXPECT_NEAR(b.history.energy.back(), a.history.energy.back(), 0.02 * a.history.energy.back());
+  EXPECT_EQ(a.summary.dominant_mode, b.summary.dominant_mode);
+  EXPECT_NEAR(b.summary.peak_energy, a.summary.peak_energy, 0.02 * a.summary.peak_energy);
+  std::cout << "[ figures ] vibration energy at 8 s, 12 / 20 modes: " << a.history.energy.back() << " / " << b.history.energy.back()
+            << " ft lb, dominant mode " << a.summary.dominant_mode << " / " << b.summary.dominant_mode << "; from the undeformed "
+            << a.history.energy_from_undeformed.back() << " / " << b.history.energy_from_undeformed.back() << "\n";
+}
+
+// Issue 9 item 4: Fig. 16 with discrete actuators and collocated sensors.
+TEST(ManeuverDiscreteActuators, TwelveModesAreAllocatedExactlyMoreModesGetSpillover) {
+  ManeuverSimulationSpec s = roll20();
+  s.shape_control = true;
+  s.feedback.law = FeedbackLaw::Natural;
+  ManeuverSimulationSpec d = s;
+  d.realization = ManeuverSimulationSpec::ActuatorRealization::Discrete;
+  // 19 pairs and 12 modes: B (12 x 19) has full rank, the least-squares allocation and the modal
+  // estimates are exact, the run is the distributed one to the integration tolerance.
+  const ManeuverHistory a = simulate_maneuver(*lab().model, s).history, b = simulate_maneuver(*lab().model, d).history;
+  EXPECT_EQ(b.actuator_rank, 12);
+  double worst = 0;
+  for (std::size_t i = 0; i < a.t.size(); ++i) worst = std::max(worst, std::abs(a.hub_rotation(0, i) - b.hub_rotation(0, i)));
+  EXPECT_LT(worst, 1e-6 * a.hub_rotation.row(0).cwiseAbs().maxCoeff());
+  EXPECT_TRUE(a.uncontrolled_energy.empty());
+  ASSERT_EQ(b.uncontrolled_energy.size(), b.t.size());
+  // 24 modes: rank 19 < 24, the actuators cannot realize every modal force, so the modes
+  // without feedback (10-24) get spillover and the shape is held only approximately.
+  QuasimodalSetup qs;
+  qs.modal = lab().lc.modal;
+  qs.modal.eigen.count = 24;
+  qs.theta_to = 20 * kDeg;
+  const QuasimodalModel m24(lab().fs, qs);
+  const ManeuverHistory a24 = simulate_maneuver(m24, s).history, d24 = simulate_maneuver(m24, d).history;
+  EXPECT_LE(d24.actuator_rank, 19);
+  const double spill = window_mean(d24.t, [&](size_t i) { return d24.uncontrolled_energy[i]; }, 6, 8);
+  double spill_distributed = 0;
+  for (int i = at_time(a24, 6.0); i < static_cast<int>(a24.t.size()); ++i)
+    spill_distributed += a24.modal_energy.col(i).tail(24 - 9).sum() / (a24.t.size() - at_time(a24, 6.0));
+  // Measured (24 modes): rank 18; uncontrolled-mode vibration energy 6-8 s 0.00762 ft lb
+  // (distributed: 0.00765, mostly shape control's load step at t = 0 in mode 11); the steady
+  // hub error is the discrete actuators' mark: 0.115 rad at 4.5-5 s (distributed 0.0011).
+  EXPECT_GT(spill, 0.0);
+  EXPECT_GT(std::abs(mean_hub_x(d24, 4.5, 5.0)), 10 * std::abs(mean_hub_x(a24, 4.5, 5.0)));
+  ManeuverSimulationSpec ds = d;
+  ds.feedback.schedule = GainSchedule{};
+  const ManeuverHistory s24 = simulate_maneuver(m24, ds).history;
+  const double e5 = std::abs(mean_hub_x(s24, 4.5, 5.0)), e7 = std::abs(mean_hub_x(s24, 6.5, 7.0));
+  const double f5 = std::abs(mean_hub_x(d24, 4.5, 5.0)), f7 = std::abs(mean_hub_x(d24, 6.5, 7.0));
+  std::cout << "[ figures ] discrete actuators, 24 modes: rank " << d24.actuator_rank << ", uncontrolled-mode energy 6-8 s " << spill
+            << " ft lb (distributed " << spill_distributed << "); steady hub x 4.5-5 s " << f5 << " rad; 6.5-7 s / 4.5-5 s with the schedule "
+            << e7 / e5 << ", without " << f7 / f5 << "; distributed hub x 6.5-7 s " << std::abs(mean_hub_x(a24, 6.5, 7.0)) << "\n";
+  // Fig. 16c: "the steady-state error is reduced by more than one-half within 2 s". Measured:
+  // 6.5-7 s vs 4.5-5 s 0.58 with the schedule (the unscheduled error grows, x 1.20), and against
+  // the unscheduled run at 6.5-7 s 0.49 (30 modes: 0.58 / 0.48, 40: 0.59 / 0.48).
+  EXPECT_LT(e7, 0.7 * e5);
+  EXPECT_LT(e7, 0.5 * f7);
+}
+
+TEST(ManeuverSummary, RoundOffIsReportedAsZero) {
+  EXPECT_EQ(round_off_to_zero(6.8e-28, 26.0, kMomentRoundOff), 0.0);
+  EXPECT_EQ(round_off_to_zero(-1e-3, 26.0, kMomentRoundOff), -1e-3);
+  EXPECT_EQ(round_off_to_zero(0.0, 0.0, kEnergyRoundOff), 0.0);
 }
 
 TEST(ManeuverSimulation, RigidGravityCorrectionOvercompensatesByTheOrderOfTheAngle) {
@@ -197,7 +289,12 @@ TEST(ManeuverSimulation, ShapeAndNaturalControlNullifyTheVibration) {
   s.feedback.law = FeedbackLaw::Natural;
   const ManeuverHistory both = simulate_maneuver(*lab().model, s).history;
   const ManeuverHistory none = simulate_maneuver(*lab().model, roll20()).history;
-  EXPECT_LT(both.energy.back(), 1e-3 * none.energy.back());
+  // The vibration energy (about the quasi-static equilibrium): shape control's load step at
+  // t = 0 sets the premaneuver deflection vibrating (its peak, 0.091 ft lb at 0.24 s); by 8 s it
+  // is 1/390 of that peak and 1.45 % of the uncontrolled run's (the rest is mostly the
+  // uncontrolled mode 11). Stated: 2 % and 5 %.
+  EXPECT_LT(both.energy.back(), 0.02 * peak(both.energy));
+  EXPECT_LT(both.energy.back(), 0.05 * none.energy.back());
   EXPECT_LT(std::abs(both.hub_rotation(0, both.t.size() - 1)), 0.01 * std::abs(none.hub_rotation(0, none.t.size() - 1)));
 }
 
@@ -315,7 +412,7 @@ ManeuverResult check_energy_balance(const QuasimodalModel& model, ManeuverSimula
     for (int i = 1; i < n; ++i) gross += 0.5 * (std::abs(h.power(j, i - 1)) + std::abs(h.power(j, i))) * s.output_dt;
   for (int i = 2; i < n; i += 2) {
     work += s.output_dt / 3 * (total(i - 2) + 4 * total(i - 1) + total(i));
-    worst = std::max(worst, std::abs(h.energy[i] - h.energy[0] - work));
+    worst = std::max(worst, std::abs(h.energy_from_undeformed[i] - h.energy_from_undeformed[0] - work));
   }
   // Stated tolerance: 1e-7 of the gross work (measured: ~1e-8; CVODE rtol 1e-8, and Simpson's
   // rule is only O(dt^2) at the kinks of the bang-bang switches).
@@ -478,7 +575,7 @@ TEST(ManeuverSummary, AFailedIntegrationIsReportedWithTheHistoryReached) {
   EXPECT_LT(h.t.size(), 401u);
   EXPECT_EQ(h.modal_energy.cols(), static_cast<Eigen::Index>(h.t.size()));
   EXPECT_EQ(h.shuttle_moment.cols(), static_cast<Eigen::Index>(h.t.size()));
-  EXPECT_EQ(r.summary.final_energy, h.energy.back());
+  EXPECT_EQ(r.summary.final_energy, round_off_to_zero(h.energy.back(), r.summary.energy_scale, kEnergyRoundOff));
   // A complete run says so.
   const ManeuverResult ok = simulate_maneuver(*lab().model, roll20());
   EXPECT_TRUE(ok.summary.completed());
