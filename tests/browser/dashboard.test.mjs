@@ -670,6 +670,28 @@ await check('maneuver view: Fig. 15 scenario as a job, energy, hub rotation, mom
   await shot('maneuver', { fullPage: true });
 }, { skipIf: hasManeuver ? '' : 'the server has no "maneuver" kind yet' });
 
+await check('maneuver view: the overlaid time-lapse (Fig. 12) and one time cursor across the histories and the 3D view', async () => {
+  assert(await page.$('#maneuver-viewport canvas'), 'no 3D view (WebGL) in the test browser');
+  await page.click('#snap-overlay');
+  assert(await page.getAttribute('#snap-overlay', 'aria-pressed') === 'true', 'overlay toggle not pressed');
+  await page.waitForFunction(() => Number(document.querySelector('#maneuver-viewport').dataset.ghosts) >= 3);
+  await page.$eval('#maneuver-fact', (r) => { r.value = '1'; r.dispatchEvent(new Event('input')); });
+  await shot('maneuver-timelapse');
+  // hovering the hub-rotation history moves the 3D snapshot to the nearest time, and the other
+  // histories show their readout at that time too
+  const before = await page.getAttribute('#snap-title', 'data-t');
+  await page.$eval('#maneuver-hub-plot', (e) => e.scrollIntoView({ block: 'center' })); // the pointer moves in the viewport only
+  const drag = await (await page.$('#maneuver-hub-plot .nsewdrag')).boundingBox();
+  await page.mouse.move(drag.x + drag.width * 0.92, drag.y + drag.height / 2);
+  await page.waitForFunction((b) => document.querySelector('#snap-title').dataset.t !== b, before, { timeout: 10000 })
+    .catch(() => assert(false, `the 3D snapshot stayed at t = ${before} s while the history was hovered`));
+  const linked = await page.$$eval('#maneuver-energy-plot .hoverlayer, #maneuver-effort-plot .hoverlayer', (h) => h.map((x) => x.childElementCount));
+  assert(linked.length === 2 && linked.every((n) => n > 0), `no linked readout on the other histories (${linked})`);
+  await page.mouse.move(5, 5);
+  await page.click('#snap-overlay');
+  await page.waitForFunction(() => document.querySelector('#maneuver-viewport').dataset.ghosts === '0');
+}, { skipIf: hasManeuver ? '' : 'the server has no "maneuver" kind yet' });
+
 await check('maneuver view: a second run overlaid (no control at all, Figs. 12b/13a)', async () => {
   await page.uncheck('#energy-modes');
   await page.selectOption('#maneuver-scenario', 'maneuver/fig12b-no-correction');

@@ -252,11 +252,11 @@ export function jobCaption(job, kind, version) {
 // Linked cursors: hovering one plot of a group moves the readout of every other drawn plot of
 // the group to the same x (e.g. the time of the maneuver's histories, the roll of Fig. 9's
 // curves); onX(x) (optional) follows as well, e.g. a 3D time cursor. Plots drawn later join by
-// calling link again with the same group; returns a function that moves the cursor to an x.
+// calling linkCursors again; returns a function that moves the readouts to an x.
 export function linkCursors(nodes, { onX } = {}) {
   const group = nodes.filter(Boolean);
   let moving = false;
-  const moveTo = (x, source = null) => {
+  const moveTo = (x, source = null, follow = true) => {
     if (!plotlyAvailable() || !Number.isFinite(x)) return;
     moving = true;
     try {
@@ -267,7 +267,7 @@ export function linkCursors(nodes, { onX } = {}) {
     } finally {
       moving = false;
     }
-    onX?.(x);
+    if (follow) onX?.(x);
   };
   for (const n of group) {
     if (!n.on || n._scoleLinked === group) continue;
@@ -282,5 +282,5 @@ export function linkCursors(nodes, { onX } = {}) {
       for (const m of group) if (m !== n && m._fullLayout) try { window.Plotly.Fx.unhover(m); } catch { /* gone */ }
     });
   }
-  return (x) => moveTo(x, null);
+  return (x) => moveTo(x, null, false); // from outside (e.g. the time-lapse slider): onX not called back
 }

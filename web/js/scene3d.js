@@ -136,6 +136,7 @@ export class StructureScene {
     });
     this.renderer.domElement.removeEventListener('pointermove', this._move);
     this.renderer.domElement.removeEventListener('click', this._click);
+    this.setGhosts([]);
     this.renderer.dispose();
     this.renderer.domElement.remove();
     this.tip.remove();
@@ -331,6 +332,41 @@ export class StructureScene {
     this.animate = on;
     this.t0 = performance.now();
     if (!on) this.updateDeformed(1);
+  }
+
+  // Overlaid time-lapse (the paper's Fig. 12): each ghost is a line drawing of the structure
+  // (cable left out) deformed by its field x amplitude and turned by its attitude `angle` rad
+  // about `axis` through `pivot`; older snapshots fainter. An empty list removes them.
+  setGhosts(ghosts = []) {
+    if (this.ghosts) {
+      this.scene.remove(this.ghosts);
+      this.ghosts.traverse((o) => { o.geometry?.dispose?.(); o.material?.dispose?.(); });
+      this.ghosts = null;
+    }
+    if (!ghosts.length || !this.nodes) return;
+    this.ghosts = new THREE.Group();
+    ghosts.forEach((g, k) => {
+      const pts = [];
+      for (const { i, j, group } of this.elements) {
+        if (group === 'cable') continue;
+        const pa = this.nodes[i], pb = this.nodes[j];
+        const ua = g.field ? shapeRow(g.field, i) : ZERO6, ub = g.field ? shapeRow(g.field, j) : ZERO6;
+        const line = elementPoints([pa.x, pa.y, pa.z], [pb.x, pb.y, pb.z], ua, ub, g.amplitude || 0, SEG);
+        for (let q = 0; q < SEG; q++) pts.push(new THREE.Vector3(...line[q]), new THREE.Vector3(...line[q + 1]));
+      }
+      const ring = this.result?.shuttle?.outline || [];
+      for (let q = 0; q < ring.length; q++) pts.push(new THREE.Vector3(...ring[q]), new THREE.Vector3(...ring[(q + 1) % ring.length]));
+      const opacity = 0.25 + 0.6 * ((k + 1) / ghosts.length);
+      const lines = new THREE.LineSegments(new THREE.BufferGeometry().setFromPoints(pts),
+        new THREE.LineBasicMaterial({ color: g.color ?? 0x0f766e, transparent: true, opacity }));
+      const q = new THREE.Quaternion().setFromAxisAngle(new THREE.Vector3(...(g.axis || [1, 0, 0])).normalize(), g.angle || 0);
+      const p = new THREE.Vector3(...(g.pivot || [0, 0, 0]));
+      lines.quaternion.copy(q);
+      lines.position.copy(p).sub(p.clone().applyQuaternion(q));
+      this.ghosts.add(lines);
+    });
+    this.ghosts.userData.count = ghosts.length;
+    this.scene.add(this.ghosts);
   }
 
   // Rigid attitude of the whole drawing: `angle` rad about `axis` through `pivot` (ft), e.g.

@@ -4,7 +4,7 @@
 // against the paper and a time-lapse of the perturbation on the 3D structure.
 import { el, clear, fmt, download } from '../dom.js';
 import { ensureMeta, kindMissing, jobPanel, errorNotice, remountView, numberField, checkFields, showServerFieldError } from './common.js';
-import { linePlot, plotCard, hline, vline, purge, PALETTE, RUN_COLORS, jobCaption, figurePack } from '../plot.js';
+import { linePlot, plotCard, hline, vline, purge, PALETTE, RUN_COLORS, jobCaption, figurePack, linkCursors } from '../plot.js';
 import { load, save, writeHash, mountQuery, idList } from '../store.js';
 import { resultToCsv } from '../csv.js';
 import { webglAvailable } from '../style3d.js';
@@ -27,7 +27,7 @@ const check = (id, label, checked = false) => {
 };
 
 async function mount(root, ctx) {
-  state = { ctx, root, alive: true, plots: [], runs: [], current: null, seq: 0, plan: null, planRun: 0, scene: null, timer: null, fact: 10 };
+  state = { ctx, root, alive: true, plots: [], runs: [], current: null, seq: 0, plan: null, planRun: 0, scene: null, timer: null, fact: 1, overlay: false }; // FACT 1: true scale, as the paper's Fig. 12
   const s = state;
   root.append(el('div', { class: 'view-head' },
     el('div', {}, el('h1', {}, 'Maneuver'),
@@ -111,7 +111,11 @@ async function mount(root, ctx) {
   const playBtn = el('button', { class: 'btn small', id: 'snap-play', onclick: () => togglePlay() }, 'Play');
   const factRange = el('input', { type: 'range', id: 'maneuver-fact', min: '0', max: '100', step: '1', value: String(s.fact), 'aria-label': 'FACT' });
   const factOut = el('output', { for: 'maneuver-fact' }, String(s.fact));
-  snapRange.addEventListener('input', () => showSnapshot(Number(snapRange.value)));
+  snapRange.addEventListener('input', () => {
+    showSnapshot(Number(snapRange.value));
+    const t = s.current?.result.snapshots?.[Number(snapRange.value)]?.t_s;
+    if (Number.isFinite(t)) s.moveCursor?.(t); // the history plots' readout follows the time-lapse
+  });
   factRange.addEventListener('input', () => {
     s.fact = Number(factRange.value);
     factOut.textContent = fmt(s.fact, 3);
@@ -123,11 +127,19 @@ async function mount(root, ctx) {
     document.body.append(a); a.click(); a.remove();
   } }, 'Export PNG');
   const factHint = el('span', { class: 'small muted', id: 'maneuver-fact-hint' }, '× true perturbation');
+  // The paper's Fig. 12 draws its snapshots at once: the overlay draws every snapshot of the run
+  // as a line drawing at its attitude, the chosen one solid.
+  const overlayBtn = el('button', { class: 'btn small', id: 'snap-overlay', 'aria-pressed': 'false', title: 'Draw all snapshots at once, as the paper\'s Fig. 12', onclick: () => {
+    s.overlay = !s.overlay;
+    overlayBtn.setAttribute('aria-pressed', String(s.overlay));
+    overlayBtn.textContent = s.overlay ? 'One snapshot' : 'Overlay all';
+    showSnapshot(Number(snapRange.value));
+  } }, 'Overlay all');
   const vpCard = el('section', { class: 'card viewport-card', id: 'maneuver-3d' }, viewport, snapTitle,
     el('div', { class: 'overlay view-buttons' },
       el('div', { class: 'seg' }, [['side', 'y–z (roll plane)'], ['iso', 'Iso'], ['front', 'x–z']].map(([v, t]) =>
         el('button', { type: 'button', title: `View ${t}`, onclick: () => { s.view3d = v; s.scene?.fit(v); } }, t))),
-      pngBtn),
+      overlayBtn, pngBtn),
     el('div', { class: 'overlay fact-bar' }, el('label', { for: 'snap-index' }, 'TIME'), snapRange, playBtn,
       el('label', { for: 'maneuver-fact' }, 'FACT'), factRange, factOut, factHint));
 
@@ -466,6 +478,7 @@ function renderRuns() {
   const shown = s.runs.filter((r) => r.visible);
   const cur = s.current;
   const none = 'Run a maneuver to plot it.';
+  const drawn = [];
   if (!shown.length) {
     for (const c of [s.energy, s.hub, s.effort]) emptyPlot(c.plot, s.runs.length ? 'Tick a run to show it.' : none);
   }
@@ -486,15 +499,15 @@ function renderRuns() {
     const perMode = s.modesBox.checked && !!cur && !undeformed;
     s.energy.card.classList.toggle('wide', perMode);
     s.energy.plot.classList.toggle('tall', perMode);
-    linePlot(s.energy.plot, { traces, ...marks, legendRight: perMode, x: { label: 'Time t', unit: 's' }, y: { label: undeformed ? 'Energy from the undeformed structure' : 'Vibration energy', unit: 'ft lb', extra: log ? { type: 'log', exponentformat: 'power' } : {} }, filename: 'scole-maneuver-energy' });
-    linePlot(s.hub.plot, {
+    drawn.push(linePlot(s.energy.plot, { traces, ...marks, legendRight: perMode, x: { label: 'Time t', unit: 's' }, y: { label: undeformed ? 'Energy from the undeformed structure' : 'Vibration energy', unit: 'ft lb', extra: log ? { type: 'log', exponentformat: 'power' } : {} }, filename: 'scole-maneuver-energy' }));
+    drawn.push(linePlot(s.hub.plot, {
       traces: shown.map((r) => ({ name: runName(r), x: r.result.time_s, y: r.result.hub_rotation_rad?.x || [], line: { color: r.color, width: r === cur ? 2.4 : 1.6 } })),
       ...marks, shapes: [...marks.shapes, hline(0)], x: { label: 'Time t', unit: 's' }, y: { label: 'Hub rotation about x_O', unit: 'rad' }, filename: 'scole-maneuver-hub-rotation',
-    });
-    linePlot(s.effort.plot, {
+    }));
+    drawn.push(linePlot(s.effort.plot, {
       traces: shown.map((r) => ({ name: runName(r), x: r.result.time_s, y: r.result.modal_effort || [], line: { color: r.color, width: r === cur ? 2.4 : 1.6 } })),
       ...marks, x: { label: 'Time t', unit: 's' }, y: { label: 'Modal control effort ∫|f|² dt', unit: 'modal units' }, filename: 'scole-maneuver-effort',
-    });
+    }));
   }
   if (!cur) {
     emptyPlot(s.moment.plot, none);
@@ -515,10 +528,26 @@ function renderRuns() {
     }
     const pmText = Number.isFinite(s.paperMoment) ? `${String(s.paperMoment).replace('-', '−')} ft lb` : '—';
     s.moment.card.querySelector('.card-head p').textContent = `${runName(cur)}. Dashed: the rigid maneuver moment alone${cur.spec.params.shape_control ? `; dotted: the paper's steady ${pmText} with shape control` : ''}.`;
-    linePlot(s.moment.plot, { traces, shapes, annotations, x: { label: 'Time t', unit: 's' }, y: { label: 'Moment', unit: 'ft lb' }, filename: 'scole-maneuver-shuttle-moments' });
+    drawn.push(linePlot(s.moment.plot, { traces, shapes, annotations, x: { label: 'Time t', unit: 's' }, y: { label: 'Moment', unit: 'ft lb' }, filename: 'scole-maneuver-shuttle-moments' }));
   }
   renderSummary();
   showCurrent3d();
+  // One time readout across the histories; the 3D time-lapse follows it to the nearest snapshot.
+  Promise.all(drawn).then(() => {
+    if (state !== s) return;
+    s.moveCursor = linkCursors([s.energy.plot, s.hub.plot, s.moment.plot, s.effort.plot], { onX: (t) => followTime(t) });
+  });
+}
+
+function followTime(t) {
+  const s = state;
+  const snaps = s?.current?.result.snapshots || [];
+  if (!snaps.length) return;
+  const i = nearestSnapshot(snaps, t);
+  if (i < 0 || String(i) === s.snapRange.value) return;
+  stopPlay();
+  s.snapRange.value = String(i);
+  showSnapshot(i);
 }
 
 function cellText(v, unit) {
@@ -596,6 +625,9 @@ function showSnapshot(i) {
   const pivot = cur.result.shuttle?.joint || [0, 0, 0];
   s.scene.setField(snap.shape, s.fact, { animate: false });
   s.scene.setAttitude(((snap.theta_deg || 0) * Math.PI) / 180, axis, pivot);
+  const snaps = cur.result.snapshots || [];
+  s.scene.setGhosts(s.overlay ? snaps.filter((x) => x !== snap).map((x) => ({ field: x.shape, amplitude: s.fact, angle: ((x.theta_deg || 0) * Math.PI) / 180, axis, pivot })) : []);
+  s.viewport.dataset.ghosts = String(s.overlay ? snaps.length - 1 : 0);
   s.snapT = snap.t_s;
   const peak = peakTranslation(snap.shape);
   big.textContent = `t = ${fmt(snap.t_s, 3)} s · θ = ${fmt(snap.theta_deg, 4)}°`;
