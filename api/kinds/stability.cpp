@@ -34,6 +34,29 @@ constexpr Range kStableTo{0, 90, 0, false, "deg"};
 
 const auto& v3 = vec3_json;
 
+// The stability matrix's appendage stiffness (engine StabilityStiffness), one parameter shared by
+// both kinds' tables.
+const std::vector<std::pair<std::string, StabilityStiffness>>& stiffness_readings() {
+  static const std::vector<std::pair<std::string, StabilityStiffness>> v = {{"preloaded", StabilityStiffness::Preloaded},
+                                                                            {"elastic-only", StabilityStiffness::ElasticOnly}};
+  return v;
+}
+const char* const kStiffnessDefault = "preloaded";
+const char* const kStiffnessDescription =
+    "appendage stiffness K_A of the static stability matrix (Eq. 13b): preloaded = elastic + gravity-preload geometric "
+    "stiffness, the model of the eigenvalue tables; elastic-only = elastic stiffness alone, Eq. 13b read literally, "
+    "the reading that reproduces Fig. 10 (docs/stability.md). Bending frequencies always use the preloaded model";
+StabilityStiffness stiffness_of(const json& p) {
+  for (const auto& [name, value] : stiffness_readings())
+    if (p.at("stiffness").get<std::string>() == name) return value;
+  return StabilityStiffness::Preloaded;  // normalize admits only the names above
+}
+std::vector<std::string> stiffness_names() {
+  std::vector<std::string> n;
+  for (const auto& r : stiffness_readings()) n.push_back(r.first);
+  return n;
+}
+
 // The lab model with the joint where the params put it.
 LabCaseModel lab_with_joint(const ModelSpec& model, const json& p) {
   LabParams L = model.lab;
@@ -72,6 +95,7 @@ const ParamTable<StabilityOptions>& stability_params() {
     t.boolean("bending", true, "", &S::bending);
     t.choice<Vector3d>("axis", {{"roll", Vector3d::UnitX()}, {"pitch", Vector3d::UnitY()}, {"yaw", Vector3d::UnitZ()}}, "roll",
                        "body axis of the sweep; or a vector [x, y, z] in body axes (normalized)", &S::axis);
+    t.choice<StabilityStiffness>("stiffness", stiffness_readings(), kStiffnessDefault, kStiffnessDescription, &S::stiffness);
     return t;
   }();
   return table;
@@ -119,7 +143,7 @@ json run_stability(const json& spec, const ProgressFn& progress) {
   }
   json ranges = json::array();
   for (const auto& [a, b] : r.stable_ranges_deg) ranges.push_back({a, b});
-  const JointProposal jp = place_joint(fs, Matrix3d::Identity(), 0.0);
+  const JointProposal jp = place_joint(fs, Matrix3d::Identity(), 0.0, 1e-4, opt.stiffness);
   json out = {{"roll_deg", roll}, {"eigenvalues", eig}, {"bending_hz", bend}, {"stable", stable},
               {"stable_ranges_deg", ranges}, {"holding_moment", hold}, {"joint", v3(fs.joint())},
               {"joint_z", fs.joint().z()}, {"axis", p.at("axis")},
@@ -147,6 +171,7 @@ const ParamTable<NoEngineSpec>& placement_params() {
     t.number("margin_ft", kMarginFt, 0.01193408, "ft", "");
     t.number("stable_from_deg", kStableFrom, std::nullopt, "deg", "with stable_to_deg: the lowest joint stable over that roll range");
     t.number("stable_to_deg", kStableTo, std::nullopt, "deg", "with stable_from_deg");
+    t.choice("stiffness", stiffness_names(), kStiffnessDefault, kStiffnessDescription);
     return t;
   }();
   return table;
@@ -175,7 +200,8 @@ json run_placement(const json& spec, const ProgressFn& progress) {
   const FloatingSystem fs(lc.structure, lc.options);
   const Matrix3d R = roll_pitch_orientation(p.at("roll_deg").get<double>(), p.at("pitch_deg").get<double>());
   report_progress(progress, 0.1, "equilibrium");
-  const JointProposal jp = place_joint(fs, R, p.at("margin_ft").get<double>());
+  const StabilityStiffness reading = stiffness_of(p);
+  const JointProposal jp = place_joint(fs, R, p.at("margin_ft").get<double>(), 1e-4, reading);
   json out = {{"joint", v3(jp.joint)}, {"mass_center", v3(jp.mass_center)}, {"gravity_direction", v3(jp.gravity_direction)},
               {"critical_margin_ft", jp.critical_margin}, {"margin_ft", jp.margin},
               {"units", {{"joint", "ft, body axes"}, {"margin_ft", "ft above the deformed mass centre"}}}};
@@ -203,6 +229,7 @@ json run_placement(const json& spec, const ProgressFn& progress) {
       o.roll_to_deg = b;
       o.step_deg = 1.0;
       o.bending = false;
+      o.stiffness = reading;
       for (const auto& pt : stability_sweep(f, o).points)
         if (!pt.stable) return false;
       return true;

@@ -280,6 +280,13 @@ const SparseMatrix& FloatingSystem::appendage_stiffness(const StaticState& st, S
   return storage;
 }
 
+StaticState FloatingSystem::with_stiffness(const StaticState& st, StabilityStiffness reading) const {
+  if (reading == StabilityStiffness::Preloaded || !has_body()) return st;
+  StaticState out = st;
+  out.appendage_stiffness = std::make_shared<const SparseMatrix>(K0qq_);
+  return out;
+}
+
 Matrix3d FloatingSystem::rigid_body_gravity_stiffness(const StaticState& st, const Vector3d& g_b, bool consistent) const {
   // Eq. 13b: S~_B [C0 g~]. With the paper's S_B (Eq. 10f, nominal positions) only its component
   // along gravity is kept: the lateral part adds a rank-one, non-conservative yaw coupling that

@@ -49,6 +49,13 @@ struct StaticState {
   std::shared_ptr<const SparseMatrix> appendage_stiffness;
 };
 
+// The appendage stiffness a stability matrix is built with (Eq. 13b's K_A). `Preloaded` (the
+// default, and the only reading of every eigenvalue table): elastic plus the gravity preload's
+// geometric stiffness, as the static state holds it. `ElasticOnly`: the elastic stiffness alone,
+// Eq. 13b read literally ("the elastic stiffness of the appendage"); the reading that reproduces
+// the paper's Fig. 10 (docs/stability.md). The static deflection is the same in both.
+enum class StabilityStiffness { Preloaded, ElasticOnly };
+
 // Throws NumericalError naming what needed the equilibrium when `st` did not converge.
 void require_converged(const StaticState& st, const std::string& needed_by);
 
@@ -81,6 +88,10 @@ class FloatingSystem {
   StaticState solve_held(const Matrix3d& orientation) const;
 
   LinearSystem linearize(const StaticState& st) const;
+  // `st` with the appendage stiffness of `reading` (linearize and rotational_stiffness use the
+  // state's appendage stiffness): Preloaded returns `st` unchanged, ElasticOnly replaces
+  // P^T (K_A + K_G) P by P^T K_A P.
+  StaticState with_stiffness(const StaticState& st, StabilityStiffness reading) const;
   // Size of linearize()'s system (free degrees of freedom), known before any static solve.
   int dofs() const {
     return static_cast<int>(gnd_free_.size()) + (has_body() ? (structure_.joint ? 0 : 3) + 3 + static_cast<int>(P_.cols()) : 0);

@@ -31,9 +31,9 @@ void reduced_rotation(const LinearSystem& lin, Matrix3d& K_red, Matrix3d& M_red)
 
 }  // namespace
 
-std::vector<double> rotational_eigenvalues(const FloatingSystem& fs, const StaticState& st) {
+std::vector<double> rotational_eigenvalues(const FloatingSystem& fs, const StaticState& st, StabilityStiffness reading) {
   if (!fs.has_body()) return {};
-  return rotational_eigenvalues(fs.linearize(st));
+  return rotational_eigenvalues(fs.linearize(fs.with_stiffness(st, reading)));
 }
 
 std::vector<double> rotational_eigenvalues(const LinearSystem& lin) {
@@ -61,7 +61,8 @@ StabilityResult stability_sweep(const FloatingSystem& fs, const StabilityOptions
     const StaticState st = fs.solve_held(R);
     p.holding_moment = st.holding_moment;
     const LinearSystem lin = fs.linearize(st);
-    std::vector<double> lam = rotational_eigenvalues(lin);
+    std::vector<double> lam = opt.stiffness == StabilityStiffness::Preloaded ? rotational_eigenvalues(lin)
+                                                                             : rotational_eigenvalues(fs, st, opt.stiffness);
     const double scale = std::max({1e-12, std::abs(lam.front()), std::abs(lam.back())});
     for (double& l : lam)
       if (std::abs(l) < 1e-9 * scale) l = 0.0;
@@ -108,7 +109,7 @@ StabilityResult stability_sweep(const FloatingSystem& fs, const StabilityOptions
   return out;
 }
 
-JointProposal place_joint(const FloatingSystem& fs, const Matrix3d& R, double margin, double min_excess) {
+JointProposal place_joint(const FloatingSystem& fs, const Matrix3d& R, double margin, double min_excess, StabilityStiffness reading) {
   if (!fs.has_body() || fs.gravity().norm() == 0) throw InputError("", "joint placement needs the suspended structure under gravity");
   JointProposal jp;
   const StaticState st = fs.solve_held(R);
@@ -118,7 +119,7 @@ JointProposal place_joint(const FloatingSystem& fs, const Matrix3d& R, double ma
   // On the plane normal to g the condensed stiffness is (S_B . g) I - C, C the flexible softening
   // (independent of where B is); raising B by d adds m |g| d to S_B . g. So the joint is critical
   // where the smallest eigenvalue reaches zero.
-  const Matrix3d K = fs.rotational_stiffness(st);
+  const Matrix3d K = fs.rotational_stiffness(fs.with_stiffness(st, reading));
   Eigen::Matrix<double, 3, 2> U;
   U.col(0) = jp.gravity_direction.unitOrthogonal();
   U.col(1) = jp.gravity_direction.cross(U.col(0));

@@ -13,6 +13,9 @@ struct StabilityOptions {
   int count = 3;                 // lowest eigenvalues reported per angle (at most 3)
   bool bending = true;           // also the first two appendage bending frequencies (Fig. 9)
   Vector3d axis = Vector3d::UnitX();  // rotation axis in body axes (roll = x_O)
+  // Appendage stiffness of the stability matrix (floating_system.hpp); the bending frequencies
+  // (Fig. 9) always come from the preloaded dynamic model.
+  StabilityStiffness stiffness = StabilityStiffness::Preloaded;
 };
 
 struct StabilityPoint {
@@ -31,7 +34,8 @@ struct StabilityResult {
 // Quasi-static (Guyan) reduction of the held structure onto beta: K_red = Eq. 13b with q
 // condensed out, M_red the matching reduced inertia. Eigenvalues of M_red^-1 K_red, ascending
 // by real part (one is the free yaw about the cable, zero up to round-off).
-std::vector<double> rotational_eigenvalues(const FloatingSystem& fs, const StaticState& st);
+std::vector<double> rotational_eigenvalues(const FloatingSystem& fs, const StaticState& st,
+                                          StabilityStiffness reading = StabilityStiffness::Preloaded);
 std::vector<double> rotational_eigenvalues(const LinearSystem& lin);
 
 StabilityResult stability_sweep(const FloatingSystem& fs, const StabilityOptions& opt, const ProgressFn& progress = {});
@@ -46,7 +50,9 @@ struct JointProposal {
 
 // The joint location (on the vertical through the deformed mass centre) that makes
 // `orientation` a stable equilibrium, `margin` ft above the mass centre (raised to the
-// critical margin plus `min_excess` if that is larger).
-JointProposal place_joint(const FloatingSystem& fs, const Matrix3d& orientation, double margin, double min_excess = 1e-4);
+// critical margin plus `min_excess` if that is larger); the critical margin on `reading`'s
+// stability matrix.
+JointProposal place_joint(const FloatingSystem& fs, const Matrix3d& orientation, double margin, double min_excess = 1e-4,
+                          StabilityStiffness reading = StabilityStiffness::Preloaded);
 
 }  // namespace scole

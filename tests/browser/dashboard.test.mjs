@@ -93,7 +93,7 @@ async function waitHealthy(base, proc, ms = 20000) {
 // ---- start the server
 mkdirSync(artifacts, { recursive: true });
 // screenshots of an earlier run would pass for this run's: remove ours first
-for (const n of ['model-mode', 'model-static', 'model-cantilever', 'model-no-physics', 'tables', 'stability', 'stability-deformed-reading', 'maneuver', 'maneuver-overlay', 'maneuver-plan', 'jobs', 'offline', 'offline-maneuver'])
+for (const n of ['model-mode', 'model-static', 'model-cantilever', 'model-no-physics', 'tables', 'stability', 'stability-deformed-reading', 'stability-elastic-only', 'maneuver', 'maneuver-overlay', 'maneuver-plan', 'jobs', 'offline', 'offline-maneuver'])
   rmSync(join(artifacts, `${n}.png`), { force: true });
 const tmp = mkdtempSync(join(tmpdir(), 'scole-browser-'));
 let server = null;
@@ -535,6 +535,26 @@ await check('stability view: the sweep survives a view switch and a reload; CSV 
   // each name is in a local header and in the central directory: two panels, four names
   assert((names.match(/scole-fig10[a-z]-eigenvalues-zB-[0-9.]+?\.svg/g) || []).length >= 4, 'the figure pack lacks the Fig. 10 panels');
 }, { skipIf: hasStability ? '' : 'the server has no "stability" kind yet' });
+
+await check('stability view: the elastic-only stiffness (the paper\'s Fig. 10 reading) agrees with the paper; kept in the address', async () => {
+  assert(await page.isVisible('#stability-stiffness'), 'no stiffness selector');
+  const options = await page.$$eval('#stability-stiffness option', (o) => o.map((x) => x.value));
+  assert(options.includes('preloaded') && options.includes('elastic-only'), `stiffness options from params_schema: ${options}`);
+  await page.selectOption('#stability-reading', 'paper');
+  await page.selectOption('#stability-stiffness', 'elastic-only');
+  await page.click('#stability-run');
+  await page.waitForFunction(() => /elastic-only K_A/.test(document.querySelector('#fig10')?.textContent || '') &&
+    [...document.querySelectorAll('.fig10-plot')].length === 2 && [...document.querySelectorAll('.fig10-plot')].every((p) => Number(p.dataset.points) > 0) &&
+    !document.querySelector('#stability-run').disabled, null, { timeout: 90000 });
+  // z_B1: both modes unstable at 0 deg; z_B2: stable over [-36.4, 23.0] deg, the paper's -35..20 at a 5-deg step.
+  const verdicts = await page.$$eval('#stable-ranges tbody tr', (r) => r.map((x) => x.dataset.verdict));
+  assert(verdicts.length === 2 && verdicts.every((v) => v === 'agrees'), `verdicts with elastic-only: ${verdicts}`);
+  await reloadPage();
+  await page.waitForFunction(() => /elastic-only K_A/.test(document.querySelector('#fig10')?.textContent || ''), null, { timeout: 30000 })
+    .catch(() => assert(false, 'after a reload: the elastic-only sweep is not back'));
+  assert(await page.inputValue('#stability-stiffness') === 'elastic-only', 'after a reload: stiffness not kept');
+  await shot('stability-elastic-only', { fullPage: true });
+}, { skipIf: !hasStability ? 'the server has no "stability" kind yet' : flag('--mock') ? 'the mock server has no stiffness readings' : '' });
 
 // ---- Maneuver view: the plan (Fig. 11) and the simulation (Figs. 12-16)
 const axisTitles = (sel) => page.$$eval(`${sel} .g-xtitle, ${sel} .g-ytitle, ${sel} .g-y2title`, (e) => e.map((x) => x.textContent));

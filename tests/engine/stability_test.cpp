@@ -198,3 +198,54 @@ TEST(LabStability, SweepReportsProgressAndStopsWhenAsked) {
   EXPECT_THROW(stability_sweep(fs, o, [&](double, std::string_view) { return ++calls < 2; }), Cancelled);
   EXPECT_EQ(calls, 2);
 }
+
+TEST(LabStability, ElasticOnlyReadingReproducesFig10) {
+  // Eq. 13b read literally (K_A without the preload's geometric stiffness) in the static
+  // stability matrix only (docs/stability.md). Paper: z_B2 stable for -35 < roll < 20 deg, z_B1
+  // "the first two modes unstable" at 0 deg, z_B3 wider. Tolerances: 5 deg on each end of the
+  // z_B2 range; the critical joint height at 0 deg within 3e-5 ft of an independent NumPy model's
+  // 0.492252 ft (the Fig. 10 analysis, candidate C2: same mesh and preload, massless cable; it
+  // reproduces the default's 0.490648 ft to 1e-6 ft). Ours: 0.492271 ft, 1.9e-5 ft (0.006 mm)
+  // above it; the z_B2 range [-36.3, 22.8] deg at a 0.1-deg step (independent: [-36.4, 23.0]).
+  auto system = [](double zB) {
+    LabParams p = lab_defaults();
+    p.joint_z = zB;
+    const LabCaseModel m = build_lab_case(LabCase::Actual, p, SystemOptions{}, 0, JointPlacement::Table3);
+    return FloatingSystem(m.structure, m.options);
+  };
+  auto sweep = [&](double zB, StabilityStiffness reading) {
+    StabilityOptions o;
+    o.roll_from_deg = -90;
+    o.roll_to_deg = 90;
+    o.step_deg = 0.5;
+    o.bending = false;
+    o.stiffness = reading;
+    return stability_sweep(system(zB), o);
+  };
+  const StabilityResult b2 = sweep(0.493662, StabilityStiffness::ElasticOnly);
+  ASSERT_EQ(b2.stable_ranges_deg.size(), 1u);
+  EXPECT_NEAR(b2.stable_ranges_deg[0].first, -35, 5);
+  EXPECT_NEAR(b2.stable_ranges_deg[0].second, 20, 5);
+  EXPECT_GT(-b2.stable_ranges_deg[0].first, b2.stable_ranges_deg[0].second);
+  // z_B1: both plane modes unstable at 0 deg (the third eigenvalue is the free yaw, 0).
+  const FloatingSystem fs1 = system(0.490662);
+  const auto lam1 = rotational_eigenvalues(fs1, fs1.solve_held(Matrix3d::Identity()), StabilityStiffness::ElasticOnly);
+  EXPECT_LT(lam1[0], 0.0);
+  EXPECT_LT(lam1[1], 0.0);
+  // ... where the default reading is stable (neutral) there: the readings differ.
+  EXPECT_GE(rotational_eigenvalues(fs1, fs1.solve_held(Matrix3d::Identity()))[1], 0.0);
+  const JointProposal jp = place_joint(fs1, Matrix3d::Identity(), 0.0, 1e-4, StabilityStiffness::ElasticOnly);
+  EXPECT_NEAR(jp.mass_center.z() + jp.critical_margin, 0.492252, 3e-5);
+  const JointProposal jp0 = place_joint(fs1, Matrix3d::Identity(), 0.0);
+  EXPECT_NEAR(jp0.mass_center.z() + jp0.critical_margin, 0.490648, 2e-5);  // the default, unchanged
+  // z_B3 (0.496662) wider on both sides.
+  const StabilityResult b3 = sweep(0.496662, StabilityStiffness::ElasticOnly);
+  ASSERT_GE(b3.stable_ranges_deg.size(), 1u);
+  EXPECT_LT(b3.stable_ranges_deg[0].first, b2.stable_ranges_deg[0].first);
+  EXPECT_GT(b3.stable_ranges_deg[0].second, b2.stable_ranges_deg[0].second);
+  // The default reading is unchanged by the option's existence.
+  const StabilityResult d2 = sweep(0.493662, StabilityStiffness::Preloaded);
+  ASSERT_EQ(d2.stable_ranges_deg.size(), 1u);
+  EXPECT_NEAR(d2.stable_ranges_deg[0].first, -46.5, 0.6);
+  EXPECT_NEAR(d2.stable_ranges_deg[0].second, 34.5, 0.6);
+}

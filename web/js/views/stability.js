@@ -60,6 +60,17 @@ async function mount(root, ctx) {
   const readingField = el('div', { class: 'field', hidden: !schema?.properties?.joint_reference },
     el('label', { for: 'stability-reading' }, 'Gravity moment'), reading,
     el('span', { class: 'hint' }, 'Default: S_B from the nominal positions, as the paper defines it (Eq. 10f). Alternative: S_B includes the static deflection at each angle, which keeps the held structure stable far wider.'));
+  // The stability matrix's appendage stiffness (params_schema `stiffness`; docs/stability.md): the
+  // preloaded matrix of the eigenvalue tables (engine default) or Eq. 13b read literally (elastic
+  // only), the reading that reproduces Fig. 10.
+  const stiffProp = prop('stiffness');
+  const STIFFNESS_LABELS = { preloaded: 'Preloaded K_A + K_G (engine default; the tables\' matrix)', 'elastic-only': 'Elastic K_A only (Eq. 13b literally: the paper\'s Fig. 10)' };
+  const stiffness = el('select', { id: 'stability-stiffness', 'aria-label': 'Stiffness' },
+    (stiffProp?.enum || []).map((v) => el('option', { value: v }, STIFFNESS_LABELS[v] || v)));
+  if (stiffProp?.default !== undefined) stiffness.value = stiffProp.default;
+  const stiffnessField = el('div', { class: 'field', hidden: !stiffProp },
+    el('label', { for: 'stability-stiffness' }, 'Stability matrix stiffness'), stiffness,
+    el('span', { class: 'hint' }, stiffProp?.description || ''));
   const runBtn = el('button', { class: 'btn primary', id: 'stability-run', onclick: () => runAll() }, 'Run sweep');
   const csvBtn = el('button', { class: 'btn', id: 'stability-csv', onclick: () => exportCsv() }, 'Download CSV');
   const jobs = el('div', { id: 'stability-jobs' });
@@ -74,6 +85,7 @@ async function mount(root, ctx) {
       el('div', { class: 'row' }, F.roll_from_deg.node, F.roll_to_deg.node),
       el('div', { class: 'row' }, F.step_deg.node, F.count.node),
       readingField,
+      stiffnessField,
       el('div', { class: 'row' }, runBtn, csvBtn,
         el('button', { class: 'btn', id: 'stability-pack', title: 'Figs. 9 and 10 as SVG and PNG (title and caption included) and the CSV, in one zip', onclick: () => pack() }, 'Figure pack (zip)')), jobs, msg),
     el('div', { class: 'card-body' }, el('h2', { class: 'h3', style: { marginBottom: '6px' } }, 'Stable roll ranges against the paper'),
@@ -87,7 +99,7 @@ async function mount(root, ctx) {
       el('p', { class: 'small muted' }, 'One panel per joint height. Green bands: stable ranges (no negative eigenvalue). Dotted line: λ = 0.')),
     fig10, fig9.card);
   root.append(el('div', { class: 'split' }, controls, plots));
-  Object.assign(state, { reading, chips, zbInput, from, to, step, count, runBtn, jobs, msg, summary, fig10, fig9 });
+  Object.assign(state, { reading, stiffness, stiffProp, chips, zbInput, from, to, step, count, runBtn, jobs, msg, summary, fig10, fig9 });
   renderChips();
   renderPlots();
   // the last sweep (a link's jobs=ID,ID, else this browser's), or the default sweep
@@ -117,6 +129,8 @@ async function restore(ids) {
   for (const [k, f] of Object.entries(s.fields)) if (p[k] !== undefined) f.input.value = String(p[k]);
   s.reading.value = ok[0].job.spec?.model?.overrides?.gravity_moment === 'deformed' ? 'deformed' : 'paper';
   s.readingUsed = s.reading.value;
+  if (s.stiffProp) s.stiffness.value = p.stiffness ?? s.stiffProp.default;
+  s.stiffnessUsed = s.stiffProp ? s.stiffness.value : undefined;
   s.stepUsed = p.step_deg;
   s.lastParams = { roll_from_deg: p.roll_from_deg, roll_to_deg: p.roll_to_deg, step_deg: p.step_deg, count: p.count };
   s.heights = [];
@@ -140,7 +154,7 @@ function captionLines() {
   const s = state;
   const ids = s.heights.filter((z) => s.jobIds.has(z)).map((z) => `z_B ${fmt(z, 7)} ft: job ${s.jobIds.get(z)}`);
   const p = s.lastParams || {};
-  return [jobCaption('', 'stability', s.ctx.serverVersion), `roll ${p.roll_from_deg ?? '?'}° to ${p.roll_to_deg ?? '?'}° step ${s.stepUsed ?? p.step_deg ?? '?'}°, ${s.readingUsed === 'deformed' ? 'deformed S_B' : 'paper\'s S_B (Eq. 10f)'}`, ids.join(' · ')];
+  return [jobCaption('', 'stability', s.ctx.serverVersion), `roll ${p.roll_from_deg ?? '?'}° to ${p.roll_to_deg ?? '?'}° step ${s.stepUsed ?? p.step_deg ?? '?'}°, ${s.readingUsed === 'deformed' ? 'deformed S_B' : 'paper\'s S_B (Eq. 10f)'}${s.stiffnessUsed ? `, stiffness ${s.stiffnessUsed}` : ''}`, ids.join(' · ')];
 }
 
 
@@ -166,6 +180,8 @@ async function runAll() {
   const checked = checkFields(s.fields);
   if (!checked) return;
   const p = checked.values;
+  if (s.stiffProp) p.stiffness = s.stiffness.value;
+  s.stiffnessUsed = p.stiffness;
   if (p.roll_to_deg <= p.roll_from_deg) return s.fields.roll_to_deg.showError('"to" must be larger than "Roll from".');
   if (!s.heights.length) return clear(s.msg, el('div', { class: 'notice error', role: 'alert' }, 'Add at least one joint height z_B.'));
   s.runBtn.disabled = true;
@@ -223,7 +239,7 @@ function renderPlots() {
     const letter = String.fromCharCode(97 + idx);
     const verdict = stabilityVerdict(z, r.stable_ranges_deg, s.paper, { stepDeg: s.stepUsed || 1 });
     const card = plotCard(`${letter}) z_B = ${fmt(z, 7)} ft`, `scole-fig10${letter}-eigenvalues-zB-${z}`, {
-      subtitle: `Stable: ${fmtRanges(r.stable_ranges_deg)}${s.readingUsed === 'deformed' ? ' · deformed S_B' : ''}${verdict.status === 'differs' ? ` · differs from the paper (${verdict.paper})` : ''}`,
+      subtitle: `Stable: ${fmtRanges(r.stable_ranges_deg)}${s.readingUsed === 'deformed' ? ' · deformed S_B' : ''}${s.stiffnessUsed === 'elastic-only' ? ' · elastic-only K_A' : ''}${verdict.status === 'differs' ? ` · differs from the paper (${verdict.paper})` : ''}`,
       meta: () => ({ title: `Fig. 10${letter} · Lowest eigenvalues vs roll angle, z_B = ${fmt(z, 7)} ft`, caption: captionLines() }) });
     card.card.dataset.verdict = verdict.status;
     card.plot.classList.add('fig10-plot');
@@ -289,7 +305,7 @@ function sweepsCsv() {
   const p = s.lastParams || {};
   return stabilitySweepsCsv(entries, {
     title: 'Stability sweep: lowest eigenvalues and bending frequencies vs roll angle (Figs. 9, 10)',
-    spec: { kind: 'stability', params: { ...p, step_deg: s.stepUsed ?? p.step_deg }, gravity_moment: s.readingUsed || 'paper' },
+    spec: { kind: 'stability', params: { ...p, step_deg: s.stepUsed ?? p.step_deg, ...(s.stiffnessUsed ? { stiffness: s.stiffnessUsed } : {}) }, gravity_moment: s.readingUsed || 'paper' },
     scole_version: s.ctx.serverVersion || '', exported: new Date().toISOString() });
 }
 
