@@ -7,6 +7,7 @@
 #include "api/job_kind.hpp"
 #include "api/report_format.hpp"
 #include "api/reference.hpp"
+#include "engine/analysis/lab_cases.hpp"
 
 namespace scole::api {
 
@@ -49,7 +50,13 @@ std::string validation_report_markdown() {
      << "A test fails when this file is out of date. Units: ft, slug, lb, s; frequencies in Hz.\n"
      << "Model defaults and the choices behind them: docs/model.md. Tolerances are those the tests assert:\n"
      << "Table 4 modes 1-3 3 % (mode 1 and other zero entries: |f| < 0.001 Hz), cable-string modes 12, 13, 16, 17 1.5 %,\n"
-     << "zero gravity 0.5 %, everything else 1 %.\n\n";
+     << "zero gravity 0.5 %, everything else 1 %.\n\n"
+     << "Table 4 is paired by shape, not by position. Each paper row has a family: 0 Hz rigid; the rows the massless-cable\n"
+     << "column leaves empty (12, 13, 16, 17) cable string; the others structure (shuttle and appendage: pendulum, bending,\n"
+     << "bounce). Each of our modes has one too, from the modes result: rigid when its eigenvalue is 0, cable string when more\n"
+     << "than " << fmt("%.0f", 100 * kCableStringShare) << " % of its kinetic energy is in the cable (`energy_share`: x^T M_part x / x^T M x over cable,\n"
+     << "shuttle, appendage), else structure. The k-th paper row of a family is compared with our k-th mode of the same family\n"
+     << "(ascending frequency); the tolerance is the paper row's. The same rule pairs the tests and the dashboard's Tables view.\n\n";
 
   // Table 4.
   const json t4 = pv["table4_natural_frequencies_hz"];
@@ -60,22 +67,45 @@ std::string validation_report_markdown() {
   const Col cols[] = {{"actual", "actual"}, {"massless-cable", "massless_cable"}, {"zero-gravity", "zero_gravity"}, {"rigid-antenna", "rigid_antenna"}};
   for (const Col& c : cols) {
     const json r = run({{"kind", "modes"}, {"params", {{"case", c.name}, {"count", 20}, {"include_shapes", false}}}});
-    md << "## Table 4, " << c.name << "\n\n| mode | paper | ours | difference | within tolerance |\n|---|---|---|---|---|\n";
+    md << "## Table 4, " << c.name
+       << "\n\n| paper mode | our mode (shape) | paper | ours | difference | within tolerance |\n|---|---|---|---|---|---|\n";
     const json& paper = t4[c.key];
-    // Our modes in ascending order are matched to the paper's rows: for the massless cable the
-    // cable-bending rows (12, 13, 16, 17) have no counterpart; in zero gravity the six rigid
-    // modes are the paper's rows 1-5 and 15.
-    std::vector<int> rows;
-    for (int k = 0; k < 20; ++k) rows.push_back(k);
-    if (std::string(c.name) == "massless-cable") rows = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 13, 14, 17, 18, 19};
-    if (std::string(c.name) == "zero-gravity" || std::string(c.name) == "rigid-antenna")
-      rows = {0, 1, 2, 3, 4, 14, 5, 6, 7, 8, 9, 10, 13, 17, 18, 19};
-    const auto& f = r["frequencies_hz"];
-    for (size_t i = 0; i < rows.size() && i < f.size(); ++i) {
-      const int mode = rows[i] + 1;
-      md << row(std::to_string(mode) + " (" + r["modes"][i]["description"].get<std::string>() + ")", paper[rows[i]],
-                f[i].get<double>(), std::string(c.name) == "zero-gravity" ? 0.005 : tol_table4(std::string(c.name) == "rigid-antenna" ? 8 : mode));
+    // Paired by shape (the rule is stated below the tables): each paper row's family from the
+    // paper (0 Hz rigid; empty in the massless-cable column: cable string; else structure), each
+    // of our modes' family from its kinetic-energy split; the k-th of a family with the k-th.
+    std::vector<int> paper_rows;
+    std::vector<ModeFamily> row_families, mode_families;
+    for (size_t i = 0; i < paper.size(); ++i) {
+      if (paper[i].is_null()) continue;
+      paper_rows.push_back(static_cast<int>(i));
+      row_families.push_back(paper[i].get<double>() == 0.0    ? ModeFamily::Rigid
+                             : t4["massless_cable"][i].is_null() ? ModeFamily::CableString
+                                                                 : ModeFamily::Structure);
     }
+    for (const auto& m : r["modes"])
+      mode_families.push_back(m["family"] == "rigid" ? ModeFamily::Rigid : m["family"] == "cable-string" ? ModeFamily::CableString : ModeFamily::Structure);
+    const std::vector<int> pairs = pair_rows_by_family(row_families, mode_families);
+    const auto& f = r["frequencies_hz"];
+    std::vector<char> paired(f.size(), 0);
+    auto ours_label = [&](int k) {
+      const json& sh = r["modes"][k]["energy_share"];
+      return std::to_string(k + 1) + " (" + r["modes"][k]["description"].get<std::string>() +
+             fmt("; cable/shuttle/appendage %.2f", sh["cable"].get<double>()) + fmt("/%.2f", sh["shuttle"].get<double>()) +
+             fmt("/%.2f)", sh["appendage"].get<double>());
+    };
+    for (size_t i = 0; i < paper_rows.size(); ++i) {
+      const int mode = paper_rows[i] + 1, k = pairs[i];
+      if (k < 0) {
+        md << "| " << mode << " | none of the " << f.size() << " computed | " << fmt("%.8g", paper[paper_rows[i]].get<double>()) << " | - | - | n/a |\n";
+        continue;
+      }
+      paired[k] = 1;
+      const std::string line = row(ours_label(k), paper[paper_rows[i]], f[k].get<double>(),
+                                   std::string(c.name) == "zero-gravity" ? 0.005 : tol_table4(std::string(c.name) == "rigid-antenna" ? 8 : mode));
+      md << "| " << mode << " " << line;
+    }
+    for (size_t k = 0; k < f.size(); ++k)
+      if (!paired[k]) md << "| - " << row(ours_label(static_cast<int>(k)), json(), f[k].get<double>(), 0.01);
     md << "\n";
     if (std::string(c.name) == "actual") {
       const json st = r["static"];
@@ -104,25 +134,49 @@ std::string validation_report_markdown() {
   }
   md << "\nTolerance 1 % (the tests' bound).\n\n";
 
-  // Stability (Fig. 10).
-  md << "## Stability vs roll (Fig. 10)\n\n| z_B (ft) | paper | ours (default: S_B of Eq. 10f) | ours, gravity_moment = deformed |\n|---|---|---|---|\n";
+  // Stability (Fig. 10): the default stability matrix and the paper's reading (stiffness = elastic-only).
+  md << "## Stability vs roll (Fig. 10)\n\n| z_B (ft) | paper | ours (default: S_B of Eq. 10f, preloaded K_A) | ours, stiffness = elastic-only (the paper's "
+        "reading) | ours, gravity_moment = deformed |\n|---|---|---|---|---|\n";
   const char* paper_text[3] = {"first two modes unstable at 0 deg", "stable for -35 < roll < 20 deg", "wider than z_B2 (value not given)"};
   const double zs[3] = {0.490662, 0.493662, 0.497};
+  auto stability_spec = [](double z, const char* stiffness) {
+    return json{{"kind", "stability"}, {"params", {{"joint_z", z}, {"step_deg", 1}, {"bending", false}, {"stiffness", stiffness}}}};
+  };
   for (int i = 0; i < 3; ++i) {
-    auto ranges = [&](bool deformed) {
-      json spec = {{"kind", "stability"}, {"params", {{"joint_z", zs[i]}, {"step_deg", 1}, {"bending", false}}}};
+    auto ranges = [&](bool deformed, const char* stiffness) {
+      json spec = stability_spec(zs[i], stiffness);
       if (deformed) spec["model"] = {{"preset", "lab"}, {"overrides", {{"gravity_moment", "deformed"}}}};
       const json r = run(spec);
       std::string s;
       for (const auto& rg : r["stable_ranges_deg"]) s += (s.empty() ? "" : ", ") + fmt("[%.0f, ", rg[0].get<double>()) + fmt("%.0f]", rg[1].get<double>());
-      return s.empty() ? std::string("unstable everywhere") : s;
+      if (s.empty()) s = "unstable everywhere";
+      // At 0 deg: how many of the plane modes are unstable (the third eigenvalue is the free yaw).
+      json at0 = stability_spec(zs[i], stiffness);
+      at0["params"]["roll_from_deg"] = 0;
+      at0["params"]["roll_to_deg"] = 0;
+      if (deformed) at0["model"] = spec["model"];
+      int negative = 0;
+      const json r0 = run(at0);
+      for (const auto& l : r0["eigenvalues"][0]) negative += l.get<double>() < 0;
+      return s + (negative ? fmt("; %.0f unstable at 0 deg", double(negative)) : "");
     };
-    md << "| " << fmt("%.6f", zs[i]) << (i == 2 ? " (our z_B3)" : "") << " | " << paper_text[i] << " | " << ranges(false) << " | " << ranges(true) << " |\n";
+    md << "| " << fmt("%.6f", zs[i]) << (i == 2 ? " (our z_B3)" : "") << " | " << paper_text[i] << " | " << ranges(false, "preloaded") << " | "
+       << ranges(false, "elastic-only") << " | " << ranges(true, "preloaded") << " |\n";
   }
   {
-    const json r = run({{"kind", "stability"}, {"params", {{"joint_z", zs[0]}, {"roll_from_deg", 0}, {"roll_to_deg", 0}, {"bending", false}}}});
-    md << "\nRoll step 1 deg over [-90, 90]. Critical joint height at 0 deg: " << fmt("%.6f ft", r["critical_joint_z_at_0_deg"].get<double>())
-       << " (paper: between z_B1 and z_B2, since z_B1 is unstable there). See docs/stability.md.\n\n";
+    json spec = stability_spec(zs[0], "preloaded");
+    spec["params"]["roll_from_deg"] = 0;
+    spec["params"]["roll_to_deg"] = 0;
+    const double crit = run(spec)["critical_joint_z_at_0_deg"].get<double>();
+    spec["params"]["stiffness"] = "elastic-only";
+    const double crit_el = run(spec)["critical_joint_z_at_0_deg"].get<double>();
+    md << "\nRoll step 1 deg over [-90, 90]. Critical joint height at 0 deg: " << fmt("%.6f ft", crit) << " (default), "
+       << fmt("%.6f ft", crit_el) << " (elastic-only; an independent NumPy model of the same mesh: 0.490648 and 0.492252 ft; at a 0.1-deg step the elastic-only z_B2 range is [-36.3, 22.8], independent [-36.4, 23.0]); "
+       << "paper: between z_B1 and z_B2, since z_B1 is unstable there.\n"
+       << "`stiffness = elastic-only` reads Eq. 13b literally (K_A the appendage's elastic stiffness, without the gravity "
+          "preload's geometric stiffness) in the static stability matrix only; the eigenvalue tables (Table 4, modes 2-3) need the "
+          "preloaded matrix, whose z_B1 is at most neutral at 0 deg. So Fig. 10 and Table 4 come from two different matrices; "
+          "see docs/stability.md.\n\n";
   }
 
   md << maneuver_validation_markdown();

@@ -9,6 +9,7 @@
 #include "api/param_table.hpp"
 #include "api/validate.hpp"
 #include "engine/analysis/element_count.hpp"
+#include "engine/analysis/lab_cases.hpp"
 #include "engine/common/errors.hpp"
 #include "engine/model/lab_data.hpp"
 
@@ -107,6 +108,7 @@ json run_modes(const json& spec, const ProgressFn& progress) {
   out["roll_deg"] = roll;
   out["units"] = {{"length", "ft"}, {"mass", "slug"}, {"force", "lb"}, {"time", "s"}, {"frequency", "Hz"},
                   {"eigenvalue", "rad^2/s^2"}};
+  if (model.is_lab) out["units"]["energy_share"] = "fraction of the mode's kinetic energy (x^T M_part x / x^T M x; the three sum to 1)";
   json freqs = json::array(), eig = json::array(), modes = json::array();
   const bool shapes = p.at("include_shapes").get<bool>();
   for (size_t k = 0; k < r.modes.size(); ++k) {
@@ -116,6 +118,11 @@ json run_modes(const json& spec, const ProgressFn& progress) {
     json mj = {{"index", k + 1}, {"frequency_hz", m.frequency_hz}, {"eigenvalue", m.eigenvalue},
                {"stable", m.stable}, {"description", m.description}};
     if (!model.is_lab) mj["rigid_body"] = m.rigid;
+    // The lab's families (Table 4's pairing by shape, docs/validation.md): cable, shuttle, appendage.
+    if (model.is_lab) {
+      mj["energy_share"] = {{"cable", m.energy_share.ground}, {"shuttle", m.energy_share.body}, {"appendage", m.energy_share.appendage}};
+      mj["family"] = mode_family_name(mode_family(m));
+    }
     if (shapes) {
       mj["shape"] = nodal_json(m.shape);
       mj["shuttle_motion"] = shuttle_motion_json(system, m.shape);

@@ -67,4 +67,29 @@ LabCaseModel build_lab_case(LabCase c, const LabParams& params, const SystemOpti
   return m;
 }
 
+ModeFamily mode_family(const Mode& m) {
+  if (m.rigid) return ModeFamily::Rigid;
+  return m.energy_share.ground > kCableStringShare ? ModeFamily::CableString : ModeFamily::Structure;
+}
+
+std::string mode_family_name(ModeFamily f) {
+  switch (f) {
+    case ModeFamily::Rigid: return "rigid";
+    case ModeFamily::CableString: return "cable-string";
+    case ModeFamily::Structure: break;
+  }
+  return "structure";
+}
+
+std::vector<int> pair_rows_by_family(const std::vector<ModeFamily>& rows, const std::vector<ModeFamily>& modes) {
+  std::vector<int> out(rows.size(), -1);
+  std::vector<size_t> next(3, 0);  // per family: the next mode to look at
+  for (size_t i = 0; i < rows.size(); ++i) {
+    size_t& k = next[static_cast<int>(rows[i])];
+    while (k < modes.size() && modes[k] != rows[i]) ++k;
+    if (k < modes.size()) out[i] = static_cast<int>(k++);
+  }
+  return out;
+}
+
 }  // namespace scole

@@ -40,6 +40,19 @@ struct LabCaseModel {
 LabCaseModel build_lab_case(LabCase c, const LabParams& params, const SystemOptions& base_options, double roll_deg = 0.0,
                             JointPlacement placement = JointPlacement::Table3);
 
+// Table 4 pairs the paper's rows with our modes by shape, not by position (docs/validation.md).
+// A mode's family: rigid (eigenvalue 0), cable string (more than kCableStringShare of its kinetic
+// energy in the cable), or the rest (shuttle and appendage: pendulum, bending, bounce).
+enum class ModeFamily { Rigid, CableString, Structure };
+inline constexpr double kCableStringShare = 0.5;
+ModeFamily mode_family(const Mode& m);
+std::string mode_family_name(ModeFamily f);  // "rigid", "cable-string", "structure"
+// The paper's rows and our modes, each with its family (a paper row's family: 0 Hz rigid; the
+// rows the massless-cable column leaves empty, 12, 13, 16, 17, cable string; the others
+// structure). The k-th row of a family is paired with the k-th mode (ascending frequency) of the
+// same family: the result gives each row's mode index, or -1 when that family has no mode left.
+std::vector<int> pair_rows_by_family(const std::vector<ModeFamily>& rows, const std::vector<ModeFamily>& modes);
+
 // The deformed mass centre of the suspended structure held horizontal (independent of B).
 Vector3d true_mass_center(const LabParams& params, const SystemOptions& options);
 

@@ -1,5 +1,6 @@
 #include "engine/analysis/modal_analysis.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -24,6 +25,21 @@ int modal_dof_count(const LinearSystem& lin, const ModalOptions& opt, std::vecto
   const int n = lin.size() - static_cast<int>(c.size());
   if (condensed) *condensed = std::move(c);
   return n;
+}
+
+EnergyShare kinetic_energy_share(const FloatingSystem& system, const StaticState& st, const LinearSystem& lin, const Eigen::VectorXd& x) {
+  EnergyShare e;
+  const double total = x.dot(lin.M * x);
+  if (!(total > 0)) return e;
+  if (!system.has_body()) {
+    e.ground = 1.0;
+    return e;
+  }
+  e.ground = x.dot(lin.M_ground * x) / total;
+  const Eigen::VectorXd dA = system.appendage_motion(st, x);
+  e.appendage = dA.dot(system.appendage_mass() * dA) / total;
+  e.body = std::max(0.0, 1.0 - e.ground - e.appendage);  // M = cable + shuttle + appendage blocks
+  return e;
 }
 
 double signed_frequency_hz(double lambda) {
@@ -82,6 +98,7 @@ ModalResult modal_analysis(const FloatingSystem& system, const ModalOptions& opt
     m.shape = system.nodal_shape(out.static_state, x);
     m.description = opt.lab_descriptions ? describe_lab_mode(system, lin, x, m.eigenvalue, m.shape)
                                          : describe_mode(system, lin, x, m.eigenvalue, m.shape);
+    m.energy_share = kinetic_energy_share(system, out.static_state, lin, x);
     out.modes.push_back(std::move(m));
   }
   out.total_ms = ms_since(t0);

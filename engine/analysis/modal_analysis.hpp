@@ -11,6 +11,15 @@ namespace scole {
 
 using NodalVector = Eigen::Matrix<double, 6, 1>;
 
+// A mode's kinetic-energy split, x^T M_part x / x^T M x (the three sum to 1): the members not
+// carried by the rigid body (the lab's cable), the rigid body itself (the shuttle) and the members
+// it carries (the appendage: mast and antenna, rigid and elastic motion). Without a rigid body
+// everything is `ground`. It names a mode's family (Table 4's cable-string modes: cable > 0.5).
+struct EnergyShare {
+  double ground = 0, body = 0, appendage = 0;
+};
+EnergyShare kinetic_energy_share(const FloatingSystem& system, const StaticState& st, const LinearSystem& lin, const Eigen::VectorXd& x);
+
 struct Mode {
   double eigenvalue = 0;    // (rad/s)^2; exactly 0 for a rigid-body mode (|lambda| <= ModalResult::rigid_threshold)
   double frequency_hz = 0;  // negative for an unstable mode: -sqrt(-lambda)/(2 pi)
@@ -18,6 +27,7 @@ struct Mode {
   bool rigid = false;       // a rigid-body (zero-frequency) mode
   std::vector<NodalVector> shape;  // per mesh node, body axes
   std::string description;         // derived from the shape
+  EnergyShare energy_share;
 };
 
 struct ModalOptions {

@@ -114,19 +114,85 @@ TEST(LabModel, NewtonReportsFailureClearly) {
   EXPECT_TRUE(modal_analysis(fs, opt).static_state.converged);
 }
 
+// Table 4's pairing by shape (docs/validation.md): the paper's rows' families (0 Hz rigid; 12, 13,
+// 16, 17, the rows the massless-cable column leaves empty, cable string; the rest structure).
+std::vector<ModeFamily> paper_families_actual() {
+  std::vector<ModeFamily> f(20, ModeFamily::Structure);
+  f[0] = ModeFamily::Rigid;
+  for (int k : {11, 12, 15, 16}) f[k] = ModeFamily::CableString;
+  return f;
+}
+
 TEST(Table4, ActualCase) {
   const ModalResult r = run_case(LabCase::Actual, 20);
   ASSERT_EQ(r.modes.size(), 20u);
-  EXPECT_LT(std::abs(r.modes[0].frequency_hz), 1e-4);  // yaw: exactly free
+  std::vector<ModeFamily> fams;
+  for (const Mode& m : r.modes) fams.push_back(mode_family(m));
+  const std::vector<int> pair = pair_rows_by_family(paper_families_actual(), fams);
+  for (int k = 0; k < 20; ++k) ASSERT_GE(pair[k], 0) << "paper mode " << k + 1 << " unpaired";
+  EXPECT_LT(std::abs(r.modes[pair[0]].frequency_hz), 1e-4);  // yaw: exactly free
   // Modes 2-3 are the net of large opposite gravity terms: 3% (ours +0.3%, -0.05%).
-  EXPECT_LT(rel(r.modes[1].frequency_hz, kActual[1]), 0.03);
-  EXPECT_LT(rel(r.modes[2].frequency_hz, kActual[2]), 0.03);
+  EXPECT_LT(rel(r.modes[pair[1]].frequency_hz, kActual[1]), 0.03);
+  EXPECT_LT(rel(r.modes[pair[2]].frequency_hz, kActual[2]), 0.03);
   for (int k = 3; k < 20; ++k) {
     // 1.5% for the cable-string modes 12, 13, 16, 17 (ours 1.25% low: docs/model.md), 1% else.
     const bool cable = (k == 11 || k == 12 || k == 15 || k == 16);
     const double tol = cable ? 0.015 : 0.01;
-    EXPECT_LT(rel(r.modes[k].frequency_hz, kActual[k]), tol) << "mode " << k + 1 << ": " << r.modes[k].frequency_hz;
+    EXPECT_LT(rel(r.modes[pair[k]].frequency_hz, kActual[k]), tol) << "paper mode " << k + 1 << " with our " << pair[k] + 1 << ": "
+                                                                    << r.modes[pair[k]].frequency_hz;
   }
+  // By shape, the paper's appendage mode 11 (11.889 Hz, also in the massless-cable column) is our
+  // mode 13 (within 0.1 %), and the paper's cable modes 12-13 are our 11-12.
+  EXPECT_EQ(pair[10], 12);
+  EXPECT_EQ(pair[11], 10);
+  EXPECT_EQ(pair[12], 11);
+  EXPECT_LT(rel(r.modes[pair[10]].frequency_hz, kActual[10]), 0.001);
+}
+
+TEST(Table4, KineticEnergySplitNamesTheFamilies) {
+  const ModalResult r = run_case(LabCase::Actual, 20);
+  for (const Mode& m : r.modes) {
+    const EnergyShare& e = m.energy_share;
+    EXPECT_NEAR(e.ground + e.body + e.appendage, 1.0, 1e-12);
+    EXPECT_GE(e.ground, 0.0);
+    EXPECT_GE(e.appendage, 0.0);
+  }
+  // Exactly four cable-string modes in the lowest 20 (ours 11, 12, 16, 17), each nearly all cable;
+  // the pendulum modes 4-5 move the shuttle and appendage, the cable carries almost nothing.
+  int cable = 0;
+  for (const Mode& m : r.modes) cable += mode_family(m) == ModeFamily::CableString;
+  EXPECT_EQ(cable, 4);
+  for (int k : {10, 11, 15, 16}) EXPECT_GT(r.modes[k].energy_share.ground, 0.9) << "mode " << k + 1;
+  for (int k : {3, 4}) EXPECT_LT(r.modes[k].energy_share.ground, 0.05) << "mode " << k + 1;
+  // Appendage bending: mostly appendage.
+  for (int k : {5, 6, 12}) EXPECT_GT(r.modes[k].energy_share.appendage, 0.5) << "mode " << k + 1;
+  // The massless cable has no cable energy at all.
+  for (const Mode& m : run_case(LabCase::MasslessCable, 12).modes) EXPECT_EQ(m.energy_share.ground, 0.0);
+}
+
+TEST(Table4, ShareOfARigidPendulumIsAllBody) {
+  // A lone rigid body on a joint (no cable, no appendage): every mode's energy is the body's.
+  Structure s;
+  s.nodes = {{0, 0, 0}};
+  RigidBody b;
+  b.mass = 10;
+  b.mass_center = {0, 0, -0.5};
+  b.inertia_about_center = Vector3d(3, 4, 5).asDiagonal();
+  s.body = b;
+  s.gravity = {0, 0, -32.174};
+  FloatingSystem fs(s, SystemOptions{});
+  ModalOptions o;
+  o.eigen.count = 3;
+  o.eigen.method = EigenMethod::Dense;
+  for (const Mode& m : modal_analysis(fs, o).modes) EXPECT_NEAR(m.energy_share.body, 1.0, 1e-12);
+}
+
+TEST(Table4, PairingByFamilyKeepsOrderWithinEachFamily) {
+  using F = ModeFamily;
+  const std::vector<int> p = pair_rows_by_family({F::Rigid, F::Structure, F::CableString, F::Structure, F::CableString},
+                                                 {F::Rigid, F::CableString, F::CableString, F::Structure, F::Structure});
+  EXPECT_EQ(p, (std::vector<int>{0, 3, 1, 4, 2}));
+  EXPECT_EQ(pair_rows_by_family({F::Structure, F::Structure}, {F::Structure}), (std::vector<int>{0, -1}));
 }
 
 TEST(Table4, MasslessCableDropsTheCableModes) {

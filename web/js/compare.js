@@ -45,6 +45,33 @@ export function matchByRank(paper, ours) {
   return out;
 }
 
+// Table 4's pairing by shape, not by position (docs/validation.md states the rule): a paper
+// row's family is 'rigid' (0 Hz), 'cable-string' (a row the massless-cable column leaves empty:
+// 12, 13, 16, 17) or 'structure'; each engine mode carries its family in the modes result
+// (`family`, from its kinetic-energy split `energy_share`). The k-th paper row of a family is
+// paired with the engine's k-th mode of that family (ascending frequency).
+export function paperFamilies(paper, massless) {
+  return paper.map((v, i) => {
+    if (v === null || v === undefined) return null;
+    if (v === 0) return 'rigid';
+    return massless && (massless[i] === null || massless[i] === undefined) ? 'cable-string' : 'structure';
+  });
+}
+
+// -> per paper row {ours, mode (1-based engine mode), family} or null.
+export function matchByFamily(paper, massless, modes) {
+  const fams = paperFamilies(paper, massless);
+  const next = {};
+  const list = (modes || []).filter((m) => m && typeof m.frequency_hz === 'number' && Number.isFinite(m.frequency_hz));
+  return fams.map((f) => {
+    if (f === null) return null;
+    let k = next[f] || 0;
+    while (k < list.length && list[k].family !== f) k += 1;
+    next[f] = k + 1;
+    return k < list.length ? { ours: list[k].frequency_hz, mode: list[k].index ?? k + 1, family: f } : null;
+  });
+}
+
 // One compared entry: {paper, ours, diffPct, absDiff, tol, status:'pass'|'fail'|'missing'|'none'}
 export function compareEntry(table, column, mode, paper, ours) {
   if (paper === null || paper === undefined) return { paper: null, ours, status: 'none' };
@@ -56,7 +83,21 @@ export function compareEntry(table, column, mode, paper, ours) {
   return { paper, ours, absDiff, diffPct, tol, status: ok ? 'pass' : 'fail' };
 }
 
-export function compareColumn(table, column, paper, oursFrequencies) {
+// oursFrequencies: ascending frequencies, paired by rank (Table 5); or, for Table 4, pass
+// { modes, massless } (the modes result's `modes` with their `family`, and the paper's
+// massless-cable column) to pair by shape. Entries paired by shape carry `oursMode`.
+export function compareColumn(table, column, paper, oursFrequencies, byShape = null) {
+  if (byShape && Array.isArray(byShape.modes) && byShape.modes.every((m) => typeof m.family === 'string')) {
+    const matched = matchByFamily(paper, byShape.massless, byShape.modes);
+    return paper.map((p, i) => {
+      const e = compareEntry(table, column, i + 1, p, matched[i] ? matched[i].ours : null);
+      if (matched[i]) {
+        e.oursMode = matched[i].mode;
+        e.family = matched[i].family;
+      }
+      return e;
+    });
+  }
   const matched = matchByRank(paper, oursFrequencies);
   return paper.map((p, i) => compareEntry(table, column, i + 1, p, matched[i]));
 }

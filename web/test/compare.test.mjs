@@ -75,3 +75,29 @@ test('stabilityVerdict flags the paper disagreements of the issue (z_B2 -46..34,
   assert.match(stabilityVerdict(0.490662, [[-20, 0]], paper).note, /edge/);
   assert.equal(stabilityVerdict(0.6, [[-20, 0]], paper).status, 'none');
 });
+
+test('Table 4 pairs by shape: paper row 11 (appendage) with our appendage mode 13, rows 12-13 with our cable modes 11-12', async () => {
+  const { matchByFamily, paperFamilies } = await import('../js/compare.js');
+  const fams = paperFamilies(t4.actual, t4.massless_cable);
+  assert.deepEqual([fams[0], fams[10], fams[11], fams[12], fams[14], fams[15], fams[16]],
+    ['rigid', 'structure', 'cable-string', 'cable-string', 'structure', 'cable-string', 'cable-string']);
+  // The engine's actual case (frequencies from docs/validation.md; families from the modes result).
+  const f = [0, 0.0267, 0.0333, 0.2737, 0.2737, 1.0186, 1.0893, 2.883, 4.1408, 7.2096, 11.8476, 11.8490, 11.8802, 14.5149,
+    17.8863, 23.6954, 23.6954, 29.4127, 31.9310, 35.5064];
+  const cable = new Set([11, 12, 16, 17]);
+  const modes = f.map((x, k) => ({ index: k + 1, frequency_hz: x, family: k === 0 ? 'rigid' : cable.has(k + 1) ? 'cable-string' : 'structure' }));
+  const m = matchByFamily(t4.actual, t4.massless_cable, modes);
+  assert.equal(m[10].mode, 13);
+  assert.equal(m[11].mode, 11);
+  assert.equal(m[12].mode, 12);
+  assert.equal(m[13].mode, 14);
+  assert.equal(m[15].mode, 16);
+  const c = compareColumn(4, 'actual', t4.actual, f, { modes, massless: t4.massless_cable });
+  assert.equal(c[10].oursMode, 13);
+  assert.ok(Math.abs(c[10].diffPct) < 0.1, 'row 11 against the appendage mode: -0.07 %');
+  assert.equal(summarize(c).fail, 0);
+  // By rank, row 11 would take the cable mode.
+  assert.equal(compareColumn(4, 'actual', t4.actual, f)[10].ours, 11.8476);
+  // Without families (an older result) the rank pairing is kept.
+  assert.equal(compareColumn(4, 'actual', t4.actual, f, { modes: f.map((x) => ({ frequency_hz: x })), massless: t4.massless_cable })[10].ours, 11.8476);
+});

@@ -14,7 +14,7 @@ async function mount(root, ctx) {
   const s0 = state;
   root.append(el('div', { class: 'view-head' },
     el('div', {}, el('h1', {}, 'Paper tables'),
-      el('p', {}, 'Natural frequencies of the paper (Tables 4 and 5, served by /api/reference) beside this engine\'s, from modes jobs. Δ is (ours − paper) / paper. Cells outside the tolerance are red. Entries the paper leaves empty are not compared.')),
+      el('p', {}, 'Natural frequencies of the paper (Tables 4 and 5, served by /api/reference) beside this engine\'s, from modes jobs. Δ is (ours − paper) / paper. Cells outside the tolerance are red. Entries the paper leaves empty are not compared. Table 4 pairs by shape, not by position: the paper\'s rows and our modes each belong to a family (rigid: 0 Hz; cable string: the rows the massless-cable column leaves empty, 12, 13, 16, 17, and our modes with more than half their kinetic energy in the cable; structure: the rest), and the k-th row of a family is compared with our k-th mode of that family (hover a frequency for the mode it is paired with).')),
     el('div', { class: 'row' },
       el('button', { class: 'btn primary', id: 'tables-compute', onclick: () => computeAll(true) }, 'Recompute all'),
       el('button', { class: 'btn', id: 'tables-csv', onclick: () => exportCsv() }, 'Download CSV'))));
@@ -105,7 +105,9 @@ function buildTable(table, cols, paperCols, caption) {
   for (const c of cols) {
     const paper = paperCols[c.key] || [];
     const ours = s.results[c.key]?.frequencies_hz;
-    comps[c.key] = compareColumn(table, c.key, paper, ours || []);
+    // Table 4: paired by shape (each mode's family in the modes result; compare.js states the rule).
+    const byShape = table === 4 && s.results[c.key]?.modes ? { modes: s.results[c.key].modes, massless: paperCols.massless_cable } : null;
+    comps[c.key] = compareColumn(table, c.key, paper, ours || [], byShape);
   }
   const groupRow = el('tr', {}, el('td', { 'aria-hidden': 'true' }));
   let g = null;
@@ -128,10 +130,10 @@ function buildTable(table, cols, paperCols, caption) {
     const tr = el('tr', {}, el('td', { class: 'l' }, String(i + 1)));
     for (const c of cols) {
       const e = comps[c.key][i] || { status: 'none', paper: null };
-      const title = e.tol ? `tolerance ${e.tol.text}` : '';
+      const title = (e.tol ? `tolerance ${e.tol.text}` : '') + (e.oursMode ? `; paired with our mode ${e.oursMode} (${e.family})` : '');
       tr.append(
         el('td', { class: 'num sep' }, e.paper === null ? '—' : fmt(e.paper, 9)),
-        el('td', { class: `num ${e.status === 'none' ? 'none' : ''}` }, e.ours === null || e.ours === undefined ? (s.results[c.key] ? '—' : '…') : fmt(e.ours, 7)),
+        el('td', { class: `num ${e.status === 'none' ? 'none' : ''}`, title: e.oursMode ? `our mode ${e.oursMode} (${e.family})` : '', dataset: e.oursMode ? { mode: String(e.oursMode) } : {} }, e.ours === null || e.ours === undefined ? (s.results[c.key] ? '—' : '…') : fmt(e.ours, 7)),
         el('td', { class: `num ${cellClass(e)}`, title, dataset: { status: e.status } }, diffText(e)));
     }
     body.append(tr);
@@ -180,10 +182,10 @@ function render() {
 function exportCsv() {
   const s = state;
   if (!s?.last) return;
-  const rows = [['table', 'column', 'mode', 'paper_hz', 'ours_hz', 'diff_pct', 'tolerance', 'status']];
+  const rows = [['table', 'column', 'mode', 'paper_hz', 'ours_hz', 'ours_mode', 'diff_pct', 'tolerance', 'status']];
   for (const [table, cols, key] of [[4, TABLE4_COLUMNS, 't4'], [5, TABLE5_COLUMNS, 't5']]) {
     for (const c of cols) {
-      s.last[key].comps[c.key].forEach((e, i) => rows.push([table, c.key, i + 1, e.paper, e.ours, e.diffPct, e.tol?.text, e.status]));
+      s.last[key].comps[c.key].forEach((e, i) => rows.push([table, c.key, i + 1, e.paper, e.ours, e.oursMode ?? '', e.diffPct, e.tol?.text, e.status]));
     }
   }
   const ids = [...TABLE4_COLUMNS, ...TABLE5_COLUMNS].map((c) => `${c.key}: ${s.jobIds[c.key] || '—'}`).join(', ');
