@@ -122,6 +122,56 @@ std::string validation_report_markdown() {
     }
   }
 
+  // The cable's effective length (issue 9, item 6): one free length for the pendulum and the
+  // cable-string modes? Paired by shape as above; the criterion: both families within 0.3 % of the
+  // paper and nothing else moved by more than 0.1 %.
+  {
+    const double trial = 10.87;
+    const json base = run({{"kind", "modes"}, {"params", {{"case", "actual"}, {"count", 20}, {"include_shapes", false}}}});
+    const json alt = run({{"kind", "modes"}, {"model", {{"preset", "lab"}, {"overrides", {{"cable_length", trial}}}}},
+                          {"params", {{"case", "actual"}, {"count", 20}, {"include_shapes", false}}}});
+    const json& paper = t4["actual"];
+    auto by_family = [&](const json& r) {
+      std::vector<ModeFamily> rows, modes;
+      for (size_t i = 0; i < paper.size(); ++i)
+        rows.push_back(paper[i].get<double>() == 0.0 ? ModeFamily::Rigid : t4["massless_cable"][i].is_null() ? ModeFamily::CableString : ModeFamily::Structure);
+      for (const auto& m : r["modes"])
+        modes.push_back(m["family"] == "rigid" ? ModeFamily::Rigid : m["family"] == "cable-string" ? ModeFamily::CableString : ModeFamily::Structure);
+      return pair_rows_by_family(rows, modes);
+    };
+    const std::vector<int> pb = by_family(base), pa = by_family(alt);
+    md << "## The cable's effective length\n\nThe pendulum modes 4-5 and the cable-string modes 12, 13, 16, 17 are both low with the stated 11 ft; "
+       << "a free length of " << fmt("%.2f", trial) << " ft would fit both. Criterion for making it the default: both families within 0.3 % of the "
+       << "paper and no other mode moved by more than 0.1 %.\n\n| paper mode | paper | ours, 11 ft | ours, " << fmt("%.2f", trial)
+       << " ft | vs paper | moved |\n|---|---|---|---|---|---|\n";
+    double worst_family = 0, worst_other = 0;
+    int worst_other_mode = 0;
+    for (size_t i = 1; i < paper.size(); ++i) {
+      if (pb[i] < 0 || pa[i] < 0) continue;
+      const double p = paper[i].get<double>(), f0 = base["frequencies_hz"][pb[i]].get<double>(), f1 = alt["frequencies_hz"][pa[i]].get<double>();
+      const int mode = static_cast<int>(i) + 1;
+      const bool family = mode == 4 || mode == 5 || mode == 12 || mode == 13 || mode == 16 || mode == 17;
+      const double vs = (f1 / p - 1) * 100, moved = (f1 / f0 - 1) * 100;
+      if (family) worst_family = std::max(worst_family, std::abs(vs));
+      else if (std::abs(moved) > std::abs(worst_other)) {
+        worst_other = moved;
+        worst_other_mode = mode;
+      }
+      if (family || std::abs(moved) > 0.01)
+        md << "| " << mode << (family ? " (pendulum / cable string)" : "") << " | " << fmt("%.8g", p) << " | " << fmt("%.8g", f0) << " | "
+           << fmt("%.8g", f1) << " | " << fmt("%+.3f %%", vs) << " | " << fmt("%+.3f %%", moved) << " |\n";
+    }
+    const bool adopt = worst_family <= 0.3 && std::abs(worst_other) <= 0.1;
+    md << "\nOther modes moved by less than 0.01 %. Both families: worst " << fmt("%.3f %%", worst_family) << " from the paper; the largest other move: mode "
+       << worst_other_mode << ", " << fmt("%+.3f %%", worst_other) << ". "
+       << (adopt ? "The criterion holds."
+                 : "The criterion fails: the vertical bounce (mode 15) is the cable's axial spring, EA / L, so it rises with the shorter length "
+                   "and leaves the paper (from +0.03 % to +0.63 %). No single free length fits the bending, pendulum and axial data together, so "
+                   "`cable_length` stays 11.0 ft (the text's); a shorter length would need the axial stiffness of the missing 0.13 ft too "
+                   "(e.g. a stiff joint fitting), which the paper does not describe.")
+       << "\n\n";
+  }
+
   // Table 5.
   md << "## Table 5, cantilever\n\n| mode | paper 0 deg | ours 0 deg | difference | ok | paper 180 deg | ours 180 deg | difference | ok |\n|---|---|---|---|---|---|---|---|---|\n";
   const json r0 = run({{"kind", "modes"}, {"params", {{"case", "cantilever"}, {"roll_deg", 0}, {"count", 9}, {"include_shapes", false}}}});
