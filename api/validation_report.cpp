@@ -226,7 +226,14 @@ std::string validation_report_markdown() {
        << "`stiffness = elastic-only` reads Eq. 13b literally (K_A the appendage's elastic stiffness, without the gravity "
           "preload's geometric stiffness) in the static stability matrix only; the eigenvalue tables (Table 4, modes 2-3) need the "
           "preloaded matrix, whose z_B1 is at most neutral at 0 deg. So Fig. 10 and Table 4 come from two different matrices; "
-          "see docs/stability.md.\n\n";
+          "see docs/stability.md.\n"
+       << "Fig. 14a (\"without vibration control the system is actually unstable\") with this reading in the maneuver's gravity "
+          "stiffness K_bar(theta), frozen in time (12 modes, massless cable, z_B2; tests/engine/stability_test.cpp, "
+          "Fig14aElasticOnlyGravityStiffnessInTheManeuver): the lowest plane eigenvalue of Lambda + K_bar at the final 20 deg is "
+          "0.0170 rad^2/s^2 with the engine's K_bar, 0.0178 with the elastic-only change K_el(theta) - K_el(0), and 0.00256 with the "
+          "elastic-only total X^T K_el(theta) X (0.0133 at 0 deg); at 10 deg and the peak rate 0.146 rad/s, 0.0179 and 0.00314. "
+          "No reading is unstable: the elastic-only total puts the held 20-deg attitude near the edge (its z_B2 range ends at 22.8 deg), "
+          "but the stiffness reading alone does not reproduce Fig. 14a's instability (a time-varying run with it was not made).\n\n";
   }
 
   md << maneuver_validation_markdown();

@@ -8,6 +8,10 @@
 #include "engine/analysis/lab_cases.hpp"
 #include "engine/analysis/stability.hpp"
 #include "engine/model/lab_data.hpp"
+#include "engine/sim/quasimodal_model.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <cstdio>
 
 using namespace scole;
 
@@ -248,4 +252,63 @@ TEST(LabStability, ElasticOnlyReadingReproducesFig10) {
   ASSERT_EQ(d2.stable_ranges_deg.size(), 1u);
   EXPECT_NEAR(d2.stable_ranges_deg[0].first, -46.5, 0.6);
   EXPECT_NEAR(d2.stable_ranges_deg[0].second, 34.5, 0.6);
+}
+
+// Fig. 14a ("without vibration control the system is actually unstable"): does the elastic-only
+// reading, used in the maneuver's gravity stiffness K_bar(theta), make the plant unstable? A
+// frozen-time check of the quasimodal stiffness Lambda + K_bar(theta) (12 modes of the
+// massless-cable model, as the maneuver uses; engine/sim untouched) at the maneuver's end, 20 deg
+// roll, w = 0, where the structure stays: a negative eigenvalue there is a true instability.
+// Readings: the engine's (preloaded, K_bar = X^T (K(theta) - K(0)) X), the elastic-only change
+// (X^T (K_el(theta) - K_el(0)) X), and the elastic-only total (X^T K_el(theta) X - Lambda).
+TEST(LabStability, Fig14aElasticOnlyGravityStiffnessInTheManeuver) {
+  const LabCaseModel lc = build_lab_case(LabCase::MasslessCable, lab_defaults(), SystemOptions{}, 0, JointPlacement::Table3);
+  const FloatingSystem fs(lc.structure, lc.options);
+  QuasimodalSetup qs;
+  qs.modal = lc.modal;
+  qs.modal.eigen.count = 12;
+  qs.theta_to = deg2rad(20.0);
+  const QuasimodalModel qm(fs, qs);
+  const Eigen::MatrixXd& X = qm.modes();
+  const Eigen::MatrixXd Lambda = qm.eigenvalues().asDiagonal();
+  auto modal_K = [&](double theta, StabilityStiffness reading) {
+    const StaticState st = fs.with_stiffness(fs.solve_held(qm.orientation(theta)), reading);
+    return Eigen::MatrixXd(X.transpose() * (fs.linearize(st).K * X));
+  };
+  // The second-lowest real part: the lowest is the free yaw about the cable (zero to ~1e-6).
+  auto min_eig = [](const Eigen::MatrixXd& K) {
+    const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(K).eigenvalues();
+    std::vector<double> re;
+    for (int i = 0; i < ev.size(); ++i) re.push_back(ev(i).real());
+    std::sort(re.begin(), re.end());
+    return re[1];
+  };
+  const double th = deg2rad(20.0);
+  const Eigen::MatrixXd K_engine = Lambda + qm.stiffness_change(th, Vector3d::Zero(), Vector3d::Zero());
+  const Eigen::MatrixXd K_change = Lambda + modal_K(th, StabilityStiffness::ElasticOnly) - modal_K(0, StabilityStiffness::ElasticOnly);
+  const Eigen::MatrixXd K_total = modal_K(th, StabilityStiffness::ElasticOnly);
+  const double e_engine = min_eig(K_engine), e_change = min_eig(K_change), e_total = min_eig(K_total);
+  const double e_total0 = min_eig(modal_K(0, StabilityStiffness::ElasticOnly));
+  std::printf("Fig. 14a frozen-time min eigenvalue at 20 deg (rad^2/s^2): engine %.6g, elastic-only change %.6g, elastic-only total %.6g "
+              "(at 0 deg %.6g); lowest Lambda %.6g %.6g %.6g\n",
+              e_engine, e_change, e_total, e_total0, qm.eigenvalues()(0), qm.eigenvalues()(1), qm.eigenvalues()(2));
+  // Mid-maneuver, frozen: 10 deg at the peak rate of a 20-deg, 4.77-s bang-bang (w = 2 * 20 deg /
+  // 4.77 s about x_O), the rotating-frame stiffness (centrifugal) added to each reading.
+  const double mid = deg2rad(10.0);
+  const Vector3d w(2 * deg2rad(20.0) / 4.77, 0, 0);
+  const Eigen::MatrixXd K_rot = qm.stiffness_change(mid, w, Vector3d::Zero()) - qm.stiffness_change(mid, Vector3d::Zero(), Vector3d::Zero());
+  const double m_engine = min_eig(Lambda + qm.stiffness_change(mid, w, Vector3d::Zero()));
+  const double m_total = min_eig(modal_K(mid, StabilityStiffness::ElasticOnly) + K_rot);
+  std::printf("Fig. 14a frozen-time at 10 deg, w = %.4f rad/s: engine %.6g, elastic-only total %.6g\n", w.x(), m_engine, m_total);
+  // The engine's plant is stable at 20 deg (the yaw mode is neutral).
+  // Measured: 0.0170 (engine), 0.0178 (elastic-only change), 0.00256 (elastic-only total; 0.0133
+  // at 0 deg); mid-maneuver 0.0179 and 0.00314. No reading is unstable: the elastic-only total
+  // brings the lowest plane mode near the edge (z_B2's elastic-only range ends at 22.8 deg), but
+  // Fig. 14a's "actually unstable" is not reproduced by the stiffness reading alone.
+  EXPECT_GT(e_engine, 0.0);
+  EXPECT_GT(e_change, 0.0);
+  EXPECT_GT(e_total, 0.0);
+  EXPECT_LT(e_total, 0.2 * e_engine);
+  EXPECT_GT(m_engine, 0.0);
+  EXPECT_GT(m_total, 0.0);
 }
