@@ -8,6 +8,10 @@
 #include "engine/analysis/lab_cases.hpp"
 #include "engine/analysis/stability.hpp"
 #include "engine/model/lab_data.hpp"
+#include "engine/sim/quasimodal_model.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <cstdio>
 
 using namespace scole;
 
@@ -197,4 +201,114 @@ TEST(LabStability, SweepReportsProgressAndStopsWhenAsked) {
   int calls = 0;
   EXPECT_THROW(stability_sweep(fs, o, [&](double, std::string_view) { return ++calls < 2; }), Cancelled);
   EXPECT_EQ(calls, 2);
+}
+
+TEST(LabStability, ElasticOnlyReadingReproducesFig10) {
+  // Eq. 13b read literally (K_A without the preload's geometric stiffness) in the static
+  // stability matrix only (docs/stability.md). Paper: z_B2 stable for -35 < roll < 20 deg, z_B1
+  // "the first two modes unstable" at 0 deg, z_B3 wider. Tolerances: 5 deg on each end of the
+  // z_B2 range; the critical joint height at 0 deg within 3e-5 ft of an independent NumPy model's
+  // 0.492252 ft (the Fig. 10 analysis, candidate C2: same mesh and preload, massless cable; it
+  // reproduces the default's 0.490648 ft to 1e-6 ft). Ours: 0.492271 ft, 1.9e-5 ft (0.006 mm)
+  // above it; the z_B2 range [-36.3, 22.8] deg at a 0.1-deg step (independent: [-36.4, 23.0]).
+  auto system = [](double zB) {
+    LabParams p = lab_defaults();
+    p.joint_z = zB;
+    const LabCaseModel m = build_lab_case(LabCase::Actual, p, SystemOptions{}, 0, JointPlacement::Table3);
+    return FloatingSystem(m.structure, m.options);
+  };
+  auto sweep = [&](double zB, StabilityStiffness reading) {
+    StabilityOptions o;
+    o.roll_from_deg = -90;
+    o.roll_to_deg = 90;
+    o.step_deg = 0.5;
+    o.bending = false;
+    o.stiffness = reading;
+    return stability_sweep(system(zB), o);
+  };
+  const StabilityResult b2 = sweep(0.493662, StabilityStiffness::ElasticOnly);
+  ASSERT_EQ(b2.stable_ranges_deg.size(), 1u);
+  EXPECT_NEAR(b2.stable_ranges_deg[0].first, -35, 5);
+  EXPECT_NEAR(b2.stable_ranges_deg[0].second, 20, 5);
+  EXPECT_GT(-b2.stable_ranges_deg[0].first, b2.stable_ranges_deg[0].second);
+  // z_B1: both plane modes unstable at 0 deg (the third eigenvalue is the free yaw, 0).
+  const FloatingSystem fs1 = system(0.490662);
+  const auto lam1 = rotational_eigenvalues(fs1, fs1.solve_held(Matrix3d::Identity()), StabilityStiffness::ElasticOnly);
+  EXPECT_LT(lam1[0], 0.0);
+  EXPECT_LT(lam1[1], 0.0);
+  // ... where the default reading is stable (neutral) there: the readings differ.
+  EXPECT_GE(rotational_eigenvalues(fs1, fs1.solve_held(Matrix3d::Identity()))[1], 0.0);
+  const JointProposal jp = place_joint(fs1, Matrix3d::Identity(), 0.0, 1e-4, StabilityStiffness::ElasticOnly);
+  EXPECT_NEAR(jp.mass_center.z() + jp.critical_margin, 0.492252, 3e-5);
+  const JointProposal jp0 = place_joint(fs1, Matrix3d::Identity(), 0.0);
+  EXPECT_NEAR(jp0.mass_center.z() + jp0.critical_margin, 0.490648, 2e-5);  // the default, unchanged
+  // z_B3 (0.496662) wider on both sides.
+  const StabilityResult b3 = sweep(0.496662, StabilityStiffness::ElasticOnly);
+  ASSERT_GE(b3.stable_ranges_deg.size(), 1u);
+  EXPECT_LT(b3.stable_ranges_deg[0].first, b2.stable_ranges_deg[0].first);
+  EXPECT_GT(b3.stable_ranges_deg[0].second, b2.stable_ranges_deg[0].second);
+  // The default reading is unchanged by the option's existence.
+  const StabilityResult d2 = sweep(0.493662, StabilityStiffness::Preloaded);
+  ASSERT_EQ(d2.stable_ranges_deg.size(), 1u);
+  EXPECT_NEAR(d2.stable_ranges_deg[0].first, -46.5, 0.6);
+  EXPECT_NEAR(d2.stable_ranges_deg[0].second, 34.5, 0.6);
+}
+
+// Fig. 14a ("without vibration control the system is actually unstable"): does the elastic-only
+// reading, used in the maneuver's gravity stiffness K_bar(theta), make the plant unstable? A
+// frozen-time check of the quasimodal stiffness Lambda + K_bar(theta) (12 modes of the
+// massless-cable model, as the maneuver uses; engine/sim untouched) at the maneuver's end, 20 deg
+// roll, w = 0, where the structure stays: a negative eigenvalue there is a true instability.
+// Readings: the engine's (preloaded, K_bar = X^T (K(theta) - K(0)) X), the elastic-only change
+// (X^T (K_el(theta) - K_el(0)) X), and the elastic-only total (X^T K_el(theta) X - Lambda).
+TEST(LabStability, Fig14aElasticOnlyGravityStiffnessInTheManeuver) {
+  const LabCaseModel lc = build_lab_case(LabCase::MasslessCable, lab_defaults(), SystemOptions{}, 0, JointPlacement::Table3);
+  const FloatingSystem fs(lc.structure, lc.options);
+  QuasimodalSetup qs;
+  qs.modal = lc.modal;
+  qs.modal.eigen.count = 12;
+  qs.theta_to = deg2rad(20.0);
+  const QuasimodalModel qm(fs, qs);
+  const Eigen::MatrixXd& X = qm.modes();
+  const Eigen::MatrixXd Lambda = qm.eigenvalues().asDiagonal();
+  auto modal_K = [&](double theta, StabilityStiffness reading) {
+    const StaticState st = fs.with_stiffness(fs.solve_held(qm.orientation(theta)), reading);
+    return Eigen::MatrixXd(X.transpose() * (fs.linearize(st).K * X));
+  };
+  // The second-lowest real part: the lowest is the free yaw about the cable (zero to ~1e-6).
+  auto min_eig = [](const Eigen::MatrixXd& K) {
+    const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(K).eigenvalues();
+    std::vector<double> re;
+    for (int i = 0; i < ev.size(); ++i) re.push_back(ev(i).real());
+    std::sort(re.begin(), re.end());
+    return re[1];
+  };
+  const double th = deg2rad(20.0);
+  const Eigen::MatrixXd K_engine = Lambda + qm.stiffness_change(th, Vector3d::Zero(), Vector3d::Zero());
+  const Eigen::MatrixXd K_change = Lambda + modal_K(th, StabilityStiffness::ElasticOnly) - modal_K(0, StabilityStiffness::ElasticOnly);
+  const Eigen::MatrixXd K_total = modal_K(th, StabilityStiffness::ElasticOnly);
+  const double e_engine = min_eig(K_engine), e_change = min_eig(K_change), e_total = min_eig(K_total);
+  const double e_total0 = min_eig(modal_K(0, StabilityStiffness::ElasticOnly));
+  std::printf("Fig. 14a frozen-time min eigenvalue at 20 deg (rad^2/s^2): engine %.6g, elastic-only change %.6g, elastic-only total %.6g "
+              "(at 0 deg %.6g); lowest Lambda %.6g %.6g %.6g\n",
+              e_engine, e_change, e_total, e_total0, qm.eigenvalues()(0), qm.eigenvalues()(1), qm.eigenvalues()(2));
+  // Mid-maneuver, frozen: 10 deg at the peak rate of a 20-deg, 4.77-s bang-bang (w = 2 * 20 deg /
+  // 4.77 s about x_O), the rotating-frame stiffness (centrifugal) added to each reading.
+  const double mid = deg2rad(10.0);
+  const Vector3d w(2 * deg2rad(20.0) / 4.77, 0, 0);
+  const Eigen::MatrixXd K_rot = qm.stiffness_change(mid, w, Vector3d::Zero()) - qm.stiffness_change(mid, Vector3d::Zero(), Vector3d::Zero());
+  const double m_engine = min_eig(Lambda + qm.stiffness_change(mid, w, Vector3d::Zero()));
+  const double m_total = min_eig(modal_K(mid, StabilityStiffness::ElasticOnly) + K_rot);
+  std::printf("Fig. 14a frozen-time at 10 deg, w = %.4f rad/s: engine %.6g, elastic-only total %.6g\n", w.x(), m_engine, m_total);
+  // The engine's plant is stable at 20 deg (the yaw mode is neutral).
+  // Measured: 0.0170 (engine), 0.0178 (elastic-only change), 0.00256 (elastic-only total; 0.0133
+  // at 0 deg); mid-maneuver 0.0179 and 0.00314. No reading is unstable: the elastic-only total
+  // brings the lowest plane mode near the edge (z_B2's elastic-only range ends at 22.8 deg), but
+  // Fig. 14a's "actually unstable" is not reproduced by the stiffness reading alone.
+  EXPECT_GT(e_engine, 0.0);
+  EXPECT_GT(e_change, 0.0);
+  EXPECT_GT(e_total, 0.0);
+  EXPECT_LT(e_total, 0.2 * e_engine);
+  EXPECT_GT(m_engine, 0.0);
+  EXPECT_GT(m_total, 0.0);
 }
