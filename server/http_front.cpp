@@ -440,8 +440,12 @@ void HttpFront::accept_all() {
     }
     // Responses are written whole; without TCP_NODELAY a keep-alive client's next answer waits
     // for its delayed ACK (40 ms per request).
-    int yes = 1;
-    const bool nodelay = ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &yes, sizeof yes) == 0;
+    // The option is read back (getsockopt) for the count in the stats, so a test sees what the
+    // kernel holds for the accepted socket, not what was asked for.
+    int yes = 1, got = 0;
+    socklen_t got_len = sizeof got;
+    const bool nodelay = ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &yes, sizeof yes) == 0 &&
+                         ::getsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &got, &got_len) == 0 && got != 0;
     auto c = std::make_shared<Connection>();
     c->fd = fd;
     c->seq = next_seq_++;

@@ -70,7 +70,7 @@ struct HttpFrontStats {
   std::uint64_t evicted = 0;            // closed to make room (limits)
   std::uint64_t timed_out = 0;          // request or write deadline passed
   std::uint64_t requests = 0;
-  std::uint64_t nodelay_set = 0;        // accepted sockets with TCP_NODELAY on
+  std::uint64_t nodelay_set = 0;        // accepted sockets with TCP_NODELAY on (read back by getsockopt)
   std::uint64_t refused_busy = 0;       // 503: too many unread responses held
   std::size_t pending_output_bytes = 0; // responses (or their rest) not yet taken by the kernel
 };
