@@ -3,6 +3,8 @@
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <set>
 
 #include "engine/common/errors.hpp"
@@ -123,7 +125,10 @@ FloatingSystem::FloatingSystem(const Structure& s, const SystemOptions& opt) : s
   std::vector<int> q_of(app_.nodes.size(), -1);
   int nq = 0;
   for (size_t i = 0; i < app_.nodes.size(); ++i)
-    if (!clamped[i] && master[i] < 0) q_of[i] = (nq += 6) - 6;
+    if (!clamped[i] && master[i] < 0) {
+      q_of[i] = (nq += 6) - 6;
+      q_node_.push_back(app_.nodes[i]);
+    }
   Triplets pt;
   for (size_t i = 0; i < app_.nodes.size(); ++i) {
     if (clamped[i]) continue;
@@ -150,7 +155,7 @@ FloatingSystem::FloatingSystem(const Structure& s, const SystemOptions& opt) : s
   phibar_ = rigidA_.leftCols(3).transpose() * MA_;  // 3 x nA
   K0qq_ = SparseMatrix(P_.transpose() * KA_ * P_);
   Mqq_ = SparseMatrix(P_.transpose() * MA_ * P_);
-  MP_ = Eigen::MatrixXd(P_.transpose() * MA_);
+  MP_ = SparseMatrix(P_.transpose() * MA_);
   phibarP_ = phibar_ * P_;
   gravity_basis_ = MP_ * rigidA_.leftCols(3);
   if (P_.cols() > 0) {
@@ -253,8 +258,10 @@ Vector3d FloatingSystem::first_moment(const Eigen::VectorXd& d_app) const { retu
 
 void require_converged(const StaticState& st, const std::string& needed_by) {
   if (st.converged) return;
+  char moment[32];
+  std::snprintf(moment, sizeof moment, "%.3g", st.holding_moment.norm());
   throw NumericalError("static equilibrium did not converge in " + std::to_string(st.iterations) +
-                       " Newton iterations (remaining moment " + std::to_string(st.holding_moment.norm()) + " ft lb); " +
+                       " Newton iterations (remaining moment " + moment + " ft lb); " +
                        needed_by + " needs a converged equilibrium");
 }
 
@@ -311,14 +318,34 @@ StaticState FloatingSystem::solve_free(const Matrix3d& start, int max_iterations
   if (!has_body()) return solve_held(Matrix3d::Identity());
   const Vector3d g = structure_.gravity;
   if (g.norm() == 0.0) return solve_held(start);
-  const double tol = 1e-11 * floating_mass_ * g.norm();  // ft lb, for a 1 ft lever
+  // Newton's test, relative to the load scale (the floating weight m g): the holding moment of a
+  // 1e-11 ft lever, |h| < 1e-11 m g. On fine meshes the static solve's round-off (it grows with
+  // the stiffness's condition number) leaves a floor above that (1e-7 ft lb at 6,700 DOF, with
+  // m g = 768 lb): there two iterates in a row that do not halve |h| show Newton has reached the
+  // floor, and the best iterate is accepted if |h| < 1e-8 m g (a 1e-8 ft lever; the orientation
+  // is then within ~1e-6 rad for the lab). Meshes up to 8x the lab's pass the first test.
+  const double weight = floating_mass_ * g.norm();
+  const double tol = 1e-11 * weight;          // ft lb
+  const double floor_tol = 1e-8 * weight;     // ft lb, at the round-off floor only
   Matrix3d R = start;
-  StaticState st;
+  StaticState st, best;
+  double previous = std::numeric_limits<double>::infinity();
+  int stalls = 0;  // iterates in a row that did not halve |h|
   for (int it = 0; it <= max_iterations; ++it) {
     st = solve_held(R);
     st.iterations = it;
-    st.converged = st.holding_moment.norm() < tol;  // Newton's convergence test
-    if (st.converged || it == max_iterations) return st;
+    const double h = st.holding_moment.norm();
+    st.converged = h < tol;  // Newton's convergence test
+    if (st.converged) return st;
+    if (it == 0 || h < best.holding_moment.norm()) best = st;
+    stalls = h > 0.5 * previous ? stalls + 1 : 0;
+    if (stalls >= 2 && best.holding_moment.norm() < floor_tol) {  // stalled at the round-off floor
+      best.converged = true;
+      best.iterations = it;
+      return best;
+    }
+    previous = h;
+    if (it == max_iterations) return st;
     // Newton step in the plane normal to gravity (the yaw about the cable is free).
     const Vector3d gh = (R.transpose() * g).normalized();
     Eigen::Matrix<double, 3, 2> U;
@@ -369,7 +396,7 @@ LinearSystem FloatingSystem::linearize(const StaticState& st) const {
     H.block<3, 3>(0, 0) = R0.transpose();
     const Eigen::MatrixXd G = rigidA_ * H;  // d_A = G r + P q
     const Eigen::MatrixXd MAG = MA_ * G;
-    const Eigen::MatrixXd& MP = MP_;  // nq x nA
+    const SparseMatrix& MP = MP_;  // nq x nA
     add_block_mapped(tm, rdofs, rdofs, H.transpose() * body_mass6_ * H + G.transpose() * MAG);
     const Eigen::MatrixXd Mrq = (MP * G).transpose();
     add_block_mapped(tm, rdofs, qdofs, Mrq);
@@ -402,6 +429,19 @@ LinearSystem FloatingSystem::linearize(const StaticState& st) const {
   L.M_elastic.setFromTriplets(tme.begin(), tme.end());
   L.M_ground.setFromTriplets(tmg.begin(), tmg.end());
   return L;
+}
+
+std::vector<DofLabel> FloatingSystem::dof_labels() const {
+  std::vector<DofLabel> out;
+  out.reserve(dofs());
+  for (int local : gnd_free_) out.push_back({DofLabel::Block::Ground, gnd_.nodes[local / 6], local % 6});
+  if (!has_body()) return out;
+  if (!structure_.joint)
+    for (int d = 0; d < 3; ++d) out.push_back({DofLabel::Block::BodyTranslation, -1, d});
+  for (int d = 0; d < 3; ++d) out.push_back({DofLabel::Block::Rotation, -1, 3 + d});
+  for (int node : q_node_)
+    for (int d = 0; d < 6; ++d) out.push_back({DofLabel::Block::Elastic, node, d});
+  return out;
 }
 
 Eigen::VectorXd FloatingSystem::appendage_positions() const {

@@ -64,6 +64,13 @@ struct LinearSystem {
   SparseMatrix M_elastic, M_ground;    // mass of the appendage's relative motion and of the cable alone
 };
 
+// What one coordinate of linearize()'s x is (Eq. 9a), for exports (the DOF map) and reports.
+struct DofLabel {
+  enum class Block { Ground, BodyTranslation, Rotation, Elastic } block = Block::Ground;
+  int node = -1;       // mesh node (Mesh::nodes index); -1 for the shuttle's rigid coordinates
+  int component = 0;   // 0-5: ux uy uz rx ry rz (ground: inertial axes; body and elastic: body axes)
+};
+
 class FloatingSystem {
  public:
   FloatingSystem(const Structure& s, const SystemOptions& opt);
@@ -110,6 +117,9 @@ class FloatingSystem {
   // The joint's translation u_B (body axes at st) for each column of X.
   Eigen::MatrixXd joint_translation(const StaticState& st, const Eigen::MatrixXd& X) const;
 
+  // One label per coordinate of linearize()'s x, in order (size dofs()).
+  std::vector<DofLabel> dof_labels() const;
+
   // Node sets (exposed for tests and reports).
   const NodeSet& appendage_set() const { return app_; }
   const NodeSet& ground_set() const { return gnd_; }
@@ -147,9 +157,10 @@ class FloatingSystem {
   // Constant pieces in q coordinates, computed once (the static solve and every linearisation
   // reuse them): P^T K_A P and its factorisation, P^T M_A P, P^T M_A, Phi-bar P, the gravity load
   // basis P^T M_A E (f_q = basis * C0 g), and each element's unit-preload geometric stiffness.
-  SparseMatrix K0qq_, Mqq_;
+  SparseMatrix K0qq_, Mqq_, MP_;  // MP_ = P^T M_A (nq x nA), sparse: memory linear in the DOFs
   std::shared_ptr<Eigen::SimplicialLDLT<SparseMatrix>> K0qq_ldlt_;
-  Eigen::MatrixXd MP_, phibarP_, gravity_basis_;
+  Eigen::MatrixXd phibarP_, gravity_basis_;
+  std::vector<int> q_node_;            // mesh node of each elastic coordinate block of 6
   std::vector<Matrix12d> unit_geometric_;  // per appendage element, global axes, N = 1 lb
   Vector3d S0_ = Vector3d::Zero();     // undeformed first moment about B (body + appendage)
   double floating_mass_ = 0;
