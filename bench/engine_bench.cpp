@@ -18,6 +18,29 @@ static void ActualCase20Modes(benchmark::State& state) {
 }
 BENCHMARK(ActualCase20Modes)->Unit(benchmark::kMillisecond);
 
+// Issue 11, target 3: the same case with every member's element count multiplied by the
+// argument (16 = 160 mast, 64 per antenna tube, 192 cable elements, about 6,000 DOF).
+// Target: 16x in at most 20x the 1x time. `dofs` is the size of the linear system.
+static void RefinedActualCase20Modes(benchmark::State& state) {
+  LabParams p = lab_defaults();
+  const int f = static_cast<int>(state.range(0));
+  p.mast_elements *= f;
+  p.antenna_elements_per_tube *= f;
+  p.cable_elements *= f;
+  const LabCaseModel m = build_lab_case(LabCase::Actual, p, SystemOptions{}, 0, JointPlacement::AboveTrueMassCenter);
+  int dofs = 0;
+  for (auto _ : state) {
+    FloatingSystem fs(m.structure, m.options);
+    ModalOptions o = m.modal;
+    o.eigen.count = 20;
+    const ModalResult r = modal_analysis(fs, o);
+    dofs = r.dofs;
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["dofs"] = dofs;
+}
+BENCHMARK(RefinedActualCase20Modes)->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond);
+
 static void EigenStep(benchmark::State& state) {
   const LabCaseModel m = build_lab_case(LabCase::Actual, lab_defaults(), SystemOptions{}, 0, JointPlacement::AboveTrueMassCenter);
   FloatingSystem fs(m.structure, m.options);
