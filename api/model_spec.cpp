@@ -36,7 +36,7 @@ ModelSpec parse_lab(const json& m, const std::string& path) {
   LabParams& L = spec.lab;
   L = lab_defaults();
   L.mast_elements = get_int(o, "mast_elements", p, L.mast_elements, 1, 200);
-  L.antenna_elements_per_tube = get_int(o, "antenna_elements_per_tube", p, L.antenna_elements_per_tube, 1, 50);
+  L.antenna_elements_per_tube = get_int(o, "antenna_elements_per_tube", p, L.antenna_elements_per_tube, 1, 64);
   L.cable_elements = get_int(o, "cable_elements", p, L.cable_elements, 2, 200);
   L.hub_angle_deg = get_number(o, "hub_angle_deg", p, L.hub_angle_deg, kHubAngle);
   L.gravity = get_number(o, "gravity", p, L.gravity, kGravity);
@@ -115,7 +115,7 @@ json model_schema() {
   const LabParams L = lab_defaults();
   const json overrides = {
       {"mast_elements", ints(1, 200, L.mast_elements)},
-      {"antenna_elements_per_tube", ints(1, 50, L.antenna_elements_per_tube)},
+      {"antenna_elements_per_tube", ints(1, 64, L.antenna_elements_per_tube)},
       {"cable_elements", ints(2, 200, L.cable_elements)},
       {"hub_angle_deg", number_schema(kHubAngle, L.hub_angle_deg)},
       {"gravity", number_schema(kGravity, L.gravity)},
