@@ -447,7 +447,6 @@ ParsedStructure parse_structure(const json& m, const std::string& path, const st
 }
 
 json structure_schema() {
-  auto ints = [](int lo, int hi, int def) { return json{{"type", "integer"}, {"minimum", lo}, {"maximum", hi}, {"default", def}}; };
   const auto vec3 = [](const Range& r, const std::string& d = "") {
     json v = {{"type", "array"}, {"items", number_schema(r)}, {"minItems", 3}, {"maxItems", 3}};
     if (!d.empty()) v["description"] = d;

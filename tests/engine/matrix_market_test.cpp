@@ -40,8 +40,12 @@ TEST(MatrixMarket, TheActualCaseReadsBackExactly) {
   int rotations = 0;
   for (int i = 0; i < lin.size(); ++i) {
     const DofLabel& l = labels[i];
-    if (i < lin.n_ground) EXPECT_EQ(l.block, DofLabel::Block::Ground);
-    if (i >= lin.offset_elastic()) EXPECT_EQ(l.block, DofLabel::Block::Elastic);
+    if (i < lin.n_ground) {
+      EXPECT_EQ(l.block, DofLabel::Block::Ground);
+    }
+    if (i >= lin.offset_elastic()) {
+      EXPECT_EQ(l.block, DofLabel::Block::Elastic);
+    }
     if (l.block == DofLabel::Block::Rotation) ++rotations;
     else
       EXPECT_GE(l.node, 0);

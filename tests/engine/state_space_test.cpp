@@ -95,8 +95,11 @@ TEST(StateSpace, BlockStructureAndCollocation) {
     const double w2 = s.modal.modes[i].eigenvalue;
     EXPECT_DOUBLE_EQ(m.A(k + i, i), -w2);
     EXPECT_NEAR(m.A(k + i, k + i), -2 * 0.02 * std::sqrt(w2), 1e-15 * std::sqrt(w2));
-    for (int j = 0; j < k; ++j)
-      if (j != i) EXPECT_EQ(m.A(k + i, j), 0.0);
+    for (int j = 0; j < k; ++j) {
+      if (j != i) {
+        EXPECT_EQ(m.A(k + i, j), 0.0);
+      }
+    }
   }
   EXPECT_EQ(m.B.topRows(k).norm(), 0.0);
   // Collocated: the displacement sensor reads what the force drives, the velocity sensor the same from q_dot.
