@@ -1,8 +1,10 @@
 #include "api/job_kind.hpp"
 
+#include <algorithm>
 #include <atomic>
 
 #include "api/errors.hpp"
+#include "api/job_failure.hpp"
 #include "api/kinds/builtin.hpp"
 
 namespace scole::api {
@@ -42,6 +44,51 @@ json run_spec(const json& normalized_spec, const ProgressFn& progress) {
   if (!kind) throw ApiError(400, "unknown_kind", "unknown kind", "kind");
   // The engine's exceptions pass through: api::job_failure_of names them (api/job_failure.hpp).
   return kind->run(normalized_spec, progress);
+}
+
+json run_spec(const json& normalized_spec, const ProgressFn& progress, const ChildRunner& children) {
+  const JobKind* kind = find_job_kind(normalized_spec.at("kind").get<std::string>());
+  if (!kind) throw ApiError(400, "unknown_kind", "unknown kind", "kind");
+  if (kind->run_with_children) return kind->run_with_children(normalized_spec, progress, children ? children : inline_child_runner());
+  return kind->run(normalized_spec, progress);
+}
+
+bool runs_children(const json& normalized_spec) {
+  if (!normalized_spec.is_object() || !normalized_spec.contains("kind") || !normalized_spec["kind"].is_string()) return false;
+  const JobKind* kind = find_job_kind(normalized_spec["kind"].get<std::string>());
+  return kind && bool(kind->run_with_children);
+}
+
+ChildRunner inline_child_runner() {
+  return [](std::size_t count, const std::function<json(std::size_t)>& spec_of, const ChildDone& done,
+            const ProgressFn& progress) {
+    for (std::size_t i = 0; i < count; ++i) {
+      if (progress && !progress(static_cast<double>(i) / static_cast<double>(count), "case " + std::to_string(i + 1) + " of " + std::to_string(count)))
+        throw Cancelled();
+      ChildResult r;
+      json spec;
+      try {
+        spec = spec_of(i);
+        // A stop asked while a case runs stops that case too (its progress answers false).
+        ProgressFn child_progress;
+        if (progress)
+          child_progress = [&](double f, std::string_view) {
+            return progress((static_cast<double>(i) + std::clamp(f, 0.0, 1.0)) / static_cast<double>(count), "case " + std::to_string(i + 1) + " of " + std::to_string(count));
+          };
+        r.result = run_spec(spec, child_progress);
+        r.succeeded = true;
+      } catch (const Cancelled&) {
+        throw;
+      } catch (...) {
+        const JobFailure f = job_failure_of(std::current_exception(), spec);
+        r.code = f.code;
+        r.message = f.message;
+        r.field = f.field;
+      }
+      done(i, r);
+    }
+    if (progress && !progress(1.0, "cases finished")) throw Cancelled();
+  };
 }
 
 namespace {

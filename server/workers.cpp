@@ -7,6 +7,7 @@
 
 #include "api/job_failure.hpp"
 #include "api/job_kind.hpp"
+#include "db/sha256.hpp"
 #include "engine/common/progress.hpp"
 #include "server/job_process.hpp"
 
@@ -67,6 +68,14 @@ bool WorkerPool::request_cancel(const std::string& id) {
   auto it = running_.find(id);
   if (it == running_.end()) return false;
   it->second->cancel = true;
+  std::string child;
+  {
+    std::lock_guard l(it->second->m);
+    child = it->second->inline_child;
+  }
+  // A study stops the case it is running on its own thread at once, too.
+  if (!child.empty())
+    if (auto c = running_.find(child); c != running_.end()) c->second->cancel = true;
   return true;
 }
 
@@ -197,8 +206,14 @@ void WorkerPool::run_one(const std::string& id) {
   r->last_persist = started;
   const auto deadline = started + std::chrono::duration_cast<Clock::duration>(
                                       std::chrono::duration<double>(config_.job_timeout_s));
-  const Outcome outcome =
-      config_.job_runner == "thread" ? run_in_thread(job, *r, deadline) : run_in_child(job, *r, deadline);
+  bool composite = false;
+  try {
+    composite = api::runs_children(json::parse(job.spec));
+  } catch (const std::exception&) {
+  }
+  const Outcome outcome = composite                         ? run_composite(job, *r)
+                          : config_.job_runner == "thread" ? run_in_thread(job, *r, deadline)
+                                                            : run_in_child(job, *r, deadline);
   record(id, outcome, std::chrono::duration<double>(Clock::now() - started).count());
 }
 
@@ -291,6 +306,163 @@ WorkerPool::Outcome WorkerPool::run_in_child(const db::JobRecord& rec, Running& 
   return failed_outcome(rec, f);
 }
 
+WorkerPool::Outcome WorkerPool::run_composite(const db::JobRecord& rec, Running& r) {
+  // No time limit of its own: each case has the job time limit.
+  ProgressFn progress = [&](double fraction, std::string_view stage) -> bool {
+    relay_progress(rec.id, r, fraction, stage);
+    return !(r.cancel || r.interrupted || stopping_);
+  };
+  const api::ChildRunner runner = [&](std::size_t count, const std::function<json(std::size_t)>& spec_of,
+                                      const api::ChildDone& done, const ProgressFn& p) {
+    run_children(rec.id, r, count, spec_of, done, p);
+  };
+  json spec;
+  try {
+    spec = json::parse(rec.spec);
+    std::string text = api::run_spec(spec, progress, runner).dump();
+    if (text.size() > config_.max_result_bytes)
+      return {Outcome::Kind::failed, {}, "result_too_large",
+              "the result has " + std::to_string(text.size()) + " bytes, above the limit of " +
+                  std::to_string(config_.max_result_bytes),
+              std::nullopt};
+    return {Outcome::Kind::succeeded, std::move(text), {}, {}, {}};
+  } catch (const Cancelled&) {
+    if (r.cancel) return {Outcome::Kind::cancelled, {}, "cancelled", "cancelled by request", {}};
+    return {Outcome::Kind::requeue, {}, {}, {}, {}};
+  } catch (...) {
+    return failed_outcome(rec, api::job_failure_of(std::current_exception(), spec));
+  }
+}
+
+// The cases of a study, each a stored job (content-hash cached like any job). At most `window`
+// are submitted and unfinished at a time. Deadlock-free by construction: while it waits, the
+// study's own worker runs its next still-queued case itself (run_one, on this thread), so the
+// study progresses even when every other worker is busy, or is itself a study waiting likewise;
+// idle workers take the other queued cases from the shared queue. The store's queued -> running
+// transition decides who runs a case when two try.
+void WorkerPool::run_children(const std::string& parent, Running& r, std::size_t count,
+                              const std::function<json(std::size_t)>& spec_of, const api::ChildDone& done,
+                              const ProgressFn& progress) {
+  const std::size_t window = std::max<std::size_t>(4, 2 * std::max<std::size_t>(1, threads_.size()));
+  struct Pending {
+    std::size_t index;
+    std::string id;
+  };
+  std::vector<Pending> pending;
+  std::size_t next = 0, finished = 0;
+  int failures = 0;
+  auto stage = [&] { return std::to_string(finished) + " of " + std::to_string(count) + " cases"; };
+  auto collect = [&](std::size_t index, const db::JobRecord& child, bool cached) {
+    api::ChildResult res;
+    res.job_id = child.id;
+    res.cached = cached;
+    if (child.status == db::kSucceeded) {
+      auto text = with_store_retry("read a case's result", child.id, false, failures, [&] { return store_.result(child.id); });
+      if (!text) throw Cancelled();
+      if (*text) {
+        res.succeeded = true;
+        res.result = json::parse(**text);
+      } else {
+        res.code = "result_missing";
+        res.message = "the case succeeded but its result is not stored";
+      }
+    } else {
+      res.code = child.error_code.value_or(child.status);
+      res.message = child.error_message.value_or(child.status);
+      res.field = child.error_field.value_or("");
+    }
+    done(index, res);
+    ++finished;
+  };
+  auto stop_all = [&] {
+    for (const auto& p : pending) {
+      bool was_queued = false;
+      try {
+        was_queued = store_.finish_cancelled(p.id, "its study was stopped");
+      } catch (const std::exception& e) {
+        spdlog::warn("study {}: cannot cancel case {}: {}", parent, p.id, e.what());
+      }
+      if (was_queued) queue_.remove(p.id);
+      else request_cancel(p.id);
+    }
+    throw Cancelled();
+  };
+  while (next < count || !pending.empty()) {
+    if (!progress(static_cast<double>(finished) / static_cast<double>(count), stage())) stop_all();
+    while (pending.size() < window && next < count) {
+      const std::size_t index = next++;
+      json child_spec;
+      try {
+        child_spec = spec_of(index);
+      } catch (...) {
+        const api::JobFailure f = api::job_failure_of(std::current_exception(), child_spec);
+        api::ChildResult res;
+        res.code = f.code;
+        res.message = f.message;
+        res.field = f.field;
+        done(index, res);
+        ++finished;
+        continue;
+      }
+      const std::string canonical = child_spec.dump();
+      const std::string hash = db::sha256_hex(canonical);
+      const std::string kind = child_spec.at("kind").get<std::string>();
+      auto hit = with_store_retry("look up a case in the cache", parent, true, failures,
+                                  [&] { return store_.create_from_cache(kind, canonical, hash); });
+      if (!hit) throw Cancelled();
+      if (*hit) {
+        collect(index, **hit, true);
+        continue;
+      }
+      auto rec = with_store_retry("store a case", parent, true, failures, [&] { return store_.create_queued(kind, canonical, hash); });
+      if (!rec) throw Cancelled();
+      queue_.push_unbounded(rec->id);
+      pending.push_back({index, rec->id});
+    }
+    // Collect the finished cases; remember the first one still queued.
+    std::optional<std::string> queued;
+    bool any = false;
+    for (std::size_t k = 0; k < pending.size();) {
+      auto now = with_store_retry("read a case", pending[k].id, false, failures, [&] { return store_.get(pending[k].id); });
+      if (!now) throw Cancelled();
+      if (!*now) {  // cannot happen (jobs are never deleted); count it as failed
+        api::ChildResult res;
+        res.job_id = pending[k].id;
+        res.code = "lost";
+        res.message = "the case's job is missing from the store";
+        done(pending[k].index, res);
+        ++finished;
+      } else if (db::is_terminal_status((*now)->status)) {
+        collect(pending[k].index, **now, false);
+      } else {
+        if (!queued && (*now)->status == db::kQueued) queued = pending[k].id;
+        ++k;
+        continue;
+      }
+      pending.erase(pending.begin() + static_cast<std::ptrdiff_t>(k));
+      any = true;
+    }
+    if (any || pending.empty()) continue;
+    if (!progress(static_cast<double>(finished) / static_cast<double>(count), stage())) stop_all();
+    if (queued) {
+      queue_.remove(*queued);  // another worker popping it would find it running and skip it
+      {
+        std::lock_guard lock(r.m);
+        r.inline_child = *queued;
+      }
+      run_one(*queued);
+      {
+        std::lock_guard lock(r.m);
+        r.inline_child.clear();
+      }
+      continue;
+    }
+    std::unique_lock lock(finished_mutex_);
+    finished_cv_.wait_for(lock, std::chrono::milliseconds(50));
+  }
+  progress(1.0, stage());
+}
+
 void WorkerPool::record(const std::string& id, const Outcome& o, double elapsed_s) {
   int failures = 0;
   std::optional<bool> stored;
@@ -326,6 +498,10 @@ void WorkerPool::record(const std::string& id, const Outcome& o, double elapsed_
       if (stored && *stored) spdlog::info("job {} interrupted by shutdown; queued again", id);
       break;
   }
+  {
+    std::lock_guard lock(finished_mutex_);
+  }
+  finished_cv_.notify_all();
   if (!stored)
     spdlog::warn("job {}: not recorded before the pool stopped; it stays running in the store and is queued again at the next start",
                  id);

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "api/job_failure.hpp"
+#include "api/job_kind.hpp"
 #include "db/job_store.hpp"
 #include "server/config.hpp"
 #include "server/job_queue.hpp"
@@ -72,6 +73,7 @@ class WorkerPool {
     mutable std::mutex m;
     LiveProgress live;
     Clock::time_point last_persist{};
+    std::string inline_child;  // a study: the child it runs on its own thread now (under m)
   };
   // What a run ended with, to be written to the store.
   struct Outcome {
@@ -85,6 +87,12 @@ class WorkerPool {
   void run_one(const std::string& id);
   Outcome run_in_thread(const db::JobRecord& rec, Running& r, Clock::time_point deadline);
   Outcome run_in_child(const db::JobRecord& rec, Running& r, Clock::time_point deadline);
+  // A job made of other jobs (api::JobKind::run_with_children, the study kind): runs on this
+  // worker thread, submitting its cases as stored jobs (run_children).
+  Outcome run_composite(const db::JobRecord& rec, Running& r);
+  void run_children(const std::string& parent, Running& r, std::size_t count,
+                    const std::function<nlohmann::json(std::size_t)>& spec_of, const api::ChildDone& done,
+                    const ProgressFn& progress);
   void relay_progress(const std::string& id, Running& r, double fraction, std::string_view stage);
   void record(const std::string& id, const Outcome& outcome, double elapsed_s);
 
@@ -112,6 +120,8 @@ class WorkerPool {
   std::condition_variable stop_cv_;
   mutable std::mutex running_mutex_;
   std::unordered_map<std::string, std::shared_ptr<Running>> running_;
+  std::mutex finished_mutex_;
+  std::condition_variable finished_cv_;  // notified after every recorded end (studies wait on it)
   mutable std::mutex health_mutex_;
   StoreWriteHealth health_;
 };

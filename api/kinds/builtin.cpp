@@ -10,6 +10,7 @@ JobKind equilibrium_job_kind();        // kinds/equilibrium.cpp
 JobKind maneuver_plan_job_kind();      // kinds/maneuver.cpp
 JobKind maneuver_job_kind();           // kinds/maneuver.cpp
 JobKind state_space_job_kind();        // kinds/state_space.cpp
+JobKind study_job_kind();              // kinds/study.cpp
 
 std::vector<JobKind> builtin_job_kinds() {
   std::vector<JobKind> kinds;
@@ -21,6 +22,7 @@ std::vector<JobKind> builtin_job_kinds() {
   kinds.push_back(maneuver_plan_job_kind());
   kinds.push_back(maneuver_job_kind());
   kinds.push_back(state_space_job_kind());
+  kinds.push_back(study_job_kind());
   kinds.push_back(selftest_job_kind());
   return kinds;
 }

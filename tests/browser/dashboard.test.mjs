@@ -93,7 +93,7 @@ async function waitHealthy(base, proc, ms = 20000) {
 // ---- start the server
 mkdirSync(artifacts, { recursive: true });
 // screenshots of an earlier run would pass for this run's: remove ours first
-for (const n of ['model-mode', 'model-static', 'model-cantilever', 'model-no-physics', 'tables', 'stability', 'stability-deformed-reading', 'maneuver', 'maneuver-overlay', 'maneuver-plan', 'jobs', 'offline', 'offline-maneuver'])
+for (const n of ['model-mode', 'model-static', 'model-cantilever', 'model-no-physics', 'tables', 'stability', 'stability-deformed-reading', 'maneuver', 'maneuver-overlay', 'maneuver-plan', 'studies', 'jobs', 'offline', 'offline-maneuver'])
   rmSync(join(artifacts, `${n}.png`), { force: true });
 const tmp = mkdtempSync(join(tmpdir(), 'scole-browser-'));
 let server = null;
@@ -216,6 +216,7 @@ const READY = {
   tables: hasModes ? '#table5 .badge' : '#table4',
   stability: hasStability ? '.fig10-plot .main-svg' : '.view-stability .notice.warn',
   maneuver: hasPlan ? '#fig11a-plot .main-svg' : '.view-maneuver .notice.warn',
+  studies: '#study-run, .view-studies .notice.warn',
   jobs: '#jobs-table tbody tr',
 };
 async function waitReady(id) {
@@ -764,7 +765,36 @@ await check('jobs view: "Open" reopens a maneuver result in its view, selected',
   await page.selectOption('#jobs-kind', '');
 }, { skipIf: hasManeuver ? '' : 'the server has no "maneuver" kind yet' });
 
-const VIEWS = ['model', 'tables', 'stability', 'maneuver', 'jobs'];
+const hasStudy = kindList.includes('study');
+await check('studies view: a joint-height sweep plots a line, a Monte Carlo a scatter and a histogram; CSV with metadata', async () => {
+  await openView('studies', { viaNav: true });
+  await page.selectOption('#study-kind', 'stability');
+  await page.selectOption('#study-param', 'joint_z');
+  await page.fill('#study-from', '0.4');
+  await page.fill('#study-to', '1.2');
+  await page.fill('#study-count', '5');
+  await page.fill('#study-outputs', 'stable_ranges_deg[0][1]');
+  await page.click('#study-run');
+  await page.waitForFunction(() => Number(document.getElementById('study-plot')?.dataset.points) === 5 && !document.querySelector('#study-run').disabled,
+    null, { timeout: 180000 });
+  const summary = await page.textContent('#study-summary');
+  assert(/5 cases \(sweep\): 5 succeeded, 0 failed/.test(summary), `summary: ${summary}`);
+  assert(await page.isHidden('#study-histogram'), 'a sweep shows a histogram');
+  const csv = await download(() => page.click('#study-csv'));
+  checkCsv(readFileSync(csv.path, 'utf8'), { keys: ['title', 'spec', 'job_id', 'cases', 'base_kind'], header: 'case,params.joint_z,stable_ranges_deg[0][1],status' });
+  assert(/#\/studies\?job=/.test(page.url()), `the address holds no study: ${page.url()}`);
+  await page.selectOption('#study-mode', 'mc');
+  await page.fill('#study-samples', '6');
+  await page.fill('#study-seed', '7');
+  await page.click('#study-run');
+  await page.waitForFunction(() => Number(document.getElementById('study-plot')?.dataset.points) === 6 && Number(document.getElementById('study-histogram')?.dataset.points) === 6 &&
+    !document.querySelector('#study-run').disabled, null, { timeout: 180000 });
+  const mc = await page.textContent('#study-summary');
+  assert(/Monte Carlo, seed 7/.test(mc), `summary: ${mc}`);
+  await shot('studies', { fullPage: true });
+}, { skipIf: hasStudy && hasStability ? '' : 'the server has no "study" or "stability" kind' });
+
+const VIEWS = ['model', 'tables', 'stability', 'maneuver', 'studies', 'jobs'];
 const docsShots = join(artifacts, 'docs');
 mkdirSync(docsShots, { recursive: true });
 

@@ -87,8 +87,27 @@ function resultBody(kind, result) {
     if ((kind === 'stability' || (!kind && result.roll_deg)) && Array.isArray(result.roll_deg)) return stabilityCsv(result);
     if (kind === 'maneuver' && Array.isArray(result.time_s)) return maneuverCsv(result);
     if (kind === 'maneuver-plan' && Array.isArray(result.samples?.t_s)) return planCsv(result);
+    if ((kind === 'study' || (!kind && result.study)) && Array.isArray(result.rows)) return studyRowsCsv(result);
   }
   return toCsvRows([['path', 'value'], ...flatten(result, '', [])]);
+}
+
+// A study's table: one row per case, the varied inputs then the collected outputs, its status
+// and error (api/kinds/study.hpp).
+function studyRowsCsv(r) {
+  const ins = r.study?.inputs || [], outs = r.study?.outputs || [];
+  const rows = [['case', ...ins, ...outs, 'status', 'job', 'error_code', 'error_message']];
+  for (const row of r.rows) {
+    if (!row) continue;
+    rows.push([row.case, ...ins.map((p) => row.inputs?.[p]), ...outs.map((p) => row.outputs?.[p]), row.status, row.job, row.error?.code, row.error?.message]);
+  }
+  return toCsvRows(rows);
+}
+
+// A study result as CSV with its metadata (seed, cases, base kind) in the commented header.
+export function studyCsv(result, meta = {}) {
+  const st = result?.study || {};
+  return metaLines({ kind: 'study', ...meta, mode: st.mode, base_kind: st.base_kind, cases: st.cases, seed: st.seed, prng: st.prng }) + studyRowsCsv(result);
 }
 
 // Commented metadata lines that start every CSV: "# key: value" (job id, kind, spec, server

@@ -40,3 +40,22 @@ test('CSV metadata: commented lines first, then one header', async () => {
   assert.equal(data[3], '0.5,0,3,,0.8,false');
   assert.ok(multi.some((l) => l.includes('0.49 ft: j1')));
 });
+
+test('study result: one row per case, inputs then outputs; seed and cases in the metadata', async () => {
+  const { studyCsv } = await import('../js/csv.js');
+  const result = {
+    study: { mode: 'monte_carlo', base_kind: 'modes', cases: 2, seed: 7, inputs: ['model.overrides.gravity'], outputs: ['frequencies_hz[0]'] },
+    rows: [
+      { case: 0, inputs: { 'model.overrides.gravity': 32.1 }, outputs: { 'frequencies_hz[0]': 0.5 }, status: 'succeeded', job: 'a' },
+      { case: 1, inputs: { 'model.overrides.gravity': 33 }, outputs: { 'frequencies_hz[0]': null }, status: 'failed', job: 'b', error: { code: 'invalid_field', message: 'x, y' } },
+    ],
+  };
+  const text = studyCsv(result, { job_id: 'j' });
+  const lines = text.trim().split('\n');
+  assert.ok(lines.includes('# seed: 7') && lines.includes('# cases: 2') && lines.includes('# job_id: j'));
+  const data = lines.filter((l) => !l.startsWith('#'));
+  assert.equal(data[0], 'case,model.overrides.gravity,frequencies_hz[0],status,job,error_code,error_message');
+  assert.equal(data[1], '0,32.1,0.5,succeeded,a,,');
+  assert.equal(data[2], '1,33,,failed,b,invalid_field,"x, y"');
+  assert.equal(resultToCsv('study', result).split('\n')[0], data[0]);
+});

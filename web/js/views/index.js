@@ -4,6 +4,7 @@ import model from './model.js';
 import tables from './tables.js';
 import stability from './stability.js';
 import maneuver from './maneuver.js';
+import studies from './studies.js';
 import jobs from './jobs.js';
 
-export default [model, tables, stability, maneuver, jobs];
+export default [model, tables, stability, maneuver, studies, jobs];

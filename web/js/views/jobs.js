@@ -15,6 +15,7 @@ export function openHref(job) {
     case 'stability': return `#/stability?jobs=${id}`;
     case 'maneuver': return `#/maneuver?open=${id}`;
     case 'maneuver-plan': return `#/maneuver?plan=${id}`;
+    case 'study': return `#/studies?job=${id}`;
     default: return '';
   }
 }
