@@ -258,11 +258,11 @@ function checkCsv(text, { keys = [], header }) {
   assert(data.length > 1, 'CSV has no data rows');
 }
 
-await check('shell loads with five views and the server online', async () => {
+await check('shell loads with six views and the server online', async () => {
   await page.goto(`${base}/`, { waitUntil: 'load' });
   await page.waitForSelector('body[data-ready="true"]');
   const links = await page.$$eval('#nav a', (a) => a.map((x) => x.textContent));
-  assert(links.join(',') === 'Model,Tables,Stability,Maneuver,Jobs', `nav is ${links}`);
+  assert(links.join(',') === 'Model,Tables,Stability,Maneuver,Studies,Jobs', `nav is ${links}`);
   await page.waitForSelector('#server-status.online');
 });
 
@@ -342,16 +342,22 @@ await check('model view: colour by amplitude; a node picked in 3D names its numb
   const yellow = await eventually(async () => (await yellowPixels('#model-viewport canvas')) > 0);
   assert(yellow, 'no pixel at the high end of the amplitude colour map');
   await shot('model-amplitude');
-  // hover across the viewport until the readout names a node, then click it
-  const box = await (await page.$('#model-viewport canvas')).boundingBox();
-  let hit = null;
-  for (let y = 0.2; y <= 0.8 && !hit; y += 0.02) {
-    for (let x = 0.2; x <= 0.8 && !hit; x += 0.02) {
-      await page.mouse.move(box.x + x * box.width, box.y + y * box.height);
-      const tip = await page.$eval('.tooltip3d', (t) => (t.hidden ? '' : t.textContent));
-      if (/^Node \d+/.test(tip)) hit = { x: box.x + x * box.width, y: box.y + y * box.height, tip };
+  // find a node under the pointer: synthetic pointer moves inside the page (the readout is
+  // synchronous), then a real click there
+  const hit = await page.$eval('#model-viewport canvas', (c) => {
+    const r = c.getBoundingClientRect();
+    const tip = document.querySelector('.tooltip3d');
+    for (let y = 0.2; y <= 0.8; y += 0.01) {
+      for (let x = 0.2; x <= 0.8; x += 0.01) {
+        // whole pixels: the click that follows reports integer coordinates
+        const ev = { clientX: Math.round(r.left + x * r.width), clientY: Math.round(r.top + y * r.height), bubbles: true };
+        if (document.elementFromPoint(ev.clientX, ev.clientY) !== c) continue; // under an overlay
+        c.dispatchEvent(new PointerEvent('pointermove', ev));
+        if (!tip.hidden && /^Node \d+/.test(tip.textContent)) return { x: ev.clientX, y: ev.clientY, tip: tip.textContent };
+      }
     }
-  }
+    return null;
+  });
   assert(hit, 'no node under the pointer anywhere in the middle of the 3D view');
   assert(/\(-?[\d.]+, -?[\d.]+, -?[\d.]+\) ft/.test(hit.tip) && /amplitude \d+ % of max/.test(hit.tip), `node readout "${hit.tip}"`);
   await page.mouse.click(hit.x, hit.y);
@@ -860,7 +866,7 @@ await check('studies view: a joint-height sweep plots a line, a Monte Carlo a sc
   await openView('studies', { viaNav: true });
   await page.selectOption('#study-kind', 'stability');
   await page.selectOption('#study-param', 'joint_z');
-  await page.fill('#study-from', '0.4');
+  await page.fill('#study-from', '0.5'); // every height above the critical 0.4906 ft has a stable range
   await page.fill('#study-to', '1.2');
   await page.fill('#study-count', '5');
   await page.fill('#study-outputs', 'stable_ranges_deg[0][1]');

@@ -86,7 +86,7 @@ async function mount(root, ctx) {
         el('div', { class: 'row' }, runBtn, csvBtn), panel.node, msg),
       el('div', { class: 'card-body' }, el('div', { class: 'row' },
         el('div', { class: 'field' }, el('label', { for: 'study-x' }, 'x'), xSel), el('div', { class: 'field' }, el('label', { for: 'study-y' }, 'y'), ySel)),
-        el('div', { class: 'table-wrap' }, el('table', { class: 'data', id: 'study-stats' },
+        el('div', { class: 'table-wrap', tabindex: '0', role: 'region', 'aria-label': 'Statistics of the outputs (scrolls sideways)' }, el('table', { class: 'data', id: 'study-stats' },
           el('thead', {}, el('tr', {}, ...['Output', 'n', 'mean', 'std', 'min', 'p50', 'max'].map((h, i) => el('th', { class: i ? '' : 'l' }, h)))), stats)))),
     el('div', { style: { display: 'flex', flexDirection: 'column', gap: '16px' } }, main.card, hist.card)));
   Object.assign(state, { examples, example, kind, param, mode, outputs, fields, gridRow, mcRow, runBtn, csvBtn, panel, msg, xSel, ySel, stats, main, hist });
