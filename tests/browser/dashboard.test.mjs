@@ -719,6 +719,21 @@ await check('maneuver view: the overlaid time-lapse (Fig. 12) and one time curso
   await page.waitForFunction(() => document.querySelector('#maneuver-viewport').dataset.ghosts === '0');
 }, { skipIf: hasManeuver ? '' : 'the server has no "maneuver" kind yet' });
 
+await check('maneuver view: each figure\'s "Paper" toggle hides and shows the paper\'s values, and is kept', async () => {
+  const btn = '#maneuver-energy-plot >> xpath=.. >> .paper-toggle';
+  const paperVisible = () => page.$eval('#maneuver-energy-plot', (p) => (p._fullLayout.annotations || []).filter((a) => a.name === 'paper').map((a) => a.visible !== false));
+  assert(Number(await page.getAttribute('#maneuver-energy-plot', 'data-paper-items')) >= 2, 'the energy plot marks no paper value');
+  assert((await paperVisible()).every(Boolean), 'the paper values are hidden by default');
+  await page.click(btn);
+  assert(await page.getAttribute(btn, 'aria-pressed') === 'false', 'toggle not released');
+  await page.waitForFunction(() => (document.querySelector('#maneuver-energy-plot')._fullLayout.annotations || []).filter((a) => a.name === 'paper').every((a) => a.visible === false));
+  const other = await page.$eval('#maneuver-energy-plot', (p) => (p._fullLayout.annotations || []).filter((a) => a.name !== 'paper').every((a) => a.visible !== false));
+  assert(other, 'the toggle hid the run\'s own marks too');
+  assert(await page.evaluate(() => localStorage.getItem('scole.paper.scole-maneuver-energy')) === 'off', 'the choice is not kept');
+  await page.click(btn);
+  await page.waitForFunction(() => (document.querySelector('#maneuver-energy-plot')._fullLayout.annotations || []).filter((a) => a.name === 'paper').every((a) => a.visible !== false));
+}, { skipIf: hasManeuver ? '' : 'the server has no "maneuver" kind yet' });
+
 await check('maneuver view: a second run overlaid (no control at all, Figs. 12b/13a)', async () => {
   await page.uncheck('#energy-modes');
   await page.selectOption('#maneuver-scenario', 'maneuver/fig12b-no-correction');

@@ -67,6 +67,25 @@ export function bands(ranges, { color = 'rgba(16,185,129,0.13)', xref = 'x', yre
   }));
 }
 
+// The paper's published values drawn in a figure (a line, a label or a trace) carry the name
+// 'paper', so that the figure's "Paper" toggle shows or hides them together.
+export const PAPER_ITEM = 'paper';
+export const paperItem = (item) => ({ ...item, name: PAPER_ITEM });
+const isPaper = (item) => item?.name === PAPER_ITEM || item?.meta === PAPER_ITEM;
+const paperShown = (node) => node._showPaper !== false;
+
+// Applies the node's Paper setting to a drawn figure (no redraw of the data).
+function applyPaperVisibility(node) {
+  if (!plotlyAvailable() || !node._fullLayout) return;
+  const show = paperShown(node);
+  const upd = {};
+  (node.layout.shapes || []).forEach((sh, i) => { if (isPaper(sh)) upd[`shapes[${i}].visible`] = show; });
+  (node.layout.annotations || []).forEach((a, i) => { if (isPaper(a)) upd[`annotations[${i}].visible`] = show; });
+  const traces = (node.data || []).map((t, i) => (isPaper(t) ? i : -1)).filter((i) => i >= 0);
+  if (Object.keys(upd).length) window.Plotly.relayout(node, upd);
+  if (traces.length) window.Plotly.restyle(node, { visible: show }, traces);
+}
+
 export function hline(y, { color = '#6b7280', dash = 'dot', xref = 'paper', yref = 'y' } = {}) {
   return { type: 'line', xref, yref, x0: 0, x1: 1, y0: y, y1: y, line: { color, width: 1, dash } };
 }
@@ -103,8 +122,8 @@ export async function linePlot(node, { traces, x, y, y2, title, shapes = [], ann
     margin: { l: 64, r: 16, t: title ? 40 : 24, b: 52 },
     xaxis: axis(x, x.extra),
     yaxis: axis(y, y.extra),
-    shapes,
-    annotations,
+    shapes: shapes.map((sh) => (isPaper(sh) ? { ...sh, visible: paperShown(node) } : sh)),
+    annotations: annotations.map((a) => (isPaper(a) ? { ...a, visible: paperShown(node) } : a)),
     showlegend: legend,
     // below the x-axis title (automargin makes room), or at the right for long lists
     legend: legendRight ? { orientation: 'v', x: 1.02, xanchor: 'left', y: 1, yanchor: 'top', font: { size: 11 } }
@@ -122,7 +141,9 @@ export async function linePlot(node, { traces, x, y, y2, title, shapes = [], ann
   };
   const styled = traces.map((t, i) => {
     const line = { width: 2, color: PALETTE[i % PALETTE.length], ...(t.line || {}) };
-    return { type: 'scatter', mode: 'lines', ...t, line, marker: { color: line.color, size: 5, ...(t.marker || {}) } };
+    const styledTrace = { type: 'scatter', mode: 'lines', ...t, line, marker: { color: line.color, size: 5, ...(t.marker || {}) } };
+    if (isPaper(t)) styledTrace.visible = paperShown(node);
+    return styledTrace;
   });
   await window.Plotly.react(node, styled, layout, config);
   // the toolbar's buttons are links with a tooltip only: give them their names
@@ -140,6 +161,9 @@ export async function linePlot(node, { traces, x, y, y2, title, shapes = [], ann
     node._scoleResize.observe(node);
   }
   node.dataset.traces = String(styled.length);
+  const paperItems = shapes.filter(isPaper).length + annotations.filter(isPaper).length + styled.filter(isPaper).length;
+  node.dataset.paperItems = String(paperItems);
+  node._paperToggle?.(paperItems > 0);
   node.dataset.points = String(styled.reduce((n, t) => n + (t.x ? t.x.length : 0), 0));
   return node;
 }
@@ -209,13 +233,26 @@ export function plotCard(title, filename, { subtitle, meta } = {}) {
   };
   const png = el('button', { class: 'btn small ghost', title: 'Save this plot as a PNG image (title and caption included)', dataset: { export: 'png' }, onclick: () => save('png') }, 'PNG');
   const svg = el('button', { class: 'btn small ghost', title: 'Save this plot as an SVG image (title and caption included)', dataset: { export: 'svg' }, onclick: () => save('svg') }, 'SVG');
+  // "Paper": the paper's values in this figure on or off (kept per figure in localStorage);
+  // shown once the drawn figure has any.
+  const key = `scole.paper.${filename}`;
+  let stored = null;
+  try { stored = globalThis.localStorage?.getItem(key); } catch { /* storage off */ }
+  plot._showPaper = stored !== 'off';
+  const paperBtn = el('button', { class: 'btn small ghost paper-toggle', hidden: true, 'aria-pressed': String(plot._showPaper), title: 'Show or hide the paper\'s published values in this figure', dataset: { paper: '' }, onclick: () => {
+    plot._showPaper = !plot._showPaper;
+    paperBtn.setAttribute('aria-pressed', String(plot._showPaper));
+    try { globalThis.localStorage?.setItem(key, plot._showPaper ? 'on' : 'off'); } catch { /* storage off */ }
+    applyPaperVisibility(plot);
+  } }, 'Paper');
+  plot._paperToggle = (has) => { paperBtn.hidden = !has; };
   card._export = { plot, filename, meta: () => {
     const m = typeof meta === 'function' ? meta() : meta || {};
     return { title: m.title || card.querySelector('h3')?.textContent || title, caption: m.caption || [] };
   } };
   card.append(el('header', { class: 'card-head' }, el('div', {}, el('h3', {}, title), subtitle ? el('p', { class: 'muted small' }, subtitle) : null),
-    el('div', { class: 'export-buttons', role: 'group', 'aria-label': `Export ${title}` }, png, svg)), plot);
-  return { card, plot, button: png, svgButton: svg };
+    el('div', { class: 'export-buttons', role: 'group', 'aria-label': `Export ${title}` }, paperBtn, png, svg)), plot);
+  return { card, plot, button: png, svgButton: svg, paperButton: paperBtn };
 }
 
 // Every drawn figure of a view (its plot cards) as SVG and PNG, plus `extra` files (CSV...), in

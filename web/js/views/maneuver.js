@@ -4,7 +4,7 @@
 // against the paper and a time-lapse of the perturbation on the 3D structure.
 import { el, clear, fmt, download } from '../dom.js';
 import { ensureMeta, kindMissing, jobPanel, errorNotice, remountView, numberField, checkFields, showServerFieldError } from './common.js';
-import { linePlot, plotCard, hline, vline, purge, PALETTE, RUN_COLORS, jobCaption, figurePack, linkCursors } from '../plot.js';
+import { linePlot, plotCard, hline, vline, purge, PALETTE, RUN_COLORS, jobCaption, figurePack, linkCursors, paperItem } from '../plot.js';
 import { load, save, writeHash, mountQuery, idList } from '../store.js';
 import { resultToCsv } from '../csv.js';
 import { webglAvailable } from '../style3d.js';
@@ -465,8 +465,8 @@ function endShapes(run, paperEnd) {
     annotations.push({ xref: 'x', yref: 'paper', x: end, y: 1, yanchor: 'bottom', xanchor: 'right', text: `ends ${fmt(end, 3)} s`, showarrow: false, font: { size: 11, color: '#047857' } });
   }
   if (Number.isFinite(paperEnd)) {
-    shapes.push(vline(paperEnd, { color: '#9333ea', dash: 'dot' }));
-    annotations.push({ xref: 'x', yref: 'paper', x: paperEnd, y: 1, yanchor: 'bottom', xanchor: 'left', text: `paper ${paperEnd} s`, showarrow: false, font: { size: 11, color: '#7e22ce' } });
+    shapes.push(paperItem(vline(paperEnd, { color: '#9333ea', dash: 'dot' })));
+    annotations.push(paperItem({ xref: 'x', yref: 'paper', x: paperEnd, y: 1, yanchor: 'bottom', xanchor: 'left', text: `paper ${paperEnd} s`, showarrow: false, font: { size: 11, color: '#7e22ce' } }));
   }
   return { shapes, annotations };
 }
@@ -522,8 +522,8 @@ function renderRuns() {
     if (cur.spec.params.shape_control) {
       const pm = r.summary?.paper_shape_control_moment_ft_lb ?? s.paperMoment;
       if (Number.isFinite(pm)) {
-        shapes.push(hline(pm, { color: '#9333ea', dash: 'dot' }));
-        annotations.push({ xref: 'paper', yref: 'y', x: 1, y: pm, xanchor: 'right', yanchor: 'top', text: `paper: ${pm} ft lb`, showarrow: false, font: { size: 11, color: '#7e22ce' } });
+        shapes.push(paperItem(hline(pm, { color: '#9333ea', dash: 'dot' })));
+        annotations.push(paperItem({ xref: 'paper', yref: 'y', x: 1, y: pm, xanchor: 'right', yanchor: 'top', text: `paper: ${pm} ft lb`, showarrow: false, font: { size: 11, color: '#7e22ce' } }));
       }
     }
     const pmText = Number.isFinite(s.paperMoment) ? `${String(s.paperMoment).replace('-', '−')} ft lb` : '—';

@@ -2,7 +2,7 @@
 // (the paper's Fig. 10), first two bending frequencies vs roll (Fig. 9), stable ranges shaded.
 import { el, clear, fmt, download } from '../dom.js';
 import { ensureMeta, kindMissing, jobPanel, errorNotice, remountView, numberField, checkFields, showServerFieldError } from './common.js';
-import { linePlot, plotCard, bands, hline, purge, PALETTE, jobCaption, figurePack } from '../plot.js';
+import { linePlot, plotCard, bands, hline, purge, PALETTE, jobCaption, figurePack, paperItem } from '../plot.js';
 import { stabilitySweepsCsv } from '../csv.js';
 import { paramSchema, schemaDefaults } from '../params.js';
 import { stabilityVerdict } from '../compare.js';
@@ -252,12 +252,12 @@ function renderPlots() {
     const flag = verdict.status === 'differs' ? ' ✗ differs' : verdict.status === 'agrees' ? ' ✓ agrees' : '';
     const purple = { size: 11, color: '#7e22ce' };
     if (paperRange && Math.abs(z - s.paper.zB2) < 1e-9) {
-      for (const a of paperRange) shapes.push({ type: 'line', xref: 'x', yref: 'paper', x0: a, x1: a, y0: 0, y1: 1, line: { color: '#9333ea', width: 1.2, dash: 'dash' } });
-      annotations.push({ xref: 'x', yref: 'paper', x: (paperRange[0] + paperRange[1]) / 2, y: 1, yanchor: 'bottom', text: `paper: stable ${paperRange[0]}° to ${paperRange[1]}°${flag}`, showarrow: false, font: purple });
+      for (const a of paperRange) shapes.push(paperItem({ type: 'line', xref: 'x', yref: 'paper', x0: a, x1: a, y0: 0, y1: 1, line: { color: '#9333ea', width: 1.2, dash: 'dash' } }));
+      annotations.push(paperItem({ xref: 'x', yref: 'paper', x: (paperRange[0] + paperRange[1]) / 2, y: 1, yanchor: 'bottom', text: `paper: stable ${paperRange[0]}° to ${paperRange[1]}°${flag}`, showarrow: false, font: purple }));
     }
     if (Math.abs(z - s.paper.zB1) < 1e-9) {
-      shapes.push({ type: 'line', xref: 'x', yref: 'paper', x0: 0, x1: 0, y0: 0, y1: 1, line: { color: '#9333ea', width: 1.2, dash: 'dash' } });
-      annotations.push({ xref: 'x', yref: 'paper', x: 0, y: 1, yanchor: 'bottom', text: `paper: first two modes unstable at 0°${flag}`, showarrow: false, font: purple });
+      shapes.push(paperItem({ type: 'line', xref: 'x', yref: 'paper', x0: 0, x1: 0, y0: 0, y1: 1, line: { color: '#9333ea', width: 1.2, dash: 'dash' } }));
+      annotations.push(paperItem({ xref: 'x', yref: 'paper', x: 0, y: 1, yanchor: 'bottom', text: `paper: first two modes unstable at 0°${flag}`, showarrow: false, font: purple }));
     }
     linePlot(card.plot, { traces, shapes, annotations, x: { label: 'Roll angle θ', unit: 'deg' }, y: { label: 'Eigenvalue λ', unit: 'rad²/s²' }, filename: `scole-fig10${letter}` });
     s.plots.push(card.plot);
