@@ -252,14 +252,7 @@ WorkerPool::Outcome WorkerPool::run_in_thread(const db::JobRecord& rec, Running&
   json spec;
   try {
     spec = json::parse(rec.spec);
-    const json result = api::run_spec(spec, progress);
-    std::string text = result.dump();
-    if (text.size() > config_.max_result_bytes)
-      return {Outcome::Kind::failed, {}, "result_too_large",
-              "the result has " + std::to_string(text.size()) + " bytes, above the limit of " +
-                  std::to_string(config_.max_result_bytes),
-              std::nullopt};
-    return {Outcome::Kind::succeeded, std::move(text), {}, {}, {}};
+    return result_outcome(api::run_spec(spec, progress).dump());
   } catch (const Cancelled&) {
     if (r.cancel) return {Outcome::Kind::cancelled, {}, "cancelled", "cancelled by request", {}};
     if (r.timed_out)
@@ -270,6 +263,16 @@ WorkerPool::Outcome WorkerPool::run_in_thread(const db::JobRecord& rec, Running&
   } catch (...) {
     return failed_outcome(rec, api::job_failure_of(std::current_exception(), spec));
   }
+}
+
+// A finished run's serialised result: stored, unless it is above the result size limit.
+WorkerPool::Outcome WorkerPool::result_outcome(std::string text) const {
+  if (text.size() > config_.max_result_bytes)
+    return {Outcome::Kind::failed, {}, "result_too_large",
+            "the result has " + std::to_string(text.size()) + " bytes, above the limit of " +
+                std::to_string(config_.max_result_bytes),
+            std::nullopt};
+  return {Outcome::Kind::succeeded, std::move(text), {}, {}, {}};
 }
 
 WorkerPool::Outcome WorkerPool::failed_outcome(const db::JobRecord& rec, const api::JobFailure& f) {
@@ -319,13 +322,7 @@ WorkerPool::Outcome WorkerPool::run_composite(const db::JobRecord& rec, Running&
   json spec;
   try {
     spec = json::parse(rec.spec);
-    std::string text = api::run_spec(spec, progress, runner).dump();
-    if (text.size() > config_.max_result_bytes)
-      return {Outcome::Kind::failed, {}, "result_too_large",
-              "the result has " + std::to_string(text.size()) + " bytes, above the limit of " +
-                  std::to_string(config_.max_result_bytes),
-              std::nullopt};
-    return {Outcome::Kind::succeeded, std::move(text), {}, {}, {}};
+    return result_outcome(api::run_spec(spec, progress, runner).dump());
   } catch (const Cancelled&) {
     if (r.cancel) return {Outcome::Kind::cancelled, {}, "cancelled", "cancelled by request", {}};
     return {Outcome::Kind::requeue, {}, {}, {}, {}};

@@ -98,6 +98,7 @@ class WorkerPool {
 
   // The job's failure as api::job_failure_of named it; its detail (never stored) is logged.
   static Outcome failed_outcome(const db::JobRecord& rec, const api::JobFailure& failure);
+  Outcome result_outcome(std::string text) const;
 
   // Runs `op` until it does not throw db::DbError, sleeping 50 ms doubling to 5 s between
   // tries; nullopt if the pool stops first (`op` is tried at least once). `failures` counts the
