@@ -34,9 +34,27 @@ Statement::Statement(sqlite3* db, std::string_view sql) : db_(db) {
   }
 }
 
-Statement::~Statement() { sqlite3_finalize(stmt_); }
+Statement::Statement(sqlite3* db, sqlite3_stmt* cached, bool* in_use) : db_(db), stmt_(cached), in_use_(in_use) {
+  *in_use_ = true;
+}
 
-Statement::Statement(Statement&& o) noexcept : db_(o.db_), stmt_(o.stmt_) { o.stmt_ = nullptr; }
+Statement::~Statement() {
+  if (!in_use_) {
+    sqlite3_finalize(stmt_);
+    return;
+  }
+  if (stmt_) {
+    // Ends the statement's read (a statement left mid-rows would hold its snapshot open).
+    sqlite3_reset(stmt_);
+    sqlite3_clear_bindings(stmt_);
+  }
+  *in_use_ = false;
+}
+
+Statement::Statement(Statement&& o) noexcept : db_(o.db_), stmt_(o.stmt_), in_use_(o.in_use_) {
+  o.stmt_ = nullptr;
+  o.in_use_ = nullptr;
+}
 
 Statement& Statement::bind(int index, std::int64_t value) {
   const int rc = sqlite3_bind_int64(stmt_, index, value);
@@ -130,7 +148,26 @@ Connection::Connection(const std::string& path, int busy_timeout_ms) {
 }
 
 Connection::~Connection() {
+  for (auto& [sql, c] : cache_) sqlite3_finalize(c.stmt);
   if (db_) sqlite3_close(db_);
+}
+
+Statement Connection::prepare(std::string_view sql) {
+  auto it = cache_.find(std::string(sql));
+  if (it == cache_.end()) {
+    // The store's texts are a fixed set; a caller building texts with values in them must not
+    // grow the cache without bound.
+    if (cache_.size() >= kMaxCachedStatements) return Statement(db_, sql);
+    sqlite3_stmt* stmt = nullptr;
+    const int rc = sqlite3_prepare_v3(db_, sql.data(), static_cast<int>(sql.size()), SQLITE_PREPARE_PERSISTENT, &stmt, nullptr);
+    if (rc != SQLITE_OK) {
+      sqlite3_finalize(stmt);
+      fail(db_, rc, "prepare");
+    }
+    it = cache_.emplace(std::string(sql), CachedStatement{stmt, false}).first;
+  }
+  if (it->second.in_use) return Statement(db_, sql);
+  return Statement(db_, it->second.stmt, &it->second.in_use);
 }
 
 void Connection::exec_script(const std::string& sql) {

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 struct sqlite3;
@@ -27,6 +28,9 @@ struct DbError : std::runtime_error {
 class Statement {
  public:
   Statement(sqlite3* db, std::string_view sql);
+  // A statement of a connection's cache: on destruction it is reset and its bindings cleared
+  // (kept compiled for the next prepare of the same text) and `*in_use` cleared.
+  Statement(sqlite3* db, sqlite3_stmt* cached, bool* in_use);
   ~Statement();
   Statement(const Statement&) = delete;
   Statement& operator=(const Statement&) = delete;
@@ -59,6 +63,7 @@ class Statement {
  private:
   sqlite3* db_;
   sqlite3_stmt* stmt_ = nullptr;
+  bool* in_use_ = nullptr;  // set for a cached statement: returned to the cache, not finalized
 };
 
 class Connection {
@@ -69,7 +74,14 @@ class Connection {
   Connection(const Connection&) = delete;
   Connection& operator=(const Connection&) = delete;
 
-  Statement prepare(std::string_view sql) { return Statement(db_, sql); }
+  // Compiled once per connection and text, then reused (SQLite's parser and planner were the
+  // largest cost of a small read: GET /api/health spent 40 % of its CPU in SQLite, much of it
+  // compiling the same few statements). A text already in use on this connection (a nested
+  // prepare of the same query) gets a fresh, uncached statement.
+  Statement prepare(std::string_view sql);
+  // Statements compiled and kept by prepare (tests).
+  std::size_t cached_statements() const { return cache_.size(); }
+  static constexpr std::size_t kMaxCachedStatements = 128;
   // Runs one or more SQL statements without parameters (schema, pragmas).
   void exec_script(const std::string& sql);
   std::int64_t changes() const;
@@ -80,7 +92,13 @@ class Connection {
   void set_max_value_bytes(int bytes);
 
  private:
+  struct CachedStatement {
+    sqlite3_stmt* stmt = nullptr;
+    bool in_use = false;
+  };
   sqlite3* db_ = nullptr;
+  // Node-based: an element's address (its in_use flag) stays valid while others are added.
+  std::unordered_map<std::string, CachedStatement> cache_;
   std::int64_t max_page_count_ = 0;
   int max_value_bytes_ = 0;
 };
