@@ -20,6 +20,7 @@ namespace {
 struct ServeOptions {
   server::ServiceConfig cfg;
   double max_result_mb = 64;
+  double result_cache_mb = 64;
   double max_body_kb = 1024;
   std::string log_level = "info";
 };
@@ -34,6 +35,7 @@ int serve(ServeOptions& o) {
   spdlog::set_default_logger(logger);
   spdlog::set_level(spdlog::level::from_str(o.log_level));
   o.cfg.max_result_bytes = static_cast<std::size_t>(o.max_result_mb * 1024 * 1024);
+  o.cfg.result_cache_bytes = static_cast<std::size_t>(o.result_cache_mb * 1024 * 1024);
   o.cfg.max_body_bytes = static_cast<std::size_t>(o.max_body_kb * 1024);
 
   // Signals are taken by one thread with sigwait: block them before any thread exists.
@@ -114,6 +116,10 @@ Command add_serve_command(CLI::App& parent) {
       ->capture_default_str()
       ->check(CLI::Range(64, 1 << 24));
   sub->add_option("--max-result-mb", o->max_result_mb, "Largest stored result, MiB")->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--result-cache-mb", o->result_cache_mb,
+                  "Stored results held in memory for GET .../result, MiB (0: off; one result above an eighth of it is not held)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1048576.0));
   sub->add_option("--max-body-kb", o->max_body_kb, "Largest request body, KiB (more: 413)")->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_option("--max-attempts", c.max_attempts, "Starts of a job interrupted by crashes before it is failed")->capture_default_str()->check(CLI::Range(1, 100));
   sub->add_option("--http-threads", c.http_threads, "Threads handling complete HTTP requests (connections wait in an event loop)")->capture_default_str()->check(CLI::Range(1, 1024));

@@ -17,6 +17,7 @@ struct ServiceConfig {
   std::size_t queue_capacity = 1000;               // queued jobs; more -> 503 queue_full
   double job_timeout_s = 600.0;                    // per job (thread runner: checked at progress points)
   std::size_t max_result_bytes = 64u << 20;        // serialized result
+  std::size_t result_cache_bytes = 64u << 20;      // stored results held in memory for GET .../result (0: off)
   std::size_t max_body_bytes = 1u << 20;           // request body; more -> 413
   int max_attempts = 3;                            // starts of one job before "interrupted"
   int http_threads = 8;                            // handler threads; they only see complete requests

@@ -247,6 +247,12 @@ struct HttpFront::Connection {
   std::size_t out_pos = 0;
   std::size_t counted_output = 0;  // bytes of `out` counted in pending_output_bytes_
   bool close_after_write = false;
+  // The handler thread sends the response itself as far as the socket takes it (one wake-up of
+  // the loop less before the client sees its answer); the loop may close the descriptor
+  // meanwhile (shutdown, a hang-up), so both do so under this lock, and the handler never sends
+  // on a closed (possibly reused) number.
+  std::mutex fd_mutex;
+  bool fd_closed = false;
 };
 
 HttpFront::HttpFront(Router& app, HttpFrontOptions options) : app_(app), options_(std::move(options)) {}
@@ -611,6 +617,7 @@ void HttpFront::handler_loop() {
     c->close_after_write = !ok || closed || c->last;
     c->request.clear();
     c->request.shrink_to_fit();
+    send_from_handler(*c);
     {
       std::lock_guard lock(stats_mutex_);
       ++stats_.requests;
@@ -621,6 +628,20 @@ void HttpFront::handler_loop() {
     }
     const std::uint64_t one = 1;
     [[maybe_unused]] auto w = ::write(wake_fd_, &one, sizeof one);
+  }
+}
+
+void HttpFront::send_from_handler(Connection& c) {
+  std::lock_guard lock(c.fd_mutex);
+  if (c.fd_closed) return;
+  while (c.out_pos < c.out.size()) {
+    const ssize_t n = ::send(c.fd, c.out.data() + c.out_pos, c.out.size() - c.out_pos, MSG_NOSIGNAL | MSG_DONTWAIT);
+    if (n > 0) {
+      c.out_pos += static_cast<size_t>(n);
+      continue;
+    }
+    if (n < 0 && errno == EINTR) continue;
+    return;  // full (the loop waits for EPOLLOUT) or an error (the loop's send sees it and closes)
   }
 }
 
@@ -641,7 +662,7 @@ void HttpFront::finish_handled(const ConnectionPtr& c) {
 
 void HttpFront::start_writing(const ConnectionPtr& c) {
   c->state = Connection::State::Writing;
-  c->counted_output = c->out.size();
+  c->counted_output = c->out.size() - c->out_pos;  // what the handler could not send yet
   pending_output_bytes_ += c->counted_output;
   c->deadline = Clock::now() + seconds(options_.write_timeout_s);
   on_writable(c);
@@ -704,7 +725,11 @@ void HttpFront::close_connection(const ConnectionPtr& c) {
   // Only the loop thread closes descriptors. A connection a handler still holds is closed only
   // at shutdown; finish_handled then finds it gone (its number may be reused by then).
   watch(c, 0);
-  ::close(c->fd);
+  {
+    std::lock_guard lock(c->fd_mutex);
+    ::close(c->fd);
+    c->fd_closed = true;
+  }
   connections_.erase(it);
   if (auto pc = per_client_.find(c->client); pc != per_client_.end() && --pc->second == 0) per_client_.erase(pc);
   std::lock_guard lock(stats_mutex_);

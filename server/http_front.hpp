@@ -105,6 +105,7 @@ class HttpFront {
   void dispatch(const ConnectionPtr& c, std::string request_bytes, bool last);
   void handler_loop();
   void finish_handled(const ConnectionPtr& c);
+  void send_from_handler(Connection& c);
   void start_writing(const ConnectionPtr& c);
   void answer_error(const ConnectionPtr& c, int status, const std::string& code, const std::string& message);
   void close_connection(const ConnectionPtr& c);

@@ -122,6 +122,7 @@ void health(Service& s, const httplib::Request&, httplib::Response& res) {
   for (const auto& k : api::job_kinds()) kinds.push_back(k.name);
   const auto& c = s.config();
   const StoreWriteHealth store_writes = s.workers().store_write_health();
+  const ResultCacheStats cache = s.result_cache().stats();
   send_json(res, 200,
             {{"status", store_writes.degraded ? "degraded" : "ok"},
              {"store",
@@ -137,6 +138,13 @@ void health(Service& s, const httplib::Request&, httplib::Response& res) {
              {"queue_depth", s.queue().depth()},
              {"queue", {{"depth", s.queue().depth()}, {"capacity", s.queue().capacity()}, {"running", s.workers().running()}}},
              {"jobs", s.store().count_by_status()},
+             {"result_cache",
+              {{"entries", cache.entries},
+               {"bytes", cache.bytes},
+               {"capacity_bytes", cache.capacity_bytes},
+               {"hits", cache.hits},
+               {"misses", cache.misses},
+               {"evictions", cache.evictions}}},
              {"kinds", kinds},
              {"uptime_s", s.uptime_s()},
              {"auth_required", !c.token.empty()},
@@ -207,22 +215,29 @@ void require_succeeded(Service& s, const db::JobRecord& rec) {
   if (rec.status == db::kCancelled) throw ApiError(409, "job_cancelled", "job " + rec.id + " was cancelled");
 }
 
+void send_stored_result(httplib::Response& res, bool gzip, std::string bytes) {
+  res.status = 200;
+  res.set_header("Vary", "Accept-Encoding");
+  if (gzip) res.set_header("Content-Encoding", "gzip");
+  res.set_content(std::move(bytes), "application/json");
+}
+
 void get_result(Service& s, const httplib::Request& req, httplib::Response& res) {
-  const auto rec = must_get(s, req.matches[1]);
-  require_succeeded(s, rec);
   // The client's Accept-Encoding, as the HTTP front end passes it on (it keeps httplib from
   // compressing by itself). Results are gzip or identity, never brotli: brotli at its default
   // quality took 10.7 s for a 4 MB result.
   const bool gzip = accepts_gzip(req.get_header_value("X-Scole-Accept-Encoding"));
   auto fields = query(req, "fields");
+  // Only a succeeded job's result is ever cached, and it never changes: no store read at all.
+  if (!fields)
+    if (auto held = s.result_cache().get(req.matches[1], gzip)) return send_stored_result(res, gzip, *held);
+  const auto rec = must_get(s, req.matches[1]);
+  require_succeeded(s, rec);
   if (!fields) {
     auto bytes = gzip ? s.store().result_gzip(rec.id) : s.store().result(rec.id);
     if (!bytes) throw ApiError(500, "result_missing", "job " + rec.id + " succeeded but its result is not stored");
-    res.status = 200;
-    res.set_header("Vary", "Accept-Encoding");
-    if (gzip) res.set_header("Content-Encoding", "gzip");
-    res.set_content(std::move(*bytes), "application/json");
-    return;
+    s.result_cache().put(rec.id, gzip, *bytes);
+    return send_stored_result(res, gzip, std::move(*bytes));
   }
   auto body = s.store().result(rec.id);
   if (!body) throw ApiError(500, "result_missing", "job " + rec.id + " succeeded but its result is not stored");

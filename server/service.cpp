@@ -67,7 +67,7 @@ const char* default_code(int status) {
 
 }  // namespace
 
-Service::Service(ServiceConfig config) : config_(std::move(config)) {
+Service::Service(ServiceConfig config) : config_(std::move(config)), result_cache_(config_.result_cache_bytes) {
   if (config_.workers <= 0) config_.workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (config_.http_threads < 1) config_.http_threads = 1;
   if (config_.web_dir.empty()) config_.web_dir = SCOLE_DEFAULT_WEB_DIR;

@@ -13,6 +13,7 @@
 #include "server/config.hpp"
 #include "server/http_front.hpp"
 #include "server/request_policy.hpp"
+#include "server/result_cache.hpp"
 
 
 namespace scole::db {
@@ -52,6 +53,7 @@ class Service {
   // Used by the route handlers (routes.cpp).
   JobQueue& queue() { return *queue_; }
   WorkerPool& workers() { return *workers_; }
+  ResultCache& result_cache() { return result_cache_; }
   double uptime_s() const;
   const std::string& web_root() const;
 
@@ -60,6 +62,7 @@ class Service {
 
   ServiceConfig config_;
   std::unique_ptr<db::JobStore> store_;
+  ResultCache result_cache_;
   std::unique_ptr<JobQueue> queue_;
   std::unique_ptr<WorkerPool> workers_;
   std::unique_ptr<StaticFiles> static_files_;
