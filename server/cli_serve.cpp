@@ -1,4 +1,5 @@
 // `scole serve`: the REST API, the worker pool and the dashboard's static files.
+#include <malloc.h>
 #include <pthread.h>
 #include <signal.h>
 #include <sys/resource.h>
@@ -57,6 +58,13 @@ int serve(ServeOptions& o) {
       spdlog::warn("--max-connections lowered to {} (open-file limit {})", o.cfg.max_connections, nofile.rlim_cur);
     }
   }
+
+  // Responses of a few hundred KB (stored results) are allocated and freed per request; glibc
+  // maps each one above its mmap threshold and trims freed heap tops, so every request paid page
+  // faults for its buffers (a third of the CPU of GET .../result, 400 req/s at 1 connection,
+  // 1300 with these). Buffers up to 16 MiB stay in the heap; up to 64 MiB of free heap is kept.
+  mallopt(M_MMAP_THRESHOLD, 16 << 20);
+  mallopt(M_TRIM_THRESHOLD, 64 << 20);
 
   server::Service service(o.cfg);
   int port = -1;
