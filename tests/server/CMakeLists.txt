@@ -9,6 +9,11 @@ add_dependencies(server_tests scole)
 # scripts/debian-packages.txt and that its runtime stage has what `scole serve` needs.
 add_test(NAME dockerfile_check COMMAND bash ${SCOLE_SOURCE_DIR}/scripts/check-dockerfile.sh ${SCOLE_SOURCE_DIR} $<TARGET_FILE:scole>)
 
+# No container engine or cluster either: deploy/ (compose, Kubernetes) checked statically, every
+# scole flag in it against the built binary's --help; skipped (77) without python3-yaml.
+add_test(NAME deploy_check COMMAND python3 ${SCOLE_SOURCE_DIR}/scripts/check-deploy.py ${SCOLE_SOURCE_DIR} $<TARGET_FILE:scole>)
+set_tests_properties(deploy_check PROPERTIES SKIP_RETURN_CODE 77)
+
 # The state-space .mat read back by an independent reader (SciPy's loadmat) and checked against
 # a NumPy static solve and eigensolution; skipped (77) without SciPy.
 add_test(NAME state_space_mat_scipy
