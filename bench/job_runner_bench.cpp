@@ -31,7 +31,7 @@ void run_jobs(benchmark::State& state, const std::string& runner, const nlohmann
   for (auto _ : state) {
     state.PauseTiming();
     std::filesystem::remove(dir / "jobs.db");
-    db::JobStore store((dir / "jobs.db").string());
+    db::SqliteJobStore store((dir / "jobs.db").string());
     server::JobQueue queue(static_cast<std::size_t>(count));
     server::ServiceConfig cfg;
     cfg.job_runner = runner;

@@ -64,6 +64,16 @@ UPDATE jobs SET result_job = cached_from
    AND (SELECT body FROM results WHERE job_id = jobs.cached_from) = (SELECT body FROM results WHERE job_id = jobs.id);
 DELETE FROM results WHERE job_id NOT IN (SELECT result_job FROM jobs WHERE result_job IS NOT NULL);
 )SQL",
+      // 2 -> 3: a study's cases, linked to their jobs (link_study_case), so that a study that
+      // runs again after an interruption reuses the cases it had submitted.
+      R"SQL(
+CREATE TABLE study_cases (
+  study_id   TEXT NOT NULL,
+  case_index INTEGER NOT NULL,
+  child_id   TEXT NOT NULL,
+  PRIMARY KEY (study_id, case_index)
+);
+)SQL",
   };
   return m;
 }
@@ -188,7 +198,7 @@ std::string new_job_id() {
   return id;
 }
 
-JobStore::JobStore(const std::string& path, JobStoreOptions options) : lock_(path), pool_(path) {
+SqliteJobStore::SqliteJobStore(const std::string& path, JobStoreOptions options) : lock_(path), pool_(path) {
   try {
     auto c = pool_.acquire();
     if (options.quick_check) quick_check(*c, path);
@@ -201,19 +211,19 @@ JobStore::JobStore(const std::string& path, JobStoreOptions options) : lock_(pat
   }
 }
 
-int JobStore::schema_version() {
+int SqliteJobStore::schema_version() {
   auto c = pool_.acquire();
   auto s = c->prepare("SELECT COALESCE(MAX(version), 0) FROM schema_version");
   return s.step() ? static_cast<int>(s.column_int(0)) : 0;
 }
 
-std::int64_t JobStore::page_count() {
+std::int64_t SqliteJobStore::page_count() {
   auto c = pool_.acquire();
   auto s = c->prepare("PRAGMA page_count");
   return s.step() ? s.column_int(0) : 0;
 }
 
-bool JobStore::ping(std::string* error) {
+bool SqliteJobStore::ping(std::string* error) {
   try {
     auto c = pool_.acquire();
     auto newest = c->prepare(std::string("SELECT ") + kJobColumns + " FROM jobs ORDER BY seq DESC LIMIT 1");
@@ -229,7 +239,7 @@ bool JobStore::ping(std::string* error) {
   }
 }
 
-JobRecord JobStore::create_queued(const std::string& kind, const std::string& spec, const std::string& spec_hash) {
+JobRecord SqliteJobStore::create_queued(const std::string& kind, const std::string& spec, const std::string& spec_hash) {
   auto c = pool_.acquire();
   const std::string id = new_job_id();
   const std::string now = now_iso();
@@ -243,7 +253,7 @@ JobRecord JobStore::create_queued(const std::string& kind, const std::string& sp
   return *rec;
 }
 
-std::optional<JobRecord> JobStore::create_from_cache(const std::string& kind, const std::string& spec,
+std::optional<JobRecord> SqliteJobStore::create_from_cache(const std::string& kind, const std::string& spec,
                                                      const std::string& spec_hash) {
   auto c = pool_.acquire();
   Transaction tx(*c);
@@ -270,12 +280,12 @@ std::optional<JobRecord> JobStore::create_from_cache(const std::string& kind, co
   return rec;
 }
 
-std::optional<JobRecord> JobStore::get(const std::string& id) {
+std::optional<JobRecord> SqliteJobStore::get(const std::string& id) {
   auto c = pool_.acquire();
   return get_job(*c, id);
 }
 
-std::optional<std::string> JobStore::result(const std::string& id) {
+std::optional<std::string> SqliteJobStore::result(const std::string& id) {
   auto c = pool_.acquire();
   auto s = c->prepare("SELECT r.body FROM jobs j JOIN results r ON r.job_id = j.result_job WHERE j.id = ?");
   s.bind(1, id);
@@ -283,7 +293,7 @@ std::optional<std::string> JobStore::result(const std::string& id) {
   return s.column_text(0);
 }
 
-std::optional<std::string> JobStore::result_gzip(const std::string& id) {
+std::optional<std::string> SqliteJobStore::result_gzip(const std::string& id) {
   auto c = pool_.acquire();
   std::string owner;
   {
@@ -313,7 +323,7 @@ std::optional<std::string> JobStore::result_gzip(const std::string& id) {
   return gz;
 }
 
-JobPage JobStore::list(const JobFilter& f) {
+JobPage SqliteJobStore::list(const JobFilter& f) {
   auto c = pool_.acquire();
   std::string where = " WHERE 1=1";
   if (f.status) where += " AND status = ?1";
@@ -334,7 +344,7 @@ JobPage JobStore::list(const JobFilter& f) {
   return page;
 }
 
-std::map<std::string, std::int64_t> JobStore::count_by_status() {
+std::map<std::string, std::int64_t> SqliteJobStore::count_by_status() {
   auto c = pool_.acquire();
   std::map<std::string, std::int64_t> out = {
       {kQueued, 0}, {kRunning, 0}, {kSucceeded, 0}, {kFailed, 0}, {kCancelled, 0}};
@@ -343,7 +353,7 @@ std::map<std::string, std::int64_t> JobStore::count_by_status() {
   return out;
 }
 
-std::vector<std::string> JobStore::queued_ids() {
+std::vector<std::string> SqliteJobStore::queued_ids() {
   auto c = pool_.acquire();
   std::vector<std::string> ids;
   auto s = c->prepare("SELECT id FROM jobs WHERE status = 'queued' ORDER BY seq");
@@ -351,7 +361,7 @@ std::vector<std::string> JobStore::queued_ids() {
   return ids;
 }
 
-bool JobStore::mark_running(const std::string& id) {
+bool SqliteJobStore::mark_running(const std::string& id) {
   auto c = pool_.acquire();
   const std::string now = now_iso();
   Transaction tx(*c);
@@ -363,7 +373,7 @@ bool JobStore::mark_running(const std::string& id) {
   return n == 1;
 }
 
-bool JobStore::set_progress(const std::string& id, double progress, const std::string& stage) {
+bool SqliteJobStore::set_progress(const std::string& id, double progress, const std::string& stage) {
   auto c = pool_.acquire();
   Transaction tx(*c);
   auto s = c->prepare("UPDATE jobs SET progress = ?, stage = ?, updated_at = ? WHERE id = ? AND status = 'running'");
@@ -372,7 +382,7 @@ bool JobStore::set_progress(const std::string& id, double progress, const std::s
   return n == 1;
 }
 
-bool JobStore::finish_succeeded(const std::string& id, const std::string& result_json) {
+bool SqliteJobStore::finish_succeeded(const std::string& id, const std::string& result_json) {
   // Compressed once here, on the worker's thread and outside the write lock, so that a GET
   // sends the stored bytes (brotli at its default quality took 10.7 s for a 4 MB result).
   const std::string gz = gzip_compress(result_json, kResultGzipLevel);
@@ -391,7 +401,7 @@ bool JobStore::finish_succeeded(const std::string& id, const std::string& result
   return true;
 }
 
-bool JobStore::finish_failed(const std::string& id, const std::string& code, const std::string& message,
+bool SqliteJobStore::finish_failed(const std::string& id, const std::string& code, const std::string& message,
                              const std::optional<std::string>& field) {
   auto c = pool_.acquire();
   const std::string now = now_iso();
@@ -404,7 +414,7 @@ bool JobStore::finish_failed(const std::string& id, const std::string& code, con
   return n == 1;
 }
 
-bool JobStore::finish_cancelled(const std::string& id, const std::string& message) {
+bool SqliteJobStore::finish_cancelled(const std::string& id, const std::string& message) {
   auto c = pool_.acquire();
   const std::string now = now_iso();
   Transaction tx(*c);
@@ -416,7 +426,7 @@ bool JobStore::finish_cancelled(const std::string& id, const std::string& messag
   return n == 1;
 }
 
-bool JobStore::requeue_interrupted(const std::string& id) {
+bool SqliteJobStore::requeue_interrupted(const std::string& id) {
   auto c = pool_.acquire();
   Transaction tx(*c);
   auto s = c->prepare(
@@ -427,7 +437,7 @@ bool JobStore::requeue_interrupted(const std::string& id) {
   return n == 1;
 }
 
-RecoveryReport JobStore::recover(int max_attempts) {
+RecoveryReport SqliteJobStore::recover(int max_attempts) {
   auto c = pool_.acquire();
   RecoveryReport rep;
   const std::string now = now_iso();
@@ -448,5 +458,74 @@ RecoveryReport JobStore::recover(int max_attempts) {
   while (s.step()) rep.queued_ids.push_back(s.column_text(0));
   return rep;
 }
+
+StudyCase SqliteJobStore::link_study_case(const std::string& study, std::int64_t index, const std::string& kind,
+                                          const std::string& spec, const std::string& spec_hash, bool use_cache) {
+  auto c = pool_.acquire();
+  Transaction tx(*c);
+  StudyCase out;
+  {
+    auto s = c->prepare("SELECT child_id FROM study_cases WHERE study_id = ? AND case_index = ?");
+    s.bind(1, study).bind(2, index);
+    if (s.step()) {
+      const std::string child = s.column_text(0);
+      if (auto rec = get_job(*c, child)) {
+        out.job = *rec;
+        out.existed = true;
+        return out;  // read only: rolled back
+      }
+    }
+  }
+  const std::string id = new_job_id();
+  const std::string now = now_iso();
+  bool from_cache = false;
+  if (use_cache) {
+    auto s = c->prepare(
+        "SELECT id, result_job FROM jobs WHERE spec_hash = ? AND status = 'succeeded' AND spec = ? "
+        "AND result_job IS NOT NULL ORDER BY seq LIMIT 1");
+    s.bind(1, spec_hash).bind(2, spec);
+    if (s.step()) {
+      const std::string source = s.column_text(0), result_job = s.column_text(1);
+      auto ins = c->prepare(
+          "INSERT INTO jobs(id, kind, spec, spec_hash, status, progress, stage, cached_from, result_job, created_at, "
+          "updated_at, started_at, finished_at) VALUES (?, ?, ?, ?, 'succeeded', 1, 'cached', ?, ?, ?, ?, ?, ?)");
+      ins.bind(1, id).bind(2, kind).bind(3, spec).bind(4, spec_hash).bind(5, source).bind(6, result_job);
+      ins.bind(7, now).bind(8, now).bind(9, now).bind(10, now).exec();
+      from_cache = true;
+    }
+  }
+  if (!from_cache) {
+    auto ins = c->prepare(
+        "INSERT INTO jobs(id, kind, spec, spec_hash, status, progress, stage, created_at, updated_at) "
+        "VALUES (?, ?, ?, ?, 'queued', 0, 'queued', ?, ?)");
+    ins.bind(1, id).bind(2, kind).bind(3, spec).bind(4, spec_hash).bind(5, now).bind(6, now).exec();
+  }
+  auto link = c->prepare("INSERT INTO study_cases(study_id, case_index, child_id) VALUES (?, ?, ?)");
+  link.bind(1, study).bind(2, index).bind(3, id).exec();
+  out.job = *get_job(*c, id);
+  out.cached = from_cache;
+  tx.commit();
+  return out;
+}
+
+// ---- defaults of the interface --------------------------------------------------------------
+
+std::vector<JobRecord> JobStore::get_many(const std::vector<std::string>& ids) {
+  std::vector<JobRecord> out;
+  for (const auto& id : ids)
+    if (auto r = get(id)) out.push_back(std::move(*r));
+  return out;
+}
+
+namespace {
+[[noreturn]] void only_shared(const char* what) {
+  throw DbError(0, std::string(what) + " needs a shared store (PostgreSQL); this one is one process's SQLite file");
+}
+}  // namespace
+
+std::optional<JobRecord> JobStore::claim_next() { only_shared("claiming jobs"); }
+std::map<std::string, LeaseState> JobStore::renew_leases(const std::vector<std::string>&) { only_shared("leases"); }
+bool JobStore::request_cancel(const std::string&) { return false; }
+RecoveryReport JobStore::expire_leases(int) { only_shared("leases"); }
 
 }  // namespace scole::db

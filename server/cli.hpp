@@ -13,6 +13,7 @@ struct Command {
 };
 
 Command add_serve_command(CLI::App& parent);  // cli_serve.cpp
+Command add_worker_command(CLI::App& parent);  // cli_worker.cpp (PostgreSQL: jobs only)
 Command add_run_command(CLI::App& parent);    // cli_run.cpp
 Command add_validate_command(CLI::App& parent);  // cli_validate.cpp
 Command add_export_matrices_command(CLI::App& parent);  // cli_export.cpp

@@ -22,6 +22,7 @@ struct ServeOptions {
   double max_result_mb = 64;
   double max_body_kb = 1024;
   std::string log_level = "info";
+  bool workers_given = false;
 };
 
 int serve(ServeOptions& o) {
@@ -35,6 +36,7 @@ int serve(ServeOptions& o) {
   spdlog::set_level(spdlog::level::from_str(o.log_level));
   o.cfg.max_result_bytes = static_cast<std::size_t>(o.max_result_mb * 1024 * 1024);
   o.cfg.max_body_bytes = static_cast<std::size_t>(o.max_body_kb * 1024);
+  if (o.workers_given && o.cfg.workers == 0) o.cfg.api_only = true;
 
   // Signals are taken by one thread with sigwait: block them before any thread exists.
   sigset_t set;
@@ -89,8 +91,15 @@ Command add_serve_command(CLI::App& parent) {
   CLI::App* sub = parent.add_subcommand("serve", "Serve the REST API (/api) and the dashboard (web/) over HTTP");
   sub->add_option("--port", c.port, "TCP port (0 = any free port)")->capture_default_str()->check(CLI::Range(0, 65535));
   sub->add_option("--host", c.host, "Address to bind (loopback by default; 0.0.0.0 opens the service)")->capture_default_str();
-  sub->add_option("--db", c.db_path, "SQLite database file (created if missing)")->capture_default_str();
-  sub->add_option("--workers", c.workers, "Worker threads (default: hardware threads)")->check(CLI::Range(1, 256));
+  sub->add_option("--db", c.db_path,
+                  "SQLite database file (created if missing), or a postgresql:// URL shared with other `scole serve` and `scole worker` processes")
+      ->capture_default_str();
+  sub->add_option("--workers", c.workers,
+                  "Worker threads (default: hardware threads); 0 = serve the API only (PostgreSQL: `scole worker`s run the jobs)")
+      ->check(CLI::Range(0, 256));
+  sub->add_option("--lease-s", c.lease_s, "PostgreSQL: seconds a running job's lease lasts unless renewed (a dead worker's job is queued again after it)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.5, 3600.0));
   sub->add_option("--web", c.web_dir, "Folder served at / (default: the source tree's web/)");
   sub->add_option("--token", c.token, "API token required on every /api route but /api/health (Authorization: Bearer TOKEN)")
       ->envname("SCOLE_TOKEN")
@@ -123,7 +132,10 @@ Command add_serve_command(CLI::App& parent) {
   sub->add_option("--log-level", o->log_level, "trace, debug, info, warn, error, critical, off")
       ->capture_default_str()
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
-  return {sub, [o] { return serve(*o); }};
+  return {sub, [o, sub] {
+            o->workers_given = sub->count("--workers") > 0;
+            return serve(*o);
+          }};
 }
 
 }  // namespace scole::cli

@@ -9,8 +9,9 @@ namespace scole::server {
 struct ServiceConfig {
   std::string host = "127.0.0.1";  // loopback unless told otherwise
   int port = 8080;                 // 0 = any free port (see Service::port())
-  std::string db_path = "scole.db";
+  std::string db_path = "scole.db";  // an SQLite file, or a postgresql:// URL (db::open_job_store)
   int workers = 0;                 // 0 = std::thread::hardware_concurrency()
+  bool api_only = false;           // PostgreSQL only: serve the API, run no job (`scole worker`s do)
   std::string web_dir;             // empty = SCOLE_DEFAULT_WEB_DIR
   std::string token;               // non-empty: required on every /api route but /api/health
   std::string cors_origin;         // non-empty: Access-Control-Allow-Origin value
@@ -33,6 +34,11 @@ struct ServiceConfig {
   std::string job_runner = "process";
   std::string runner_executable;                   // the `scole` binary; empty = this one (/proc/self/exe)
   std::size_t job_memory_mb = 4096;                // RLIMIT_AS of a job process
+  // PostgreSQL (a shared store): a claimed job's lease, renewed every lease_s / 3 while it runs;
+  // a job whose worker died is queued again lease_s after its last renewal.
+  double lease_s = 30.0;
+  double claim_poll_s = 0.2;                       // an idle worker looks for a queued job this often
+  std::size_t study_window = 256;                  // a study's cases submitted and unfinished at a time
 };
 
 }  // namespace scole::server

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   using Adder = scole::cli::Command (*)(CLI::App&);
   const std::vector<Adder> adders = {
       scole::cli::add_serve_command,
+      scole::cli::add_worker_command,
       scole::cli::add_run_command,
       scole::cli::add_validate_command,
       scole::cli::add_export_matrices_command,

@@ -122,6 +122,9 @@ void health(Service& s, const httplib::Request&, httplib::Response& res) {
   for (const auto& k : api::job_kinds()) kinds.push_back(k.name);
   const auto& c = s.config();
   const StoreWriteHealth store_writes = s.workers().store_write_health();
+  const auto jobs = s.store().count_by_status();
+  // PostgreSQL: the queue is the store's queued jobs, shared by every process.
+  const std::size_t queue_depth = s.shared_store() ? static_cast<std::size_t>(jobs.at(db::kQueued)) : s.queue().depth();
   send_json(res, 200,
             {{"status", store_writes.degraded ? "degraded" : "ok"},
              {"store",
@@ -134,9 +137,9 @@ void health(Service& s, const httplib::Request&, httplib::Response& res) {
              {"database_ok", db_ok},
              {"schema_version", s.store().schema_version()},
              {"workers", s.worker_count()},
-             {"queue_depth", s.queue().depth()},
-             {"queue", {{"depth", s.queue().depth()}, {"capacity", s.queue().capacity()}, {"running", s.workers().running()}}},
-             {"jobs", s.store().count_by_status()},
+             {"queue_depth", queue_depth},
+             {"queue", {{"depth", queue_depth}, {"capacity", s.queue().capacity()}, {"running", s.workers().running()}}},
+             {"jobs", jobs},
              {"kinds", kinds},
              {"uptime_s", s.uptime_s()},
              {"auth_required", !c.token.empty()},
@@ -171,7 +174,15 @@ void submit(Service& s, const httplib::Request& req, httplib::Response& res) {
       send_json(res, 200, {{"id", rec->id}, {"status", rec->status}, {"cached", true}, {"cached_from", *rec->cached_from}});
       return;
     }
-  if (!s.queue().reserve()) {
+  if (s.shared_store()) {
+    // The queue is the store's queued rows, claimed by every worker process.
+    const auto queued = s.store().count_by_status()[db::kQueued];
+    if (queued >= static_cast<std::int64_t>(s.queue().capacity())) {
+      res.set_header("Retry-After", "5");
+      throw ApiError(503, "queue_full",
+                     "the job queue is full (" + std::to_string(s.queue().capacity()) + " jobs waiting); retry later");
+    }
+  } else if (!s.queue().reserve()) {
     res.set_header("Retry-After", "5");
     throw ApiError(503, "queue_full",
                    "the job queue is full (" + std::to_string(s.queue().capacity()) + " jobs waiting); retry later");
@@ -180,10 +191,10 @@ void submit(Service& s, const httplib::Request& req, httplib::Response& res) {
   try {
     rec = s.store().create_queued(kind, canonical, hash);
   } catch (...) {
-    s.queue().release_reservation();
+    if (!s.shared_store()) s.queue().release_reservation();
     throw;
   }
-  s.queue().push_reserved(rec.id);
+  if (!s.shared_store()) s.queue().push_reserved(rec.id);
   spdlog::info("job {} ({}) queued", rec.id, kind);
   res.set_header("Location", "/api/jobs/" + rec.id);
   send_json(res, 202, {{"id", rec.id}, {"status", "queued"}, {"cached", false}});
@@ -296,6 +307,14 @@ void cancel_job(Service& s, const httplib::Request& req, httplib::Response& res)
     s.workers().request_cancel(id);  // in case a worker took it meanwhile
     spdlog::info("job {} cancelled while queued", id);
     send_json(res, 200, job_json(must_get(s, id), &s.workers()));
+    return;
+  }
+  // Running in another process (PostgreSQL): its worker reads the request at its next lease
+  // renewal (every lease_s / 3) and stops it.
+  if (s.store().request_cancel(id)) {
+    json j = job_json(must_get(s, id), &s.workers());
+    j["cancel_requested"] = true;
+    send_json(res, 202, j);
     return;
   }
   rec = must_get(s, id);

@@ -79,6 +79,8 @@ HttpFrontStats Service::http_stats() const { return front_ ? front_->stats() : H
 
 int Service::worker_count() const { return workers_ ? workers_->size() : 0; }
 
+bool Service::shared_store() const { return store_ && store_->shared(); }
+
 double Service::uptime_s() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - started_at_).count();
 }
@@ -87,14 +89,22 @@ const std::string& Service::web_root() const { return web_root_; }
 
 int Service::start() {
   started_at_ = std::chrono::steady_clock::now();
-  store_ = std::make_unique<db::JobStore>(config_.db_path);
+  db::JobStoreOptions store_options;
+  store_options.lease_s = config_.lease_s;
+  store_ = db::open_job_store(config_.db_path, store_options);
+  if (config_.api_only && !store_->shared())
+    throw std::runtime_error("--workers 0 (API only) needs a PostgreSQL database: with SQLite nothing else runs the jobs");
+  // SQLite: jobs left running by a crash are this store's (one process per file). PostgreSQL:
+  // only jobs whose lease expired (their worker died); the others are running elsewhere.
   const auto rep = store_->recover(config_.max_attempts);
   if (rep.requeued || rep.failed)
     spdlog::warn("recovered {} interrupted job(s): {} queued again, {} failed after {} attempts", rep.requeued + rep.failed,
                  rep.requeued, rep.failed, config_.max_attempts);
   queue_ = std::make_unique<JobQueue>(config_.queue_capacity);
-  for (const auto& id : rep.queued_ids) queue_->push_unbounded(id);
-  if (!rep.queued_ids.empty()) spdlog::info("{} queued job(s) from the store", rep.queued_ids.size());
+  if (!store_->shared()) {
+    for (const auto& id : rep.queued_ids) queue_->push_unbounded(id);
+    if (!rep.queued_ids.empty()) spdlog::info("{} queued job(s) from the store", rep.queued_ids.size());
+  }
   workers_ = std::make_unique<WorkerPool>(*store_, *queue_, config_);
 
   static_files_ = std::make_unique<StaticFiles>(config_.web_dir);
@@ -123,10 +133,10 @@ int Service::start() {
   front_ = std::make_unique<HttpFront>(*router_, fo);
   const int port = front_->bind();
   port_ = port;
-  workers_->start(config_.workers);
+  workers_->start(config_.api_only ? 0 : config_.workers);
   started_ = true;
   spdlog::info("scole {} serving http://{}:{} (database {}, schema v{}, {} workers)", SCOLE_VERSION, config_.host, port_,
-               store_->path(), store_->schema_version(), config_.workers);
+               store_->path(), store_->schema_version(), config_.api_only ? 0 : config_.workers);
   return port_;
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-// The SCOLE Lab service: SQLite store + job queue + worker pool + HTTP routes.
+// The SCOLE Lab service: job store (SQLite or PostgreSQL) + job queue + worker pool + HTTP routes.
 // Used by `scole serve` and, in-process, by the tests:
 //   Service s(cfg); int port = s.start(); std::thread t([&]{ s.run(); }); ... s.stop(); t.join();
 #include <atomic>
@@ -47,6 +47,8 @@ class Service {
   const ServiceConfig& config() const { return config_; }
   const std::vector<api::RouteDoc>& route_docs() const { return route_docs_; }
   int worker_count() const;
+  // The store is PostgreSQL, shared with other processes: jobs are claimed from it (no queue).
+  bool shared_store() const;
   db::JobStore& store() { return *store_; }
 
   // Used by the route handlers (routes.cpp).

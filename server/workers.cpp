@@ -25,7 +25,7 @@ std::string seconds_text(double s) { return fmt::format("{:g} s", s); }
 }  // namespace
 
 WorkerPool::WorkerPool(db::JobStore& store, JobQueue& queue, const ServiceConfig& config)
-    : store_(store), queue_(queue), config_(config) {
+    : store_(store), queue_(queue), config_(config), claims_(store.shared()) {
   if (config_.job_runner != "process" && config_.job_runner != "thread")
     throw std::runtime_error("unknown job runner '" + config_.job_runner + "' (process or thread)");
   if (config_.job_runner == "process") {
@@ -44,7 +44,8 @@ WorkerPool::WorkerPool(db::JobStore& store, JobQueue& queue, const ServiceConfig
 WorkerPool::~WorkerPool() { stop(); }
 
 void WorkerPool::start(int n) {
-  for (int i = 0; i < n; ++i) threads_.emplace_back([this] { loop(); });
+  for (int i = 0; i < n; ++i) threads_.emplace_back([this] { claims_ ? claim_loop() : loop(); });
+  if (claims_ && n > 0) lease_thread_ = std::thread([this] { lease_loop(); });
 }
 
 void WorkerPool::stop() {
@@ -61,6 +62,7 @@ void WorkerPool::stop() {
   for (auto& t : threads_)
     if (t.joinable()) t.join();
   threads_.clear();
+  if (lease_thread_.joinable()) lease_thread_.join();
 }
 
 bool WorkerPool::request_cancel(const std::string& id) {
@@ -161,6 +163,81 @@ void WorkerPool::loop() {
   }
 }
 
+// Shared store: take the oldest queued job from the store (FOR UPDATE SKIP LOCKED: two workers
+// never get the same one); with none queued, look again after config_.claim_poll_s.
+void WorkerPool::claim_loop() {
+  const auto idle = std::chrono::milliseconds(static_cast<int>(config_.claim_poll_s * 1000));
+  while (!stopping_) {
+    int failures = 0;
+    std::optional<std::optional<db::JobRecord>> claimed;
+    try {
+      claimed = with_store_retry("claim a job", "-", true, failures, [&] { return store_.claim_next(); });
+    } catch (const std::exception& e) {
+      spdlog::error("cannot claim a job: {}", e.what());
+      if (!sleep_unless_stopping(idle)) break;
+      continue;
+    }
+    if (!claimed) break;  // stopping
+    if (!*claimed) {
+      if (!sleep_unless_stopping(idle)) break;
+      continue;
+    }
+    const db::JobRecord& job = **claimed;
+    auto r = std::make_shared<Running>();
+    {
+      std::lock_guard lock(running_mutex_);
+      running_[job.id] = r;
+    }
+    try {
+      run_marked(job, r);
+    } catch (const std::exception& e) {
+      spdlog::error("job {}: worker error: {}", job.id, e.what());
+    }
+    std::lock_guard lock(running_mutex_);
+    running_.erase(job.id);
+  }
+}
+
+// Shared store: every lease_s / 3, renew this process's leases (a job whose lease is gone is
+// stopped without writing anything: another worker may run it now), pass on cancellations
+// requested through the store, and take back expired leases (any worker's).
+void WorkerPool::lease_loop() {
+  const auto every = std::chrono::milliseconds(std::max(50, static_cast<int>(config_.lease_s * 1000 / 3)));
+  while (sleep_unless_stopping(every)) {
+    std::vector<std::string> ids;
+    {
+      std::lock_guard lock(running_mutex_);
+      for (const auto& [id, r] : running_) ids.push_back(id);
+    }
+    try {
+      if (!ids.empty()) {
+        const auto held = store_.renew_leases(ids);
+        note_write(true);
+        for (const auto& id : ids) {
+          auto it = held.find(id);
+          if (it == held.end()) {
+            std::lock_guard lock(running_mutex_);
+            if (auto r = running_.find(id); r != running_.end() && !r->second->lease_lost) {
+              spdlog::warn("job {}: its lease expired (another worker may run it now); stopping it here", id);
+              r->second->lease_lost = true;
+              r->second->interrupted = true;
+            }
+          } else if (it->second.cancel_requested) {
+            request_cancel(id);
+          }
+        }
+      }
+      const auto rep = store_.expire_leases(config_.max_attempts);
+      if (rep.requeued || rep.failed)
+        spdlog::warn("{} job(s) whose worker stopped (lease expired): {} queued again, {} failed after {} attempts",
+                     rep.requeued + rep.failed, rep.requeued, rep.failed, config_.max_attempts);
+    } catch (const std::exception& e) {
+      note_write(false, e.what());
+      spdlog::warn("cannot renew leases: {}", e.what());
+    }
+  }
+}
+
 void WorkerPool::run_one(const std::string& id) {
   int read_failures = 0;
   auto rec = with_store_retry("read the job", id, false, read_failures, [&] { return store_.get(id); });
@@ -196,7 +273,13 @@ void WorkerPool::run_one(const std::string& id) {
     }
   }
   if (!*marked) return;  // no longer queued (cancelled meanwhile)
-  if (stopping_) {       // stop() came while it was being marked: nothing runs
+  run_marked(job, r);
+}
+
+void WorkerPool::run_marked(const db::JobRecord& job, const std::shared_ptr<Running>& rp) {
+  const std::string& id = job.id;
+  Running* r = rp.get();
+  if (stopping_) {  // claimed just as the pool stopped: nothing runs
     record(id, {Outcome::Kind::requeue, {}, {}, {}, {}}, 0.0);
     return;
   }
@@ -340,7 +423,10 @@ WorkerPool::Outcome WorkerPool::run_composite(const db::JobRecord& rec, Running&
 void WorkerPool::run_children(const std::string& parent, Running& r, std::size_t count,
                               const std::function<json(std::size_t)>& spec_of, const api::ChildDone& done,
                               const ProgressFn& progress) {
-  const std::size_t window = std::max<std::size_t>(4, 2 * std::max<std::size_t>(1, threads_.size()));
+  // On a shared store the cases are claimed by every worker process, so the window is that of
+  // a cluster (config_.study_window), not of this pool.
+  const std::size_t local = std::max<std::size_t>(4, 2 * std::max<std::size_t>(1, threads_.size()));
+  const std::size_t window = claims_ ? std::max<std::size_t>(local, config_.study_window) : local;
   struct Pending {
     std::size_t index;
     std::string id;
@@ -379,8 +465,15 @@ void WorkerPool::run_children(const std::string& parent, Running& r, std::size_t
       } catch (const std::exception& e) {
         spdlog::warn("study {}: cannot cancel case {}: {}", parent, p.id, e.what());
       }
-      if (was_queued) queue_.remove(p.id);
-      else request_cancel(p.id);
+      if (was_queued) {
+        queue_.remove(p.id);
+      } else if (!request_cancel(p.id)) {
+        try {
+          store_.request_cancel(p.id);  // running in another process (shared store)
+        } catch (const std::exception& e) {
+          spdlog::warn("study {}: cannot cancel case {}: {}", parent, p.id, e.what());
+        }
+      }
     }
     throw Cancelled();
   };
@@ -404,35 +497,44 @@ void WorkerPool::run_children(const std::string& parent, Running& r, std::size_t
       const std::string canonical = child_spec.dump();
       const std::string hash = db::sha256_hex(canonical);
       const std::string kind = child_spec.at("kind").get<std::string>();
-      auto hit = with_store_retry("look up a case in the cache", parent, true, failures,
-                                  [&] { return store_.create_from_cache(kind, canonical, hash); });
-      if (!hit) throw Cancelled();
-      if (*hit) {
-        collect(index, **hit, true);
+      // Linked to the study in the store: when the study runs again (its worker died, or a
+      // shutdown), it finds this case's job instead of submitting the case again.
+      auto linked = with_store_retry("store a case", parent, true, failures, [&] {
+        return store_.link_study_case(parent, static_cast<std::int64_t>(index), kind, canonical, hash, true);
+      });
+      if (!linked) throw Cancelled();
+      const db::JobRecord& child = linked->job;
+      if (db::is_terminal_status(child.status)) {
+        collect(index, child, linked->cached || (linked->existed && child.cached_from.has_value()));
         continue;
       }
-      auto rec = with_store_retry("store a case", parent, true, failures, [&] { return store_.create_queued(kind, canonical, hash); });
-      if (!rec) throw Cancelled();
-      queue_.push_unbounded(rec->id);
-      pending.push_back({index, rec->id});
+      // A new queued case goes to this pool's queue; one linked before is already queued in the
+      // store (and in the queue rebuilt from it at start), or running.
+      if (!claims_ && !linked->existed) queue_.push_unbounded(child.id);
+      pending.push_back({index, child.id});
     }
     // Collect the finished cases; remember the first one still queued.
     std::optional<std::string> queued;
     bool any = false;
+    std::vector<std::string> ids;
+    for (const auto& p : pending) ids.push_back(p.id);
+    auto now_all = with_store_retry("read the cases", parent, false, failures, [&] { return store_.get_many(ids); });
+    if (!now_all) throw Cancelled();
+    std::unordered_map<std::string, const db::JobRecord*> by_id;
+    for (const auto& rec : *now_all) by_id[rec.id] = &rec;
     for (std::size_t k = 0; k < pending.size();) {
-      auto now = with_store_retry("read a case", pending[k].id, false, failures, [&] { return store_.get(pending[k].id); });
-      if (!now) throw Cancelled();
-      if (!*now) {  // cannot happen (jobs are never deleted); count it as failed
+      auto it = by_id.find(pending[k].id);
+      if (it == by_id.end()) {  // cannot happen (jobs are never deleted); count it as failed
         api::ChildResult res;
         res.job_id = pending[k].id;
         res.code = "lost";
         res.message = "the case's job is missing from the store";
         done(pending[k].index, res);
         ++finished;
-      } else if (db::is_terminal_status((*now)->status)) {
-        collect(pending[k].index, **now, false);
+      } else if (db::is_terminal_status(it->second->status)) {
+        collect(pending[k].index, *it->second, false);
       } else {
-        if (!queued && (*now)->status == db::kQueued) queued = pending[k].id;
+        if (!queued && it->second->status == db::kQueued) queued = pending[k].id;
         ++k;
         continue;
       }
@@ -455,7 +557,8 @@ void WorkerPool::run_children(const std::string& parent, Running& r, std::size_t
       continue;
     }
     std::unique_lock lock(finished_mutex_);
-    finished_cv_.wait_for(lock, std::chrono::milliseconds(50));
+    // Other processes' ends are seen only by reading the store: poll it less often then.
+    finished_cv_.wait_for(lock, std::chrono::milliseconds(claims_ ? 100 : 50));
   }
   progress(1.0, stage());
 }

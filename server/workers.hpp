@@ -5,6 +5,12 @@
 // running out of memory fails only that job. With "thread" it runs on the worker thread
 // (api::run_spec), and those act at the job's next progress point (its ProgressFn returns false).
 //
+// On a shared store (PostgreSQL: db::JobStore::shared()) the workers claim jobs from the store
+// instead of the in-memory queue (any number of processes on any number of hosts), and one
+// lease thread renews the leases of this process's running jobs every lease_s / 3, stops a job
+// whose cancellation was requested through the store (DELETE on any API process) or whose lease
+// was lost, and re-queues (or fails) jobs whose lease expired, whoever held them.
+//
 // A worker never drops a job on a store error: every state change is retried with backoff until
 // it is stored or the pool stops (then the store still holds the job as it was, and start-up
 // recovery takes it); a computed result is kept in memory until it is stored.
@@ -70,6 +76,7 @@ class WorkerPool {
     std::atomic<bool> cancel{false};
     std::atomic<bool> timed_out{false};
     std::atomic<bool> interrupted{false};
+    std::atomic<bool> lease_lost{false};  // shared store: another worker may have it now
     mutable std::mutex m;
     LiveProgress live;
     Clock::time_point last_persist{};
@@ -84,7 +91,12 @@ class WorkerPool {
   };
 
   void loop();
+  void claim_loop();
+  void lease_loop();
+  // Runs a queued job (this thread marks it running); returns at once if it is not queued.
   void run_one(const std::string& id);
+  // Runs a job already marked running by this pool (claimed); `r` is registered in running_.
+  void run_marked(const db::JobRecord& job, const std::shared_ptr<Running>& r);
   Outcome run_in_thread(const db::JobRecord& rec, Running& r, Clock::time_point deadline);
   Outcome run_in_child(const db::JobRecord& rec, Running& r, Clock::time_point deadline);
   // A job made of other jobs (api::JobKind::run_with_children, the study kind): runs on this
@@ -116,6 +128,8 @@ class WorkerPool {
   JobQueue& queue_;
   ServiceConfig config_;
   std::vector<std::thread> threads_;
+  std::thread lease_thread_;
+  bool claims_ = false;  // the store is shared: claim jobs from it
   std::atomic<bool> stopping_{false};
   std::mutex stop_mutex_;
   std::condition_variable stop_cv_;

@@ -1,4 +1,5 @@
-// The SQLite job store: pragmas, migrations, transitions, recovery, concurrent writers.
+// The SQLite job store: pragmas, migrations, transitions, recovery, concurrent writers (the
+// contract both backends share is also run on each: job_store_backends_test.cpp).
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 #include <unistd.h>
@@ -65,11 +66,11 @@ TEST_F(TempDb, EveryConnectionUsesWalBusyTimeoutAndNormalSync) {
 
 TEST_F(TempDb, MigrationsSetTheSchemaVersionAndAreIdempotent) {
   {
-    JobStore s(path);
-    EXPECT_EQ(s.schema_version(), JobStore::kSchemaVersion);
+    SqliteJobStore s(path);
+    EXPECT_EQ(s.schema_version(), SqliteJobStore::kSchemaVersion);
   }
-  JobStore again(path);
-  EXPECT_EQ(again.schema_version(), JobStore::kSchemaVersion);
+  SqliteJobStore again(path);
+  EXPECT_EQ(again.schema_version(), SqliteJobStore::kSchemaVersion);
   Connection c(path);
   auto n = c.prepare("SELECT COUNT(*) FROM schema_version");
   ASSERT_TRUE(n.step());
@@ -77,12 +78,12 @@ TEST_F(TempDb, MigrationsSetTheSchemaVersionAndAreIdempotent) {
 }
 
 TEST_F(TempDb, ANewerSchemaIsRefused) {
-  { JobStore s(path); }
+  { SqliteJobStore s(path); }
   {
     Connection c(path);
     c.exec_script("UPDATE schema_version SET version = 999");
   }
-  EXPECT_THROW(JobStore s(path), DbError);
+  EXPECT_THROW(SqliteJobStore s(path), DbError);
 }
 
 TEST_F(TempDb, StatementsAreFinalizedAndErrorsThrow) {
@@ -102,7 +103,7 @@ TEST_F(TempDb, StatementsAreFinalizedAndErrorsThrow) {
 }
 
 TEST_F(TempDb, JobLifecycle) {
-  JobStore s(path);
+  SqliteJobStore s(path);
   const auto rec = s.create_queued("selftest", R"({"kind":"selftest"})", "h1");
   EXPECT_EQ(rec.status, kQueued);
   EXPECT_EQ(rec.id.size(), 32u);
@@ -129,7 +130,7 @@ TEST_F(TempDb, JobLifecycle) {
 }
 
 TEST_F(TempDb, CacheAnswersWithTheResultOfASucceededJobWithTheSameSpec) {
-  JobStore s(path);
+  SqliteJobStore s(path);
   EXPECT_FALSE(s.create_from_cache("k", "spec-a", "ha"));
   const auto a = s.create_queued("k", "spec-a", "ha");
   EXPECT_FALSE(s.create_from_cache("k", "spec-a", "ha")) << "not finished yet";
@@ -172,7 +173,7 @@ TEST_F(TempDb, CachedJobsReferenceTheStoredResultInsteadOfCopyingIt) {
   const std::string big = large_result();
   std::string source;
   {
-    JobStore s(path);
+    SqliteJobStore s(path);
     source = s.create_queued("k", "spec", "h").id;
     s.mark_running(source);
     ASSERT_TRUE(s.finish_succeeded(source, big));
@@ -181,7 +182,7 @@ TEST_F(TempDb, CachedJobsReferenceTheStoredResultInsteadOfCopyingIt) {
   constexpr int kHits = 20;
   std::vector<std::string> hits;
   {
-    JobStore s(path);
+    SqliteJobStore s(path);
     for (int i = 0; i < kHits; ++i) {
       auto hit = s.create_from_cache("k", "spec", "h");
       ASSERT_TRUE(hit);
@@ -199,7 +200,7 @@ TEST_F(TempDb, CachedJobsReferenceTheStoredResultInsteadOfCopyingIt) {
 
 TEST_F(TempDb, AFinishedJobKeepsItsResultGzipCompressed) {
   const std::string big = large_result();
-  JobStore s(path);
+  SqliteJobStore s(path);
   const auto a = s.create_queued("k", "spec", "h");
   s.mark_running(a.id);
   ASSERT_TRUE(s.finish_succeeded(a.id, big));
@@ -298,8 +299,8 @@ TEST_F(TempDb, AVersion1DatabaseIsMigratedAndStillServesItsResults) {
     job("f", "bad", "failed", nullptr);
     job("q", "later", "queued", nullptr);
   }
-  JobStore s(path);
-  EXPECT_EQ(s.schema_version(), 2);
+  SqliteJobStore s(path);
+  EXPECT_EQ(s.schema_version(), SqliteJobStore::kSchemaVersion);
   for (const char* id : {"a", "a1", "a2"}) {
     EXPECT_EQ(s.result(id), big) << id;
     auto gz = s.result_gzip(id);  // compressed on first use: v1 rows have none
@@ -329,7 +330,7 @@ TEST_F(TempDb, AVersion1DatabaseIsMigratedAndStillServesItsResults) {
 TEST_F(TempDb, RecoveryRequeuesRunningJobsAndFailsThemAfterTheRetryLimit) {
   std::string fresh, tired, queued, done;
   {
-    JobStore s(path);
+    SqliteJobStore s(path);
     fresh = s.create_queued("k", "1", "1").id;
     tired = s.create_queued("k", "2", "2").id;
     queued = s.create_queued("k", "3", "3").id;
@@ -346,7 +347,7 @@ TEST_F(TempDb, RecoveryRequeuesRunningJobsAndFailsThemAfterTheRetryLimit) {
       }
     }
   }  // "crash": jobs left running
-  JobStore s(path);
+  SqliteJobStore s(path);
   const auto rep = s.recover(3);
   EXPECT_EQ(rep.requeued, 1);
   EXPECT_EQ(rep.failed, 1);
@@ -362,7 +363,7 @@ TEST_F(TempDb, RecoveryRequeuesRunningJobsAndFailsThemAfterTheRetryLimit) {
 }
 
 TEST_F(TempDb, ListFiltersCountsAndPages) {
-  JobStore s(path);
+  SqliteJobStore s(path);
   std::vector<std::string> ids;
   for (int i = 0; i < 7; ++i) ids.push_back(s.create_queued(i % 2 ? "a" : "b", std::to_string(i), std::to_string(i)).id);
   s.finish_cancelled(ids[0], "x");
@@ -381,7 +382,7 @@ TEST_F(TempDb, ListFiltersCountsAndPages) {
 }
 
 TEST_F(TempDb, ConcurrentWritersFromManyThreadsAndAnotherConnectionLoseNothing) {
-  JobStore a(path);
+  SqliteJobStore a(path);
   Connection other(path);  // another writer on the file, as the sqlite3 shell would be
   constexpr int kThreads = 8, kEach = 40;
   std::atomic<int> errors{0};
@@ -428,9 +429,9 @@ TEST_F(TempDb, ConcurrentWritersFromManyThreadsAndAnotherConnectionLoseNothing) 
 // in one process, so two stores here stand for two processes.
 TEST_F(TempDb, ASecondStoreOnTheSameFileIsRefusedWhileTheFirstIsOpen) {
   {
-    JobStore first(path);
+    SqliteJobStore first(path);
     try {
-      JobStore second(path);
+      SqliteJobStore second(path);
       ADD_FAILURE() << "a second store opened " << path << " while the first had it";
     } catch (const DbError& e) {
       const std::string msg = e.what();
@@ -442,7 +443,7 @@ TEST_F(TempDb, ASecondStoreOnTheSameFileIsRefusedWhileTheFirstIsOpen) {
     EXPECT_TRUE(first.ping()) << "the refused store leaves the first one working";
     EXPECT_TRUE(first.create_queued("k", "s", "h").id.size() == 32);
   }
-  JobStore after(path);  // released with the first store
+  SqliteJobStore after(path);  // released with the first store
   EXPECT_EQ(after.count_by_status().at("queued"), 1);
 }
 
@@ -450,14 +451,14 @@ TEST_F(TempDb, ASecondStoreOnTheSameFileIsRefusedWhileTheFirstIsOpen) {
 // hard link to the same file started a second server (the hard link's own WAL then lost the
 // first server's acknowledged jobs). The lock is on the file itself now.
 TEST_F(TempDb, ASymlinkOrHardLinkToTheFileIsRefusedToo) {
-  JobStore first(path);
+  SqliteJobStore first(path);
   first.create_queued("k", "s", "h");
   const std::string sym = path + "-symlink", hard = path + "-hardlink";
   std::filesystem::create_symlink(path, sym);
   std::filesystem::create_hard_link(path, hard);
   for (const std::string& alias : {sym, hard}) {
     try {
-      JobStore second(alias);
+      SqliteJobStore second(alias);
       ADD_FAILURE() << "a second store opened " << alias << " (an alias of " << path << ")";
     } catch (const DbError& e) {
       EXPECT_NE(std::string(e.what()).find("is in use by another scole process"), std::string::npos) << e.what();
@@ -468,7 +469,7 @@ TEST_F(TempDb, ASymlinkOrHardLinkToTheFileIsRefusedToo) {
 
 // Builds a store with enough jobs for a file of many pages, and closes it.
 void fill_store(const std::string& path, int jobs) {
-  JobStore s(path);
+  SqliteJobStore s(path);
   for (int i = 0; i < jobs; ++i) {
     const auto r = s.create_queued("selftest", R"({"kind":"selftest","params":{"n":)" + std::to_string(i) + "}}",
                                    sha256_hex(std::to_string(i)));
@@ -503,7 +504,7 @@ TEST_F(TempDb, ADamagedFileIsRefusedAtOpenWithAClearMessage) {
   ASSERT_GT(pages, 20);
   corrupt_page(path, pages / 2, pg, 64);
   try {
-    JobStore s(path);
+    SqliteJobStore s(path);
     ADD_FAILURE() << "a damaged file was opened";
   } catch (const DbError& e) {
     const std::string msg = e.what();
@@ -523,7 +524,7 @@ std::int64_t newest_jobs_leaf(const std::string& path) {
 TEST_F(TempDb, PingReadsTheJobsTableAndFailsWhenItCannot) {
   fill_store(path, 3000);
   {
-    JobStore s(path);
+    SqliteJobStore s(path);
     std::string why;
     EXPECT_TRUE(s.ping(&why)) << why;
   }
@@ -532,7 +533,7 @@ TEST_F(TempDb, PingReadsTheJobsTableAndFailsWhenItCannot) {
   corrupt_page(path, leaf, page_size(path), 64);
   JobStoreOptions unchecked;
   unchecked.quick_check = false;  // as if the page went bad while the server runs
-  JobStore s(path, unchecked);
+  SqliteJobStore s(path, unchecked);
   std::string why;
   EXPECT_FALSE(s.ping(&why));
   EXPECT_FALSE(why.empty());
@@ -540,7 +541,7 @@ TEST_F(TempDb, PingReadsTheJobsTableAndFailsWhenItCannot) {
 }
 
 TEST_F(TempDb, AnInsertThatCannotBeStoredThrowsAndLeavesNothing) {
-  JobStore s(path);
+  SqliteJobStore s(path);
   s.create_queued("k", "first", "h");
   s.set_max_page_count(1);  // below the file's size: no page can be added
   std::string long_spec(20000, 'x');  // needs new pages
@@ -551,7 +552,7 @@ TEST_F(TempDb, AnInsertThatCannotBeStoredThrowsAndLeavesNothing) {
 }
 
 TEST_F(TempDb, MaxPageCountHookFailsWritesWithSqliteFullUntilLifted) {
-  JobStore s(path);
+  SqliteJobStore s(path);
   const auto first = s.create_queued("k", "{}", "h");  // a pooled connection exists before the limit
   ASSERT_TRUE(s.mark_running(first.id));
   s.set_max_page_count(s.page_count());

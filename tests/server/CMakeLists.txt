@@ -14,3 +14,10 @@ add_test(NAME dockerfile_check COMMAND bash ${SCOLE_SOURCE_DIR}/scripts/check-do
 add_test(NAME state_space_mat_scipy
          COMMAND sh ${SCOLE_SOURCE_DIR}/tests/server/state_space_mat_check.sh $<TARGET_FILE:scole> ${CMAKE_CURRENT_BINARY_DIR}/state_space_mat)
 set_tests_properties(state_space_mat_scipy PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# Issue 15: one API process and three `scole worker`s on a throwaway PostgreSQL, a 500-case study,
+# one worker killed with SIGKILL mid-run: every case finished exactly once. Skipped (77) without
+# PostgreSQL (scripts/setup.sh --tests installs it).
+add_test(NAME pg_workers_kill
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/pg_workers_kill_test.py $<TARGET_FILE:scole> ${SCOLE_SOURCE_DIR}/tests/pg_cluster.sh)
+set_tests_properties(pg_workers_kill PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)

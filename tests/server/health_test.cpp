@@ -39,7 +39,7 @@ TEST_F(ServerTest, HealthReportsVersionDatabaseSchemaAndWorkers) {
   EXPECT_EQ(h["database"], "scole.db") << "the file name only: health needs no token, so it shows no paths";
   EXPECT_EQ(h["web"], true);
   EXPECT_EQ(r->body.find(dir.path.string()), std::string::npos) << r->body;
-  EXPECT_EQ(h["schema_version"], scole::db::JobStore::kSchemaVersion);
+  EXPECT_EQ(h["schema_version"], scole::db::SqliteJobStore::kSchemaVersion);
   EXPECT_EQ(h["workers"], 2);
   EXPECT_EQ(h["queue_depth"], 0);
   EXPECT_EQ(h["queue"]["capacity"], 1000);

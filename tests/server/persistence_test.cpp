@@ -146,7 +146,7 @@ TEST(DamagedDatabase, ScoleServeRefusesToStartOnADamagedFile) {
   TempDir dir;
   const std::string db = dir.file("scole.db");
   {
-    scole::db::JobStore store(db);
+    scole::db::SqliteJobStore store(db);
     for (int i = 0; i < 3000; ++i)
       store.create_queued("selftest", selftest_spec(1 + i % 1000, i / 1000).dump(), std::to_string(i));
   }
@@ -233,7 +233,7 @@ TEST(StoreFailures, APostWhoseInsertFailsGets503AndNothingIsAcknowledged) {
     EXPECT_EQ(list["total"], static_cast<int>(accepted.size())) << "only what was acknowledged is stored";
     svc.service->store().set_max_page_count(0);
   }
-  scole::db::JobStore store(cfg.db_path);
+  scole::db::SqliteJobStore store(cfg.db_path);
   for (const auto& id : accepted) EXPECT_TRUE(store.get(id)) << id;
 }
 

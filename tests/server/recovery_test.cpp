@@ -24,7 +24,7 @@ TEST(Recovery, StopAndStartOnTheSameFileFinishesEveryJob) {
     svc.stop();  // interrupts the running job: it goes back to "queued"
   }
   {
-    scole::db::JobStore store(cfg.db_path);
+    scole::db::SqliteJobStore store(cfg.db_path);
     for (const auto& id : ids) {
       auto rec = store.get(id);
       ASSERT_TRUE(rec) << id;
@@ -47,7 +47,7 @@ TEST(Recovery, SigtermShutsTheChildDownCleanly) {
   const std::string id = submit(c, selftest_spec(1000, 10));
   ASSERT_EQ(wait_for(c, id, 10, "running")["status"], "running");
   EXPECT_EQ(child.terminate(), 0);
-  scole::db::JobStore store(dir.file("scole.db"));
+  scole::db::SqliteJobStore store(dir.file("scole.db"));
   EXPECT_EQ(store.get(id)->status, "queued");
 }
 

@@ -26,7 +26,7 @@ TEST(Shutdown, SigtermStopsJobsThatReportNoProgressAndTheyRunAtTheNextStart) {
     EXPECT_EQ(child.terminate_within(30.0), 0) << "scole serve did not exit within 30 s of SIGTERM: it waited for its jobs";
   }
   {
-    scole::db::JobStore store(db);
+    scole::db::SqliteJobStore store(db);
     for (const auto& id : running) {
       const auto rec = store.get(id);
       EXPECT_EQ(rec->status, "queued") << id;
@@ -64,7 +64,7 @@ TEST(Shutdown, StopReturnsPromptlyWithBlockedJobsAndStartsNoQueuedOne) {
     EXPECT_TRUE(stopped) << "Service::stop() did not return within 30 s: it waited for the blocked jobs";
     stopper.join();
   }
-  scole::db::JobStore store(cfg.db_path);
+  scole::db::SqliteJobStore store(cfg.db_path);
   for (const auto& id : ids) EXPECT_EQ(store.get(id)->status, "queued") << id;
 }
 
