@@ -1,7 +1,8 @@
 # SCOLE Lab service image: docker build -t scole-lab . && docker run -p 8080:8080 -v scole-data:/data scole-lab
 # Build stages install exactly scripts/debian-packages.txt (the list scripts/setup.sh uses);
 # the runtime stage installs only the packages that provide the libraries `scole` loads
-# (scripts/runtime-packages.sh: e.g. libcpp-httplib0.11, libsqlite3-0, libmatio11 for the .mat export).
+# (scripts/runtime-packages.sh: e.g. libcpp-httplib0.11, libsqlite3-0, libmatio11 for the .mat export,
+# libpq5 for a PostgreSQL job store: the same image runs `scole worker --db postgresql://...`).
 # scripts/check-dockerfile.sh (run by CTest) checks these rules, since no Docker engine runs in CI.
 
 # ---- build: compile `scole` ---------------------------------------------------------------

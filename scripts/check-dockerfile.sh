@@ -97,6 +97,7 @@ if [ -n "$bin" ] && [ -x "$bin" ]; then
   echo "runtime packages of $bin: $(echo $rt)"
   check "runtime packages include libcpp-httplib0.11 and libsqlite3-0" bash -c "echo '$rt' | grep -qx libcpp-httplib0.11 && echo '$rt' | grep -qx libsqlite3-0"
   check "runtime packages include libmatio11 (the state-space .mat files)" bash -c "echo '$rt' | grep -qx libmatio11"
+  check "runtime packages include libpq5 (the PostgreSQL job store)" bash -c "echo '$rt' | grep -qx libpq5"
   notinst=""
   for p in $rt; do dpkg-query -W -f='${Status}\n' "$p" 2>/dev/null | grep -q "install ok installed" || notinst="$notinst $p"; done
   check "every runtime package is a real, installed package (not:${notinst:- none})" test -z "$notinst"

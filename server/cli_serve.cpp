@@ -10,6 +10,7 @@
 #include <iostream>
 #include <thread>
 
+#include "db/job_store.hpp"
 #include "server/cli.hpp"
 #include "server/service.hpp"
 
@@ -132,6 +133,11 @@ Command add_serve_command(CLI::App& parent) {
   sub->add_option("--log-level", o->log_level, "trace, debug, info, warn, error, critical, off")
       ->capture_default_str()
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+  // --workers 0 leaves the jobs to `scole worker`s, which only a PostgreSQL store has.
+  sub->parse_complete_callback([o, sub] {
+    if (sub->count("--workers") > 0 && o->cfg.workers == 0 && !db::is_postgres_url(o->cfg.db_path))
+      throw CLI::ValidationError("--workers", "0 (serve the API only) needs a postgresql:// --db: with an SQLite file nothing else runs the jobs");
+  });
   return {sub, [o, sub] {
             o->workers_given = sub->count("--workers") > 0;
             return serve(*o);

@@ -7,7 +7,8 @@ through the API; once some cases are done, the worker holding the study itself i
 SIGKILL. Its lease expires, another worker claims the study again and finds its cases linked in
 the store. Checked: the study succeeds with 500 rows, every case finished exactly once (500 case
 jobs, 500 stored results, none failed, no spec twice, one link per case), and progress was
-answered by the API process, which runs no job. Exit 77 (skipped) without PostgreSQL.
+answered by the API process, which runs no job; then a long job running in a worker shows its
+progress through the API process and stops when cancelled there. Exit 77 (skipped) without PostgreSQL.
 Usage: pg_workers_kill_test.py SCOLE_BINARY PG_CLUSTER_SCRIPT
 """
 import json
@@ -154,6 +155,18 @@ def run(scole, url, tmp, procs):
         assert got == N_CASES, "%s: %d, expected %d" % (name, got, N_CASES)
     assert int(sql(url, "SELECT COUNT(*) FROM jobs WHERE status IN ('queued', 'running')")) == 0
     print("ok: %d cases, each finished exactly once, with a worker killed mid-run" % N_CASES)
+
+    # Progress and cancellation of a job running in a worker, through the API process.
+    long = http(base, "POST", "/api/jobs?cache=false", {"kind": "selftest", "params": {"steps": 600, "step_ms": 50}})["id"]
+    j = wait_until("progress of a running job, read by the API process", 60,
+                   lambda: (lambda j: j if j["status"] == "running" and j["progress"] > 0 else None)(http(base, "GET", "/api/jobs/" + long)))
+    print("running elsewhere, seen by the API: progress %.3f (%s)" % (j["progress"], j["stage"]))
+    c = http(base, "DELETE", "/api/jobs/" + long)
+    assert c.get("cancel_requested") is True, c
+    j = wait_until("the cancelled job to stop", 60,
+                   lambda: (lambda j: j if j["status"] != "running" else None)(http(base, "GET", "/api/jobs/" + long)))
+    assert j["status"] == "cancelled", j
+    print("ok: cancelled through the API process, stopped by its worker")
     return 0
 
 
