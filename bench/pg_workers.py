@@ -7,7 +7,9 @@ figure is the per-case overhead: claim, lease, run, store, the study's bookkeepi
 POST to the study's result. Prints cases/s (wall) and the CPU seconds of the workers (with their
 job processes) and of PostgreSQL per case. Each configuration runs in a fresh database.
 Usage: bench/pg_workers.py [--scole build/server/scole] [--cases 500] [--workers 1,2,4]
-                           [--runner process|thread] [--repeat 1]
+                           [--runner process|thread] [--repeat 1] [--sqlite] [--result-kb 0]
+--sqlite adds the embedded baseline (one `scole serve --workers N` on an SQLite file) after each
+PostgreSQL run.
 """
 import argparse
 import json
@@ -58,6 +60,41 @@ def psql(url, q):
     return subprocess.run(["psql", url, "-At", "-c", q], capture_output=True, text=True, check=True).stdout.strip()
 
 
+def sqlite_run(scole, tmp, n_workers, cases, runner, tag):
+    """The embedded baseline: one `scole serve --workers N` on an SQLite file."""
+    path = os.path.join(tmp, "bench_%s.db" % tag)
+    api = subprocess.Popen([scole, "serve", "--db", path, "--workers", str(n_workers), "--port", "0", "--job-runner", runner,
+                            "--log-level", "warn"], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+    try:
+        port = re.search(r":(\d+)", api.stdout.readline().split("//")[1]).group(1)
+        base = "http://127.0.0.1:" + port
+        t0 = time.monotonic()
+        sid = http(base, "POST", "/api/jobs?cache=false", study_spec(cases))["id"]
+        j = wait_done(base, sid)
+        wall = time.monotonic() - t0
+        assert j["status"] == "succeeded", j
+        return wall, cpu_s(api.pid), 0.0
+    finally:
+        api.terminate()
+        api.wait()
+
+
+RESULT_KB = 0
+
+
+def study_spec(cases):
+    return {"kind": "study", "params": {"base": {"kind": "selftest", "params": {"step_ms": 0, "result_kb": RESULT_KB}},
+                                        "grid": {"params.steps": list(range(1, cases + 1))}, "outputs": ["steps"]}}
+
+
+def wait_done(base, sid):
+    while True:
+        j = http(base, "GET", "/api/jobs/" + sid)
+        if j["status"] not in ("queued", "running"):
+            return j
+        time.sleep(0.05)
+
+
 def one_run(scole, base_url, datadir, n_workers, cases, runner, tag):
     db = "bench_%s" % tag
     psql(base_url, "CREATE DATABASE %s" % db)
@@ -75,15 +112,9 @@ def one_run(scole, base_url, datadir, n_workers, cases, runner, tag):
         procs += workers
         time.sleep(0.5)  # let the workers connect before the clock starts
         pg0 = postgres_cpu_s(datadir)
-        spec = {"kind": "study", "params": {"base": {"kind": "selftest", "params": {"step_ms": 0}},
-                                            "grid": {"params.steps": list(range(1, cases + 1))}, "outputs": ["steps"]}}
         t0 = time.monotonic()
-        sid = http(base, "POST", "/api/jobs?cache=false", spec)["id"]
-        while True:
-            j = http(base, "GET", "/api/jobs/" + sid)
-            if j["status"] not in ("queued", "running"):
-                break
-            time.sleep(0.05)
+        sid = http(base, "POST", "/api/jobs?cache=false", study_spec(cases))["id"]
+        j = wait_done(base, sid)
         wall = time.monotonic() - t0
         assert j["status"] == "succeeded", j
         wcpu = sum(cpu_s(w.pid) for w in workers)
@@ -106,7 +137,11 @@ def main():
     ap.add_argument("--workers", default="1,2,4")
     ap.add_argument("--runner", default="process")
     ap.add_argument("--repeat", type=int, default=1)
+    ap.add_argument("--sqlite", action="store_true", help="also the SQLite baseline (one serve with N worker threads), alternating")
+    ap.add_argument("--result-kb", type=int, default=0, help="each case's result padded to this many KiB")
     a = ap.parse_args()
+    global RESULT_KB
+    RESULT_KB = a.result_kb
     tmp = tempfile.mkdtemp(prefix="scole-pg-bench-")
     os.chmod(tmp, 0o711)  # the cluster belongs to "nobody" when this runs as root
     r = subprocess.run(["bash", CLUSTER, "start", tmp + "/pg"], capture_output=True, text=True)
@@ -115,17 +150,21 @@ def main():
         return 1
     url = r.stdout.strip()
     try:
-        print("%d selftest cases (steps of 0 ms), --job-runner %s, load average %s" % (
-            a.cases, a.runner, open("/proc/loadavg").read().split()[0]))
-        print("| worker processes | wall s | cases/s | worker CPU ms/case | PostgreSQL CPU ms/case |")
-        print("| --- | --- | --- | --- | --- |")
+        print("%d selftest cases (steps of 0 ms, results of %d KiB), --job-runner %s, load average %s" % (
+            a.cases, a.result_kb, a.runner, open("/proc/loadavg").read().split()[0]))
+        print("| store | workers | wall s | cases/s | worker CPU ms/case | PostgreSQL CPU ms/case |")
+        print("| --- | --- | --- | --- | --- | --- |")
         k = 0
         for rep in range(a.repeat):
             for n in [int(x) for x in a.workers.split(",")]:
                 k += 1
                 wall, wcpu, pgcpu = one_run(a.scole, url, tmp + "/pg/data", n, a.cases, a.runner, "%d_%d" % (n, k))
-                print("| %d | %.2f | %.1f | %.2f | %.2f |" % (n, wall, a.cases / wall, 1000 * wcpu / a.cases, 1000 * pgcpu / a.cases))
+                print("| PostgreSQL | %d processes | %.2f | %.1f | %.2f | %.2f |" % (n, wall, a.cases / wall, 1000 * wcpu / a.cases, 1000 * pgcpu / a.cases))
                 sys.stdout.flush()
+                if a.sqlite:
+                    wall, wcpu, _ = sqlite_run(a.scole, tmp, n, a.cases, a.runner, "%d_%d" % (n, k))
+                    print("| SQLite | %d threads | %.2f | %.1f | %.2f | - |" % (n, wall, a.cases / wall, 1000 * wcpu / a.cases))
+                    sys.stdout.flush()
     finally:
         subprocess.run(["bash", CLUSTER, "stop", tmp + "/pg"])
         subprocess.run(["rm", "-rf", tmp])

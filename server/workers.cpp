@@ -514,7 +514,7 @@ void WorkerPool::run_children(const std::string& parent, Running& r, std::size_t
       pending.push_back({index, child.id});
     }
     // Collect the finished cases; remember the first one still queued.
-    std::optional<std::string> queued;
+    std::vector<std::string> queued;  // still queued, oldest first
     bool any = false;
     std::vector<std::string> ids;
     for (const auto& p : pending) ids.push_back(p.id);
@@ -534,7 +534,7 @@ void WorkerPool::run_children(const std::string& parent, Running& r, std::size_t
       } else if (db::is_terminal_status(it->second->status)) {
         collect(pending[k].index, *it->second, false);
       } else {
-        if (!queued && it->second->status == db::kQueued) queued = pending[k].id;
+        if (it->second->status == db::kQueued) queued.push_back(pending[k].id);
         ++k;
         continue;
       }
@@ -543,16 +543,22 @@ void WorkerPool::run_children(const std::string& parent, Running& r, std::size_t
     }
     if (any || pending.empty()) continue;
     if (!progress(static_cast<double>(finished) / static_cast<double>(count), stage())) stop_all();
-    if (queued) {
-      queue_.remove(*queued);  // another worker popping it would find it running and skip it
-      {
-        std::lock_guard lock(r.m);
-        r.inline_child = *queued;
-      }
-      run_one(*queued);
-      {
-        std::lock_guard lock(r.m);
-        r.inline_child.clear();
+    if (!queued.empty()) {
+      // Run a few of them here before reading the cases' states again (each read covers the
+      // whole window); stop early when the study is being stopped.
+      constexpr std::size_t kInlineBatch = 16;
+      for (std::size_t q = 0; q < std::min(queued.size(), kInlineBatch); ++q) {
+        if (r.cancel || r.interrupted || stopping_) break;
+        queue_.remove(queued[q]);  // another worker popping it would find it running and skip it
+        {
+          std::lock_guard lock(r.m);
+          r.inline_child = queued[q];
+        }
+        run_one(queued[q]);
+        {
+          std::lock_guard lock(r.m);
+          r.inline_child.clear();
+        }
       }
       continue;
     }
