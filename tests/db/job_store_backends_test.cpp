@@ -24,6 +24,18 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// Polls `probe` until it answers true or `seconds` pass (a lease's expiry is a condition on the
+// database's clock: waited for with a deadline, never a fixed sleep).
+template <class F>
+bool eventually(F probe, double seconds = 30) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) {
+    if (probe()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return probe();
+}
+
 enum class Backend { sqlite, postgres };
 
 std::string backend_name(const ::testing::TestParamInfo<Backend>& info) {
@@ -169,11 +181,13 @@ TEST_P(StoreContract, RecoveryRequeuesInterruptedJobs) {
   auto& s = store(o);
   const auto a = s.create_queued("k", "a", "a");
   ASSERT_TRUE(s.mark_running(a.id));
+  RecoveryReport rep;
   if (GetParam() == Backend::postgres) {
     EXPECT_EQ(s.recover(3).requeued, 0) << "a live lease is left alone";
-    std::this_thread::sleep_for(std::chrono::milliseconds(700));  // the lease's own length, not a wait for a result
+    ASSERT_TRUE(eventually([&] { return (rep = s.recover(3)).requeued == 1; })) << "the lease never expired";
+  } else {
+    rep = s.recover(3);
   }
-  const auto rep = s.recover(3);
   EXPECT_EQ(rep.requeued, 1);
   EXPECT_EQ(rep.queued_ids, std::vector<std::string>{a.id});
   EXPECT_EQ(s.get(a.id)->status, kQueued);
@@ -318,9 +332,8 @@ TEST_F(PgStore, AnExpiredLeaseIsQueuedAgainThenFailedAfterMaxAttemptsAndTheOldHo
   const auto j = alive->create_queued("k", "1", "1");
   ASSERT_TRUE(dead->claim_next());
   EXPECT_EQ(alive->expire_leases(2).requeued, 0) << "the lease is still valid";
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // past the lease's length
-  auto rep = alive->expire_leases(2);
-  EXPECT_EQ(rep.requeued, 1);
+  RecoveryReport rep;
+  ASSERT_TRUE(eventually([&] { return (rep = alive->expire_leases(2)).requeued == 1; })) << "the lease never expired";
   EXPECT_EQ(rep.failed, 0);
   auto r = alive->get(j.id);
   EXPECT_EQ(r->status, kQueued);
@@ -336,9 +349,7 @@ TEST_F(PgStore, AnExpiredLeaseIsQueuedAgainThenFailedAfterMaxAttemptsAndTheOldHo
   // Its second holder dies too: started max_attempts = 2 times, it fails.
   auto dead2 = open("alive", 0.3);  // same worker id, shorter lease: renew with it to shorten
   dead2->renew_leases({j.id});
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  rep = alive->expire_leases(2);
-  EXPECT_EQ(rep.failed, 1);
+  ASSERT_TRUE(eventually([&] { return (rep = alive->expire_leases(2)).failed == 1; })) << "the lease never expired";
   r = alive->get(j.id);
   EXPECT_EQ(r->status, kFailed);
   EXPECT_EQ(r->error_code, "interrupted");
