@@ -193,8 +193,9 @@ void WorkerPool::claim_loop() {
     } catch (const std::exception& e) {
       spdlog::error("job {}: worker error: {}", job.id, e.what());
     }
+    // Only this run's entry: after a lost lease this process may have claimed the job again.
     std::lock_guard lock(running_mutex_);
-    running_.erase(job.id);
+    if (auto it = running_.find(job.id); it != running_.end() && it->second == r) running_.erase(it);
   }
 }
 
@@ -254,11 +255,12 @@ void WorkerPool::run_one(const std::string& id) {
   struct Unregister {
     WorkerPool* pool;
     const std::string& id;
+    const std::shared_ptr<Running>& r;
     ~Unregister() {
       std::lock_guard lock(pool->running_mutex_);
-      pool->running_.erase(id);
+      if (auto it = pool->running_.find(id); it != pool->running_.end() && it->second == r) pool->running_.erase(it);
     }
-  } unregister{this, id};
+  } unregister{this, id, r};
 
   int mark_failures = 0;
   auto marked = with_store_retry("mark it running", id, true, mark_failures, [&] { return store_.mark_running(id); });
