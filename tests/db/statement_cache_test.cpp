@@ -82,7 +82,7 @@ TEST_F(CacheDb, AStatementLeftMidRowsEndsItsReadSoWritersAreNotBlocked) {
 }
 
 TEST_F(CacheDb, TheStoreReusesItsStatementsAcrossRequests) {
-  JobStore store(path);
+  SqliteJobStore store(path);
   const JobRecord r = store.create_queued("selftest", "{}", "h");
   std::string why;
   for (int i = 0; i < 20; ++i) {
