@@ -72,6 +72,15 @@ json scenarios_of(const JobKind& k) {
                        {"spec", {{"kind", k.name}, {"params", params}}}});
       }
     }
+  // and the kind's own named ones besides (e.g. one per paper figure, docs/figures.md)
+  if (schema.contains("x-scenarios-extra") && schema["x-scenarios-extra"].is_array())
+    for (const auto& s : schema["x-scenarios-extra"]) {
+      if (!s.is_object() || !s.contains("name")) continue;
+      out.push_back({{"name", k.name + "/" + s["name"].get<std::string>()},
+                     {"kind", k.name},
+                     {"summary", s.value("summary", std::string())},
+                     {"spec", {{"kind", k.name}, {"params", s.value("params", json::object())}}}});
+    }
   return out;
 }
 

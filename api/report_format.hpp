@@ -6,7 +6,7 @@
 namespace scole::api {
 
 inline std::string fmt(const char* format, double v) {
-  char b[64];
+  char b[256];
   std::snprintf(b, sizeof b, format, v);
   return b;
 }

@@ -11,6 +11,7 @@
 #include "api/kinds/maneuver_run.hpp"
 #include "api/reference.hpp"
 #include "api/report_format.hpp"
+#include "api/report_runs.hpp"
 #include "api/validation_report.hpp"
 #include "engine/common/errors.hpp"
 #include "engine/control/modal_control.hpp"
@@ -20,19 +21,11 @@ namespace scole::api {
 
 namespace {
 
-json run_plan(const json& params) { return run_spec(normalize_spec({{"kind", "maneuver-plan"}, {"params", params}})); }
-
-ManeuverResult simulate(const json& params) {
-  ManeuverResult r = simulate_maneuver_spec(normalize_spec({{"kind", "maneuver"}, {"params", params}})).result;
-  if (!r.summary.completed()) throw NumericalError(r.summary.message);
-  return r;
-}
+const json& run_plan(const json& params) { return report_run({{"kind", "maneuver-plan"}, {"params", params}}); }
+const ManeuverResult& simulate(const json& params) { return report_maneuver(params); }
 
 double mean_kinetic(const ManeuverHistory& h, double from, double to) {
   return window_mean(h.t, [&](std::size_t i) { return h.kinetic_energy[i]; }, from, to);
-}
-double mean_hub_x(const ManeuverHistory& h, double from, double to) {
-  return window_mean(h.t, [&](std::size_t i) { return h.hub_rotation(0, i); }, from, to);
 }
 
 }  // namespace
@@ -51,9 +44,9 @@ std::string maneuver_validation_markdown() {
      << "| quantity | paper | ours | difference |\n|---|---|---|---|\n";
   const double paper_tf = paper.at("maneuver_ends_s");
   const std::string paper_tf_s = fmt("%.2f s", paper_tf);
-  const json plan = run_plan(json::object());
-  const json plan_cmd = run_plan({{"moment_bound", "command"}});
-  const json plan_ideal = run_plan({{"instantaneous_actuator", true}});
+  const json& plan = run_plan(json::object());
+  const json& plan_cmd = run_plan({{"moment_bound", "command"}});
+  const json& plan_ideal = run_plan({{"instantaneous_actuator", true}});
   const double tf = plan["final_time_s"], tb = plan["rigid_bang_bang_time_s"], ti = plan_ideal["final_time_s"];
   md << "| minimum-time maneuver ends (M_max = the actuator's steady output, default) | " << paper_tf_s << " | " << fmt("%.3f s", tf) << " | "
      << fmt("%+.1f %%", (tf / paper_tf - 1) * 100) << " |\n";
@@ -62,12 +55,12 @@ std::string maneuver_validation_markdown() {
   md << "| ideal actuator: rigid bang-bang 2 sqrt(theta I_xx / M_max) (closed form " << fmt("%.4f s", tb) << ") | - | "
      << fmt("%.4f s", ti) << " | " << fmt("%+.1e s", ti - tb) << " |\n";
 
-  const ManeuverResult none = simulate(json::object());
-  const ManeuverResult corrected = simulate({{"gravity_correction", true}});
-  const ManeuverResult natural = simulate({{"control", "natural"}});
-  const ManeuverResult shape = simulate({{"shape_control", true}});
-  const ManeuverResult both = simulate({{"shape_control", true}, {"control", "natural"}});
-  const ManeuverResult sched = simulate({{"shape_control", true}, {"control", "natural"}, {"gain_schedule", json::object()}});
+  const ManeuverResult& none = simulate(json::object());
+  const ManeuverResult& corrected = simulate({{"gravity_correction", true}});
+  const ManeuverResult& natural = simulate({{"control", "natural"}});
+  const ManeuverResult& shape = simulate({{"shape_control", true}});
+  const ManeuverResult& both = simulate({{"shape_control", true}, {"control", "natural"}});
+  const ManeuverResult& sched = simulate({{"shape_control", true}, {"control", "natural"}, {"gain_schedule", json::object()}});
   md << "| mode mainly excited, no gravity correction (Fig. 13a) | " << paper.at("mainly_excited_mode_fig13a").get<int>() << " | "
      << none.summary.dominant_mode << " | - |\n";
   md << "| roll error at 8 s with the rigid-body gravity correction (Fig. 12a) | of the order of the maneuver angle | "
@@ -80,20 +73,16 @@ std::string maneuver_validation_markdown() {
   auto vib = [&](const ManeuverResult& r) { return mean_kinetic(r.history, 6.0, 8.0); };
   const double k_none = vib(none);
   md << "| vibration (mean kinetic energy 6-8 s), natural control / none (Fig. 13b vs 13a) | reduced | " << fmt("%.1e", vib(natural) / k_none) << " | - |\n";
-  // The vibration energy (about the moving quasi-static equilibrium, the `energy` history).
-  auto mean_energy = [](const ManeuverHistory& h, double from, double to) {
-    return window_mean(h.t, [&](std::size_t i) { return h.energy[i]; }, from, to);
-  };
   md << "| vibration energy at 8 s, natural control / none (Fig. 13b vs 13a: steady level reduced) | reduced | "
      << fmt("%.2e", natural.summary.final_energy / none.summary.final_energy) << " | - |\n";
   md << "| peak vibration energy, natural control / none (Fig. 13b vs 13a: fluctuations reduced) | reduced | "
      << fmt("%.3f", natural.summary.peak_energy / none.summary.peak_energy) << " | - |\n";
-  const ManeuverResult none20 = simulate({{"modes", 20}});
+  const ManeuverResult& none20 = simulate({{"modes", 20}});
   md << "| vibration energy at 8 s, 20 / 12 modes, no control (convergence) | - | "
      << fmt("%.4f", none20.summary.final_energy / none.summary.final_energy) << " (dominant mode " << none20.summary.dominant_mode
      << " / " << none.summary.dominant_mode << "; from the undeformed: "
      << fmt("%.3f", none20.summary.final_energy_from_undeformed / none.summary.final_energy_from_undeformed) << ") | - |\n";
-  const ManeuverResult dec = simulate({{"control", "decentralized"}});
+  const ManeuverResult& dec = simulate({{"control", "decentralized"}});
   md << "| vibration, decentralized collocated control (Eq. 34, the paper's 19 listed actuators) / none | (robust, Ref. 13) | "
      << fmt("%.1e", vib(dec) / k_none) << " | - |\n";
   const double m_shape = shape.summary.steady_shuttle_moment_x, paper_m_shape = paper.at("shape_control_steady_moment_ft_lb");
@@ -102,27 +91,25 @@ std::string maneuver_validation_markdown() {
   const double tf_sim = none.history.maneuver_end, mid = 0.5 * (tf_sim + 8.0);
   md << "| shape control alone: mean vibration energy " << fmt("%.1f", mid) << "-8 s / " << fmt("%.2f", tf_sim) << "-" << fmt("%.1f", mid)
      << " s (Fig. 14a: \"the mean energy level rises only slightly\") | rises slightly (> 1) | "
-     << fmt("%.3f", mean_energy(shape.history, mid, 8.0) / mean_energy(shape.history, tf_sim, mid)) << " | - |\n";
-  const ManeuverResult shape_pre = simulate({{"shape_control", true}, {"shape_reference", "premaneuver"}});
+     << fmt("%.3f", post_maneuver_energy_rise(shape.history)) << " | - |\n";
+  const ManeuverResult& shape_pre = simulate({{"shape_control", true}, {"shape_reference", "premaneuver"}});
   md << "| the same, holding only the premaneuver deflection (`shape_reference: premaneuver`) | - | "
      << fmt("%.1f ft lb", shape_pre.summary.steady_shuttle_moment_x) << " | - |\n";
   md << "| vibration energy at 8 s, shape + natural control / none (Fig. 15a) | virtually nullified | "
      << fmt("%.1e", both.summary.final_energy / none.summary.final_energy) << " (" << fmt("%.2e ft lb", both.summary.final_energy)
      << ", peak " << fmt("%.3f ft lb", both.summary.peak_energy) << " at " << fmt("%.2f s", both.summary.peak_energy_time) << ") | - |\n";
-  const double h5 = std::abs(mean_hub_x(sched.history, 4.5, 5.0)), h7 = std::abs(mean_hub_x(sched.history, 6.5, 7.0));
-  const double f5 = std::abs(mean_hub_x(both.history, 4.5, 5.0)), f7 = std::abs(mean_hub_x(both.history, 6.5, 7.0));
   md << "| gain schedule: steady hub x_O rotation (mean 6.5-7 s / 4.5-5 s) (Fig. 16c) | below "
-     << fmt("%g", paper.at("gain_schedule").at("steady_error_ratio_after_2s_below").get<double>()) << " | " << fmt("%.3f", h7 / h5)
-     << " (without the schedule: " << fmt("%.3f", f7 / f5) << ") | - |\n";
+     << fmt("%g", paper.at("gain_schedule").at("steady_error_ratio_after_2s_below").get<double>()) << " | " << fmt("%.3f", steady_hub_ratio(sched.history))
+     << " (without the schedule: " << fmt("%.3f", steady_hub_ratio(both.history)) << ") | - |\n";
   // Fig. 16 with the paper's discrete collocated actuators and sensors (actuator_realization).
   const json disc = {{"shape_control", true}, {"control", "natural"}, {"actuator_realization", "discrete"}};
-  const ManeuverResult disc12 = simulate(disc);
+  const ManeuverResult& disc12 = simulate(disc);
   json disc24p = disc;
   disc24p["modes"] = 24;
-  const ManeuverResult disc24 = simulate(disc24p);
+  const ManeuverResult& disc24 = simulate(disc24p);
   disc24p["gain_schedule"] = json::object();
-  const ManeuverResult disc24s = simulate(disc24p);
-  const ManeuverResult dist24 = simulate({{"shape_control", true}, {"control", "natural"}, {"modes", 24}});
+  const ManeuverResult& disc24s = simulate(disc24p);
+  const ManeuverResult& dist24 = simulate({{"shape_control", true}, {"control", "natural"}, {"modes", 24}});
   auto mean_unc = [](const ManeuverHistory& h) { return window_mean(h.t, [&](std::size_t i) { return h.uncontrolled_energy[i]; }, 6.0, 8.0); };
   md << "| discrete actuators (19 pairs), 12 modes: rank of the influence matrix; steady hub x_O 6.5-7 s, discrete / distributed | - | "
      << disc12.history.actuator_rank << " (exact allocation); " << fmt("%.4f", mean_hub_x(disc12.history, 6.5, 7.0) / mean_hub_x(both.history, 6.5, 7.0)) << " | - |\n";
@@ -130,12 +117,12 @@ std::string maneuver_validation_markdown() {
      << disc24.history.actuator_rank << "; " << fmt("%.2e", mean_unc(disc24.history)) << " / "
      << fmt("%.2e ft lb", window_mean(dist24.history.t, [&](std::size_t i) { return dist24.history.modal_energy.col(i).tail(24 - 9).sum(); }, 6.0, 8.0)) << " | - |\n";
   const double d5 = std::abs(mean_hub_x(disc24.history, 4.5, 5.0)), d7 = std::abs(mean_hub_x(disc24.history, 6.5, 7.0));
-  const double s5 = std::abs(mean_hub_x(disc24s.history, 4.5, 5.0)), s7 = std::abs(mean_hub_x(disc24s.history, 6.5, 7.0));
+  const double s7 = std::abs(mean_hub_x(disc24s.history, 6.5, 7.0));
   md << "| discrete actuators, 24 modes: steady hub x_O error 4.5-5 s (distributed: " << fmt("%.4f rad", std::abs(mean_hub_x(dist24.history, 4.5, 5.0)))
      << ") | a steady error | " << fmt("%.4f rad", d5) << " | - |\n";
   md << "| discrete actuators, 24 modes, gain schedule (Fig. 16c): hub x_O 6.5-7 s / 4.5-5 s; / the unscheduled run at 6.5-7 s | below "
-     << fmt("%g", paper.at("gain_schedule").at("steady_error_ratio_after_2s_below").get<double>()) << " | " << fmt("%.3f", s7 / s5) << " (unscheduled: "
-     << fmt("%.3f", d7 / d5) << "); " << fmt("%.3f", s7 / d7) << " | - |\n";
+     << fmt("%g", paper.at("gain_schedule").at("steady_error_ratio_after_2s_below").get<double>()) << " | " << fmt("%.3f", steady_hub_ratio(disc24s.history)) << " (unscheduled: "
+     << fmt("%.3f", steady_hub_ratio(disc24.history)) << "); " << fmt("%.3f", s7 / d7) << " | - |\n";
 
   // Closed-form control checks (Eqs. 22-32).
   md << "\n| control check | closed form | ours | difference |\n|---|---|---|---|\n";

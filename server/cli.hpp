@@ -15,6 +15,7 @@ struct Command {
 Command add_serve_command(CLI::App& parent);  // cli_serve.cpp
 Command add_run_command(CLI::App& parent);    // cli_run.cpp
 Command add_validate_command(CLI::App& parent);  // cli_validate.cpp
+Command add_figures_command(CLI::App& parent);   // cli_figures.cpp
 Command add_export_matrices_command(CLI::App& parent);  // cli_export.cpp
 Command add_job_runner_command(CLI::App& parent);  // cli_job_runner.cpp (hidden: the server's job process)
 

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
       scole::cli::add_serve_command,
       scole::cli::add_run_command,
       scole::cli::add_validate_command,
+      scole::cli::add_figures_command,
       scole::cli::add_export_matrices_command,
       scole::cli::add_job_runner_command,
   };

@@ -262,6 +262,20 @@ JobKind stability_job_kind() {
   k.normalize = normalize_stability;
   k.run = run_stability;
   k.params_schema = stability_params().schema();
+  // Besides one scenario per enumerated value (axis, joint reference, stiffness): one per paper figure
+  // (docs/figures.md), Fig. 10's panels with the paper's reading of Eq. 13b.
+  json sc = json::array();
+  sc.push_back({{"name", "fig9-bending-frequencies"},
+                {"summary", "Fig. 9: the first two bending frequencies vs roll at the laboratory's z_B2 (preloaded model)"},
+                {"params", {{"joint_z", fig10_joint_z(1)}, {"bending", true}, {"step_deg", 1}}}});
+  const char* panels[3] = {"fig10a-zB1", "fig10b-zB2", "fig10c-zB3"};
+  const char* heights[3] = {"the paper's z_B1", "the paper's z_B2 (the laboratory's)", "our z_B3 (the paper gives no value)"};
+  for (int i = 0; i < 3; ++i)
+    sc.push_back({{"name", panels[i]},
+                  {"summary", std::string("Fig. 10") + char('a' + i) + ": the lowest three eigenvalues vs roll at " + heights[i] +
+                                  ", stiffness = elastic-only (the paper's reading)"},
+                  {"params", {{"joint_z", fig10_joint_z(i)}, {"bending", false}, {"step_deg", 1}, {"stiffness", "elastic-only"}}}});
+  k.params_schema["x-scenarios-extra"] = sc;
   k.engine_defaults = [] { return stability_params().engine_defaults(); };
   return k;
 }

@@ -123,6 +123,20 @@ TEST(Presets, ScenariosComeFromEnumsOrAnExplicitList) {
   EXPECT_EQ(s[0]["spec"]["params"]["case"], "a");
 }
 
+// x-scenarios-extra adds named scenarios after the enum ones, which stay as they were (their specs
+// are recorded in tests/api/golden/).
+TEST(Presets, ExtraScenariosFollowTheEnumOnes) {
+  JobKind k;
+  k.name = "demo";
+  k.params_schema = {{"type", "object"}, {"properties", {{"case", {{"type", "string"}, {"enum", {"a", "b"}}}}, {"count", {{"type", "integer"}, {"default", 20}}}}}};
+  k.params_schema["x-scenarios-extra"] = json::array({{{"name", "fig9"}, {"summary", "Fig. 9"}, {"params", {{"count", 3}}}}});
+  const json s = scenarios_of(k);
+  ASSERT_EQ(s.size(), 3u);
+  EXPECT_EQ(s[0]["spec"], json::parse(R"({"kind":"demo","params":{"case":"a","count":20}})"));
+  EXPECT_EQ(s[2]["name"], "demo/fig9");
+  EXPECT_EQ(s[2]["spec"], json::parse(R"({"kind":"demo","params":{"count":3}})"));
+}
+
 TEST(OpenApi, DocumentsRoutesParametersAndKinds) {
   std::vector<RouteDoc> routes = {
       {"GET", "/api/health", "Health", true, {}, "", "Health", {{200, "ok"}}},

@@ -25,3 +25,11 @@ set_tests_properties(openapi_document PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60 
 # The dashboard's pure modules (paper comparison, CSV export, mode descriptions, maneuver series).
 add_test(NAME web_unit COMMAND ${NODE_EXECUTABLE} --test ${SCOLE_WEB_DIR}/test/)
 set_tests_properties(web_unit PROPERTIES TIMEOUT 60 LABELS browser)
+
+# The figure gallery's pictures (docs/figures.md): each figure's named scenario as a job, the
+# dashboard's view of it screenshot by element, each checked for data (traces, points, a drawn 3D
+# view); into test-artifacts/figures/ (scripts/update-figures.sh copies them into docs/img/figures/).
+add_test(NAME browser_figures
+  COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/figures.mjs $<TARGET_FILE:scole>
+          --web ${SCOLE_WEB_DIR} --out ${CMAKE_BINARY_DIR}/test-artifacts/figures --figures ${SCOLE_SOURCE_DIR}/docs/figures.md)
+set_tests_properties(browser_figures PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 LABELS browser RUN_SERIAL TRUE)
