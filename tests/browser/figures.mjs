@@ -151,6 +151,7 @@ async function shoot(name, sel, what) {
     : (await page.evaluateHandle((q) => document.querySelector(q)?.closest('.card') || null, sel.cardOf)).asElement();
   assert(handle, `${name}: no ${JSON.stringify(sel)}`);
   await handle.scrollIntoViewIfNeeded();
+  await page.mouse.move(0, 0); // no hover state (Plotly's mode bar, a 3D node readout) in the picture
   await framesDrawn();
   const p = join(outDir, `${name}.png`);
   await handle.screenshot({ path: p });
