@@ -206,7 +206,9 @@ const recipes = {
       assert(got.traces === 2, `${image}: Fig. 11${p} has ${got.traces} traces`);
     }
     await plotReady('#fig11d-plot', { traces: 2, points: 200 });
+    await page.setViewportSize({ width: 1280, height: 1200 }); // the four panels below the sticky top bar, whole
     await shoot(image, '.grid-plots:has(#fig11a-plot)', 'Fig. 11a-d, discrete and continuous');
+    await page.setViewportSize({ width: 1280, height: 900 });
   },
   async timelapse(image, scenario) {
     const id = ids[scenario];
