@@ -253,7 +253,7 @@ std::vector<Figure> maneuver_figures() {
       fmt("mean vibration energy, second half of 4.4-8 s / first half: %.3f", rise),
       std::string(rise > 1 ? "partly reproduced" : "differs") +
           ": the slight rise is there, the instability is not: with every stiffness reading we tried, frozen in time, the held 20-deg attitude "
-          "stays stable (docs/validation.md, Fig. 10 section), so the rise is the undamped vibration's beat, not a growth",
+          "stays stable (docs/validation.md, Fig. 10 section), so nothing here shows the slight rise to be a growth (a time-varying run with the elastic-only stiffness was not made)",
       "fig14-shape-control", "Maneuver, energy plot", {"img/figures/fig14a.png"});
   const double pm = paper.at("shape_control_steady_moment_ft_lb"), m = shape.summary.steady_shuttle_moment_x;
   double mm = 0;
