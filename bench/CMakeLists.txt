@@ -1,6 +1,6 @@
 # Google Benchmark programs (not run by the test suite; see bench/README.md).
 add_executable(scole_bench engine_bench.cpp maneuver_bench.cpp)
-target_link_libraries(scole_bench PRIVATE scole_engine benchmark::benchmark)
+target_link_libraries(scole_bench PRIVATE scole_engine scole_api benchmark::benchmark)
 
 # Request-body parsing (api::parse_json).
 add_executable(scole_parse_bench parse_bench.cpp)
