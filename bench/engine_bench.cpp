@@ -16,7 +16,9 @@ static void ActualCase20Modes(benchmark::State& state) {
     benchmark::DoNotOptimize(modal_analysis(fs, o));
   }
 }
-BENCHMARK(ActualCase20Modes)->Unit(benchmark::kMillisecond);
+// Process CPU time (like the sweep below, whose angles run on worker threads), for the issue 11
+// ratio StabilitySweep181/1 over this.
+BENCHMARK(ActualCase20Modes)->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
 
 // Issue 11, target 3: the same case with every member's element count multiplied by the
 // argument (16 = 160 mast, 64 per antenna tube, 192 cable elements, about 6,000 DOF).
@@ -54,6 +56,8 @@ static void EigenStep(benchmark::State& state) {
 }
 BENCHMARK(EigenStep)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
+// Issue 11, target 5: with the bending frequencies in at most 25x ActualCase20Modes. The angles
+// run on worker threads, so the CPU column is the process's (all threads).
 static void StabilitySweep181(benchmark::State& state) {
   LabParams p = lab_defaults();
   p.joint_z = 0.493662;
@@ -64,6 +68,6 @@ static void StabilitySweep181(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(stability_sweep(fs, o));
   state.SetLabel(o.bending ? "with bending frequencies" : "eigenvalues only");
 }
-BENCHMARK(StabilitySweep181)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(StabilitySweep181)->Arg(0)->Arg(1)->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

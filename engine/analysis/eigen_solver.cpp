@@ -80,6 +80,83 @@ EigenResult shift_invert_modes(const SparseMatrix& K, const SparseMatrix& M, int
 
 }  // namespace
 
+bool ReusableLdlt::same_pattern(const SparseMatrix& A) const {
+  if (!analysed_ || !A.isCompressed() || static_cast<size_t>(A.outerSize()) + 1 != outer_.size() ||
+      static_cast<size_t>(A.nonZeros()) != inner_.size())
+    return false;
+  return std::equal(outer_.begin(), outer_.end(), A.outerIndexPtr()) && std::equal(inner_.begin(), inner_.end(), A.innerIndexPtr());
+}
+
+bool ReusableLdlt::factorize(const SparseMatrix& A) {
+  if (!same_pattern(A)) {
+    ldlt_.analyzePattern(A);
+    analysed_ = A.isCompressed();
+    if (analysed_) {
+      outer_.assign(A.outerIndexPtr(), A.outerIndexPtr() + A.outerSize() + 1);
+      inner_.assign(A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros());
+    }
+  }
+  ldlt_.factorize(A);
+  return ldlt_.info() == Eigen::Success;
+}
+
+int ReusableLdlt::negative_pivots() const { return static_cast<int>((ldlt_.vectorD().array() < 0.0).count()); }
+
+std::optional<EigenResult> refine_lowest_modes(const SparseMatrix& K, const SparseMatrix& M, const Eigen::MatrixXd& start,
+                                               const std::function<int(const EigenResult&)>& needed,
+                                               const SubspaceOptions& opt, SubspaceWorkspace& ws) {
+  const int n = static_cast<int>(K.rows()), p = static_cast<int>(start.cols());
+  if (p < 2 || start.rows() != n || !start.allFinite()) return std::nullopt;
+  if (!ws.shifted.factorize(SparseMatrix(K - opt.shift * M))) return std::nullopt;
+  const Eigen::SimplicialLDLT<SparseMatrix>& F = ws.shifted.ldlt();
+  EigenResult r;
+  r.method_used = EigenMethod::ShiftInvert;
+  r.vectors = start;
+  int need = -1;
+  bool converged = false;
+  for (int it = 0; it <= opt.max_iterations && !converged; ++it) {
+    const Eigen::MatrixXd MX = M * r.vectors;
+    Eigen::MatrixXd Y = F.solve(MX);  // (K - shift M)^-1 M X
+    if (!Y.allFinite()) return std::nullopt;
+    Eigen::MatrixXd MY = M * Y;
+    if (need > 0) {  // are the Ritz pairs of X converged? Residual of the shift-inverted problem.
+      converged = true;
+      for (int i = 0; i < need && converged; ++i) {
+        const double nu = 1.0 / (r.eigenvalues(i) - opt.shift);
+        const double res2 = (Y.col(i) - nu * r.vectors.col(i)).dot(MY.col(i) - nu * MX.col(i));
+        converged = std::sqrt(std::max(0.0, res2)) <= opt.tolerance * std::abs(nu);
+      }
+    }
+    // Rayleigh-Ritz on span(Y), its columns scaled to unit length first (conditioning).
+    for (int j = 0; j < p; ++j) {
+      const double nj = Y.col(j).norm();
+      if (!(nj > 0)) return std::nullopt;
+      Y.col(j) /= nj;
+      MY.col(j) /= nj;
+    }
+    Eigen::MatrixXd Mp = Y.transpose() * MY;
+    Mp = 0.5 * (Mp + Mp.transpose()).eval();
+    Eigen::MatrixXd Kp = Y.transpose() * (K * Y);
+    Kp = 0.5 * (Kp + Kp.transpose()).eval();
+    Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(Kp, Mp);
+    if (es.info() != Eigen::Success) return std::nullopt;
+    r.eigenvalues = es.eigenvalues();
+    r.vectors = Y * es.eigenvectors();  // X^T M X = I
+    const int now = needed(r);
+    if (now < 1 || now >= p) return std::nullopt;
+    if (converged && now != need) converged = false;  // the selection moved: iterate on
+    need = now;
+  }
+  if (!converged) return std::nullopt;
+  // Sturm count: exactly `need` eigenvalues below mu, so none was missed below the last one kept.
+  const double lo = r.eigenvalues(need - 1), hi = r.eigenvalues(need);
+  if (!(hi - lo > 1e-6 * (std::abs(hi) + std::abs(opt.shift)))) return std::nullopt;  // too close to separate reliably
+  const double mu = 0.5 * (lo + hi);
+  if (!ws.sturm.factorize(SparseMatrix(K - mu * M))) return std::nullopt;
+  if (ws.sturm.negative_pivots() != need) return std::nullopt;
+  return r;
+}
+
 EigenResult lowest_modes(const SparseMatrix& K, const SparseMatrix& M, const EigenOptions& opt, const std::vector<int>& condense) {
   const int n = static_cast<int>(K.rows());
   if (n == 0) throw InputError("", "the model has no free degrees of freedom");

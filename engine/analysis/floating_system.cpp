@@ -32,12 +32,17 @@ void add_sparse(Triplets& t, int r0, int c0, const SparseMatrix& A) {
     for (SparseMatrix::InnerIterator it(A, k); it; ++it) t.emplace_back(r0 + it.row(), c0 + it.col(), it.value());
 }
 
-Eigen::VectorXd solve_spd(const SparseMatrix& K, const Eigen::VectorXd& f, const char* what) {
-  Eigen::SimplicialLDLT<SparseMatrix> ldlt(K);
+// `ldlt` has factorised (compute) the stiffness.
+Eigen::VectorXd solve_spd(const Eigen::SimplicialLDLT<SparseMatrix>& ldlt, const Eigen::VectorXd& f, const char* what) {
   if (ldlt.info() != Eigen::Success) throw NumericalError(std::string("singular stiffness in ") + what);
   Eigen::VectorXd x = ldlt.solve(f);
   if (!x.allFinite()) throw NumericalError(std::string("non-finite static solution in ") + what);
   return x;
+}
+
+Eigen::VectorXd solve_spd(const SparseMatrix& K, const Eigen::VectorXd& f, const char* what) {
+  const Eigen::SimplicialLDLT<SparseMatrix> ldlt(K);
+  return solve_spd(ldlt, f, what);
 }
 
 Matrix3d point_inertia(double m, const Vector3d& r) { return m * (r.squaredNorm() * Matrix3d::Identity() - r * r.transpose()); }
@@ -212,7 +217,9 @@ FloatingSystem::AppendageSolution FloatingSystem::solve_appendage(const Vector3d
   Eigen::VectorXd d = P_ * K0qq_ldlt_->solve(f);
   out.axial = preload(app_, element_axial_forces(mesh_, app_, d, g_body), g_body, appendage_mass_);
   out.K_qq = K0qq_;
+  out.K_qq_factor = K0qq_ldlt_;
   if (opt_.geometric_stiffness) {
+    out.K_qq_factor.reset();
     Triplets t;
     t.reserve(unit_geometric_.size() * 144);
     for (size_t k = 0; k < unit_geometric_.size(); ++k) {
@@ -227,7 +234,11 @@ FloatingSystem::AppendageSolution FloatingSystem::solve_appendage(const Vector3d
     SparseMatrix KG(app_.dofs(), app_.dofs());
     KG.setFromTriplets(t.begin(), t.end());
     out.K_qq += SparseMatrix(P_.transpose() * KG * P_);
-    if (opt_.second_order_static) d = P_ * solve_spd(out.K_qq, f, "the preloaded appendage");
+    if (opt_.second_order_static) {
+      auto ldlt = std::make_shared<Eigen::SimplicialLDLT<SparseMatrix>>(out.K_qq);
+      d = P_ * solve_spd(*ldlt, f, "the preloaded appendage");
+      out.K_qq_factor = std::move(ldlt);  // kept for the tangent and the stability reduction
+    }
   }
   out.d = d;
   return out;
@@ -273,7 +284,8 @@ StaticState FloatingSystem::solve_held(const Matrix3d& R) const {
   if (!has_body()) return st;
   const Vector3d g_b = R.transpose() * structure_.gravity;
   AppendageSolution a = solve_appendage(g_b);
-  st.appendage_stiffness = std::make_shared<const SparseMatrix>(a.K_qq);
+  st.appendage_stiffness = std::make_shared<const SparseMatrix>(std::move(a.K_qq));
+  st.appendage_factor = std::move(a.K_qq_factor);
   st.appendage = a.d;
   st.appendage_axial = a.axial;
   st.first_moment = first_moment(a.d);
@@ -291,7 +303,16 @@ StaticState FloatingSystem::with_stiffness(const StaticState& st, StabilityStiff
   if (reading == StabilityStiffness::Preloaded || !has_body()) return st;
   StaticState out = st;
   out.appendage_stiffness = std::make_shared<const SparseMatrix>(K0qq_);
+  out.appendage_factor = K0qq_ldlt_;
   return out;
+}
+
+std::shared_ptr<const Eigen::SimplicialLDLT<SparseMatrix>> FloatingSystem::appendage_factor(const StaticState& st) const {
+  if (st.appendage_stiffness && st.appendage_factor) return st.appendage_factor;
+  SparseMatrix storage;
+  auto ldlt = std::make_shared<Eigen::SimplicialLDLT<SparseMatrix>>(appendage_stiffness(st, storage));
+  if (ldlt->info() != Eigen::Success) throw NumericalError("singular appendage stiffness");
+  return ldlt;
 }
 
 Matrix3d FloatingSystem::rigid_body_gravity_stiffness(const StaticState& st, const Vector3d& g_b, bool consistent) const {
@@ -312,12 +333,10 @@ Matrix3d FloatingSystem::rotational_stiffness(const StaticState& st, bool consis
   // Eq. 13b: K_bb = S~_B [C0 g~] (follower holding moment), K_bq = [C0 g~] Phi-bar.
   const Matrix3d Kbb = rigid_body_gravity_stiffness(st, g_b, consistent);
   if (P_.cols() == 0) return Kbb;
-  SparseMatrix storage;
-  const SparseMatrix& Kqq = appendage_stiffness(st, storage);
   const Eigen::MatrixXd Kbq = skew(g_b) * phibarP_;
-  Eigen::SimplicialLDLT<SparseMatrix> ldlt(Kqq);
-  if (ldlt.info() != Eigen::Success) throw NumericalError("singular appendage stiffness");
-  const Eigen::MatrixXd X = ldlt.solve(Eigen::MatrixXd(Kbq.transpose()));  // K_qq^-1 K_qb (K_qb = K_bq^T)
+  const auto ldlt = appendage_factor(st);  // the static solve's factorisation when it made one
+  if (ldlt->info() != Eigen::Success) throw NumericalError("singular appendage stiffness");
+  const Eigen::MatrixXd X = ldlt->solve(Eigen::MatrixXd(Kbq.transpose()));  // K_qq^-1 K_qb (K_qb = K_bq^T)
   return Kbb - Kbq * X;
 }
 

@@ -47,6 +47,10 @@ struct StaticState {
   bool converged = false;
   // P^T (K_A + K_G) P at this state, kept so the tangent and the linearisation reuse it.
   std::shared_ptr<const SparseMatrix> appendage_stiffness;
+  // Its LDL^T factorisation when the static solve made one (second-order deflection, or the
+  // elastic stiffness alone), so the tangent and the stability reduction do not factorise it
+  // again; null otherwise. Always the factorisation of *appendage_stiffness.
+  std::shared_ptr<const Eigen::SimplicialLDLT<SparseMatrix>> appendage_factor;
 };
 
 // The appendage stiffness a stability matrix is built with (Eq. 13b's K_A). `Preloaded` (the
@@ -103,6 +107,8 @@ class FloatingSystem {
   int dofs() const {
     return static_cast<int>(gnd_free_.size()) + (has_body() ? (structure_.joint ? 0 : 3) + 3 + static_cast<int>(P_.cols()) : 0);
   }
+  // The LDL^T factorisation of the state's appendage stiffness (the state's own if it has one).
+  std::shared_ptr<const Eigen::SimplicialLDLT<SparseMatrix>> appendage_factor(const StaticState& st) const;
   // Condensed 3x3 static stiffness of the rotations (Eq. 13b with q condensed out).
   // `consistent` uses the deformed first moment whatever the option (the exact Newton tangent).
   Matrix3d rotational_stiffness(const StaticState& st, bool consistent = false) const;
@@ -141,6 +147,7 @@ class FloatingSystem {
     Eigen::VectorXd d;
     std::vector<double> axial;
     SparseMatrix K_qq;  // P^T (K_A + K_G) P
+    std::shared_ptr<const Eigen::SimplicialLDLT<SparseMatrix>> K_qq_factor;  // when one was made
   };
   AppendageSolution solve_appendage(const Vector3d& g_body) const;
   const SparseMatrix& appendage_stiffness(const StaticState& st, SparseMatrix& storage) const;

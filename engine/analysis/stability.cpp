@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <future>
+#include <optional>
 #include <thread>
 
 #include "engine/analysis/eigen_solver.hpp"
@@ -16,34 +17,93 @@ namespace {
 
 // Guyan reduction onto the three rotations of the block (beta, q) of the linear system:
 // q = T_q beta with T_q = -K_qq^-1 K_qb; K_red = K_bb + K_bq T_q, M_red = T^T M T.
-void reduced_rotation(const LinearSystem& lin, Matrix3d& K_red, Matrix3d& M_red) {
+// `Kqq_factor`, when given, is the factorisation of lin's K_qq block (the static state's, see
+// FloatingSystem::appendage_factor): the same numbers as factorising the block again.
+void reduced_rotation(const LinearSystem& lin, Matrix3d& K_red, Matrix3d& M_red,
+                      const Eigen::SimplicialLDLT<SparseMatrix>* Kqq_factor = nullptr) {
   const int r0 = lin.offset_rotation(), q0 = lin.offset_elastic(), nq = lin.n_elastic;
-  const SparseMatrix Kqq = lin.K.block(q0, q0, nq, nq), Mqq = lin.M.block(q0, q0, nq, nq);
+  const SparseMatrix Mqq = lin.M.block(q0, q0, nq, nq);
   const Eigen::MatrixXd Kqb = lin.K.block(q0, r0, nq, 3), Kbq = lin.K.block(r0, q0, 3, nq);
   const Eigen::MatrixXd Mqb = lin.M.block(q0, r0, nq, 3);
   const Matrix3d Kbb = Eigen::MatrixXd(lin.K.block(r0, r0, 3, 3)), Mbb = Eigen::MatrixXd(lin.M.block(r0, r0, 3, 3));
-  Eigen::SimplicialLDLT<SparseMatrix> ldlt(Kqq);
+  Eigen::SimplicialLDLT<SparseMatrix> own;
+  if (!Kqq_factor) own.compute(SparseMatrix(lin.K.block(q0, q0, nq, nq)));
+  const Eigen::SimplicialLDLT<SparseMatrix>& ldlt = Kqq_factor ? *Kqq_factor : own;
   if (ldlt.info() != Eigen::Success) throw NumericalError("singular appendage stiffness in the stability reduction");
   const Eigen::MatrixXd Tq = -ldlt.solve(Kqb);
   K_red = Kbb + Kbq * Tq;
   M_red = Mbb + Mqb.transpose() * Tq + Tq.transpose() * Mqb + Tq.transpose() * (Mqq * Tq);
 }
 
-}  // namespace
-
-std::vector<double> rotational_eigenvalues(const FloatingSystem& fs, const StaticState& st, StabilityStiffness reading) {
-  if (!fs.has_body()) return {};
-  return rotational_eigenvalues(fs.linearize(fs.with_stiffness(st, reading)));
-}
-
-std::vector<double> rotational_eigenvalues(const LinearSystem& lin) {
-  Matrix3d K, M;
-  reduced_rotation(lin, K, M);
+std::vector<double> eigenvalues_of(const Matrix3d& K, const Matrix3d& M) {
   Eigen::EigenSolver<Matrix3d> es(M.inverse() * K);
   std::vector<double> lam;
   for (int i = 0; i < 3; ++i) lam.push_back(es.eigenvalues()(i).real());
   std::sort(lam.begin(), lam.end());
   return lam;
+}
+
+// lin = fs.linearize(st).
+std::vector<double> rotational_eigenvalues(const FloatingSystem& fs, const StaticState& st, const LinearSystem& lin) {
+  Matrix3d K, M;
+  if (lin.n_elastic > 0) reduced_rotation(lin, K, M, fs.appendage_factor(st).get());
+  else reduced_rotation(lin, K, M);
+  return eigenvalues_of(K, M);
+}
+
+// The bending frequencies' modes carried from one angle of a sweep to the next (one per thread).
+struct BendingTracker {
+  SubspaceWorkspace workspace;
+  Eigen::MatrixXd modes;  // the previous angle's lowest modes; empty at the start of a chunk
+};
+
+// Fig. 9: the two lowest modes dominated by the appendage's elastic motion, among the 10 lowest
+// of the preloaded dynamic model (shift-invert at -1 (rad/s)^2). From the neighbouring angle's
+// modes (tracker) by subspace iteration when that converges and its Sturm count confirms no
+// lower mode was missed; otherwise cold (Spectra), as an isolated angle.
+void bending_frequencies(const LinearSystem& lin, double (&hz)[2], BendingTracker& tracker) {
+  const SparseMatrix Ks = SparseMatrix(0.5 * (lin.K + SparseMatrix(lin.K.transpose())));
+  auto appendage_dominated = [&](const Eigen::VectorXd& x) { return x.dot(lin.M_elastic * x) > 0.5 * x.dot(lin.M * x); };
+  std::optional<EigenResult> er;
+  if (tracker.modes.cols() > 0) {
+    const auto needed = [&](const EigenResult& r) {  // modes up to the second appendage-dominated one
+      const Eigen::MatrixXd MeX = lin.M_elastic * r.vectors, MX = lin.M * r.vectors;
+      for (int k = 0, found = 0; k < r.vectors.cols(); ++k)
+        if (r.vectors.col(k).dot(MeX.col(k)) > 0.5 * r.vectors.col(k).dot(MX.col(k)) && ++found == 2) return k + 1;
+      return -1;
+    };
+    SubspaceOptions so;
+    so.shift = -1.0;
+    er = refine_lowest_modes(Ks, lin.M, tracker.modes, needed, so, tracker.workspace);
+  }
+  if (!er) {
+    EigenOptions eo;
+    eo.count = 10;
+    eo.shift = -1.0;
+    er = lowest_modes(Ks, lin.M, eo);
+  }
+  int found = 0;
+  for (int k = 0; k < er->eigenvalues.size() && found < 2; ++k) {
+    if (appendage_dominated(er->vectors.col(k))) {
+      const double l = er->eigenvalues(k);
+      hz[found++] = (l < 0 ? -1 : 1) * std::sqrt(std::abs(l)) / (2 * kPi);
+    }
+  }
+  tracker.modes = std::move(er->vectors);
+}
+
+}  // namespace
+
+std::vector<double> rotational_eigenvalues(const FloatingSystem& fs, const StaticState& st, StabilityStiffness reading) {
+  if (!fs.has_body()) return {};
+  const StaticState s = fs.with_stiffness(st, reading);
+  return rotational_eigenvalues(fs, s, fs.linearize(s));
+}
+
+std::vector<double> rotational_eigenvalues(const LinearSystem& lin) {
+  Matrix3d K, M;
+  reduced_rotation(lin, K, M);
+  return eigenvalues_of(K, M);
 }
 
 StabilityResult stability_sweep(const FloatingSystem& fs, const StabilityOptions& opt, const ProgressFn& progress) {
@@ -52,16 +112,20 @@ StabilityResult stability_sweep(const FloatingSystem& fs, const StabilityOptions
   StabilityResult out;
   const int n = static_cast<int>(std::floor((opt.roll_to_deg - opt.roll_from_deg) / opt.step_deg + 1e-9)) + 1;
   const Vector3d axis = opt.axis.normalized();
-  // One angle is independent of the others (the FloatingSystem is read-only), so batches of
-  // angles run on all cores; progress and cancellation are checked between batches.
-  auto one_angle = [&](int i) {
+  // The angles run in chunks of kChunk consecutive ones, the chunks on all cores: within a chunk
+  // each angle's bending modes start from the previous angle's (a few subspace iterations
+  // instead of a cold Lanczos solve). The chunks are fixed by the angles alone, not by the number
+  // of cores, so the result does not depend on the machine. Progress and cancellation are
+  // checked between batches of chunks.
+  constexpr int kChunk = 12;
+  auto one_angle = [&](int i, BendingTracker& tracker) {
     StabilityPoint p;
     p.roll_deg = opt.roll_from_deg + i * opt.step_deg;
     const Matrix3d R = Eigen::AngleAxisd(deg2rad(p.roll_deg), axis).toRotationMatrix();
     const StaticState st = fs.solve_held(R);
     p.holding_moment = st.holding_moment;
     const LinearSystem lin = fs.linearize(st);
-    std::vector<double> lam = opt.stiffness == StabilityStiffness::Preloaded ? rotational_eigenvalues(lin)
+    std::vector<double> lam = opt.stiffness == StabilityStiffness::Preloaded ? rotational_eigenvalues(fs, st, lin)
                                                                              : rotational_eigenvalues(fs, st, opt.stiffness);
     const double scale = std::max({1e-12, std::abs(lam.front()), std::abs(lam.back())});
     for (double& l : lam)
@@ -69,31 +133,22 @@ StabilityResult stability_sweep(const FloatingSystem& fs, const StabilityOptions
     p.stable = lam.front() >= 0.0;
     lam.resize(std::min<size_t>(lam.size(), opt.count));
     p.eigenvalues = lam;
-    if (opt.bending) {
-      // Fig. 9: the two lowest modes dominated by the appendage's elastic motion.
-      const SparseMatrix Ks = SparseMatrix(0.5 * (lin.K + SparseMatrix(lin.K.transpose())));
-      EigenOptions eo;
-      eo.count = 10;
-      eo.shift = -1.0;
-      const EigenResult er = lowest_modes(Ks, lin.M, eo);
-      int found = 0;
-      for (int k = 0; k < er.eigenvalues.size() && found < 2; ++k) {
-        const Eigen::VectorXd x = er.vectors.col(k);
-        if (x.dot(lin.M_elastic * x) > 0.5 * x.dot(lin.M * x)) {
-          const double l = er.eigenvalues(k);
-          p.bending_hz[found++] = (l < 0 ? -1 : 1) * std::sqrt(std::abs(l)) / (2 * kPi);
-        }
-      }
-    }
+    if (opt.bending) bending_frequencies(lin, p.bending_hz, tracker);
     return p;
   };
   out.points.resize(n);
+  auto one_chunk = [&](int c) {
+    BendingTracker tracker;
+    for (int i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) out.points[i] = one_angle(i, tracker);
+  };
+  const int chunks = (n + kChunk - 1) / kChunk;
   const int threads = std::max(1u, std::thread::hardware_concurrency());
-  for (int b = 0; b < n; b += 2 * threads) {
-    report_progress(progress, double(b) / n, "roll sweep");
-    std::vector<std::future<StabilityPoint>> batch;
-    for (int i = b; i < std::min(n, b + 2 * threads); ++i) batch.push_back(std::async(std::launch::async, one_angle, i));
-    for (int i = b; i < std::min(n, b + 2 * threads); ++i) out.points[i] = batch[i - b].get();
+  const int per_batch = std::max(1, std::min(2 * threads, chunks / 4));  // at least ~4 progress reports
+  for (int b = 0; b < chunks; b += per_batch) {
+    report_progress(progress, double(b) / chunks, "roll sweep");
+    std::vector<std::future<void>> batch;
+    for (int c = b; c < std::min(chunks, b + per_batch); ++c) batch.push_back(std::async(std::launch::async, one_chunk, c));
+    for (auto& f : batch) f.get();
   }
   for (size_t i = 0; i < out.points.size();) {
     if (!out.points[i].stable) {

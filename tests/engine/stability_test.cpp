@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/analysis/eigen_solver.hpp"
 #include "engine/analysis/lab_cases.hpp"
 #include "engine/analysis/stability.hpp"
 #include "engine/model/lab_data.hpp"
@@ -311,4 +312,118 @@ TEST(LabStability, Fig14aElasticOnlyGravityStiffnessInTheManeuver) {
   EXPECT_LT(e_total, 0.2 * e_engine);
   EXPECT_GT(m_engine, 0.0);
   EXPECT_GT(m_total, 0.0);
+}
+
+namespace {
+
+// One angle of a sweep solved on its own, cold, as the sweep did before it carried modes from
+// one angle to the next: the static state, the 3x3 reduction, and the bending frequencies from
+// the 10 lowest modes by Spectra (shift -1).
+StabilityPoint cold_angle(const FloatingSystem& fs, double deg, const Vector3d& axis) {
+  StabilityPoint p;
+  p.roll_deg = deg;
+  const StaticState st = fs.solve_held(Eigen::AngleAxisd(deg2rad(deg), axis).toRotationMatrix());
+  p.holding_moment = st.holding_moment;
+  const LinearSystem lin = fs.linearize(st);
+  p.eigenvalues = rotational_eigenvalues(lin);
+  const SparseMatrix Ks = SparseMatrix(0.5 * (lin.K + SparseMatrix(lin.K.transpose())));
+  EigenOptions eo;
+  eo.count = 10;
+  eo.shift = -1.0;
+  const EigenResult er = lowest_modes(Ks, lin.M, eo);
+  int found = 0;
+  for (int k = 0; k < er.eigenvalues.size() && found < 2; ++k) {
+    const Eigen::VectorXd x = er.vectors.col(k);
+    if (x.dot(lin.M_elastic * x) > 0.5 * x.dot(lin.M * x)) {
+      const double l = er.eigenvalues(k);
+      p.bending_hz[found++] = (l < 0 ? -1 : 1) * std::sqrt(std::abs(l)) / (2 * kPi);
+    }
+  }
+  return p;
+}
+
+}  // namespace
+
+TEST(LabStability, WarmStartedSweepEqualsColdSolvesOfEachAngle) {
+  // The sweep carries each angle's lowest modes to the next (subspace iteration with a Sturm
+  // check) and reuses the static solve's factorisation: every number must equal an independent
+  // cold solve of that angle to 1e-6 relative (about the roll and the pitch axis, z_B2).
+  LabParams lp = lab_defaults();
+  lp.joint_z = 0.493662;
+  const LabCaseModel m = build_lab_case(LabCase::Actual, lp, SystemOptions{}, 0, JointPlacement::Table3);
+  FloatingSystem fs(m.structure, m.options);
+  for (const Vector3d& axis : {Vector3d::UnitX(), Vector3d::UnitY()}) {
+    StabilityOptions o;
+    o.axis = axis;
+    const StabilityResult r = stability_sweep(fs, o);
+    ASSERT_EQ(r.points.size(), 181u);
+    double worst = 0;
+    for (const StabilityPoint& pt : r.points) {
+      const StabilityPoint c = cold_angle(fs, pt.roll_deg, axis);
+      const double scale = std::max(std::abs(c.eigenvalues.front()), std::abs(c.eigenvalues.back()));
+      for (int k = 0; k < 3; ++k) {
+        if (std::abs(c.eigenvalues[k]) < 1e-9 * scale) continue;  // the free yaw, zeroed by the sweep
+        EXPECT_NEAR(pt.eigenvalues[k], c.eigenvalues[k], 1e-6 * std::abs(c.eigenvalues[k])) << pt.roll_deg << " deg";
+      }
+      for (int k = 0; k < 2; ++k) {
+        ASSERT_GT(c.bending_hz[k], 0.5) << pt.roll_deg << " deg";
+        EXPECT_NEAR(pt.bending_hz[k], c.bending_hz[k], 1e-6 * c.bending_hz[k]) << pt.roll_deg << " deg";
+        worst = std::max(worst, std::abs(pt.bending_hz[k] / c.bending_hz[k] - 1));
+      }
+      EXPECT_NEAR((pt.holding_moment - c.holding_moment).norm(), 0.0, 1e-6 * c.holding_moment.norm() + 1e-12);
+    }
+    std::printf("axis (%g %g %g): bending frequencies within %.2g of the cold solves\n", axis.x(), axis.y(), axis.z(), worst);
+  }
+}
+
+namespace {
+
+// Spring-mass chain fixed at one end: K tridiagonal (2, -1), M = I, n masses.
+void chain(int n, SparseMatrix& K, SparseMatrix& M) {
+  std::vector<Eigen::Triplet<double>> t;
+  for (int i = 0; i < n; ++i) {
+    t.emplace_back(i, i, i + 1 < n ? 2.0 : 1.0);
+    if (i + 1 < n) {
+      t.emplace_back(i, i + 1, -1.0);
+      t.emplace_back(i + 1, i, -1.0);
+    }
+  }
+  K.resize(n, n);
+  K.setFromTriplets(t.begin(), t.end());
+  M.resize(n, n);
+  M.setIdentity();
+}
+
+}  // namespace
+
+TEST(SubspaceRefinement, ConvergesFromANearbyBlockToTheDenseModes) {
+  SparseMatrix K, M;
+  chain(60, K, M);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> dense{Eigen::MatrixXd(K)};
+  // Start: the lowest 8 modes, perturbed by 1e-2 (a neighbouring problem's modes).
+  Eigen::MatrixXd start = dense.eigenvectors().leftCols(8) + 1e-2 * Eigen::MatrixXd::Ones(60, 8);
+  SubspaceWorkspace ws;
+  SubspaceOptions so;
+  so.shift = -1e-3;  // below the lowest eigenvalue (6.7e-4)
+  const auto r = refine_lowest_modes(K, M, start, [](const EigenResult&) { return 3; }, so, ws);
+  ASSERT_TRUE(r.has_value());
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(r->eigenvalues(k), dense.eigenvalues()(k), 1e-10 * dense.eigenvalues()(k));
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(std::abs(r->vectors.col(k).dot(dense.eigenvectors().col(k))), 1.0, 1e-8);
+}
+
+TEST(SubspaceRefinement, RefusesWhenTheBlockMissedALowerMode) {
+  // A block spanning modes 2..9 exactly (mode 1 missing): its Ritz pairs are converged, but the
+  // Sturm count finds one more eigenvalue below them, so the answer is refused (the caller then
+  // solves cold).
+  SparseMatrix K, M;
+  chain(60, K, M);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> dense{Eigen::MatrixXd(K)};
+  const Eigen::MatrixXd start = dense.eigenvectors().middleCols(1, 8);
+  SubspaceWorkspace ws;
+  SubspaceOptions so;
+  so.shift = -1e-3;
+  EXPECT_FALSE(refine_lowest_modes(K, M, start, [](const EigenResult&) { return 3; }, so, ws).has_value());
+  // The same block with mode 1 in it is accepted.
+  Eigen::MatrixXd full = dense.eigenvectors().leftCols(9);
+  EXPECT_TRUE(refine_lowest_modes(K, M, full, [](const EigenResult&) { return 3; }, so, ws).has_value());
 }
