@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <future>
-#include <optional>
 #include <thread>
 
 #include "engine/analysis/eigen_solver.hpp"
@@ -51,47 +50,6 @@ std::vector<double> rotational_eigenvalues(const FloatingSystem& fs, const Stati
   return eigenvalues_of(K, M);
 }
 
-// The bending frequencies' modes carried from one angle of a sweep to the next (one per thread).
-struct BendingTracker {
-  SubspaceWorkspace workspace;
-  Eigen::MatrixXd modes;  // the previous angle's lowest modes; empty at the start of a chunk
-};
-
-// Fig. 9: the two lowest modes dominated by the appendage's elastic motion, among the 10 lowest
-// of the preloaded dynamic model (shift-invert at -1 (rad/s)^2). From the neighbouring angle's
-// modes (tracker) by subspace iteration when that converges and its Sturm count confirms no
-// lower mode was missed; otherwise cold (Spectra), as an isolated angle.
-void bending_frequencies(const LinearSystem& lin, double (&hz)[2], BendingTracker& tracker) {
-  const SparseMatrix Ks = SparseMatrix(0.5 * (lin.K + SparseMatrix(lin.K.transpose())));
-  auto appendage_dominated = [&](const Eigen::VectorXd& x) { return x.dot(lin.M_elastic * x) > 0.5 * x.dot(lin.M * x); };
-  std::optional<EigenResult> er;
-  if (tracker.modes.cols() > 0) {
-    const auto needed = [&](const EigenResult& r) {  // modes up to the second appendage-dominated one
-      const Eigen::MatrixXd MeX = lin.M_elastic * r.vectors, MX = lin.M * r.vectors;
-      for (int k = 0, found = 0; k < r.vectors.cols(); ++k)
-        if (r.vectors.col(k).dot(MeX.col(k)) > 0.5 * r.vectors.col(k).dot(MX.col(k)) && ++found == 2) return k + 1;
-      return -1;
-    };
-    SubspaceOptions so;
-    so.shift = -1.0;
-    er = refine_lowest_modes(Ks, lin.M, tracker.modes, needed, so, tracker.workspace);
-  }
-  if (!er) {
-    EigenOptions eo;
-    eo.count = 10;
-    eo.shift = -1.0;
-    er = lowest_modes(Ks, lin.M, eo);
-  }
-  int found = 0;
-  for (int k = 0; k < er->eigenvalues.size() && found < 2; ++k) {
-    if (appendage_dominated(er->vectors.col(k))) {
-      const double l = er->eigenvalues(k);
-      hz[found++] = (l < 0 ? -1 : 1) * std::sqrt(std::abs(l)) / (2 * kPi);
-    }
-  }
-  tracker.modes = std::move(er->vectors);
-}
-
 }  // namespace
 
 std::vector<double> rotational_eigenvalues(const FloatingSystem& fs, const StaticState& st, StabilityStiffness reading) {
@@ -112,19 +70,16 @@ StabilityResult stability_sweep(const FloatingSystem& fs, const StabilityOptions
   StabilityResult out;
   const int n = static_cast<int>(std::floor((opt.roll_to_deg - opt.roll_from_deg) / opt.step_deg + 1e-9)) + 1;
   const Vector3d axis = opt.axis.normalized();
-  // The angles run in chunks of kChunk consecutive ones, the chunks on all cores: within a chunk
-  // each angle's bending modes start from the previous angle's (a few subspace iterations
-  // instead of a cold Lanczos solve). The chunks are fixed by the angles alone, not by the number
-  // of cores, so the result does not depend on the machine. Progress and cancellation are
-  // checked between batches of chunks.
-  constexpr int kChunk = 12;
-  auto one_angle = [&](int i, BendingTracker& tracker) {
+  // One angle is independent of the others (the FloatingSystem is read-only), so batches of
+  // angles run on all cores; progress and cancellation are checked between batches.
+  auto one_angle = [&](int i) {
     StabilityPoint p;
     p.roll_deg = opt.roll_from_deg + i * opt.step_deg;
     const Matrix3d R = Eigen::AngleAxisd(deg2rad(p.roll_deg), axis).toRotationMatrix();
     const StaticState st = fs.solve_held(R);
     p.holding_moment = st.holding_moment;
     const LinearSystem lin = fs.linearize(st);
+    // The reduction reuses the held state's factorisation of the appendage stiffness.
     std::vector<double> lam = opt.stiffness == StabilityStiffness::Preloaded ? rotational_eigenvalues(fs, st, lin)
                                                                              : rotational_eigenvalues(fs, st, opt.stiffness);
     const double scale = std::max({1e-12, std::abs(lam.front()), std::abs(lam.back())});
@@ -133,22 +88,31 @@ StabilityResult stability_sweep(const FloatingSystem& fs, const StabilityOptions
     p.stable = lam.front() >= 0.0;
     lam.resize(std::min<size_t>(lam.size(), opt.count));
     p.eigenvalues = lam;
-    if (opt.bending) bending_frequencies(lin, p.bending_hz, tracker);
+    if (opt.bending) {
+      // Fig. 9: the two lowest modes dominated by the appendage's elastic motion.
+      const SparseMatrix Ks = SparseMatrix(0.5 * (lin.K + SparseMatrix(lin.K.transpose())));
+      EigenOptions eo;
+      eo.count = 10;
+      eo.shift = -1.0;
+      const EigenResult er = lowest_modes(Ks, lin.M, eo);
+      int found = 0;
+      for (int k = 0; k < er.eigenvalues.size() && found < 2; ++k) {
+        const Eigen::VectorXd x = er.vectors.col(k);
+        if (x.dot(lin.M_elastic * x) > 0.5 * x.dot(lin.M * x)) {
+          const double l = er.eigenvalues(k);
+          p.bending_hz[found++] = (l < 0 ? -1 : 1) * std::sqrt(std::abs(l)) / (2 * kPi);
+        }
+      }
+    }
     return p;
   };
   out.points.resize(n);
-  auto one_chunk = [&](int c) {
-    BendingTracker tracker;
-    for (int i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) out.points[i] = one_angle(i, tracker);
-  };
-  const int chunks = (n + kChunk - 1) / kChunk;
   const int threads = std::max(1u, std::thread::hardware_concurrency());
-  const int per_batch = std::max(1, std::min(2 * threads, chunks / 4));  // at least ~4 progress reports
-  for (int b = 0; b < chunks; b += per_batch) {
-    report_progress(progress, double(b) / chunks, "roll sweep");
-    std::vector<std::future<void>> batch;
-    for (int c = b; c < std::min(chunks, b + per_batch); ++c) batch.push_back(std::async(std::launch::async, one_chunk, c));
-    for (auto& f : batch) f.get();
+  for (int b = 0; b < n; b += 2 * threads) {
+    report_progress(progress, double(b) / n, "roll sweep");
+    std::vector<std::future<StabilityPoint>> batch;
+    for (int i = b; i < std::min(n, b + 2 * threads); ++i) batch.push_back(std::async(std::launch::async, one_angle, i));
+    for (int i = b; i < std::min(n, b + 2 * threads); ++i) out.points[i] = batch[i - b].get();
   }
   for (size_t i = 0; i < out.points.size();) {
     if (!out.points[i].stable) {

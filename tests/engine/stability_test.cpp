@@ -344,10 +344,10 @@ StabilityPoint cold_angle(const FloatingSystem& fs, double deg, const Vector3d& 
 
 }  // namespace
 
-TEST(LabStability, WarmStartedSweepEqualsColdSolvesOfEachAngle) {
-  // The sweep carries each angle's lowest modes to the next (subspace iteration with a Sturm
-  // check) and reuses the static solve's factorisation: every number must equal an independent
-  // cold solve of that angle to 1e-6 relative (about the roll and the pitch axis, z_B2).
+TEST(LabStability, SweepEqualsColdSolvesOfEachAngle) {
+  // The sweep reuses the static solve's factorisation of the appendage stiffness in the 3x3
+  // reduction (and may carry more from angle to angle in future): every number must equal an
+  // independent cold solve of that angle to 1e-6 relative (about the roll and the pitch axis, z_B2).
   LabParams lp = lab_defaults();
   lp.joint_z = 0.493662;
   const LabCaseModel m = build_lab_case(LabCase::Actual, lp, SystemOptions{}, 0, JointPlacement::Table3);
@@ -374,56 +374,4 @@ TEST(LabStability, WarmStartedSweepEqualsColdSolvesOfEachAngle) {
     }
     std::printf("axis (%g %g %g): bending frequencies within %.2g of the cold solves\n", axis.x(), axis.y(), axis.z(), worst);
   }
-}
-
-namespace {
-
-// Spring-mass chain fixed at one end: K tridiagonal (2, -1), M = I, n masses.
-void chain(int n, SparseMatrix& K, SparseMatrix& M) {
-  std::vector<Eigen::Triplet<double>> t;
-  for (int i = 0; i < n; ++i) {
-    t.emplace_back(i, i, i + 1 < n ? 2.0 : 1.0);
-    if (i + 1 < n) {
-      t.emplace_back(i, i + 1, -1.0);
-      t.emplace_back(i + 1, i, -1.0);
-    }
-  }
-  K.resize(n, n);
-  K.setFromTriplets(t.begin(), t.end());
-  M.resize(n, n);
-  M.setIdentity();
-}
-
-}  // namespace
-
-TEST(SubspaceRefinement, ConvergesFromANearbyBlockToTheDenseModes) {
-  SparseMatrix K, M;
-  chain(60, K, M);
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> dense{Eigen::MatrixXd(K)};
-  // Start: the lowest 8 modes, perturbed by 1e-2 (a neighbouring problem's modes).
-  Eigen::MatrixXd start = dense.eigenvectors().leftCols(8) + 1e-2 * Eigen::MatrixXd::Ones(60, 8);
-  SubspaceWorkspace ws;
-  SubspaceOptions so;
-  so.shift = -1e-3;  // below the lowest eigenvalue (6.7e-4)
-  const auto r = refine_lowest_modes(K, M, start, [](const EigenResult&) { return 3; }, so, ws);
-  ASSERT_TRUE(r.has_value());
-  for (int k = 0; k < 3; ++k) EXPECT_NEAR(r->eigenvalues(k), dense.eigenvalues()(k), 1e-10 * dense.eigenvalues()(k));
-  for (int k = 0; k < 3; ++k) EXPECT_NEAR(std::abs(r->vectors.col(k).dot(dense.eigenvectors().col(k))), 1.0, 1e-8);
-}
-
-TEST(SubspaceRefinement, RefusesWhenTheBlockMissedALowerMode) {
-  // A block spanning modes 2..9 exactly (mode 1 missing): its Ritz pairs are converged, but the
-  // Sturm count finds one more eigenvalue below them, so the answer is refused (the caller then
-  // solves cold).
-  SparseMatrix K, M;
-  chain(60, K, M);
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> dense{Eigen::MatrixXd(K)};
-  const Eigen::MatrixXd start = dense.eigenvectors().middleCols(1, 8);
-  SubspaceWorkspace ws;
-  SubspaceOptions so;
-  so.shift = -1e-3;
-  EXPECT_FALSE(refine_lowest_modes(K, M, start, [](const EigenResult&) { return 3; }, so, ws).has_value());
-  // The same block with mode 1 in it is accepted.
-  Eigen::MatrixXd full = dense.eigenvectors().leftCols(9);
-  EXPECT_TRUE(refine_lowest_modes(K, M, full, [](const EigenResult&) { return 3; }, so, ws).has_value());
 }
