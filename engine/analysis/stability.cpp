@@ -16,34 +16,52 @@ namespace {
 
 // Guyan reduction onto the three rotations of the block (beta, q) of the linear system:
 // q = T_q beta with T_q = -K_qq^-1 K_qb; K_red = K_bb + K_bq T_q, M_red = T^T M T.
-void reduced_rotation(const LinearSystem& lin, Matrix3d& K_red, Matrix3d& M_red) {
+// `Kqq_factor`, when given, is the factorisation of lin's K_qq block (the static state's, see
+// FloatingSystem::appendage_factor): the same numbers as factorising the block again.
+void reduced_rotation(const LinearSystem& lin, Matrix3d& K_red, Matrix3d& M_red,
+                      const Eigen::SimplicialLDLT<SparseMatrix>* Kqq_factor = nullptr) {
   const int r0 = lin.offset_rotation(), q0 = lin.offset_elastic(), nq = lin.n_elastic;
-  const SparseMatrix Kqq = lin.K.block(q0, q0, nq, nq), Mqq = lin.M.block(q0, q0, nq, nq);
+  const SparseMatrix Mqq = lin.M.block(q0, q0, nq, nq);
   const Eigen::MatrixXd Kqb = lin.K.block(q0, r0, nq, 3), Kbq = lin.K.block(r0, q0, 3, nq);
   const Eigen::MatrixXd Mqb = lin.M.block(q0, r0, nq, 3);
   const Matrix3d Kbb = Eigen::MatrixXd(lin.K.block(r0, r0, 3, 3)), Mbb = Eigen::MatrixXd(lin.M.block(r0, r0, 3, 3));
-  Eigen::SimplicialLDLT<SparseMatrix> ldlt(Kqq);
+  Eigen::SimplicialLDLT<SparseMatrix> own;
+  if (!Kqq_factor) own.compute(SparseMatrix(lin.K.block(q0, q0, nq, nq)));
+  const Eigen::SimplicialLDLT<SparseMatrix>& ldlt = Kqq_factor ? *Kqq_factor : own;
   if (ldlt.info() != Eigen::Success) throw NumericalError("singular appendage stiffness in the stability reduction");
   const Eigen::MatrixXd Tq = -ldlt.solve(Kqb);
   K_red = Kbb + Kbq * Tq;
   M_red = Mbb + Mqb.transpose() * Tq + Tq.transpose() * Mqb + Tq.transpose() * (Mqq * Tq);
 }
 
-}  // namespace
-
-std::vector<double> rotational_eigenvalues(const FloatingSystem& fs, const StaticState& st, StabilityStiffness reading) {
-  if (!fs.has_body()) return {};
-  return rotational_eigenvalues(fs.linearize(fs.with_stiffness(st, reading)));
-}
-
-std::vector<double> rotational_eigenvalues(const LinearSystem& lin) {
-  Matrix3d K, M;
-  reduced_rotation(lin, K, M);
+std::vector<double> eigenvalues_of(const Matrix3d& K, const Matrix3d& M) {
   Eigen::EigenSolver<Matrix3d> es(M.inverse() * K);
   std::vector<double> lam;
   for (int i = 0; i < 3; ++i) lam.push_back(es.eigenvalues()(i).real());
   std::sort(lam.begin(), lam.end());
   return lam;
+}
+
+// lin = fs.linearize(st).
+std::vector<double> rotational_eigenvalues(const FloatingSystem& fs, const StaticState& st, const LinearSystem& lin) {
+  Matrix3d K, M;
+  if (lin.n_elastic > 0) reduced_rotation(lin, K, M, fs.appendage_factor(st).get());
+  else reduced_rotation(lin, K, M);
+  return eigenvalues_of(K, M);
+}
+
+}  // namespace
+
+std::vector<double> rotational_eigenvalues(const FloatingSystem& fs, const StaticState& st, StabilityStiffness reading) {
+  if (!fs.has_body()) return {};
+  const StaticState s = fs.with_stiffness(st, reading);
+  return rotational_eigenvalues(fs, s, fs.linearize(s));
+}
+
+std::vector<double> rotational_eigenvalues(const LinearSystem& lin) {
+  Matrix3d K, M;
+  reduced_rotation(lin, K, M);
+  return eigenvalues_of(K, M);
 }
 
 StabilityResult stability_sweep(const FloatingSystem& fs, const StabilityOptions& opt, const ProgressFn& progress) {
@@ -61,7 +79,8 @@ StabilityResult stability_sweep(const FloatingSystem& fs, const StabilityOptions
     const StaticState st = fs.solve_held(R);
     p.holding_moment = st.holding_moment;
     const LinearSystem lin = fs.linearize(st);
-    std::vector<double> lam = opt.stiffness == StabilityStiffness::Preloaded ? rotational_eigenvalues(lin)
+    // The reduction reuses the held state's factorisation of the appendage stiffness.
+    std::vector<double> lam = opt.stiffness == StabilityStiffness::Preloaded ? rotational_eigenvalues(fs, st, lin)
                                                                              : rotational_eigenvalues(fs, st, opt.stiffness);
     const double scale = std::max({1e-12, std::abs(lam.front()), std::abs(lam.back())});
     for (double& l : lam)

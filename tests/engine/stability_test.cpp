@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/analysis/eigen_solver.hpp"
 #include "engine/analysis/lab_cases.hpp"
 #include "engine/analysis/stability.hpp"
 #include "engine/model/lab_data.hpp"
@@ -311,4 +312,66 @@ TEST(LabStability, Fig14aElasticOnlyGravityStiffnessInTheManeuver) {
   EXPECT_LT(e_total, 0.2 * e_engine);
   EXPECT_GT(m_engine, 0.0);
   EXPECT_GT(m_total, 0.0);
+}
+
+namespace {
+
+// One angle of a sweep solved on its own, cold, as the sweep did before it carried modes from
+// one angle to the next: the static state, the 3x3 reduction, and the bending frequencies from
+// the 10 lowest modes by Spectra (shift -1).
+StabilityPoint cold_angle(const FloatingSystem& fs, double deg, const Vector3d& axis) {
+  StabilityPoint p;
+  p.roll_deg = deg;
+  const StaticState st = fs.solve_held(Eigen::AngleAxisd(deg2rad(deg), axis).toRotationMatrix());
+  p.holding_moment = st.holding_moment;
+  const LinearSystem lin = fs.linearize(st);
+  p.eigenvalues = rotational_eigenvalues(lin);
+  const SparseMatrix Ks = SparseMatrix(0.5 * (lin.K + SparseMatrix(lin.K.transpose())));
+  EigenOptions eo;
+  eo.count = 10;
+  eo.shift = -1.0;
+  const EigenResult er = lowest_modes(Ks, lin.M, eo);
+  int found = 0;
+  for (int k = 0; k < er.eigenvalues.size() && found < 2; ++k) {
+    const Eigen::VectorXd x = er.vectors.col(k);
+    if (x.dot(lin.M_elastic * x) > 0.5 * x.dot(lin.M * x)) {
+      const double l = er.eigenvalues(k);
+      p.bending_hz[found++] = (l < 0 ? -1 : 1) * std::sqrt(std::abs(l)) / (2 * kPi);
+    }
+  }
+  return p;
+}
+
+}  // namespace
+
+TEST(LabStability, SweepEqualsColdSolvesOfEachAngle) {
+  // The sweep reuses the static solve's factorisation of the appendage stiffness in the 3x3
+  // reduction (and may carry more from angle to angle in future): every number must equal an
+  // independent cold solve of that angle to 1e-6 relative (about the roll and the pitch axis, z_B2).
+  LabParams lp = lab_defaults();
+  lp.joint_z = 0.493662;
+  const LabCaseModel m = build_lab_case(LabCase::Actual, lp, SystemOptions{}, 0, JointPlacement::Table3);
+  FloatingSystem fs(m.structure, m.options);
+  for (const Vector3d& axis : {Vector3d::UnitX(), Vector3d::UnitY()}) {
+    StabilityOptions o;
+    o.axis = axis;
+    const StabilityResult r = stability_sweep(fs, o);
+    ASSERT_EQ(r.points.size(), 181u);
+    double worst = 0;
+    for (const StabilityPoint& pt : r.points) {
+      const StabilityPoint c = cold_angle(fs, pt.roll_deg, axis);
+      const double scale = std::max(std::abs(c.eigenvalues.front()), std::abs(c.eigenvalues.back()));
+      for (int k = 0; k < 3; ++k) {
+        if (std::abs(c.eigenvalues[k]) < 1e-9 * scale) continue;  // the free yaw, zeroed by the sweep
+        EXPECT_NEAR(pt.eigenvalues[k], c.eigenvalues[k], 1e-6 * std::abs(c.eigenvalues[k])) << pt.roll_deg << " deg";
+      }
+      for (int k = 0; k < 2; ++k) {
+        ASSERT_GT(c.bending_hz[k], 0.5) << pt.roll_deg << " deg";
+        EXPECT_NEAR(pt.bending_hz[k], c.bending_hz[k], 1e-6 * c.bending_hz[k]) << pt.roll_deg << " deg";
+        worst = std::max(worst, std::abs(pt.bending_hz[k] / c.bending_hz[k] - 1));
+      }
+      EXPECT_NEAR((pt.holding_moment - c.holding_moment).norm(), 0.0, 1e-6 * c.holding_moment.norm() + 1e-12);
+    }
+    std::printf("axis (%g %g %g): bending frequencies within %.2g of the cold solves\n", axis.x(), axis.y(), axis.z(), worst);
+  }
 }
