@@ -4,6 +4,9 @@
 // declaration here and one line in main.cpp's table.
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <string>
+
+#include "server/config.hpp"
 
 namespace scole::cli {
 
@@ -19,6 +22,12 @@ Command add_validate_command(CLI::App& parent);  // cli_validate.cpp
 Command add_figures_command(CLI::App& parent);   // cli_figures.cpp
 Command add_export_matrices_command(CLI::App& parent);  // cli_export.cpp
 Command add_job_runner_command(CLI::App& parent);  // cli_job_runner.cpp (hidden: the server's job process)
+
+// The options `scole serve` and `scole worker` share (both run jobs): --job-timeout, --job-runner,
+// --job-memory-mb, --max-result-mb (into *max_result_mb, MiB) and --log-level, declared once.
+// `runner_place` names where --job-runner thread runs jobs ("the server's process", "this process").
+void add_job_execution_options(CLI::App* sub, server::ServiceConfig& c, double& max_result_mb, std::string& log_level,
+                               const std::string& runner_place);
 
 // Exit codes shared by the subcommands.
 inline constexpr int kExitOk = 0;

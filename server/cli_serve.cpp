@@ -125,15 +125,7 @@ Command add_serve_command(CLI::App& parent) {
                   "Host header name to accept besides localhost/127.0.0.1/::1 (repeatable; on a non-loopback bind, any Host is accepted unless this is given)");
   sub->add_option("--cors", c.cors_origin, "Allowed CORS origin, e.g. http://localhost:5173 (default: CORS off)");
   sub->add_option("--queue-size", c.queue_capacity, "Queued jobs before POST /api/jobs answers 503")->capture_default_str()->check(CLI::Range(1, 1000000));
-  sub->add_option("--job-timeout", c.job_timeout_s, "Seconds a job may run")->capture_default_str()->check(CLI::PositiveNumber);
-  sub->add_option("--job-runner", c.job_runner,
-                  "process: each job in its own process (a crash fails only that job); thread: in the server's process")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"process", "thread"}));
-  sub->add_option("--job-memory-mb", c.job_memory_mb, "Address-space limit of a job's process, MiB (more: out_of_memory)")
-      ->capture_default_str()
-      ->check(CLI::Range(64, 1 << 24));
-  sub->add_option("--max-result-mb", o->max_result_mb, "Largest stored result, MiB")->capture_default_str()->check(CLI::PositiveNumber);
+  add_job_execution_options(sub, c, o->max_result_mb, o->log_level, "the server's process");
   sub->add_option("--result-cache-mb", o->result_cache_mb,
                   "Stored results held in memory for GET .../result, MiB (0: off; one result above an eighth of it is not held)")
       ->capture_default_str()
@@ -144,9 +136,6 @@ Command add_serve_command(CLI::App& parent) {
   sub->add_option("--request-timeout", c.request_timeout_s, "Seconds a client has to send a whole request (headers and body); a trickle cannot extend it")->capture_default_str()->check(CLI::Range(0.1, 3600.0));
   sub->add_option("--max-connections", c.max_connections, "Open client connections in total (the oldest one still waiting for its request is closed first)")->capture_default_str()->check(CLI::Range(16, 1000000));
   sub->add_option("--max-connections-per-client", c.max_connections_per_client, "Open connections per client address")->capture_default_str()->check(CLI::Range(1, 1000000));
-  sub->add_option("--log-level", o->log_level, "trace, debug, info, warn, error, critical, off")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
   // --workers 0 leaves the jobs to `scole worker`s, which only a PostgreSQL store has.
   sub->parse_complete_callback([o, sub] {
     if (sub->count("--workers") > 0 && o->cfg.workers == 0 && !db::is_postgres_url(o->cfg.db_path))

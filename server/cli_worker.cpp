@@ -83,21 +83,10 @@ Command add_worker_command(CLI::App& parent) {
       ->capture_default_str()
       ->check(CLI::Range(0.5, 3600.0));
   sub->add_option("--max-attempts", c.max_attempts, "Starts of a job whose worker died before it is failed")->capture_default_str()->check(CLI::Range(1, 100));
-  sub->add_option("--job-timeout", c.job_timeout_s, "Seconds a job may run")->capture_default_str()->check(CLI::PositiveNumber);
-  sub->add_option("--job-runner", c.job_runner,
-                  "process: each job in its own process (a crash fails only that job); thread: in this process")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"process", "thread"}));
-  sub->add_option("--job-memory-mb", c.job_memory_mb, "Address-space limit of a job's process, MiB (more: out_of_memory)")
-      ->capture_default_str()
-      ->check(CLI::Range(64, 1 << 24));
-  sub->add_option("--max-result-mb", o->max_result_mb, "Largest stored result, MiB")->capture_default_str()->check(CLI::PositiveNumber);
+  add_job_execution_options(sub, c, o->max_result_mb, o->log_level, "this process");
   sub->add_option("--study-window", c.study_window, "A study's cases submitted and unfinished at a time (claimed by every worker)")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));
-  sub->add_option("--log-level", o->log_level, "trace, debug, info, warn, error, critical, off")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
   return {sub, [o] { return work(*o); }};
 }
 
