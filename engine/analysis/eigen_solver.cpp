@@ -6,9 +6,11 @@
 #include <Spectra/MatOp/SymShiftInvert.h>
 #include <Spectra/SymGEigsShiftSolver.h>
 #include <algorithm>
+#include <cstring>
 #include <numeric>
 
 #include "engine/common/errors.hpp"
+#include "engine/fem/lower_symmetric_product.hpp"
 
 namespace scole {
 
@@ -28,15 +30,18 @@ EigenResult dense_modes(const SparseMatrix& K, const SparseMatrix& M, int count)
 
 // (K - sigma M)^-1 by a sparse LDL^T factorisation: K - sigma M is symmetric, and positive
 // definite for a stable structure with sigma below its lowest eigenvalue. About twice as fast
-// as Spectra's built-in SymShiftInvert, which uses a general sparse LU.
+// as Spectra's built-in SymShiftInvert, which uses a general sparse LU. With an analysis cache
+// (a sweep's), the AMD ordering of a pattern seen before is reused: the same numbers.
 class LdltShiftInvert {
  public:
   using Scalar = double;
-  LdltShiftInvert(const SparseMatrix& K, const SparseMatrix& M) : K_(K), M_(M) {}
+  LdltShiftInvert(const SparseMatrix& K, const SparseMatrix& M, const LdltAnalysisCache* cache) : K_(K), M_(M), cache_(cache) {}
   Eigen::Index rows() const { return K_.rows(); }
   Eigen::Index cols() const { return K_.cols(); }
   void set_shift(double sigma) {
-    ldlt_.compute(SparseMatrix(K_ - sigma * M_));
+    const SparseMatrix A = K_ - sigma * M_;
+    if (cache_) cache_->factorize(A, ldlt_);
+    else ldlt_.compute(A);
     if (ldlt_.info() != Eigen::Success) throw NumericalError("shift-invert: K - sigma M is singular");
   }
   void perform_op(const double* x_in, double* y_out) const {
@@ -48,13 +53,14 @@ class LdltShiftInvert {
  private:
   const SparseMatrix& K_;
   const SparseMatrix& M_;
-  Eigen::SimplicialLDLT<SparseMatrix> ldlt_;
+  const LdltAnalysisCache* cache_;
+  PatternLdlt ldlt_;
 };
 
-EigenResult shift_invert_modes(const SparseMatrix& K, const SparseMatrix& M, int count, double shift) {
+EigenResult shift_invert_modes(const SparseMatrix& K, const SparseMatrix& M, int count, double shift, const LdltAnalysisCache* cache) {
   using Op = LdltShiftInvert;
-  using BOp = Spectra::SparseSymMatProd<double>;
-  Op op(K, M);
+  using BOp = LowerSymmetricProduct;
+  Op op(K, M, cache);
   BOp bop(M);
   const int n = static_cast<int>(K.rows());
   const int ncv = std::min(n, std::max(count + 10, 2 * count));
@@ -108,7 +114,7 @@ EigenResult lowest_modes(const SparseMatrix& K, const SparseMatrix& M, const Eig
   EigenMethod method = opt.method;
   if (method == EigenMethod::Auto) method = (nr > 3 * count + 40) ? EigenMethod::ShiftInvert : EigenMethod::Dense;
   if (method == EigenMethod::ShiftInvert && nr <= count + 1) method = EigenMethod::Dense;
-  EigenResult r = method == EigenMethod::Dense ? dense_modes(Kr, Mr, count) : shift_invert_modes(Kr, Mr, count, opt.shift);
+  EigenResult r = method == EigenMethod::Dense ? dense_modes(Kr, Mr, count) : shift_invert_modes(Kr, Mr, count, opt.shift, opt.analysis_cache);
 
   if (cond.empty()) return r;
   EigenResult full = r;

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "engine/fem/assembly.hpp"
+#include "engine/fem/ldlt_analysis_cache.hpp"
 
 namespace scole {
 
@@ -17,6 +18,9 @@ struct EigenOptions {
   int count = 20;
   EigenMethod method = EigenMethod::Auto;
   double shift = -0.1;  // (rad/s)^2; below the lowest eigenvalue of a stable structure
+  // Optional workspace: symbolic analyses of K - shift M shared by the solves of a sweep (the
+  // same numbers; engine/fem/ldlt_analysis_cache.hpp). Not owned.
+  const LdltAnalysisCache* analysis_cache = nullptr;
 };
 
 struct EigenResult {

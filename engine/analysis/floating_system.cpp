@@ -1,5 +1,7 @@
 #include "engine/analysis/floating_system.hpp"
 
+#include <exception>
+
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
@@ -107,7 +109,10 @@ FloatingSystem::FloatingSystem(const Structure& s, const SystemOptions& opt) : s
     const Eigen::MatrixXd E = rigid_field(mesh_, gnd_, Vector3d::Zero()).leftCols(3);
     ground_mass_ = (E.transpose() * (MC_ * E))(0, 0);
   }
-  if (!s.body) return;
+  if (!s.body) {
+    cache_ground();
+    return;
+  }
 
   // Appendage constraint map P: q -> d_A. Attached nodes are clamped to the body; with
   // the rigid-group option, that group's nodes follow its master node rigidly.
@@ -180,7 +185,42 @@ FloatingSystem::FloatingSystem(const Structure& s, const SystemOptions& opt) : s
   body_mass6_.block<3, 3>(0, 3) = -body.mass * skew(c);
   body_mass6_.block<3, 3>(3, 0) = body.mass * skew(c);
   body_mass6_.block<3, 3>(3, 3) = body.inertia_about_center + point_inertia(body.mass, c);
+  cache_ground();
+}
 
+void FloatingSystem::cache_ground() {
+  // The ground (cable) part of a state does not depend on the body's orientation: the cable is in
+  // inertial axes and carries the whole floating weight at the joint whatever the attitude. It
+  // is solved once here; every held state and linearisation takes the same numbers.
+  const int n = dofs();
+  ground_M0_ = reduce_ground(MC_);
+  ground_M_padded_ = padded(ground_M0_, 0, n);
+  if (has_body()) elastic_M_padded_ = padded(Mqq_, n - static_cast<int>(P_.cols()), n);
+  StaticState st;
+  try {
+    solve_ground_uncached(st);
+  } catch (...) {
+    ground_error_ = std::current_exception();  // rethrown by each static solve, as before
+    return;
+  }
+  ground0_ = std::move(st.ground);
+  ground_axial0_ = std::move(st.ground_axial);
+  ground_K0_ = ground_stiffness(ground_axial0_);
+  ground_K_padded_ = padded(ground_K0_, 0, n);
+}
+
+SparseMatrix FloatingSystem::padded(const SparseMatrix& block, int offset, int n) {
+  Triplets t;
+  add_sparse(t, offset, offset, block);
+  SparseMatrix out(n, n);
+  out.setFromTriplets(t.begin(), t.end());
+  return out;
+}
+
+SparseMatrix FloatingSystem::ground_stiffness(const std::vector<double>& axial) const {
+  SparseMatrix Kc = KC_;
+  if (opt_.geometric_stiffness && !gnd_.elements.empty()) Kc += assemble_geometric(mesh_, gnd_, axial);
+  return reduce_ground(Kc);
 }
 
 SparseMatrix FloatingSystem::reduce_ground(const SparseMatrix& A) const {
@@ -235,7 +275,8 @@ FloatingSystem::AppendageSolution FloatingSystem::solve_appendage(const Vector3d
     KG.setFromTriplets(t.begin(), t.end());
     out.K_qq += SparseMatrix(P_.transpose() * KG * P_);
     if (opt_.second_order_static) {
-      auto ldlt = std::make_shared<Eigen::SimplicialLDLT<SparseMatrix>>(out.K_qq);
+      // Same pattern at every attitude and Newton iterate: the analysis is shared (bit-identical).
+      std::shared_ptr<const Eigen::SimplicialLDLT<SparseMatrix>> ldlt = ldlt_cache_->factorize(out.K_qq);
       d = P_ * solve_spd(*ldlt, f, "the preloaded appendage");
       out.K_qq_factor = std::move(ldlt);  // kept for the tangent and the stability reduction
     }
@@ -245,6 +286,12 @@ FloatingSystem::AppendageSolution FloatingSystem::solve_appendage(const Vector3d
 }
 
 void FloatingSystem::solve_ground(StaticState& st) const {
+  if (ground_error_) std::rethrow_exception(ground_error_);
+  st.ground = ground0_;
+  st.ground_axial = ground_axial0_;
+}
+
+void FloatingSystem::solve_ground_uncached(StaticState& st) const {
   st.ground = Eigen::VectorXd::Zero(gnd_.dofs());
   st.ground_axial.assign(gnd_.elements.size(), 0.0);
   if (gnd_free_.empty()) return;
@@ -310,7 +357,7 @@ StaticState FloatingSystem::with_stiffness(const StaticState& st, StabilityStiff
 std::shared_ptr<const Eigen::SimplicialLDLT<SparseMatrix>> FloatingSystem::appendage_factor(const StaticState& st) const {
   if (st.appendage_stiffness && st.appendage_factor) return st.appendage_factor;
   SparseMatrix storage;
-  auto ldlt = std::make_shared<Eigen::SimplicialLDLT<SparseMatrix>>(appendage_stiffness(st, storage));
+  std::shared_ptr<const Eigen::SimplicialLDLT<SparseMatrix>> ldlt = ldlt_cache_->factorize(appendage_stiffness(st, storage));
   if (ldlt->info() != Eigen::Success) throw NumericalError("singular appendage stiffness");
   return ldlt;
 }
@@ -396,16 +443,17 @@ LinearSystem FloatingSystem::linearize(const StaticState& st) const {
   L.n_rotation = has_body() ? 3 : 0;
   L.n_elastic = has_body() ? static_cast<int>(P_.cols()) : 0;
   const int n = L.n_ground + L.n_body_translation + L.n_rotation + L.n_elastic;
-  Triplets tk, tm, tka, tkg, tme, tmg;
+  Triplets tk, tm, tka;
 
-  // Ground (cable): elastic + preload geometric stiffness, consistent mass.
-  SparseMatrix Kc = KC_;
-  if (opt_.geometric_stiffness && !gnd_.elements.empty()) Kc += assemble_geometric(mesh_, gnd_, st.ground_axial);
-  const SparseMatrix Kcf = reduce_ground(Kc), Mcf = reduce_ground(MC_);
+  // Ground (cable): elastic + preload geometric stiffness, consistent mass. A state with the
+  // cached ground preload (every state this class solves) reuses the blocks built once.
+  SparseMatrix own_Kcf;
+  const bool cached_ground = !ground_error_ && st.ground_axial == ground_axial0_;
+  if (!cached_ground) own_Kcf = ground_stiffness(st.ground_axial);
+  const SparseMatrix& Kcf = cached_ground ? ground_K0_ : own_Kcf;
+  const SparseMatrix& Mcf = ground_M0_;
   add_sparse(tk, 0, 0, Kcf);
-  add_sparse(tkg, 0, 0, Kcf);
   add_sparse(tm, 0, 0, Mcf);
-  add_sparse(tmg, 0, 0, Mcf);
 
   if (has_body()) {
     const Matrix3d R0 = st.orientation;
@@ -429,7 +477,6 @@ LinearSystem FloatingSystem::linearize(const StaticState& st) const {
     add_block_mapped(tm, qdofs, rdofs, Mrq.transpose());
     const SparseMatrix& Mqq = Mqq_;
     add_sparse(tm, L.offset_elastic(), L.offset_elastic(), Mqq);
-    add_sparse(tme, L.offset_elastic(), L.offset_elastic(), Mqq);
 
     // Stiffness: Eq. 13b about this state, plus the appendage's elastic + geometric stiffness.
     SparseMatrix storage;
@@ -445,15 +492,14 @@ LinearSystem FloatingSystem::linearize(const StaticState& st) const {
   L.K.resize(n, n);
   L.M.resize(n, n);
   L.K_appendage.resize(n, n);
-  L.K_ground.resize(n, n);
   L.K.setFromTriplets(tk.begin(), tk.end());
   L.M.setFromTriplets(tm.begin(), tm.end());
   L.K_appendage.setFromTriplets(tka.begin(), tka.end());
-  L.K_ground.setFromTriplets(tkg.begin(), tkg.end());
-  L.M_elastic.resize(n, n);
-  L.M_ground.resize(n, n);
-  L.M_elastic.setFromTriplets(tme.begin(), tme.end());
-  L.M_ground.setFromTriplets(tmg.begin(), tmg.end());
+  // The bookkeeping blocks: the cable's stiffness and mass and the appendage's relative mass,
+  // zero-padded to x (the same for every state with the cached ground preload).
+  L.K_ground = cached_ground ? ground_K_padded_ : padded(Kcf, 0, n);
+  L.M_ground = ground_M_padded_;
+  L.M_elastic = has_body() ? elastic_M_padded_ : SparseMatrix(n, n);
   return L;
 }
 

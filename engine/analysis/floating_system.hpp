@@ -7,12 +7,14 @@
 // deflection, the axial preloads (geometric stiffness) and the rigid-body terms
 // S~_B [C0 g~] and [C0 g~] Phi-bar. Without a rigid body the structure is a plain FE model.
 #include <Eigen/SparseCholesky>
+#include <exception>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "engine/fem/assembly.hpp"
+#include "engine/fem/ldlt_analysis_cache.hpp"
 #include "engine/model/lab_preset.hpp"
 #include "engine/model/structure.hpp"
 
@@ -151,7 +153,10 @@ class FloatingSystem {
   };
   AppendageSolution solve_appendage(const Vector3d& g_body) const;
   const SparseMatrix& appendage_stiffness(const StaticState& st, SparseMatrix& storage) const;
-  void solve_ground(StaticState& st) const;
+  void solve_ground(StaticState& st) const;           // the cached ground solution
+  void solve_ground_uncached(StaticState& st) const;  // solved from the matrices
+  void cache_ground();
+  SparseMatrix ground_stiffness(const std::vector<double>& axial) const;  // the eta block of K
   Vector3d first_moment(const Eigen::VectorXd& d_app) const;
   Matrix3d rigid_body_gravity_stiffness(const StaticState& st, const Vector3d& g_b, bool consistent = false) const;
   // Applies the MastPreload option to the element axial forces of `set`; `carried_mass`
@@ -184,6 +189,16 @@ class FloatingSystem {
   double floating_mass_ = 0;
   Eigen::Matrix<double, 6, 6> body_mass6_ = Eigen::Matrix<double, 6, 6>::Zero();  // shuttle about B
   double appendage_mass_ = 0, ground_mass_ = 0;
+  // The orientation-independent ground solution and its blocks of the linear system (cache_ground),
+  // or the error solving it raised (rethrown by every static solve).
+  Eigen::VectorXd ground0_;
+  std::vector<double> ground_axial0_;
+  SparseMatrix ground_K0_, ground_M0_;
+  SparseMatrix ground_K_padded_, ground_M_padded_, elastic_M_padded_;  // n x n (linearize's bookkeeping)
+  static SparseMatrix padded(const SparseMatrix& block, int offset, int n);  // block at (offset, offset) of n x n
+  std::exception_ptr ground_error_;
+  // Symbolic analyses of the appendage stiffness's pattern (shared by copies of this system).
+  std::shared_ptr<LdltAnalysisCache> ldlt_cache_ = std::make_shared<LdltAnalysisCache>();
 };
 
 }  // namespace scole

@@ -1,0 +1,134 @@
+// The speed-ups of issue 11 that must not change a number: the LDL^T factorisation that adopts
+// an earlier symbolic analysis, the eigensolver's B operator, and the stability sweep's shared
+// analyses and worker threads. Each is compared bit for bit with the computation it replaces.
+#include <gtest/gtest.h>
+
+#include <Eigen/SparseCholesky>
+#include <random>
+
+#include "engine/analysis/eigen_solver.hpp"
+#include "engine/analysis/floating_system.hpp"
+#include "engine/analysis/lab_cases.hpp"
+#include "engine/analysis/stability.hpp"
+#include "engine/fem/ldlt_analysis_cache.hpp"
+#include "engine/fem/lower_symmetric_product.hpp"
+
+namespace scole {
+namespace {
+
+// A symmetric positive definite banded matrix with a few long-range couplings; `seed` changes
+// the values only, `extra` adds one more coupling (another pattern).
+SparseMatrix spd(int n, unsigned seed, bool extra = false) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<Eigen::Triplet<double>> t;
+  auto sym = [&](int i, int j, double v) {
+    t.emplace_back(i, j, v);
+    if (i != j) t.emplace_back(j, i, v);
+  };
+  for (int i = 0; i < n; ++i) {
+    sym(i, i, 10.0 + u(rng));
+    if (i + 1 < n) sym(i + 1, i, u(rng));
+    if (i + 7 < n) sym(i + 7, i, u(rng));
+    if (i % 13 == 0 && i + 40 < n) sym(i + 40, i, u(rng));
+  }
+  if (extra) sym(n - 1, 0, 0.5);
+  SparseMatrix A(n, n);
+  A.setFromTriplets(t.begin(), t.end());
+  return A;
+}
+
+bool bitwise_equal(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() && std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
+}
+
+TEST(LdltAnalysisCache, AdoptedAnalysisGivesTheSameBitsAsCompute) {
+  const LdltAnalysisCache cache;
+  const Eigen::MatrixXd rhs = Eigen::MatrixXd::Random(200, 3);
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    const SparseMatrix A = spd(200, seed);
+    const Eigen::SimplicialLDLT<SparseMatrix> fresh(A);
+    const auto shared = cache.factorize(A);
+    ASSERT_EQ(shared->info(), Eigen::Success);
+    EXPECT_TRUE(bitwise_equal(fresh.solve(rhs), shared->solve(rhs))) << "seed " << seed;
+    EXPECT_TRUE(bitwise_equal(fresh.vectorD(), shared->vectorD()));
+    EXPECT_EQ(fresh.permutationP().indices(), shared->permutationP().indices());
+  }
+  EXPECT_EQ(cache.patterns(), 1u);  // four matrices, one pattern: analysed once
+}
+
+TEST(LdltAnalysisCache, AnotherPatternIsAnalysedAgain) {
+  const LdltAnalysisCache cache(2);
+  const SparseMatrix A = spd(120, 1), B = spd(120, 2, /*extra=*/true), C = spd(60, 3);
+  const Eigen::VectorXd b = Eigen::VectorXd::Random(120);
+  cache.factorize(A);
+  const auto fb = cache.factorize(B);
+  EXPECT_EQ(cache.patterns(), 2u);
+  EXPECT_TRUE(bitwise_equal(Eigen::SimplicialLDLT<SparseMatrix>(B).solve(b), fb->solve(b)));
+  // Beyond the limit a pattern is factorised on its own, still correctly.
+  const auto fc = cache.factorize(C);
+  EXPECT_EQ(cache.patterns(), 2u);
+  const Eigen::VectorXd c = Eigen::VectorXd::Random(60);
+  EXPECT_TRUE(bitwise_equal(Eigen::SimplicialLDLT<SparseMatrix>(C).solve(c), fc->solve(c)));
+}
+
+TEST(LowerSymmetricProduct, SameBitsAsEigensSelfAdjointProduct) {
+  const SparseMatrix M = spd(300, 9);
+  const LowerSymmetricProduct op(M);
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::VectorXd x = Eigen::VectorXd::Random(300);
+    const Eigen::VectorXd expected = M.selfadjointView<Eigen::Lower>() * x;  // Spectra's SparseSymMatProd
+    Eigen::VectorXd y(300);
+    op.perform_op(x.data(), y.data());
+    EXPECT_TRUE(bitwise_equal(expected, y));
+    op.perform_op(x.data(), y.data());  // the kept product of the same input
+    EXPECT_TRUE(bitwise_equal(expected, y));
+  }
+}
+
+TEST(LowerSymmetricProduct, EigensolverWithAndWithoutSharedAnalysisAgreeBitwise) {
+  const SparseMatrix K = spd(250, 5), M = spd(250, 6);
+  EigenOptions o;
+  o.count = 6;
+  o.method = EigenMethod::ShiftInvert;
+  o.shift = -1.0;
+  const EigenResult plain = lowest_modes(K, M, o);
+  const LdltAnalysisCache cache;
+  o.analysis_cache = &cache;
+  const EigenResult first = lowest_modes(K, M, o), second = lowest_modes(K, M, o);
+  EXPECT_TRUE(bitwise_equal(plain.eigenvalues, first.eigenvalues));
+  EXPECT_TRUE(bitwise_equal(plain.vectors, second.vectors));
+  o.method = EigenMethod::Dense;
+  const EigenResult dense = lowest_modes(K, M, o);
+  for (int k = 0; k < 6; ++k) EXPECT_NEAR(plain.eigenvalues(k), dense.eigenvalues(k), 1e-9 * std::abs(dense.eigenvalues(k)));
+}
+
+// The sweep's points equal the held-state computation of each angle done alone, bit for bit,
+// with the bending frequencies (the shared analyses, the cached ground solution and the worker
+// threads change nothing).
+TEST(LabStability, SweepPointsEqualOneAngleSweepsBitwise) {
+  LabParams p = lab_defaults();
+  p.joint_z = 0.493662;
+  const LabCaseModel m = build_lab_case(LabCase::Actual, p, SystemOptions{}, 0, JointPlacement::Table3);
+  const FloatingSystem fs(m.structure, m.options);
+  StabilityOptions o;
+  o.roll_from_deg = -40;
+  o.roll_to_deg = 40;
+  o.step_deg = 10;
+  o.bending = true;
+  const StabilityResult sweep = stability_sweep(fs, o);
+  ASSERT_EQ(sweep.points.size(), 9u);
+  for (const StabilityPoint& pt : sweep.points) {
+    const FloatingSystem alone(m.structure, m.options);  // its own caches
+    StabilityOptions one = o;
+    one.roll_from_deg = one.roll_to_deg = pt.roll_deg;
+    const StabilityPoint q = stability_sweep(alone, one).points.at(0);
+    EXPECT_EQ(pt.bending_hz[0], q.bending_hz[0]) << pt.roll_deg;
+    EXPECT_EQ(pt.bending_hz[1], q.bending_hz[1]) << pt.roll_deg;
+    EXPECT_EQ(pt.eigenvalues, q.eigenvalues) << pt.roll_deg;
+    EXPECT_EQ(pt.holding_moment, q.holding_moment) << pt.roll_deg;
+  }
+}
+
+}  // namespace
+}  // namespace scole
