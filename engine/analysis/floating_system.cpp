@@ -157,6 +157,17 @@ FloatingSystem::FloatingSystem(const Structure& s, const SystemOptions& opt) : s
   }
   P_.resize(app_.dofs(), nq);
   P_.setFromTriplets(pt.begin(), pt.end());
+  // Without rigid groups P is a selection (each q one appendage DOF, with 1): keep the map.
+  bool selection = true;
+  std::vector<int> q_of_dof(app_.dofs(), -1);
+  for (int c = 0; c < P_.outerSize() && selection; ++c) {
+    SparseMatrix::InnerIterator it(P_, c);
+    selection = it && it.value() == 1.0 && q_of_dof[it.row()] < 0;
+    if (selection) q_of_dof[it.row()] = c;
+    if (it) ++it;
+    selection = selection && !it;
+  }
+  if (selection) q_of_appendage_dof_ = std::move(q_of_dof);
 
   KA_ = assemble_stiffness(mesh_, app_);
   MA_ = assemble_mass(mesh_, app_);
@@ -271,9 +282,23 @@ FloatingSystem::AppendageSolution FloatingSystem::solve_appendage(const Vector3d
           if (v != 0.0) t.emplace_back(base[i / 6] + i % 6, base[j / 6] + j % 6, v);
         }
     }
-    SparseMatrix KG(app_.dofs(), app_.dofs());
-    KG.setFromTriplets(t.begin(), t.end());
-    out.K_qq += SparseMatrix(P_.transpose() * KG * P_);
+    if (!q_of_appendage_dof_.empty()) {
+      // P selects q from d_A: P^T K_G P is K_G's entries relabelled, assembled directly in q
+      // (the same sums of the same terms in the same order as the product: the same bits).
+      std::size_t kept = 0;
+      for (auto& tr : t) {
+        const int r = q_of_appendage_dof_[tr.row()], c = q_of_appendage_dof_[tr.col()];
+        if (r >= 0 && c >= 0) t[kept++] = Eigen::Triplet<double>(r, c, tr.value());
+      }
+      t.resize(kept);
+      SparseMatrix KGq(P_.cols(), P_.cols());
+      KGq.setFromTriplets(t.begin(), t.end());
+      out.K_qq += KGq;
+    } else {
+      SparseMatrix KG(app_.dofs(), app_.dofs());
+      KG.setFromTriplets(t.begin(), t.end());
+      out.K_qq += SparseMatrix(P_.transpose() * KG * P_);
+    }
     if (opt_.second_order_static) {
       // Same pattern at every attitude and Newton iterate: the analysis is shared (bit-identical).
       std::shared_ptr<const Eigen::SimplicialLDLT<SparseMatrix>> ldlt = ldlt_cache_->factorize(out.K_qq);

@@ -96,20 +96,27 @@ StabilityResult stability_sweep(const FloatingSystem& fs, const StabilityOptions
     lam.resize(std::min<size_t>(lam.size(), opt.count));
     p.eigenvalues = lam;
     if (opt.bending) {
-      // Fig. 9: the two lowest modes dominated by the appendage's elastic motion.
+      // Fig. 9: the two lowest modes dominated by the appendage's elastic motion, among the
+      // lowest 10. The 7 lowest are asked for first (on the lab the pair is modes 6-7 at every
+      // roll angle: three rotations and two pendulum modes lie below it) and the 10 only when
+      // fewer than two are among them: the same modes, a quarter less Lanczos work per angle.
       const SparseMatrix Ks = SparseMatrix(0.5 * (lin.K + SparseMatrix(lin.K.transpose())));
       EigenOptions eo;
-      eo.count = 10;
       eo.shift = -1.0;
       eo.analysis_cache = &shift_invert_analyses;
-      const EigenResult er = lowest_modes(Ks, lin.M, eo);
-      int found = 0;
-      for (int k = 0; k < er.eigenvalues.size() && found < 2; ++k) {
-        const Eigen::VectorXd x = er.vectors.col(k);
-        if (x.dot(lin.M_elastic * x) > 0.5 * x.dot(lin.M * x)) {
-          const double l = er.eigenvalues(k);
-          p.bending_hz[found++] = (l < 0 ? -1 : 1) * std::sqrt(std::abs(l)) / (2 * kPi);
+      for (const int count : {7, 10}) {
+        eo.count = count;
+        const EigenResult er = lowest_modes(Ks, lin.M, eo);
+        int found = 0;
+        p.bending_hz[0] = p.bending_hz[1] = 0.0;
+        for (int k = 0; k < er.eigenvalues.size() && found < 2; ++k) {
+          const Eigen::VectorXd x = er.vectors.col(k);
+          if (x.dot(lin.M_elastic * x) > 0.5 * x.dot(lin.M * x)) {
+            const double l = er.eigenvalues(k);
+            p.bending_hz[found++] = (l < 0 ? -1 : 1) * std::sqrt(std::abs(l)) / (2 * kPi);
+          }
         }
+        if (found == 2) break;
       }
     }
     return p;

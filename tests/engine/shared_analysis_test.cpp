@@ -132,3 +132,39 @@ TEST(LabStability, SweepPointsEqualOneAngleSweepsBitwise) {
 
 }  // namespace
 }  // namespace scole
+
+namespace scole {
+namespace {
+
+// The sweep asks for the 7 lowest modes first: its bending pair must be the pair the 10 lowest
+// give (Fig. 9), to round-off.
+TEST(LabStability, BendingPairFromSevenModesEqualsTheTenModeSolve) {
+  LabParams p = lab_defaults();
+  p.joint_z = 0.493662;
+  const LabCaseModel m = build_lab_case(LabCase::Actual, p, SystemOptions{}, 0, JointPlacement::Table3);
+  const FloatingSystem fs(m.structure, m.options);
+  StabilityOptions o;
+  o.roll_from_deg = -90;
+  o.roll_to_deg = 90;
+  o.step_deg = 45;
+  o.bending = true;
+  for (const StabilityPoint& pt : stability_sweep(fs, o).points) {
+    const LinearSystem lin = fs.linearize(fs.solve_held(Eigen::AngleAxisd(deg2rad(pt.roll_deg), Vector3d::UnitX()).toRotationMatrix()));
+    const SparseMatrix Ks = SparseMatrix(0.5 * (lin.K + SparseMatrix(lin.K.transpose())));
+    EigenOptions eo;
+    eo.count = 10;
+    eo.shift = -1.0;
+    const EigenResult er = lowest_modes(Ks, lin.M, eo);
+    std::vector<double> hz;
+    for (int k = 0; k < er.eigenvalues.size() && hz.size() < 2; ++k) {
+      const Eigen::VectorXd x = er.vectors.col(k);
+      if (x.dot(lin.M_elastic * x) > 0.5 * x.dot(lin.M * x)) hz.push_back(std::sqrt(er.eigenvalues(k)) / (2 * kPi));
+    }
+    ASSERT_EQ(hz.size(), 2u);
+    EXPECT_NEAR(pt.bending_hz[0], hz[0], 1e-12 * hz[0]) << pt.roll_deg;
+    EXPECT_NEAR(pt.bending_hz[1], hz[1], 1e-12 * hz[1]) << pt.roll_deg;
+  }
+}
+
+}  // namespace
+}  // namespace scole
