@@ -11,6 +11,7 @@
 #include <string>
 
 #include "engine/common/errors.hpp"
+#include "engine/sim/sundials_serial_ops.hpp"
 
 namespace scole {
 
@@ -64,6 +65,9 @@ OdeIntegrator::OdeIntegrator(Rhs rhs, double t0, const Eigen::VectorXd& y0, cons
   m.y = N_VNew_Serial(n, m.ctx);
   if (!m.y) throw NumericalError("CVODE: cannot allocate the state vector");
   Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(m.y), n) = y0;
+  // The library's operations, compiled (bit-identical; engine/sim/sundials_serial_ops.hpp).
+  // Before CVodeInit: CVODE's work vectors are clones of y and inherit its operations.
+  if (opt.compiled_operations) sundials_ops::install(m.y);
   m.cvode = CVodeCreate(opt.method == OdeMethod::Adams ? CV_ADAMS : CV_BDF, m.ctx);
   if (!m.cvode) throw NumericalError("CVODE: CVodeCreate failed");
   check(CVodeInit(m.cvode, &Impl::f, t0, m.y), "CVodeInit");
@@ -76,6 +80,10 @@ OdeIntegrator::OdeIntegrator(Rhs rhs, double t0, const Eigen::VectorXd& y0, cons
   m.A = SUNDenseMatrix(n, n, m.ctx);
   m.LS = SUNLinSol_Dense(m.y, m.A, m.ctx);
   if (!m.A || !m.LS) throw NumericalError("CVODE: cannot allocate the linear solver");
+  if (opt.compiled_operations) {
+    sundials_ops::install(m.A);
+    sundials_ops::install(m.LS);
+  }
   check(CVodeSetLinearSolver(m.cvode, m.LS, m.A), "CVodeSetLinearSolver");
 }
 

@@ -17,6 +17,10 @@ struct OdeOptions {
   double rtol = 1e-8, atol = 1e-10;
   double max_step = 0;        // s; 0 = no limit. Set it below any discontinuity spacing (controls)
   long max_steps_per_output = 100000;
+  // CVODE's vector, dense-matrix and dense-solver operations from sundials_serial_ops (compiled
+  // copies, bit-identical) instead of the library's own (Debian builds them unoptimised). false:
+  // the library's, as the reference the copies are tested against.
+  bool compiled_operations = true;
 };
 
 struct OdeStats {

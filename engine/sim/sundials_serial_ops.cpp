@@ -1,0 +1,370 @@
+#include "engine/sim/sundials_serial_ops.hpp"
+
+// The code below follows SUNDIALS 6.4.1 (BSD-3-Clause, Lawrence Livermore National Security and
+// Southern Methodist University): src/nvector/serial/nvector_serial.c, src/sundials/sundials_dense.c,
+// src/sunmatrix/dense/sunmatrix_dense.c and src/sunlinsol/dense/sunlinsol_dense.c, operation for
+// operation. Keep it so: any change of an operation's order changes CVODE's results.
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <cmath>
+
+namespace scole::sundials_ops {
+
+namespace {
+
+constexpr realtype kOne = 1.0, kZero = 0.0;
+
+inline sunindextype length(N_Vector v) { return NV_LENGTH_S(v); }
+inline realtype* data(N_Vector v) { return NV_DATA_S(v); }
+
+void v_copy(N_Vector x, N_Vector z) {
+  const sunindextype n = length(x);
+  const realtype* xd = data(x);
+  realtype* zd = data(z);
+  for (sunindextype i = 0; i < n; i++) zd[i] = xd[i];
+}
+void v_sum(N_Vector x, N_Vector y, N_Vector z) {
+  const sunindextype n = length(x);
+  const realtype *xd = data(x), *yd = data(y);
+  realtype* zd = data(z);
+  for (sunindextype i = 0; i < n; i++) zd[i] = xd[i] + yd[i];
+}
+void v_diff(N_Vector x, N_Vector y, N_Vector z) {
+  const sunindextype n = length(x);
+  const realtype *xd = data(x), *yd = data(y);
+  realtype* zd = data(z);
+  for (sunindextype i = 0; i < n; i++) zd[i] = xd[i] - yd[i];
+}
+void v_neg(N_Vector x, N_Vector z) {
+  const sunindextype n = length(x);
+  const realtype* xd = data(x);
+  realtype* zd = data(z);
+  for (sunindextype i = 0; i < n; i++) zd[i] = -xd[i];
+}
+void v_scale_sum(realtype c, N_Vector x, N_Vector y, N_Vector z) {
+  const sunindextype n = length(x);
+  const realtype *xd = data(x), *yd = data(y);
+  realtype* zd = data(z);
+  for (sunindextype i = 0; i < n; i++) zd[i] = c * (xd[i] + yd[i]);
+}
+void v_scale_diff(realtype c, N_Vector x, N_Vector y, N_Vector z) {
+  const sunindextype n = length(x);
+  const realtype *xd = data(x), *yd = data(y);
+  realtype* zd = data(z);
+  for (sunindextype i = 0; i < n; i++) zd[i] = c * (xd[i] - yd[i]);
+}
+void v_lin1(realtype a, N_Vector x, N_Vector y, N_Vector z) {  // z = a x + y
+  const sunindextype n = length(x);
+  const realtype *xd = data(x), *yd = data(y);
+  realtype* zd = data(z);
+  for (sunindextype i = 0; i < n; i++) zd[i] = (a * xd[i]) + yd[i];
+}
+void v_lin2(realtype a, N_Vector x, N_Vector y, N_Vector z) {  // z = a x - y
+  const sunindextype n = length(x);
+  const realtype *xd = data(x), *yd = data(y);
+  realtype* zd = data(z);
+  for (sunindextype i = 0; i < n; i++) zd[i] = (a * xd[i]) - yd[i];
+}
+void v_axpy(realtype a, N_Vector x, N_Vector y) {  // y <- a x + y
+  const sunindextype n = length(x);
+  const realtype* xd = data(x);
+  realtype* yd = data(y);
+  if (a == kOne) {
+    for (sunindextype i = 0; i < n; i++) yd[i] += xd[i];
+    return;
+  }
+  if (a == -kOne) {
+    for (sunindextype i = 0; i < n; i++) yd[i] -= xd[i];
+    return;
+  }
+  for (sunindextype i = 0; i < n; i++) yd[i] += a * xd[i];
+}
+void v_scale_by(realtype a, N_Vector x) {
+  const sunindextype n = length(x);
+  realtype* xd = data(x);
+  for (sunindextype i = 0; i < n; i++) xd[i] *= a;
+}
+
+// SUNDIALS' compatibleMatrices (sunmatrix_dense.c).
+bool compatible(SUNMatrix A, SUNMatrix B) {
+  return SUNMatGetID(A) == SUNMATRIX_DENSE && SUNMatGetID(B) == SUNMATRIX_DENSE && SM_ROWS_D(A) == SM_ROWS_D(B) &&
+         SM_COLUMNS_D(A) == SM_COLUMNS_D(B);
+}
+
+int mat_zero(SUNMatrix A) {
+  realtype* a = SM_DATA_D(A);
+  const sunindextype n = SM_LDATA_D(A);
+  for (sunindextype i = 0; i < n; i++) a[i] = kZero;
+  return SUNMAT_SUCCESS;
+}
+int mat_copy(SUNMatrix A, SUNMatrix B) {
+  if (!compatible(A, B)) return SUNMAT_ILL_INPUT;
+  const sunindextype rows = SM_ROWS_D(A), cols = SM_COLUMNS_D(A);
+  for (sunindextype j = 0; j < cols; j++) {
+    const realtype* a = SM_COLUMN_D(A, j);
+    realtype* b = SM_COLUMN_D(B, j);
+    for (sunindextype i = 0; i < rows; i++) b[i] = a[i];
+  }
+  return SUNMAT_SUCCESS;
+}
+int mat_scale_add_identity(realtype c, SUNMatrix A) {  // A = c A + I
+  const sunindextype rows = SM_ROWS_D(A), cols = SM_COLUMNS_D(A);
+  for (sunindextype j = 0; j < cols; j++) {
+    realtype* a = SM_COLUMN_D(A, j);
+    for (sunindextype i = 0; i < rows; i++) a[i] *= c;
+    if (j < rows) a[j] += kOne;
+  }
+  return SUNMAT_SUCCESS;
+}
+SUNMatrix mat_clone(SUNMatrix A) {  // SUNMatClone_Dense, with these operations
+  SUNMatrix B = SUNDenseMatrix(SM_ROWS_D(A), SM_COLUMNS_D(A), A->sunctx);
+  if (B) install(B);
+  return B;
+}
+
+int ls_setup(SUNLinearSolver S, SUNMatrix A) {
+  if (A == nullptr || S == nullptr) return SUNLS_MEM_NULL;
+  auto* content = static_cast<SUNLinearSolverContent_Dense>(S->content);
+  if (SUNMatGetID(A) != SUNMATRIX_DENSE) {
+    content->last_flag = SUNLS_ILL_INPUT;
+    return SUNLS_ILL_INPUT;
+  }
+  realtype** cols = SUNDenseMatrix_Cols(A);
+  if (cols == nullptr || content->pivots == nullptr) {
+    content->last_flag = SUNLS_MEM_FAIL;
+    return SUNLS_MEM_FAIL;
+  }
+  content->last_flag = dense_getrf(cols, SUNDenseMatrix_Rows(A), SUNDenseMatrix_Columns(A), content->pivots);
+  if (content->last_flag > 0) return SUNLS_LUFACT_FAIL;
+  return SUNLS_SUCCESS;
+}
+int ls_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, realtype /*tol*/) {
+  if (A == nullptr || S == nullptr || x == nullptr || b == nullptr) return SUNLS_MEM_NULL;
+  auto* content = static_cast<SUNLinearSolverContent_Dense>(S->content);
+  N_VScale(kOne, b, x);
+  realtype** cols = SUNDenseMatrix_Cols(A);
+  realtype* xd = N_VGetArrayPointer(x);
+  if (cols == nullptr || xd == nullptr || content->pivots == nullptr) {
+    content->last_flag = SUNLS_MEM_FAIL;
+    return SUNLS_MEM_FAIL;
+  }
+  dense_getrs(cols, SUNDenseMatrix_Rows(A), content->pivots, xd);
+  content->last_flag = SUNLS_SUCCESS;
+  return SUNLS_SUCCESS;
+}
+
+}  // namespace
+
+void linear_sum(realtype a, N_Vector x, realtype b, N_Vector y, N_Vector z) {
+  bool test;
+  if ((b == kOne) && (z == y)) return v_axpy(a, x, y);
+  if ((a == kOne) && (z == x)) return v_axpy(b, y, x);
+  if ((a == kOne) && (b == kOne)) return v_sum(x, y, z);
+  if ((test = ((a == kOne) && (b == -kOne))) || ((a == -kOne) && (b == kOne))) {
+    N_Vector v1 = test ? y : x, v2 = test ? x : y;
+    return v_diff(v2, v1, z);
+  }
+  if ((test = (a == kOne)) || (b == kOne)) {
+    const realtype c = test ? b : a;
+    N_Vector v1 = test ? y : x, v2 = test ? x : y;
+    return v_lin1(c, v1, v2, z);
+  }
+  if ((test = (a == -kOne)) || (b == -kOne)) {
+    const realtype c = test ? b : a;
+    N_Vector v1 = test ? y : x, v2 = test ? x : y;
+    return v_lin2(c, v1, v2, z);
+  }
+  if (a == b) return v_scale_sum(a, x, y, z);
+  if (a == -b) return v_scale_diff(a, x, y, z);
+  const sunindextype n = length(x);
+  const realtype *xd = data(x), *yd = data(y);
+  realtype* zd = data(z);
+  for (sunindextype i = 0; i < n; i++) zd[i] = (a * xd[i]) + (b * yd[i]);
+}
+
+void constant(realtype c, N_Vector z) {
+  const sunindextype n = length(z);
+  realtype* zd = data(z);
+  for (sunindextype i = 0; i < n; i++) zd[i] = c;
+}
+
+void prod(N_Vector x, N_Vector y, N_Vector z) {
+  const sunindextype n = length(x);
+  const realtype *xd = data(x), *yd = data(y);
+  realtype* zd = data(z);
+  for (sunindextype i = 0; i < n; i++) zd[i] = xd[i] * yd[i];
+}
+
+void div(N_Vector x, N_Vector y, N_Vector z) {
+  const sunindextype n = length(x);
+  const realtype *xd = data(x), *yd = data(y);
+  realtype* zd = data(z);
+  for (sunindextype i = 0; i < n; i++) zd[i] = xd[i] / yd[i];
+}
+
+void scale(realtype c, N_Vector x, N_Vector z) {
+  if (z == x) return v_scale_by(c, x);
+  if (c == kOne) return v_copy(x, z);
+  if (c == -kOne) return v_neg(x, z);
+  const sunindextype n = length(x);
+  const realtype* xd = data(x);
+  realtype* zd = data(z);
+  for (sunindextype i = 0; i < n; i++) zd[i] = c * xd[i];
+}
+
+void abs(N_Vector x, N_Vector z) {
+  const sunindextype n = length(x);
+  const realtype* xd = data(x);
+  realtype* zd = data(z);
+  for (sunindextype i = 0; i < n; i++) zd[i] = std::fabs(xd[i]);
+}
+
+void inv(N_Vector x, N_Vector z) {
+  const sunindextype n = length(x);
+  const realtype* xd = data(x);
+  realtype* zd = data(z);
+  for (sunindextype i = 0; i < n; i++) zd[i] = kOne / xd[i];
+}
+
+void add_const(N_Vector x, realtype b, N_Vector z) {
+  const sunindextype n = length(x);
+  const realtype* xd = data(x);
+  realtype* zd = data(z);
+  for (sunindextype i = 0; i < n; i++) zd[i] = xd[i] + b;
+}
+
+realtype dot_prod(N_Vector x, N_Vector y) {
+  const sunindextype n = length(x);
+  const realtype *xd = data(x), *yd = data(y);
+  realtype sum = kZero;
+  for (sunindextype i = 0; i < n; i++) sum += xd[i] * yd[i];
+  return sum;
+}
+
+realtype max_norm(N_Vector x) {
+  const sunindextype n = length(x);
+  const realtype* xd = data(x);
+  realtype max = kZero;
+  for (sunindextype i = 0; i < n; i++)
+    if (std::fabs(xd[i]) > max) max = std::fabs(xd[i]);
+  return max;
+}
+
+realtype wsqrsum_local(N_Vector x, N_Vector w) {
+  const sunindextype n = length(x);
+  const realtype *xd = data(x), *wd = data(w);
+  realtype sum = kZero;
+  for (sunindextype i = 0; i < n; i++) {
+    const realtype prodi = xd[i] * wd[i];
+    sum += prodi * prodi;
+  }
+  return sum;
+}
+
+realtype wrms_norm(N_Vector x, N_Vector w) {
+  const realtype s = wsqrsum_local(x, w) / length(x);  // SUNRsqrt
+  return s <= kZero ? kZero : std::sqrt(s);
+}
+
+realtype min(N_Vector x) {
+  const sunindextype n = length(x);
+  const realtype* xd = data(x);
+  realtype m = xd[0];
+  for (sunindextype i = 1; i < n; i++)
+    if (xd[i] < m) m = xd[i];
+  return m;
+}
+
+void compare(realtype c, N_Vector x, N_Vector z) {
+  const sunindextype n = length(x);
+  const realtype* xd = data(x);
+  realtype* zd = data(z);
+  for (sunindextype i = 0; i < n; i++) zd[i] = (std::fabs(xd[i]) >= c) ? kOne : kZero;
+}
+
+sunindextype dense_getrf(realtype** a, sunindextype m, sunindextype n, sunindextype* p) {
+  for (sunindextype k = 0; k < n; k++) {
+    realtype* col_k = a[k];
+    // l = pivot row
+    sunindextype l = k;
+    for (sunindextype i = k + 1; i < m; i++)
+      if (std::fabs(col_k[i]) > std::fabs(col_k[l])) l = i;
+    p[k] = l;
+    if (col_k[l] == kZero) return k + 1;
+    if (l != k) {
+      for (sunindextype i = 0; i < n; i++) {
+        const realtype temp = a[i][l];
+        a[i][l] = a[i][k];
+        a[i][k] = temp;
+      }
+    }
+    const realtype mult = kOne / col_k[k];
+    for (sunindextype i = k + 1; i < m; i++) col_k[i] *= mult;
+    for (sunindextype j = k + 1; j < n; j++) {
+      realtype* col_j = a[j];
+      const realtype a_kj = col_j[k];
+      if (a_kj != kZero)
+        for (sunindextype i = k + 1; i < m; i++) col_j[i] -= a_kj * col_k[i];
+    }
+  }
+  return 0;
+}
+
+void dense_getrs(realtype** a, sunindextype n, const sunindextype* p, realtype* b) {
+  for (sunindextype k = 0; k < n; k++) {
+    const sunindextype pk = p[k];
+    if (pk != k) {
+      const realtype tmp = b[k];
+      b[k] = b[pk];
+      b[pk] = tmp;
+    }
+  }
+  for (sunindextype k = 0; k < n - 1; k++) {  // L y = b
+    const realtype* col_k = a[k];
+    const realtype bk = b[k];
+    for (sunindextype i = k + 1; i < n; i++) b[i] -= col_k[i] * bk;
+  }
+  for (sunindextype k = n - 1; k > 0; k--) {  // U x = y
+    const realtype* col_k = a[k];
+    b[k] /= col_k[k];
+    const realtype bk = b[k];
+    for (sunindextype i = 0; i < k; i++) b[i] -= col_k[i] * bk;
+  }
+  b[0] /= a[0][0];
+}
+
+void install(N_Vector v) {
+  N_Vector_Ops ops = v->ops;
+  ops->nvlinearsum = sundials_ops::linear_sum;
+  ops->nvconst = sundials_ops::constant;
+  ops->nvprod = sundials_ops::prod;
+  ops->nvdiv = sundials_ops::div;
+  ops->nvscale = sundials_ops::scale;
+  ops->nvabs = sundials_ops::abs;
+  ops->nvinv = sundials_ops::inv;
+  ops->nvaddconst = sundials_ops::add_const;
+  ops->nvdotprod = sundials_ops::dot_prod;
+  ops->nvmaxnorm = sundials_ops::max_norm;
+  ops->nvwrmsnorm = sundials_ops::wrms_norm;
+  ops->nvmin = sundials_ops::min;
+  ops->nvcompare = sundials_ops::compare;
+  ops->nvdotprodlocal = sundials_ops::dot_prod;
+  ops->nvmaxnormlocal = sundials_ops::max_norm;
+  ops->nvminlocal = sundials_ops::min;
+  ops->nvwsqrsumlocal = sundials_ops::wsqrsum_local;
+}
+
+void install(SUNMatrix A) {
+  A->ops->clone = mat_clone;
+  A->ops->zero = mat_zero;
+  A->ops->copy = mat_copy;
+  A->ops->scaleaddi = mat_scale_add_identity;
+}
+
+void install(SUNLinearSolver S) {
+  S->ops->setup = ls_setup;
+  S->ops->solve = ls_solve;
+}
+
+}  // namespace scole::sundials_ops
