@@ -1,7 +1,11 @@
 #include "engine/sim/quasimodal_model.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
+#include <system_error>
+#include <thread>
 
 #include "engine/common/errors.hpp"
 #include "engine/common/geometry.hpp"
@@ -25,6 +29,48 @@ Vector3d rigid_tilde_A_p(const Matrix3d& Pi, const Matrix3d& A) {
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) s += Pi(i, j) * skew(Vector3d::Unit(i)) * A.col(j);
   return s;
+}
+
+// f(i) for i in [0, n) on up to `threads` threads (0: one per core), the calling thread
+// included; `progress(done)` runs on the calling thread only, before each item it takes (it may
+// throw, e.g. Cancelled: the others stop after their current item). Results go by index, so
+// nothing depends on the scheduling; an item's exception is rethrown after all threads stopped,
+// the lowest index's first (the one a serial loop would have thrown: items are taken in order).
+template <class F, class P>
+void parallel_for(int n, int threads, const F& f, const P& progress) {
+  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  threads = std::max(1, std::min(threads, n));
+  std::atomic<int> next{0}, done{0};
+  std::atomic<bool> stop{false};
+  std::vector<std::exception_ptr> errors(n);
+  auto take = [&](int& i) { return !stop.load() && (i = next.fetch_add(1)) < n; };
+  auto run = [&](int i) {
+    try {
+      f(i);
+    } catch (...) {
+      errors[i] = std::current_exception();
+      stop = true;
+    }
+    done.fetch_add(1);
+  };
+  std::vector<std::thread> pool;
+  try {
+    for (int t = 1; t < threads; ++t) pool.emplace_back([&] {
+      for (int i; take(i);) run(i);
+    });
+  } catch (const std::system_error&) {  // no more threads (e.g. a job's address-space limit): fewer
+  }
+  std::exception_ptr caller_error;
+  try {
+    for (int i; (progress(done.load()), take(i));) run(i);
+  } catch (...) {
+    caller_error = std::current_exception();
+    stop = true;
+  }
+  for (std::thread& t : pool) t.join();
+  if (caller_error) std::rethrow_exception(caller_error);
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
 }
 
 Vector3d translation_sum(const Eigen::VectorXd& v) {
@@ -138,16 +184,26 @@ QuasimodalModel::QuasimodalModel(const FloatingSystem& fs, const QuasimodalSetup
   table_step_ = setup.table_step;
   table_from_ = from;
   const int n = std::max(2, static_cast<int>(std::ceil((to - from) / table_step_ - 1e-9)) + 1);
-  auto modal_stiffness = [&](double theta) {
-    const LinearSystem L = fs.linearize(fs.solve_held(orientation(theta)));
-    return Eigen::MatrixXd(X_.transpose() * (L.K * X_));
-  };
-  const Eigen::MatrixXd K0 = modal_stiffness(0.0);
-  gravity_stiffness_.reserve(n);
+  // One held static solve and linearisation per angle, each independent of the others (const
+  // FloatingSystem, read-only modes), so they run on several threads; every angle is computed
+  // exactly as on one thread and stored at its index: the table does not depend on the threads.
+  // Angle 0 (the reference K0) is solved once, also where the table passes through it.
+  std::vector<double> angles{0.0};
+  std::vector<int> table_angle(n);
   for (int i = 0; i < n; ++i) {
-    report_progress(progress, 0.1 + 0.9 * i / n, "gravity stiffness vs angle");
-    gravity_stiffness_.push_back(modal_stiffness(table_from_ + i * table_step_) - K0);
+    const double theta = table_from_ + i * table_step_;
+    const bool is_zero = theta == 0.0 && !std::signbit(theta);
+    table_angle[i] = is_zero ? 0 : static_cast<int>(angles.size());
+    if (!is_zero) angles.push_back(theta);
   }
+  std::vector<Eigen::MatrixXd> stiffness(angles.size());
+  parallel_for(static_cast<int>(angles.size()), setup.threads, [&](int j) {
+    const LinearSystem L = fs.linearize(fs.solve_held(orientation(angles[j])));
+    stiffness[j] = Eigen::MatrixXd(X_.transpose() * (L.K * X_));
+  }, [&](int done) { report_progress(progress, 0.1 + 0.9 * done / static_cast<double>(angles.size()), "gravity stiffness vs angle"); });
+  const Eigen::MatrixXd& K0 = stiffness[0];
+  gravity_stiffness_.reserve(n);
+  for (int i = 0; i < n; ++i) gravity_stiffness_.push_back(stiffness[table_angle[i]] - K0);
 }
 
 Eigen::VectorXd QuasimodalModel::frequencies_hz() const {

@@ -37,6 +37,8 @@ struct QuasimodalSetup {
   // The structure node whose rotation is the "hub rotation" output; -1: the node tagged "hub"
   // (the lab's antenna hub), none when there is no such node (the output is then zero).
   int output_node = -1;
+  // Threads for the gravity-stiffness table (0: one per core). The table is the same for any count.
+  int threads = 0;
 };
 
 // For a rigid body of second moment Pi about B rotating by beta (displacement -p~ beta):

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <iostream>
 #include <memory>
 #include <set>
@@ -110,6 +111,40 @@ TEST(QuasimodalModel, GravityTermsVanishAtTheStartAndGrowWithTheAngle) {
   const Vector3d dg = m.gravity_body(20 * kDeg) - m.gravity_body(0);
   const Vector3d rigid_moment = m.first_moment().cross(dg);
   EXPECT_GT(rigid_moment.norm(), 1.0);  // ft lb: a few ft lb at 20 deg (m g e sin 20)
+}
+
+// The gravity-stiffness table is built on several threads: each angle must come out exactly as
+// the serial formula gives it (X^T K(theta) X - X^T K(0) X from the held static state), and the
+// table must be the same bits for any number of threads.
+TEST(QuasimodalModel, GravityStiffnessTableIsTheSameBitsOnOneThreadAsOnSeveral) {
+  const Lab& l = lab();
+  QuasimodalSetup qs;
+  qs.modal = l.lc.modal;
+  qs.modal.eigen.count = 12;
+  qs.theta_from = -3 * kDeg;
+  qs.theta_to = 20 * kDeg;
+  qs.threads = 1;
+  const QuasimodalModel one(l.fs, qs);
+  qs.threads = 3;
+  const QuasimodalModel three(l.fs, qs);
+  auto bits_equal = [](const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
+  };
+  const Eigen::MatrixXd& X = one.modes();
+  auto modal_stiffness = [&](double theta) {
+    const LinearSystem L = l.fs.linearize(l.fs.solve_held(one.orientation(theta)));
+    return Eigen::MatrixXd(X.transpose() * (L.K * X));
+  };
+  const Eigen::MatrixXd K0 = modal_stiffness(0.0);
+  const Vector3d zero = Vector3d::Zero();
+  for (int i = 0; i <= 46; ++i) {  // every node of the table (0.5-deg steps from -3 deg)
+    const double theta = qs.theta_from + i * qs.table_step;
+    const Eigen::MatrixXd a = one.stiffness_change(theta, zero, zero), b = three.stiffness_change(theta, zero, zero);
+    ASSERT_TRUE(bits_equal(a, b)) << "node " << i;
+    if (i % 9 == 0) EXPECT_TRUE(bits_equal(a, modal_stiffness(theta) - K0)) << "node " << i;
+  }
+  EXPECT_TRUE(bits_equal(one.stiffness_change(7.3 * kDeg, zero, zero), three.stiffness_change(7.3 * kDeg, zero, zero)));
+  EXPECT_GT(one.stiffness_change(20 * kDeg, zero, zero).norm(), 1e-3);
 }
 
 TEST(ManeuverSimulation, AYawAboutTheCableWithDistributedForcesExcitesNothing) {
