@@ -1,7 +1,9 @@
 #include "engine/sim/maneuver_run.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <string>
 
 #include "engine/common/errors.hpp"
@@ -216,8 +218,15 @@ void ManeuverRun::evaluate_loads(const ManeuverPoint& p) {
   const auto u = p.u(), v = p.v(), f = layout_.modal_actuators.of(p.y);
   // u is measured from the undeformed structure (Eq. 9a): the premaneuver static deflection
   // u_st balances the gravity load at theta = 0, so the load is Lambda u_st + its change.
-  plant_.gravity_force_change(p.rigid.theta, ws_.gravity_change);
-  ws_.gravity_load = ws_.gravity_change + lambda.cwiseProduct(plant_.static_deflection());
+  // The plant's terms that depend on the attitude and rates only are rebuilt when those change
+  // (bitwise: the same inputs give the same bits). CVODE's difference-quotient Jacobian
+  // evaluates the right-hand side once per state at one t, so most evaluations reuse them.
+  const std::array<double, 7> attitude{p.rigid.theta, p.w(0), p.w(1), p.w(2), p.wdot(0), p.wdot(1), p.wdot(2)};
+  const bool same_attitude = ws_.attitude_valid && std::memcmp(attitude.data(), ws_.attitude.data(), sizeof attitude) == 0;
+  if (!same_attitude) {
+    plant_.gravity_force_change(p.rigid.theta, ws_.gravity_change);
+    ws_.gravity_load = ws_.gravity_change + lambda.cwiseProduct(plant_.static_deflection());
+  }
   ws_.force = f + ws_.gravity_load;
   if (layout_.discrete_actuators.size > 0) {
     ws_.scratch.noalias() = discrete_->influence.modal * layout_.discrete_actuators.of(p.y);
@@ -234,15 +243,23 @@ void ManeuverRun::evaluate_loads(const ManeuverPoint& p) {
     // With Eq. 12's body-fixed distributed forces the inertial load's geometric stiffness is
     // cancelled too; a moment on the shuttle is body-fixed (a follower).
     const bool shuttle = spec_.actuation == ManeuverActuation::Shuttle;
-    plant_.gyroscopic(p.w, ws_.gyroscopic);
-    plant_.stiffness_change(p.rigid.theta, p.w, p.wdot, shuttle, ws_.stiffness);
+    if (!same_attitude) {
+      plant_.gyroscopic(p.w, ws_.gyroscopic);
+      plant_.stiffness_change(p.rigid.theta, p.w, p.wdot, shuttle, ws_.stiffness);
+    }
     ws_.scratch.noalias() = ws_.gyroscopic * v;
     ws_.scratch.noalias() += ws_.stiffness * u;
     ws_.acceleration -= ws_.scratch;
-    plant_.follower_moment_stiffness(ws_.shuttle_moment, ws_.follower);
+    if (!ws_.follower_valid || std::memcmp(ws_.follower_moment.data(), ws_.shuttle_moment.data(), sizeof(double) * 3) != 0) {
+      plant_.follower_moment_stiffness(ws_.shuttle_moment, ws_.follower);
+      ws_.follower_moment = ws_.shuttle_moment;
+      ws_.follower_valid = true;
+    }
     ws_.scratch.noalias() = ws_.follower * u;
     ws_.acceleration -= ws_.scratch;
   }
+  ws_.attitude = attitude;
+  ws_.attitude_valid = true;
 }
 
 void ManeuverRun::rhs(double t, const Eigen::VectorXd& y, Eigen::VectorXd& ydot) {

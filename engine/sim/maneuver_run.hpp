@@ -11,6 +11,7 @@
 //   f'  = a f + b f_c,   F' = a F + b F_c     (commands from shape control and the law)
 // with M the sum of the contributions' moments on the shuttle. The order of the sums is the one
 // the recorded results were computed with (tests/api/golden): keep it.
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -27,6 +28,12 @@ struct ManeuverWorkspace {
   Eigen::VectorXd modal_command, discrete_command, control_force;  // k, n_discrete, k
   Vector3d shuttle_moment = Vector3d::Zero();
   Eigen::MatrixXd gyroscopic, stiffness, follower;  // k x k
+  // What gravity_change, gravity_load, gyroscopic and stiffness were built for (theta, w, w'),
+  // and follower for (the shuttle moment): rebuilt only when these change.
+  std::array<double, 7> attitude{};
+  bool attitude_valid = false;
+  Vector3d follower_moment = Vector3d::Zero();
+  bool follower_valid = false;
   // For powers(): one contribution's load at a time; and one commander's modal command.
   Eigen::VectorXd term_force, share_command;
   ManeuverWorkspace(int modes, int discrete);

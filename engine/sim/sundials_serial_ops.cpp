@@ -8,6 +8,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <cmath>
+#include <utility>
 
 namespace scole::sundials_ops {
 
@@ -283,7 +284,7 @@ void compare(realtype c, N_Vector x, N_Vector z) {
   for (sunindextype i = 0; i < n; i++) zd[i] = (std::fabs(xd[i]) >= c) ? kOne : kZero;
 }
 
-sunindextype dense_getrf(realtype** a, sunindextype m, sunindextype n, sunindextype* p) {
+sunindextype reference_getrf(realtype** a, sunindextype m, sunindextype n, sunindextype* p) {
   for (sunindextype k = 0; k < n; k++) {
     realtype* col_k = a[k];
     // l = pivot row
@@ -311,7 +312,7 @@ sunindextype dense_getrf(realtype** a, sunindextype m, sunindextype n, sunindext
   return 0;
 }
 
-void dense_getrs(realtype** a, sunindextype n, const sunindextype* p, realtype* b) {
+void reference_getrs(realtype** a, sunindextype n, const sunindextype* p, realtype* b) {
   for (sunindextype k = 0; k < n; k++) {
     const sunindextype pk = p[k];
     if (pk != k) {
@@ -326,6 +327,167 @@ void dense_getrs(realtype** a, sunindextype n, const sunindextype* p, realtype* 
     for (sunindextype i = k + 1; i < n; i++) b[i] -= col_k[i] * bk;
   }
   for (sunindextype k = n - 1; k > 0; k--) {  // U x = y
+    const realtype* col_k = a[k];
+    b[k] /= col_k[k];
+    const realtype bk = b[k];
+    for (sunindextype i = 0; i < k; i++) b[i] -= col_k[i] * bk;
+  }
+  b[0] /= a[0][0];
+}
+
+namespace {
+
+// Steps 0..kend-1 of the elimination applied to column c (rows 0..m-1): the row swaps p[0..kend-1]
+// in order, then the updates c[i] -= c[k] * L_k[i] (i > k) for k = 0..kend-1 in order, skipping
+// c[k] == 0 as the library does. The swaps only permute rows below k consistently in c and in
+// the L columns (stored permuted by every swap so far), so doing them first changes no value.
+// Four steps at a time share each load and store of c[i], every element still taking its
+// updates one by one in k order: the library's right-looking elimination, operation for operation.
+void apply_steps(realtype** a, sunindextype m, const sunindextype* p, sunindextype kend, realtype* c) {
+  for (sunindextype k = 0; k < kend; k++)
+    if (p[k] != k) std::swap(c[k], c[p[k]]);
+  sunindextype k = 0;
+  for (; k + 4 <= kend; k += 4) {
+    const realtype* L[4];
+    realtype u[4];
+    int nz = 0;
+    for (int s = 0; s < 4; ++s) {  // the block's own rows k+1..k+3
+      const realtype* ls = a[k + s];
+      const realtype us = c[k + s];
+      if (us == kZero) continue;
+      for (sunindextype i = k + s + 1; i < k + 4; i++) c[i] -= us * ls[i];
+      L[nz] = ls;
+      u[nz++] = us;
+    }
+    const sunindextype i0 = k + 4;
+    switch (nz) {  // the rows below: each of the block's nonzero steps in order
+      case 4:
+        for (sunindextype i = i0; i < m; i++) {
+          realtype x = c[i];
+          x -= u[0] * L[0][i];
+          x -= u[1] * L[1][i];
+          x -= u[2] * L[2][i];
+          x -= u[3] * L[3][i];
+          c[i] = x;
+        }
+        break;
+      case 3:
+        for (sunindextype i = i0; i < m; i++) {
+          realtype x = c[i];
+          x -= u[0] * L[0][i];
+          x -= u[1] * L[1][i];
+          x -= u[2] * L[2][i];
+          c[i] = x;
+        }
+        break;
+      case 2:
+        for (sunindextype i = i0; i < m; i++) {
+          realtype x = c[i];
+          x -= u[0] * L[0][i];
+          x -= u[1] * L[1][i];
+          c[i] = x;
+        }
+        break;
+      case 1:
+        for (sunindextype i = i0; i < m; i++) c[i] -= u[0] * L[0][i];
+        break;
+      default:
+        break;
+    }
+  }
+  for (; k < kend; k++) {
+    const realtype* lk = a[k];
+    const realtype uk = c[k];
+    if (uk != kZero)
+      for (sunindextype i = k + 1; i < m; i++) c[i] -= uk * lk[i];
+  }
+}
+
+}  // namespace
+
+// SUNDlsMat_denseGETRF computed column by column (left-looking): column j takes the steps
+// 0..j-1 (apply_steps), then its pivot, swap and scaling as the library's step j.
+sunindextype dense_getrf(realtype** a, sunindextype m, sunindextype n, sunindextype* p) {
+  for (sunindextype j = 0; j < n; j++) {
+    realtype* c = a[j];
+    apply_steps(a, m, p, j, c);
+    sunindextype l = j;
+    for (sunindextype i = j + 1; i < m; i++)
+      if (std::fabs(c[i]) > std::fabs(c[l])) l = i;
+    p[j] = l;
+    if (c[l] == kZero) {  // as the library leaves it: steps 0..j-1 done in every later column
+      for (sunindextype jj = j + 1; jj < n; jj++) apply_steps(a, m, p, j, a[jj]);
+      return j + 1;
+    }
+    if (l != j)  // rows j and l in the columns done so far; later columns swap in apply_steps
+      for (sunindextype i = 0; i <= j; i++) std::swap(a[i][l], a[i][j]);
+    const realtype mult = kOne / c[j];
+    for (sunindextype i = j + 1; i < m; i++) c[i] *= mult;
+  }
+  return 0;
+}
+
+// SUNDlsMat_denseGETRS with four columns of L (and of U) at a time: each b[i] takes the same
+// updates in the same order.
+void dense_getrs(realtype** a, sunindextype n, const sunindextype* p, realtype* b) {
+  for (sunindextype k = 0; k < n; k++) {
+    const sunindextype pk = p[k];
+    if (pk != k) std::swap(b[k], b[pk]);
+  }
+  sunindextype k = 0;  // L y = b, steps k = 0..n-2
+  for (; k + 4 <= n - 1; k += 4) {
+    const realtype *l0 = a[k], *l1 = a[k + 1], *l2 = a[k + 2], *l3 = a[k + 3];
+    const realtype b0 = b[k];
+    b[k + 1] -= l0[k + 1] * b0;
+    b[k + 2] -= l0[k + 2] * b0;
+    b[k + 3] -= l0[k + 3] * b0;
+    const realtype b1 = b[k + 1];
+    b[k + 2] -= l1[k + 2] * b1;
+    b[k + 3] -= l1[k + 3] * b1;
+    const realtype b2 = b[k + 2];
+    b[k + 3] -= l2[k + 3] * b2;
+    const realtype b3 = b[k + 3];
+    for (sunindextype i = k + 4; i < n; i++) {
+      realtype x = b[i];
+      x -= l0[i] * b0;
+      x -= l1[i] * b1;
+      x -= l2[i] * b2;
+      x -= l3[i] * b3;
+      b[i] = x;
+    }
+  }
+  for (; k < n - 1; k++) {
+    const realtype* col_k = a[k];
+    const realtype bk = b[k];
+    for (sunindextype i = k + 1; i < n; i++) b[i] -= col_k[i] * bk;
+  }
+  k = n - 1;  // U x = y, steps k = n-1..1
+  for (; k - 3 >= 1; k -= 4) {
+    const realtype *u0 = a[k], *u1 = a[k - 1], *u2 = a[k - 2], *u3 = a[k - 3];
+    b[k] /= u0[k];
+    const realtype b0 = b[k];
+    b[k - 1] -= u0[k - 1] * b0;
+    b[k - 2] -= u0[k - 2] * b0;
+    b[k - 3] -= u0[k - 3] * b0;
+    b[k - 1] /= u1[k - 1];
+    const realtype b1 = b[k - 1];
+    b[k - 2] -= u1[k - 2] * b1;
+    b[k - 3] -= u1[k - 3] * b1;
+    b[k - 2] /= u2[k - 2];
+    const realtype b2 = b[k - 2];
+    b[k - 3] -= u2[k - 3] * b2;
+    b[k - 3] /= u3[k - 3];
+    const realtype b3 = b[k - 3];
+    for (sunindextype i = 0; i < k - 3; i++) {
+      realtype x = b[i];
+      x -= u0[i] * b0;
+      x -= u1[i] * b1;
+      x -= u2[i] * b2;
+      x -= u3[i] * b3;
+      b[i] = x;
+    }
+  }
+  for (; k > 0; k--) {
     const realtype* col_k = a[k];
     b[k] /= col_k[k];
     const realtype bk = b[k];

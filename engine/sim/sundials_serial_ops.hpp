@@ -41,7 +41,11 @@ realtype wrms_norm(N_Vector x, N_Vector w);
 realtype wsqrsum_local(N_Vector x, N_Vector w);
 realtype min(N_Vector x);
 void compare(realtype c, N_Vector x, N_Vector z);
+// The LU factorisation and solve: the library's loops reordered for speed (left-looking, four
+// columns at a time) with each element's operations unchanged; and the library's loops as they are.
 sunindextype dense_getrf(realtype** a, sunindextype m, sunindextype n, sunindextype* p);
 void dense_getrs(realtype** a, sunindextype n, const sunindextype* p, realtype* b);
+sunindextype reference_getrf(realtype** a, sunindextype m, sunindextype n, sunindextype* p);
+void reference_getrs(realtype** a, sunindextype n, const sunindextype* p, realtype* b);
 
 }  // namespace scole::sundials_ops

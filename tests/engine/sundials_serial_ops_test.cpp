@@ -129,31 +129,41 @@ TEST(SundialsSerialOps, ElementwiseOperationsAndNormsMatchTheLibrary) {
   EXPECT_TRUE(same_bits(N_VMin_Serial(x), ops::min(x)));
 }
 
-// LU with partial pivoting and the solve, on a general matrix and on one shaped like CVODE's
-// I - gamma J of the maneuver (identity blocks, exact zeros that the elimination skips).
+// LU with partial pivoting and the solve, on general matrices, on ones shaped like CVODE's
+// I - gamma J of the maneuver (identity blocks, exact zeros that the elimination skips) and on
+// singular ones (a zero pivot part way: the matrix is left as the library leaves it). Both the
+// reordered (blocked) and the plain copies.
 TEST(SundialsSerialOps, DenseLuFactorisationAndSolveMatchTheLibrary) {
-  for (int shape = 0; shape < 2; ++shape) {
-    for (int n : {1, 2, 37, 49}) {
+  using Getrf = sunindextype (*)(realtype**, sunindextype, sunindextype, sunindextype*);
+  using Getrs = void (*)(realtype**, sunindextype, const sunindextype*, realtype*);
+  const std::vector<std::pair<Getrf, Getrs>> ours = {{ops::dense_getrf, ops::dense_getrs}, {ops::reference_getrf, ops::reference_getrs}};
+  for (int shape = 0; shape < 3; ++shape) {
+    for (int n : {1, 2, 3, 4, 5, 6, 7, 8, 9, 13, 37, 49, 121}) {
       std::vector<double> a = values(n * n, 7 + n);
       if (shape == 1)
         for (int j = 0; j < n; ++j)
           for (int i = 0; i < n; ++i) a[j * n + i] = (i == j) ? 1.0 : ((i + 2 * j) % 3 == 0 ? 0.0 : 1e-3 * a[j * n + i]);
-      std::vector<double> al = a, ao = a;
-      std::vector<double*> cl(n), co(n);
-      for (int j = 0; j < n; ++j) {
-        cl[j] = al.data() + j * n;
-        co[j] = ao.data() + j * n;
+      if (shape == 2)  // column n/2 zero: a zero pivot at step n/2
+        for (int i = 0; i < n; ++i) a[(n / 2) * n + i] = 0.0;
+      for (const auto& [getrf, getrs] : ours) {
+        std::vector<double> al = a, ao = a;
+        std::vector<double*> cl(n), co(n);
+        for (int j = 0; j < n; ++j) {
+          cl[j] = al.data() + j * n;
+          co[j] = ao.data() + j * n;
+        }
+        std::vector<sunindextype> pl(n, -1), po(n, -1);
+        const sunindextype fl = SUNDlsMat_denseGETRF(cl.data(), n, n, pl.data());
+        const sunindextype fo = getrf(co.data(), n, n, po.data());
+        ASSERT_EQ(fl, fo) << n;
+        EXPECT_EQ(fl != 0, shape == 2) << n;
+        EXPECT_TRUE(same_bits(al, ao) && pl == po) << "LU, n = " << n << ", shape " << shape;
+        if (fl != 0) continue;
+        std::vector<double> bl = values(n, 99), bo = bl;
+        SUNDlsMat_denseGETRS(cl.data(), n, pl.data(), bl.data());
+        getrs(co.data(), n, po.data(), bo.data());
+        EXPECT_TRUE(same_bits(bl, bo)) << "solve, n = " << n << ", shape " << shape;
       }
-      std::vector<sunindextype> pl(n, -1), po(n, -1);
-      const sunindextype fl = SUNDlsMat_denseGETRF(cl.data(), n, n, pl.data());
-      const sunindextype fo = ops::dense_getrf(co.data(), n, n, po.data());
-      ASSERT_EQ(fl, fo) << n;
-      EXPECT_TRUE(same_bits(al, ao) && pl == po) << "LU, n = " << n << ", shape " << shape;
-      if (fl != 0) continue;
-      std::vector<double> bl = values(n, 99), bo = bl;
-      SUNDlsMat_denseGETRS(cl.data(), n, pl.data(), bl.data());
-      ops::dense_getrs(co.data(), n, po.data(), bo.data());
-      EXPECT_TRUE(same_bits(bl, bo)) << "solve, n = " << n << ", shape " << shape;
     }
   }
 }
