@@ -10,6 +10,15 @@
 #include <cmath>
 #include <utility>
 
+// The hot loops also in an AVX2 version, picked at load time where the CPU has it: 4 doubles per
+// instruction instead of SSE2's 2, each element's multiply and add still rounded one by one (no
+// FMA: "avx2" does not enable it), so the same bits on either path.
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define SCOLE_WIDE __attribute__((target_clones("avx2", "default")))
+#else
+#define SCOLE_WIDE
+#endif
+
 namespace scole::sundials_ops {
 
 namespace {
@@ -19,55 +28,55 @@ constexpr realtype kOne = 1.0, kZero = 0.0;
 inline sunindextype length(N_Vector v) { return NV_LENGTH_S(v); }
 inline realtype* data(N_Vector v) { return NV_DATA_S(v); }
 
-void v_copy(N_Vector x, N_Vector z) {
+SCOLE_WIDE void v_copy(N_Vector x, N_Vector z) {
   const sunindextype n = length(x);
   const realtype* xd = data(x);
   realtype* zd = data(z);
   for (sunindextype i = 0; i < n; i++) zd[i] = xd[i];
 }
-void v_sum(N_Vector x, N_Vector y, N_Vector z) {
+SCOLE_WIDE void v_sum(N_Vector x, N_Vector y, N_Vector z) {
   const sunindextype n = length(x);
   const realtype *xd = data(x), *yd = data(y);
   realtype* zd = data(z);
   for (sunindextype i = 0; i < n; i++) zd[i] = xd[i] + yd[i];
 }
-void v_diff(N_Vector x, N_Vector y, N_Vector z) {
+SCOLE_WIDE void v_diff(N_Vector x, N_Vector y, N_Vector z) {
   const sunindextype n = length(x);
   const realtype *xd = data(x), *yd = data(y);
   realtype* zd = data(z);
   for (sunindextype i = 0; i < n; i++) zd[i] = xd[i] - yd[i];
 }
-void v_neg(N_Vector x, N_Vector z) {
+SCOLE_WIDE void v_neg(N_Vector x, N_Vector z) {
   const sunindextype n = length(x);
   const realtype* xd = data(x);
   realtype* zd = data(z);
   for (sunindextype i = 0; i < n; i++) zd[i] = -xd[i];
 }
-void v_scale_sum(realtype c, N_Vector x, N_Vector y, N_Vector z) {
+SCOLE_WIDE void v_scale_sum(realtype c, N_Vector x, N_Vector y, N_Vector z) {
   const sunindextype n = length(x);
   const realtype *xd = data(x), *yd = data(y);
   realtype* zd = data(z);
   for (sunindextype i = 0; i < n; i++) zd[i] = c * (xd[i] + yd[i]);
 }
-void v_scale_diff(realtype c, N_Vector x, N_Vector y, N_Vector z) {
+SCOLE_WIDE void v_scale_diff(realtype c, N_Vector x, N_Vector y, N_Vector z) {
   const sunindextype n = length(x);
   const realtype *xd = data(x), *yd = data(y);
   realtype* zd = data(z);
   for (sunindextype i = 0; i < n; i++) zd[i] = c * (xd[i] - yd[i]);
 }
-void v_lin1(realtype a, N_Vector x, N_Vector y, N_Vector z) {  // z = a x + y
+SCOLE_WIDE void v_lin1(realtype a, N_Vector x, N_Vector y, N_Vector z) {  // z = a x + y
   const sunindextype n = length(x);
   const realtype *xd = data(x), *yd = data(y);
   realtype* zd = data(z);
   for (sunindextype i = 0; i < n; i++) zd[i] = (a * xd[i]) + yd[i];
 }
-void v_lin2(realtype a, N_Vector x, N_Vector y, N_Vector z) {  // z = a x - y
+SCOLE_WIDE void v_lin2(realtype a, N_Vector x, N_Vector y, N_Vector z) {  // z = a x - y
   const sunindextype n = length(x);
   const realtype *xd = data(x), *yd = data(y);
   realtype* zd = data(z);
   for (sunindextype i = 0; i < n; i++) zd[i] = (a * xd[i]) - yd[i];
 }
-void v_axpy(realtype a, N_Vector x, N_Vector y) {  // y <- a x + y
+SCOLE_WIDE void v_axpy(realtype a, N_Vector x, N_Vector y) {  // y <- a x + y
   const sunindextype n = length(x);
   const realtype* xd = data(x);
   realtype* yd = data(y);
@@ -81,7 +90,7 @@ void v_axpy(realtype a, N_Vector x, N_Vector y) {  // y <- a x + y
   }
   for (sunindextype i = 0; i < n; i++) yd[i] += a * xd[i];
 }
-void v_scale_by(realtype a, N_Vector x) {
+SCOLE_WIDE void v_scale_by(realtype a, N_Vector x) {
   const sunindextype n = length(x);
   realtype* xd = data(x);
   for (sunindextype i = 0; i < n; i++) xd[i] *= a;
@@ -99,7 +108,7 @@ int mat_zero(SUNMatrix A) {
   for (sunindextype i = 0; i < n; i++) a[i] = kZero;
   return SUNMAT_SUCCESS;
 }
-int mat_copy(SUNMatrix A, SUNMatrix B) {
+SCOLE_WIDE int mat_copy(SUNMatrix A, SUNMatrix B) {
   if (!compatible(A, B)) return SUNMAT_ILL_INPUT;
   const sunindextype rows = SM_ROWS_D(A), cols = SM_COLUMNS_D(A);
   for (sunindextype j = 0; j < cols; j++) {
@@ -109,7 +118,7 @@ int mat_copy(SUNMatrix A, SUNMatrix B) {
   }
   return SUNMAT_SUCCESS;
 }
-int mat_scale_add_identity(realtype c, SUNMatrix A) {  // A = c A + I
+SCOLE_WIDE int mat_scale_add_identity(realtype c, SUNMatrix A) {  // A = c A + I
   const sunindextype rows = SM_ROWS_D(A), cols = SM_COLUMNS_D(A);
   for (sunindextype j = 0; j < cols; j++) {
     realtype* a = SM_COLUMN_D(A, j);
@@ -157,7 +166,7 @@ int ls_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, realtype /*
 
 }  // namespace
 
-void linear_sum(realtype a, N_Vector x, realtype b, N_Vector y, N_Vector z) {
+SCOLE_WIDE void linear_sum(realtype a, N_Vector x, realtype b, N_Vector y, N_Vector z) {
   bool test;
   if ((b == kOne) && (z == y)) return v_axpy(a, x, y);
   if ((a == kOne) && (z == x)) return v_axpy(b, y, x);
@@ -184,27 +193,27 @@ void linear_sum(realtype a, N_Vector x, realtype b, N_Vector y, N_Vector z) {
   for (sunindextype i = 0; i < n; i++) zd[i] = (a * xd[i]) + (b * yd[i]);
 }
 
-void constant(realtype c, N_Vector z) {
+SCOLE_WIDE void constant(realtype c, N_Vector z) {
   const sunindextype n = length(z);
   realtype* zd = data(z);
   for (sunindextype i = 0; i < n; i++) zd[i] = c;
 }
 
-void prod(N_Vector x, N_Vector y, N_Vector z) {
+SCOLE_WIDE void prod(N_Vector x, N_Vector y, N_Vector z) {
   const sunindextype n = length(x);
   const realtype *xd = data(x), *yd = data(y);
   realtype* zd = data(z);
   for (sunindextype i = 0; i < n; i++) zd[i] = xd[i] * yd[i];
 }
 
-void div(N_Vector x, N_Vector y, N_Vector z) {
+SCOLE_WIDE void div(N_Vector x, N_Vector y, N_Vector z) {
   const sunindextype n = length(x);
   const realtype *xd = data(x), *yd = data(y);
   realtype* zd = data(z);
   for (sunindextype i = 0; i < n; i++) zd[i] = xd[i] / yd[i];
 }
 
-void scale(realtype c, N_Vector x, N_Vector z) {
+SCOLE_WIDE void scale(realtype c, N_Vector x, N_Vector z) {
   if (z == x) return v_scale_by(c, x);
   if (c == kOne) return v_copy(x, z);
   if (c == -kOne) return v_neg(x, z);
@@ -221,14 +230,14 @@ void abs(N_Vector x, N_Vector z) {
   for (sunindextype i = 0; i < n; i++) zd[i] = std::fabs(xd[i]);
 }
 
-void inv(N_Vector x, N_Vector z) {
+SCOLE_WIDE void inv(N_Vector x, N_Vector z) {
   const sunindextype n = length(x);
   const realtype* xd = data(x);
   realtype* zd = data(z);
   for (sunindextype i = 0; i < n; i++) zd[i] = kOne / xd[i];
 }
 
-void add_const(N_Vector x, realtype b, N_Vector z) {
+SCOLE_WIDE void add_const(N_Vector x, realtype b, N_Vector z) {
   const sunindextype n = length(x);
   const realtype* xd = data(x);
   realtype* zd = data(z);
@@ -343,7 +352,7 @@ namespace {
 // the L columns (stored permuted by every swap so far), so doing them first changes no value.
 // Four steps at a time share each load and store of c[i], every element still taking its
 // updates one by one in k order: the library's right-looking elimination, operation for operation.
-void apply_steps(realtype** a, sunindextype m, const sunindextype* p, sunindextype kend, realtype* c) {
+SCOLE_WIDE void apply_steps(realtype** a, sunindextype m, const sunindextype* p, sunindextype kend, realtype* c) {
   for (sunindextype k = 0; k < kend; k++)
     if (p[k] != k) std::swap(c[k], c[p[k]]);
   sunindextype k = 0;
@@ -429,7 +438,7 @@ sunindextype dense_getrf(realtype** a, sunindextype m, sunindextype n, sunindext
 
 // SUNDlsMat_denseGETRS with four columns of L (and of U) at a time: each b[i] takes the same
 // updates in the same order.
-void dense_getrs(realtype** a, sunindextype n, const sunindextype* p, realtype* b) {
+SCOLE_WIDE void dense_getrs(realtype** a, sunindextype n, const sunindextype* p, realtype* b) {
   for (sunindextype k = 0; k < n; k++) {
     const sunindextype pk = p[k];
     if (pk != k) std::swap(b[k], b[pk]);
