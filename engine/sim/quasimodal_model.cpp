@@ -9,6 +9,7 @@
 
 #include "engine/common/errors.hpp"
 #include "engine/common/geometry.hpp"
+#include "engine/sim/wide_loops.hpp"
 
 namespace scole {
 
@@ -71,6 +72,37 @@ void parallel_for(int n, int threads, const F& f, const P& progress) {
   if (caller_error) std::rethrow_exception(caller_error);
   for (const std::exception_ptr& e : errors)
     if (e) std::rethrow_exception(e);
+}
+
+// out = c[0] m[0] + c[1] m[1] + ... (count >= 2, all of out's size), element by element as
+// Eigen evaluates `c0 * M0 + c1 * M1 + c2 * M2` and `K += c * M`: ((c0 m0 + c1 m1) + c2 m2) + ...,
+// each product and sum rounded in that order, in one pass for up to four terms.
+SCOLE_WIDE void combine(double* out, std::ptrdiff_t n, int count, const double* c, const double* const* m) {
+  const double c0 = c[0], c1 = c[1], *m0 = m[0], *m1 = m[1];
+  if (count == 2) {
+    for (std::ptrdiff_t e = 0; e < n; ++e) out[e] = c0 * m0[e] + c1 * m1[e];
+    return;
+  }
+  const double c2 = c[2], *m2 = m[2];
+  if (count == 3) {
+    for (std::ptrdiff_t e = 0; e < n; ++e) {
+      double x = c0 * m0[e] + c1 * m1[e];
+      x += c2 * m2[e];
+      out[e] = x;
+    }
+    return;
+  }
+  const double c3 = c[3], *m3 = m[3];
+  for (std::ptrdiff_t e = 0; e < n; ++e) {
+    double x = c0 * m0[e] + c1 * m1[e];
+    x += c2 * m2[e];
+    x += c3 * m3[e];
+    out[e] = x;
+  }
+  for (int t = 4; t < count; ++t) {
+    const double ct = c[t], *mt = m[t];
+    for (std::ptrdiff_t e = 0; e < n; ++e) out[e] += ct * mt[e];
+  }
 }
 
 Vector3d translation_sum(const Eigen::VectorXd& v) {
@@ -248,12 +280,19 @@ Eigen::VectorXd QuasimodalModel::inertial_force(const Vector3d& w, const Vector3
   return f;
 }
 
+// These sums were written as Eigen expressions (G = w(0) * G_[0] + w(1) * G_[1] + w(2) * G_[2],
+// K = (1 - f) * T_i + f * T_i+1, then K += c * M per term); combine() computes each element the
+// same way in one pass.
 void QuasimodalModel::gyroscopic(const Vector3d& w, Eigen::MatrixXd& G) const {
-  G = w(0) * G_[0] + w(1) * G_[1] + w(2) * G_[2];
+  G.resize(size(), size());
+  const double* m[3] = {G_[0].data(), G_[1].data(), G_[2].data()};
+  combine(G.data(), G.size(), 3, w.data(), m);
 }
 
 void QuasimodalModel::follower_moment_stiffness(const Vector3d& M, Eigen::MatrixXd& K) const {
-  K = M(0) * follower_[0] + M(1) * follower_[1] + M(2) * follower_[2];
+  K.resize(size(), size());
+  const double* m[3] = {follower_[0].data(), follower_[1].data(), follower_[2].data()};
+  combine(K.data(), K.size(), 3, M.data(), m);
 }
 
 void QuasimodalModel::stiffness_change(double theta, const Vector3d& w, const Vector3d& wdot, bool inertial_geometric,
@@ -261,12 +300,26 @@ void QuasimodalModel::stiffness_change(double theta, const Vector3d& w, const Ve
   const double s = std::clamp((theta - table_from_) / table_step_, 0.0, double(gravity_stiffness_.size() - 1));
   const int i = std::min(static_cast<int>(s), static_cast<int>(gravity_stiffness_.size()) - 2);
   const double f = s - i;
-  K = (1 - f) * gravity_stiffness_[i] + f * gravity_stiffness_[i + 1];
+  double c[14];
+  const double* m[14];
+  int n = 0;
+  c[n] = 1 - f;
+  m[n++] = gravity_stiffness_[i].data();
+  c[n] = f;
+  m[n++] = gravity_stiffness_[i + 1].data();
   for (int a = 0; a < 3; ++a) {
-    if (wdot(a) != 0) K += wdot(a) * (inertial_geometric ? K_euler_total_[a] : K_euler_[a]);
+    if (wdot(a) != 0) {
+      c[n] = wdot(a);
+      m[n++] = (inertial_geometric ? K_euler_total_[a] : K_euler_[a]).data();
+    }
     for (int b = 0; b < 3; ++b)
-      if (w(a) * w(b) != 0) K += w(a) * w(b) * (inertial_geometric ? K_centrifugal_total_[3 * a + b] : K_centrifugal_[3 * a + b]);
+      if (w(a) * w(b) != 0) {
+        c[n] = w(a) * w(b);
+        m[n++] = (inertial_geometric ? K_centrifugal_total_[3 * a + b] : K_centrifugal_[3 * a + b]).data();
+      }
   }
+  K.resize(size(), size());
+  combine(K.data(), K.size(), n, c, m);
 }
 
 void QuasimodalModel::gravity_force_change(double theta, Eigen::VectorXd& f) const {

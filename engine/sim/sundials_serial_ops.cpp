@@ -7,18 +7,12 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include "engine/sim/wide_loops.hpp"
+
 #include <cmath>
 #include <utility>
 
-// The hot loops also in an AVX2 version, picked at load time where the CPU has it: 4 doubles per
-// instruction instead of SSE2's 2, each element's multiply and add still rounded one by one (no
-// FMA: "avx2" does not enable it), so the same bits on either path.
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#define SCOLE_WIDE __attribute__((target_clones("avx2", "default")))
-#else
-#define SCOLE_WIDE
-#endif
-
+// The hot loops also in an AVX2 version (engine/sim/wide_loops.hpp): the same bits.
 namespace scole::sundials_ops {
 
 namespace {
