@@ -344,58 +344,48 @@ namespace {
 // in order, then the updates c[i] -= c[k] * L_k[i] (i > k) for k = 0..kend-1 in order, skipping
 // c[k] == 0 as the library does. The swaps only permute rows below k consistently in c and in
 // the L columns (stored permuted by every swap so far), so doing them first changes no value.
-// Four steps at a time share each load and store of c[i], every element still taking its
+// Eight steps at a time share each load and store of c[i], every element still taking its
 // updates one by one in k order: the library's right-looking elimination, operation for operation.
+// Rows i0..m-1 of c take the updates c[i] -= u[s] * L[s][i], s = 0..N-1 in order (one load and
+// store of c[i] for all N).
+template <int N>
+inline __attribute__((always_inline)) void update_rows(realtype* c, sunindextype i0, sunindextype m, const realtype* u,
+                                                      const realtype* const* L) {
+  for (sunindextype i = i0; i < m; i++) {
+    realtype x = c[i];
+    for (int s = 0; s < N; ++s) x -= u[s] * L[s][i];
+    c[i] = x;
+  }
+}
+
 SCOLE_WIDE void apply_steps(realtype** a, sunindextype m, const sunindextype* p, sunindextype kend, realtype* c) {
+  constexpr int B = 8;  // steps per block
   for (sunindextype k = 0; k < kend; k++)
     if (p[k] != k) std::swap(c[k], c[p[k]]);
   sunindextype k = 0;
-  for (; k + 4 <= kend; k += 4) {
-    const realtype* L[4];
-    realtype u[4];
+  for (; k + B <= kend; k += B) {
+    const realtype* L[B];
+    realtype u[B];
     int nz = 0;
-    for (int s = 0; s < 4; ++s) {  // the block's own rows k+1..k+3
+    for (int s = 0; s < B; ++s) {  // the block's own rows k+1..k+B-1
       const realtype* ls = a[k + s];
       const realtype us = c[k + s];
       if (us == kZero) continue;
-      for (sunindextype i = k + s + 1; i < k + 4; i++) c[i] -= us * ls[i];
+      for (sunindextype i = k + s + 1; i < k + B; i++) c[i] -= us * ls[i];
       L[nz] = ls;
       u[nz++] = us;
     }
-    const sunindextype i0 = k + 4;
+    const sunindextype i0 = k + B;
     switch (nz) {  // the rows below: each of the block's nonzero steps in order
-      case 4:
-        for (sunindextype i = i0; i < m; i++) {
-          realtype x = c[i];
-          x -= u[0] * L[0][i];
-          x -= u[1] * L[1][i];
-          x -= u[2] * L[2][i];
-          x -= u[3] * L[3][i];
-          c[i] = x;
-        }
-        break;
-      case 3:
-        for (sunindextype i = i0; i < m; i++) {
-          realtype x = c[i];
-          x -= u[0] * L[0][i];
-          x -= u[1] * L[1][i];
-          x -= u[2] * L[2][i];
-          c[i] = x;
-        }
-        break;
-      case 2:
-        for (sunindextype i = i0; i < m; i++) {
-          realtype x = c[i];
-          x -= u[0] * L[0][i];
-          x -= u[1] * L[1][i];
-          c[i] = x;
-        }
-        break;
-      case 1:
-        for (sunindextype i = i0; i < m; i++) c[i] -= u[0] * L[0][i];
-        break;
-      default:
-        break;
+      case 8: update_rows<8>(c, i0, m, u, L); break;
+      case 7: update_rows<7>(c, i0, m, u, L); break;
+      case 6: update_rows<6>(c, i0, m, u, L); break;
+      case 5: update_rows<5>(c, i0, m, u, L); break;
+      case 4: update_rows<4>(c, i0, m, u, L); break;
+      case 3: update_rows<3>(c, i0, m, u, L); break;
+      case 2: update_rows<2>(c, i0, m, u, L); break;
+      case 1: update_rows<1>(c, i0, m, u, L); break;
+      default: break;
     }
   }
   for (; k < kend; k++) {
