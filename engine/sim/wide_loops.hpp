@@ -4,9 +4,24 @@
 // whose every element is computed by the same operations either way: element-wise arithmetic,
 // each multiply and add rounded on its own ("avx2" does not enable FMA, so nothing is fused) and
 // no reductions reordered (the compiler keeps floating-point sums in order). The results are
-// then the same bits on either path (tests/engine/sundials_serial_ops_test.cpp, the goldens).
+// then the same bits on either path (tests/engine/sundials_serial_ops_test.cpp,
+// tests/engine/wide_loops_test.cpp, the goldens).
+//
+// Below, the maneuver's per-step matrix sums written as such a loop, each element computed
+// exactly as the Eigen expressions they replace compute it (no FMA), so the results keep their
+// bits (tests/engine/wide_loops_test.cpp compares them).
+#include <cstddef>
+
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define SCOLE_WIDE __attribute__((target_clones("avx2", "default")))
 #else
 #define SCOLE_WIDE
 #endif
+
+namespace scole {
+
+// out = c[0] m[0] + c[1] m[1] + ... over n elements (count >= 2), as Eigen evaluates
+// `c0 * M0 + c1 * M1 + c2 * M2` and then `K += c * M`: ((c0 m0 + c1 m1) + c2 m2) + ...
+void combine(double* out, std::ptrdiff_t n, int count, const double* c, const double* const* m);
+
+}  // namespace scole
