@@ -147,6 +147,36 @@ TEST(QuasimodalModel, GravityStiffnessTableIsTheSameBitsOnOneThreadAsOnSeveral) 
   EXPECT_GT(one.stiffness_change(20 * kDeg, zero, zero).norm(), 1e-3);
 }
 
+// The table's progress is reported on the calling thread only (a job's callback need not be
+// thread-safe), and a cancellation during the table stops the other threads and is rethrown.
+TEST(QuasimodalModel, TableProgressStaysOnTheCallingThreadAndCancellationStopsTheThreads) {
+  const Lab& l = lab();
+  QuasimodalSetup qs;
+  qs.modal = l.lc.modal;
+  qs.modal.eigen.count = 12;
+  qs.theta_to = 20 * kDeg;
+  qs.threads = 3;
+  const std::thread::id caller = std::this_thread::get_id();
+  int table_calls = 0;
+  bool other_thread = false;
+  const QuasimodalModel ok(l.fs, qs, [&](double, std::string_view stage) {
+    other_thread |= std::this_thread::get_id() != caller;
+    table_calls += stage == "gravity stiffness vs angle";
+    return true;
+  });
+  EXPECT_FALSE(other_thread);
+  EXPECT_GE(table_calls, 1);
+  int seen = 0;
+  EXPECT_THROW(QuasimodalModel(l.fs, qs,
+                               [&](double, std::string_view stage) {
+                                 other_thread |= std::this_thread::get_id() != caller;
+                                 return !(stage == "gravity stiffness vs angle" && ++seen == 3);
+                               }),
+               Cancelled);
+  EXPECT_FALSE(other_thread);
+  EXPECT_EQ(seen, 3);
+}
+
 TEST(ManeuverSimulation, AYawAboutTheCableWithDistributedForcesExcitesNothing) {
   // Sec. X: "a maneuver about the axis of the cable obviates the problem of combating gravity";
   // with Eq. 12's distributed forces the inertial loads cancel too, so the structure stays still.
