@@ -141,7 +141,9 @@ TEST(QuasimodalModel, GravityStiffnessTableIsTheSameBitsOnOneThreadAsOnSeveral) 
     const double theta = qs.theta_from + i * qs.table_step;
     const Eigen::MatrixXd a = one.stiffness_change(theta, zero, zero), b = three.stiffness_change(theta, zero, zero);
     ASSERT_TRUE(bits_equal(a, b)) << "node " << i;
-    if (i % 9 == 0) EXPECT_TRUE(bits_equal(a, modal_stiffness(theta) - K0)) << "node " << i;
+    if (i % 9 == 0) {
+      EXPECT_TRUE(bits_equal(a, modal_stiffness(theta) - K0)) << "node " << i;
+    }
   }
   EXPECT_TRUE(bits_equal(one.stiffness_change(7.3 * kDeg, zero, zero), three.stiffness_change(7.3 * kDeg, zero, zero)));
   EXPECT_GT(one.stiffness_change(20 * kDeg, zero, zero).norm(), 1e-3);
