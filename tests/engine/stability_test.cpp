@@ -352,7 +352,7 @@ TEST(LabStability, SweepEqualsColdSolvesOfEachAngle) {
   lp.joint_z = 0.493662;
   const LabCaseModel m = build_lab_case(LabCase::Actual, lp, SystemOptions{}, 0, JointPlacement::Table3);
   FloatingSystem fs(m.structure, m.options);
-  for (const Vector3d& axis : {Vector3d::UnitX(), Vector3d::UnitY()}) {
+  for (const Vector3d axis : {Vector3d(Vector3d::UnitX()), Vector3d(Vector3d::UnitY())}) {
     StabilityOptions o;
     o.axis = axis;
     const StabilityResult r = stability_sweep(fs, o);
