@@ -461,7 +461,8 @@ StaticState FloatingSystem::solve_free(const Matrix3d& start, int max_iterations
   return st;  // max_iterations < 0: no iterate
 }
 
-LinearSystem FloatingSystem::linearize(const StaticState& st) const {
+LinearSystem FloatingSystem::linearize(const StaticState& st, LinearParts parts) const {
+  const bool all = parts == LinearParts::All;
   LinearSystem L;
   L.n_ground = static_cast<int>(gnd_free_.size());
   L.n_body_translation = (has_body() && !structure_.joint) ? 3 : 0;
@@ -478,7 +479,7 @@ LinearSystem FloatingSystem::linearize(const StaticState& st) const {
   const SparseMatrix& Kcf = cached_ground ? ground_K0_ : own_Kcf;
   const SparseMatrix& Mcf = ground_M0_;
   add_sparse(tk, 0, 0, Kcf);
-  add_sparse(tm, 0, 0, Mcf);
+  if (all) add_sparse(tm, 0, 0, Mcf);
 
   if (has_body()) {
     const Matrix3d R0 = st.orientation;
@@ -491,17 +492,19 @@ LinearSystem FloatingSystem::linearize(const StaticState& st) const {
     }
     std::vector<int> qdofs(L.n_elastic);
     for (int i = 0; i < L.n_elastic; ++i) qdofs[i] = L.offset_elastic() + i;
-    Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Identity();
-    H.block<3, 3>(0, 0) = R0.transpose();
-    const Eigen::MatrixXd G = rigidA_ * H;  // d_A = G r + P q
-    const Eigen::MatrixXd MAG = MA_ * G;
-    const SparseMatrix& MP = MP_;  // nq x nA
-    add_block_mapped(tm, rdofs, rdofs, H.transpose() * body_mass6_ * H + G.transpose() * MAG);
-    const Eigen::MatrixXd Mrq = (MP * G).transpose();
-    add_block_mapped(tm, rdofs, qdofs, Mrq);
-    add_block_mapped(tm, qdofs, rdofs, Mrq.transpose());
-    const SparseMatrix& Mqq = Mqq_;
-    add_sparse(tm, L.offset_elastic(), L.offset_elastic(), Mqq);
+    if (all) {
+      Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Identity();
+      H.block<3, 3>(0, 0) = R0.transpose();
+      const Eigen::MatrixXd G = rigidA_ * H;  // d_A = G r + P q
+      const Eigen::MatrixXd MAG = MA_ * G;
+      const SparseMatrix& MP = MP_;  // nq x nA
+      add_block_mapped(tm, rdofs, rdofs, H.transpose() * body_mass6_ * H + G.transpose() * MAG);
+      const Eigen::MatrixXd Mrq = (MP * G).transpose();
+      add_block_mapped(tm, rdofs, qdofs, Mrq);
+      add_block_mapped(tm, qdofs, rdofs, Mrq.transpose());
+      const SparseMatrix& Mqq = Mqq_;
+      add_sparse(tm, L.offset_elastic(), L.offset_elastic(), Mqq);
+    }
 
     // Stiffness: Eq. 13b about this state, plus the appendage's elastic + geometric stiffness.
     SparseMatrix storage;
@@ -512,12 +515,13 @@ LinearSystem FloatingSystem::linearize(const StaticState& st) const {
     add_block(tk, L.offset_rotation(), L.offset_elastic(), Kbq);
     add_block(tk, L.offset_elastic(), L.offset_rotation(), Kbq.transpose());
     add_sparse(tk, L.offset_elastic(), L.offset_elastic(), Kqq);
-    add_sparse(tka, L.offset_elastic(), L.offset_elastic(), Kqq);
+    if (all) add_sparse(tka, L.offset_elastic(), L.offset_elastic(), Kqq);
   }
   L.K.resize(n, n);
+  L.K.setFromTriplets(tk.begin(), tk.end());
+  if (!all) return L;
   L.M.resize(n, n);
   L.K_appendage.resize(n, n);
-  L.K.setFromTriplets(tk.begin(), tk.end());
   L.M.setFromTriplets(tm.begin(), tm.end());
   L.K_appendage.setFromTriplets(tka.begin(), tka.end());
   // The bookkeeping blocks: the cable's stiffness and mass and the appendage's relative mass,

@@ -100,7 +100,10 @@ class FloatingSystem {
   // Equilibrium with the shuttle held at `orientation` (the holding moment is reported).
   StaticState solve_held(const Matrix3d& orientation) const;
 
-  LinearSystem linearize(const StaticState& st) const;
+  // What linearize builds: everything, or K alone (M and the bookkeeping matrices left empty;
+  // K the same bits), e.g. for the maneuver's gravity-stiffness table X^T K(theta) X.
+  enum class LinearParts { All, StiffnessOnly };
+  LinearSystem linearize(const StaticState& st, LinearParts parts = LinearParts::All) const;
   // `st` with the appendage stiffness of `reading` (linearize and rotational_stiffness use the
   // state's appendage stiffness): Preloaded returns `st` unchanged, ElasticOnly replaces
   // P^T (K_A + K_G) P by P^T K_A P.

@@ -168,3 +168,22 @@ TEST(LabStability, BendingPairFromSevenModesEqualsTheTenModeSolve) {
 
 }  // namespace
 }  // namespace scole
+
+namespace scole {
+namespace {
+
+// The maneuver's gravity-stiffness table linearises K alone: the same K, bit for bit.
+TEST(LinearizeParts, StiffnessOnlyIsTheSameKAndLeavesTheRestEmpty) {
+  const LabCaseModel m = build_lab_case(LabCase::Actual, lab_defaults(), SystemOptions{}, 0, JointPlacement::Table3);
+  const FloatingSystem fs(m.structure, m.options);
+  const StaticState st = fs.solve_held(Eigen::AngleAxisd(0.3, Vector3d::UnitX()).toRotationMatrix());
+  const LinearSystem all = fs.linearize(st), k_only = fs.linearize(st, FloatingSystem::LinearParts::StiffnessOnly);
+  ASSERT_EQ(all.K.nonZeros(), k_only.K.nonZeros());
+  EXPECT_TRUE(bitwise_equal(Eigen::MatrixXd(all.K), Eigen::MatrixXd(k_only.K)));
+  EXPECT_EQ(k_only.M.nonZeros(), 0);
+  EXPECT_EQ(k_only.size(), all.size());
+  EXPECT_EQ(k_only.offset_elastic(), all.offset_elastic());
+}
+
+}  // namespace
+}  // namespace scole
