@@ -20,6 +20,21 @@ static void ActualCase20Modes(benchmark::State& state) {
 // ratio StabilitySweep181/1 over this.
 BENCHMARK(ActualCase20Modes)->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
 
+// The same with the joint where the default `modes` job puts it (Table 3's coordinates,
+// `joint_placement: table3`): no second system for the true mass centre. Issue 11 target 2
+// compares this whole job with SciPy's eigsh on the matrices `scole export-matrices` writes
+// (the default job's).
+static void ActualCase20ModesTable3Joint(benchmark::State& state) {
+  for (auto _ : state) {
+    const LabCaseModel m = build_lab_case(LabCase::Actual, lab_defaults(), SystemOptions{}, 0, JointPlacement::Table3);
+    FloatingSystem fs(m.structure, m.options);
+    ModalOptions o = m.modal;
+    o.eigen.count = 20;
+    benchmark::DoNotOptimize(modal_analysis(fs, o));
+  }
+}
+BENCHMARK(ActualCase20ModesTable3Joint)->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
+
 // Issue 11, target 3: the same case with every member's element count multiplied by the
 // argument (16 = 160 mast, 64 per antenna tube, 192 cable elements, about 6,000 DOF).
 // Target: 16x in at most 20x the 1x time. `dofs` is the size of the linear system.

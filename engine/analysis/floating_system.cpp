@@ -174,9 +174,17 @@ FloatingSystem::FloatingSystem(const Structure& s, const SystemOptions& opt) : s
   const Vector3d B = body.reference_point;
   rigidA_ = rigid_field(mesh_, app_, B);
   phibar_ = rigidA_.leftCols(3).transpose() * MA_;  // 3 x nA
-  K0qq_ = SparseMatrix(P_.transpose() * KA_ * P_);
-  Mqq_ = SparseMatrix(P_.transpose() * MA_ * P_);
-  MP_ = SparseMatrix(P_.transpose() * MA_);
+  if (!q_of_appendage_dof_.empty()) {
+    // P a selection: P^T A P and P^T A are A's entries relabelled (the products' values are
+    // x * 1.0 exactly, one term each), extracted directly: the same matrices, bit for bit.
+    K0qq_ = select_q(KA_, true);
+    Mqq_ = select_q(MA_, true);
+    MP_ = select_q(MA_, false);
+  } else {
+    K0qq_ = SparseMatrix(P_.transpose() * KA_ * P_);
+    Mqq_ = SparseMatrix(P_.transpose() * MA_ * P_);
+    MP_ = SparseMatrix(P_.transpose() * MA_);
+  }
   phibarP_ = phibar_ * P_;
   gravity_basis_ = MP_ * rigidA_.leftCols(3);
   if (P_.cols() > 0) {
@@ -197,6 +205,22 @@ FloatingSystem::FloatingSystem(const Structure& s, const SystemOptions& opt) : s
   body_mass6_.block<3, 3>(3, 0) = body.mass * skew(c);
   body_mass6_.block<3, 3>(3, 3) = body.inertia_about_center + point_inertia(body.mass, c);
   cache_ground();
+}
+
+SparseMatrix FloatingSystem::select_q(const SparseMatrix& A, bool columns_too) const {
+  Triplets t;
+  t.reserve(A.nonZeros());
+  for (int c = 0; c < A.outerSize(); ++c) {
+    const int qc = columns_too ? q_of_appendage_dof_[c] : c;
+    if (qc < 0) continue;
+    for (SparseMatrix::InnerIterator it(A, c); it; ++it) {
+      const int qr = q_of_appendage_dof_[it.row()];
+      if (qr >= 0) t.emplace_back(qr, qc, it.value());
+    }
+  }
+  SparseMatrix out(P_.cols(), columns_too ? P_.cols() : A.cols());
+  out.setFromTriplets(t.begin(), t.end());
+  return out;
 }
 
 void FloatingSystem::cache_ground() {

@@ -178,6 +178,7 @@ class FloatingSystem {
   std::vector<int> joint_eta_;         // eta indices of the joint translations (if any)
   SparseMatrix P_;                     // appendage constraint map q -> d_A
   std::vector<int> q_of_appendage_dof_;  // when P_ is a selection: q index of each d_A DOF (-1: none)
+  SparseMatrix select_q(const SparseMatrix& A, bool columns_too) const;  // P^T A P (or P^T A) for a selection P
   SparseMatrix KA_, MA_, KC_, MC_;     // appendage (body axes) and ground (inertial) matrices
   Eigen::MatrixXd phibar_;             // 3 x nA: Phi-bar, first moment of a displacement (Eq. 10a)
   Eigen::MatrixXd rigidA_;             // nA x 6: rigid field of the appendage about B
