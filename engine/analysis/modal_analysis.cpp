@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include "engine/analysis/mode_description.hpp"
 #include "engine/common/errors.hpp"
@@ -85,6 +86,8 @@ ModalResult modal_analysis(const FloatingSystem& system, const ModalOptions& opt
   out.eigenvalues = er.eigenvalues;
 
   report_progress(progress, 0.9, "mode shapes");
+  std::optional<ElementEnergyTable> energy_table;  // shared by the modes' descriptions
+  if (opt.lab_descriptions) energy_table.emplace(system.mesh());
   for (int k = 0; k < out.eigenvalues.size(); ++k)
     if (std::abs(out.eigenvalues(k)) <= out.rigid_threshold) out.eigenvalues(k) = 0.0;  // round-off zero: rigid-body mode
   if (!opt.lab_descriptions) canonical_cluster_basis(system, out.static_state, out.eigenvalues, out.rigid_threshold, out.vectors);
@@ -96,7 +99,7 @@ ModalResult modal_analysis(const FloatingSystem& system, const ModalOptions& opt
     m.stable = m.eigenvalue >= 0.0;
     const Eigen::VectorXd x = out.vectors.col(k);
     m.shape = system.nodal_shape(out.static_state, x);
-    m.description = opt.lab_descriptions ? describe_lab_mode(system, lin, x, m.eigenvalue, m.shape)
+    m.description = opt.lab_descriptions ? describe_lab_mode(system, lin, x, m.eigenvalue, m.shape, &*energy_table)
                                          : describe_mode(system, lin, x, m.eigenvalue, m.shape);
     m.energy_share = kinetic_energy_share(system, out.static_state, lin, x);
     out.modes.push_back(std::move(m));

@@ -3,7 +3,9 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
 #include <map>
+#include <optional>
 
 namespace scole {
 
@@ -17,20 +19,23 @@ struct GroupEnergy {
   double total = 0;
 };
 
-GroupEnergy element_energies(const Mesh& mesh, const std::vector<NodalVector>& shape) {
+GroupEnergy element_energies(const ElementEnergyTable& table, const std::vector<NodalVector>& shape) {
+  // Sums per group in element order, as the map's operator[] += did (0 + the first term, ...).
+  std::vector<double> torsion(table.groups.size(), 0.0), bending_axial(table.groups.size(), 0.0);
   GroupEnergy g;
-  for (const Element& e : mesh.elements) {
-    const Matrix3d R = beam_local_axes(mesh.nodes[e.a], mesh.nodes[e.b]);
-    const Matrix12d T = beam_transformation(R);
+  for (const ElementEnergyTable::Entry& e : table.elements) {
     Vector12d d;
     d << shape[e.a], shape[e.b];
-    const Vector12d dl = T * d;
-    const Matrix12d K = beam_local_stiffness(e.section, mesh.length(e));
-    const double total = dl.dot(K * dl);
-    const double tors = e.section.GJ / mesh.length(e) * std::pow(dl(9) - dl(3), 2);
-    g.torsion[e.group] += tors;
-    g.bending_axial[e.group] += total - tors;
+    const Vector12d dl = e.T * d;
+    const double total = dl.dot(e.K * dl);
+    const double tors = e.torsion_stiffness * std::pow(dl(9) - dl(3), 2);
+    torsion[e.group] += tors;
+    bending_axial[e.group] += total - tors;
     g.total += total;
+  }
+  for (size_t k = 0; k < table.groups.size(); ++k) {
+    g.torsion[table.groups[k]] = torsion[k];
+    g.bending_axial[table.groups[k]] = bending_axial[k];
   }
   return g;
 }
@@ -48,10 +53,28 @@ std::string cable_mode_name(const Mesh& mesh, const std::vector<NodalVector>& sh
 
 }  // namespace
 
+ElementEnergyTable::ElementEnergyTable(const Mesh& mesh) {
+  elements.reserve(mesh.elements.size());
+  for (const Element& e : mesh.elements) {
+    Entry en;
+    en.a = e.a;
+    en.b = e.b;
+    const auto g = std::find(groups.begin(), groups.end(), e.group);
+    en.group = static_cast<int>(g - groups.begin());
+    if (g == groups.end()) groups.push_back(e.group);
+    en.T = beam_transformation(beam_local_axes(mesh.nodes[e.a], mesh.nodes[e.b]));
+    en.K = beam_local_stiffness(e.section, mesh.length(e));
+    en.torsion_stiffness = e.section.GJ / mesh.length(e);
+    elements.push_back(en);
+  }
+}
+
 std::string describe_lab_mode(const FloatingSystem& system, const LinearSystem& lin, const Eigen::VectorXd& x,
-                              double eigenvalue, const std::vector<NodalVector>& shape) {
+                              double eigenvalue, const std::vector<NodalVector>& shape, const ElementEnergyTable* table) {
   const Mesh& mesh = system.mesh();
-  const GroupEnergy ge = element_energies(mesh, shape);
+  std::optional<ElementEnergyTable> own;
+  if (!table) table = &own.emplace(mesh);
+  const GroupEnergy ge = element_energies(*table, shape);
   const double lam = std::abs(eigenvalue);
   const bool body = system.has_body();
 

@@ -16,10 +16,27 @@ namespace scole {
 std::string describe_mode(const FloatingSystem& system, const LinearSystem& lin, const Eigen::VectorXd& x,
                           double eigenvalue, const std::vector<NodalVector>& shape);
 
+// Per element of a mesh, what the strain-energy split of describe_lab_mode needs (local axes
+// transformation, local elastic stiffness, torsional stiffness, member group), built once so the
+// modes of one analysis share it; the same numbers as building them per mode.
+class ElementEnergyTable {
+ public:
+  explicit ElementEnergyTable(const Mesh& mesh);
+  struct Entry {
+    int a = 0, b = 0, group = 0;
+    Matrix12d T, K;
+    double torsion_stiffness = 0;  // GJ / L
+  };
+  std::vector<Entry> elements;
+  std::vector<std::string> groups;  // by first appearance
+};
+
 // The laboratory SCOLE's wording (Table 4: "yaw rigid-body", "pendulum", "appendage bending,
-// x_O z_O plane", "cable axial", ...).
+// x_O z_O plane", "cable axial", ...). `table`: the mesh's ElementEnergyTable when the caller
+// describes several modes (built here otherwise).
 std::string describe_lab_mode(const FloatingSystem& system, const LinearSystem& lin, const Eigen::VectorXd& x,
-                              double eigenvalue, const std::vector<NodalVector>& shape);
+                              double eigenvalue, const std::vector<NodalVector>& shape,
+                              const ElementEnergyTable* table = nullptr);
 
 // Rigid mass properties of the mesh (element consistent masses and lumped masses), structure axes.
 struct MassProperties {
