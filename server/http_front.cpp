@@ -9,6 +9,7 @@
 #include <sys/epoll.h>
 #include <sys/eventfd.h>
 #include <sys/socket.h>
+#include <sys/uio.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -25,6 +26,8 @@
 namespace scole::server {
 
 using Clock = std::chrono::steady_clock;
+
+constexpr std::uint32_t kReadEvents = EPOLLIN | EPOLLRDHUP;
 
 namespace {
 
@@ -75,6 +78,9 @@ std::string error_response(int status, const std::string& code, const std::strin
   r += body;
   return r;
 }
+
+// A connection's output: its head (or whole response) and the shared body after it.
+std::size_t output_size(const std::string& out, std::size_t body_length) { return out.size() + body_length; }
 
 void set_nonblocking(int fd) { ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL, 0) | O_NONBLOCK); }
 
@@ -242,9 +248,14 @@ struct HttpFront::Connection {
   // Handed to a handler thread:
   std::string request;
   bool last = false;
-  // Written back:
+  // Written back: `out`, then (a prebuilt response) body_length bytes of the shared `body`.
   std::string out;
-  std::size_t out_pos = 0;
+  std::shared_ptr<const std::string> body;
+  std::size_t body_offset = 0;
+  std::size_t body_length = 0;
+  std::size_t out_pos = 0;  // of out.size() + body_length
+  bool advancing = false;   // advance() is running for this connection (no recursion)
+  bool rearmed = false;     // the handler registered the socket for reading again (under done_mutex_)
   std::size_t counted_output = 0;  // bytes of `out` counted in pending_output_bytes_
   bool close_after_write = false;
   // The handler thread sends the response itself as far as the socket takes it (one wake-up of
@@ -471,7 +482,7 @@ void HttpFront::accept_all() {
     c->idle = false;  // a new connection must send its request within request_timeout_s
     connections_[fd] = c;
     ++per_client_[c->client];
-    watch(c, EPOLLIN | EPOLLRDHUP);
+    watch(c, kReadEvents);
     std::lock_guard lock(stats_mutex_);
     ++stats_.accepted;
     if (nodelay) ++stats_.nodelay_set;
@@ -514,52 +525,122 @@ void HttpFront::on_readable(const ConnectionPtr& c) {
 }
 
 void HttpFront::advance(const ConnectionPtr& c) {
+  // A prebuilt response written whole brings the connection back here (on_writable); the loop
+  // below then takes its next pipelined request, instead of a recursion as deep as the pipeline.
+  if (c->advancing) return;
+  c->advancing = true;
+  while (c->state == Connection::State::Reading && advance_one(c)) {
+  }
+  c->advancing = false;
+}
+
+bool HttpFront::advance_one(const ConnectionPtr& c) {
   // Blank lines before a request are allowed (RFC 9112, 2.2).
   std::size_t skip = 0;
   while (skip + 1 < c->in.size() && c->in[skip] == '\r' && c->in[skip + 1] == '\n') skip += 2;
   if (skip) c->in.erase(0, skip);
-  if (c->in.empty()) return;
+  if (c->in.empty()) return false;
   const auto end = c->in.find("\r\n\r\n");
   if (end == std::string::npos) {
     if (c->in.size() > options_.max_header_bytes)
       answer_error(c, 431, "headers_too_large",
                    "the request line and headers exceed " + std::to_string(options_.max_header_bytes) + " bytes");
-    return;
+    return false;
   }
   if (end + 4 > options_.max_header_bytes) {
     answer_error(c, 431, "headers_too_large",
                  "the request line and headers exceed " + std::to_string(options_.max_header_bytes) + " bytes");
-    return;
+    return false;
   }
   RequestHead h = parse_head(c->in, end + 4);
-  if (h.bad) return answer_error(c, 400, "bad_request", h.bad_reason);
+  if (h.bad) return answer_error(c, 400, "bad_request", h.bad_reason), false;
   if (h.chunked_or_other_transfer_encoding)
     return answer_error(c, 411, "length_required",
-                        "send the request body with a Content-Length (Transfer-Encoding is not accepted)");
+                        "send the request body with a Content-Length (Transfer-Encoding is not accepted)"),
+           false;
   if (h.compressed_body)
     return answer_error(c, 415, "unsupported_media_type",
-                        "compressed request bodies (Content-Encoding) are not accepted; send plain JSON");
-  if (h.unsupported_expectation) return answer_error(c, 417, "expectation_failed", "only Expect: 100-continue is supported");
+                        "compressed request bodies (Content-Encoding) are not accepted; send plain JSON"),
+           false;
+  if (h.unsupported_expectation)
+    return answer_error(c, 417, "expectation_failed", "only Expect: 100-continue is supported"), false;
   const std::size_t body = h.content_length.value_or(0);
   if (body > options_.max_body_bytes)
     return answer_error(c, 413, "payload_too_large",
                         "the request body is larger than the limit of " + std::to_string(options_.max_body_bytes) +
-                            " bytes");
+                            " bytes"),
+           false;
   if (c->in.size() < h.header_end + body) {
     if (h.expect_continue && !c->continue_sent) {
       static const char kContinue[] = "HTTP/1.1 100 Continue\r\n\r\n";
       const ssize_t n = ::send(c->fd, kContinue, sizeof kContinue - 1, MSG_NOSIGNAL);
-      if (n != static_cast<ssize_t>(sizeof kContinue - 1)) return close_connection(c);
+      if (n != static_cast<ssize_t>(sizeof kContinue - 1)) return close_connection(c), false;
       c->continue_sent = true;
     }
-    return;  // the body is still arriving (within the same request deadline)
+    return false;  // the body is still arriving (within the same request deadline)
+  }
+  const bool last = c->requests + 1 >= options_.keep_alive_max_requests;
+  if (body == 0 && prebuilt_ && !last && pending_output_bytes_ <= options_.max_pending_output_bytes &&
+      try_prebuilt(c, h.rewritten, h.header_end, last)) {
+    // Answered by the loop; written whole, the connection is reading again (a pipelined next?).
+    auto it = connections_.find(c->fd);
+    return it != connections_.end() && it->second == c && c->state == Connection::State::Reading;
   }
   std::string request = std::move(h.rewritten);
   request.append(c->in, h.header_end, body);
   c->in.erase(0, h.header_end + body);
   c->continue_sent = false;
-  const bool last = c->requests + 1 >= options_.keep_alive_max_requests;
   dispatch(c, std::move(request), last);
+  return false;
+}
+
+bool HttpFront::try_prebuilt(const ConnectionPtr& c, const std::string& head, std::size_t header_end, bool last) {
+  (void)last;  // only ever false here: the last request's Connection: close is httplib's
+  if (head.compare(0, 4, "GET ") != 0) return false;
+  // `head` is the request as httplib would get it (parse_head has checked every line).
+  PrebuiltRequest r;
+  r.head_bytes = header_end;
+  std::string_view rest(head);
+  const auto eol = rest.find("\r\n");
+  const std::string_view line = rest.substr(0, eol);
+  const auto sp1 = line.find(' ');
+  const auto sp2 = line.find(' ', sp1 + 1);
+  r.method = line.substr(0, sp1);
+  r.target = line.substr(sp1 + 1, sp2 - sp1 - 1);
+  r.version = line.substr(sp2 + 1);
+  rest.remove_prefix(eol + 2);
+  while (rest.size() > 2) {  // up to the blank line
+    const auto e = rest.find("\r\n");
+    const std::string_view h = rest.substr(0, e);
+    rest.remove_prefix(e + 2);
+    const auto colon = h.find(':');
+    r.headers.emplace_back(h.substr(0, colon), trim(h.substr(colon + 1)));
+  }
+  std::optional<PrebuiltResponse> answer;
+  try {
+    answer = prebuilt_(r);
+  } catch (const std::exception& e) {
+    spdlog::error("prebuilt response failed: {}", e.what());
+    return false;  // the handler answers it
+  }
+  if (!answer) return false;
+  spdlog::debug("{} {} -> {} ({} bytes, prebuilt)", r.method, r.target, answer->status, answer->body_length);
+  c->in.erase(0, header_end);
+  c->continue_sent = false;
+  c->out = std::move(answer->head);
+  c->body = std::move(answer->body);
+  c->body_offset = answer->body_offset;
+  c->body_length = c->body ? answer->body_length : 0;
+  c->out_pos = 0;
+  c->close_after_write = false;
+  ++c->requests;
+  {
+    std::lock_guard lock(stats_mutex_);
+    ++stats_.requests;
+    ++stats_.prebuilt;
+  }
+  start_writing(c);
+  return true;
 }
 
 void HttpFront::dispatch(const ConnectionPtr& c, std::string request_bytes, bool last) {
@@ -599,6 +680,8 @@ void HttpFront::handler_loop() {
       work_.pop_front();
     }
     c->out.clear();
+    c->body.reset();
+    c->body_length = 0;
     c->out_pos = 0;
     bool closed = false;
     bool ok = false;
@@ -617,32 +700,64 @@ void HttpFront::handler_loop() {
     c->close_after_write = !ok || closed || c->last;
     c->request.clear();
     c->request.shrink_to_fit();
-    send_from_handler(*c);
+    const bool sent_whole = send_from_handler(*c);
     {
       std::lock_guard lock(stats_mutex_);
       ++stats_.requests;
     }
+    bool rearmed = false;
     {
+      // Sent whole on a connection that stays open: the handler watches for the next request
+      // itself, so the loop need not be woken for this completion (it books it at its next
+      // wake-up: that request's event, or its 50 ms tick). Under done_mutex_, so the loop sees
+      // the completion no later than any event the new registration brings.
       std::lock_guard lock(done_mutex_);
+      if (sent_whole && !c->close_after_write) rearmed = c->rearmed = rearm_reading(*c);
       done_.push_back(std::move(c));
     }
-    const std::uint64_t one = 1;
-    [[maybe_unused]] auto w = ::write(wake_fd_, &one, sizeof one);
+    if (!rearmed) {
+      const std::uint64_t one = 1;
+      [[maybe_unused]] auto w = ::write(wake_fd_, &one, sizeof one);
+    }
   }
 }
 
-void HttpFront::send_from_handler(Connection& c) {
+bool HttpFront::rearm_reading(Connection& c) {
   std::lock_guard lock(c.fd_mutex);
-  if (c.fd_closed) return;
-  while (c.out_pos < c.out.size()) {
-    const ssize_t n = ::send(c.fd, c.out.data() + c.out_pos, c.out.size() - c.out_pos, MSG_NOSIGNAL | MSG_DONTWAIT);
-    if (n > 0) {
-      c.out_pos += static_cast<size_t>(n);
-      continue;
-    }
-    if (n < 0 && errno == EINTR) continue;
-    return;  // full (the loop waits for EPOLLOUT) or an error (the loop's send sees it and closes)
+  if (c.fd_closed) return false;
+  epoll_event ev{};
+  ev.events = kReadEvents;
+  ev.data.fd = c.fd;
+  return ::epoll_ctl(epoll_fd_, EPOLL_CTL_ADD, c.fd, &ev) == 0;
+}
+
+ssize_t HttpFront::send_output(Connection& c, int flags) {
+  const std::size_t head = c.out.size();
+  iovec iov[2];
+  int pieces = 0;
+  if (c.out_pos < head) iov[pieces++] = {c.out.data() + c.out_pos, head - c.out_pos};
+  if (c.body_length > 0) {
+    const std::size_t from = c.out_pos > head ? c.out_pos - head : 0;
+    iov[pieces++] = {const_cast<char*>(c.body->data()) + c.body_offset + from, c.body_length - from};
   }
+  msghdr m{};
+  m.msg_iov = iov;
+  m.msg_iovlen = static_cast<decltype(m.msg_iovlen)>(pieces);
+  const ssize_t n = ::sendmsg(c.fd, &m, flags | MSG_NOSIGNAL);
+  if (n > 0) c.out_pos += static_cast<size_t>(n);
+  return n;
+}
+
+bool HttpFront::send_from_handler(Connection& c) {
+  std::lock_guard lock(c.fd_mutex);
+  if (c.fd_closed) return false;
+  while (c.out_pos < output_size(c.out, c.body_length)) {
+    const ssize_t n = send_output(c, MSG_DONTWAIT);
+    if (n > 0) continue;
+    if (n < 0 && errno == EINTR) continue;
+    return false;  // full (the loop waits for EPOLLOUT) or an error (the loop's send sees it and closes)
+  }
+  return true;
 }
 
 void HttpFront::drain_completions() {
@@ -657,22 +772,26 @@ void HttpFront::drain_completions() {
 void HttpFront::finish_handled(const ConnectionPtr& c) {
   if (!connections_.count(c->fd) || connections_.at(c->fd) != c) return;  // closed meanwhile
   ++c->requests;
+  if (c->rearmed) {  // the handler registered it for reading again (handler_loop)
+    c->rearmed = false;
+    c->registered = true;
+    c->events = kReadEvents;
+  }
   start_writing(c);
 }
 
 void HttpFront::start_writing(const ConnectionPtr& c) {
   c->state = Connection::State::Writing;
-  c->counted_output = c->out.size() - c->out_pos;  // what the handler could not send yet
+  c->counted_output = output_size(c->out, c->body_length) - c->out_pos;  // what the handler could not send yet
   pending_output_bytes_ += c->counted_output;
   c->deadline = Clock::now() + seconds(options_.write_timeout_s);
   on_writable(c);
 }
 
 void HttpFront::on_writable(const ConnectionPtr& c) {
-  while (c->out_pos < c->out.size()) {
-    const ssize_t n = ::send(c->fd, c->out.data() + c->out_pos, c->out.size() - c->out_pos, MSG_NOSIGNAL);
+  while (c->out_pos < output_size(c->out, c->body_length)) {
+    const ssize_t n = send_output(*c, 0);
     if (n > 0) {
-      c->out_pos += static_cast<size_t>(n);
       c->deadline = Clock::now() + seconds(options_.write_timeout_s);  // progress extends the write deadline
       continue;
     }
@@ -691,19 +810,21 @@ void HttpFront::on_writable(const ConnectionPtr& c) {
     ::shutdown(c->fd, SHUT_WR);
     c->state = Connection::State::Draining;
     c->deadline = Clock::now() + std::chrono::seconds(2);
-    watch(c, EPOLLIN | EPOLLRDHUP);
+    watch(c, kReadEvents);
     return;
   }
   c->state = Connection::State::Reading;
   c->idle = c->in.empty();
   c->deadline = Clock::now() + seconds(c->idle ? options_.keep_alive_timeout_s : options_.request_timeout_s);
-  watch(c, EPOLLIN | EPOLLRDHUP);
+  watch(c, kReadEvents);
   advance(c);  // a pipelined request may already be here
 }
 
 void HttpFront::answer_error(const ConnectionPtr& c, int status, const std::string& code, const std::string& message) {
   spdlog::info("{} {} from {}: {}", status, code, c->client, message);
   c->out = error_response(status, code, message);
+  c->body.reset();
+  c->body_length = 0;
   c->out_pos = 0;
   c->close_after_write = true;
   c->in.clear();
@@ -715,6 +836,8 @@ void HttpFront::release_output(const ConnectionPtr& c) {
   c->counted_output = 0;
   c->out.clear();
   c->out.shrink_to_fit();
+  c->body.reset();
+  c->body_length = 0;
   c->out_pos = 0;
 }
 

@@ -19,6 +19,16 @@
 // range per request (multi-range requests are answered whole: no amplification).
 // httplib never compresses: the client's Accept-Encoding reaches handlers as the header
 // X-Scole-Accept-Encoding (kAcceptEncodingHeader) and handlers compress themselves.
+//
+// Prebuilt responses (set_prebuilt): a complete GET without a body may be answered by the event
+// loop itself, without a handler thread and without httplib, when the owner's hook says so
+// (e.g. a stored result held in the result cache: header built for it, body shared with the
+// cache). The loop writes the head and the shared body with one sendmsg of two pieces, so the
+// body is never copied in user space. The hook runs on the loop thread: it must not block (no
+// store query, no lock held for long) and answers nothing it cannot answer exactly as the
+// handler would; everything else (and every request refused by a limit above) goes the
+// ordinary way. It is offered only requests within the output budget that are not the
+// connection's last, so Connection handling stays httplib's.
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -28,9 +38,12 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include <httplib.h>
@@ -54,6 +67,28 @@ struct HttpFrontOptions {
   std::size_t max_pending_output_bytes = 256u << 20;  // responses not yet read by their clients
 };
 
+// A GET as the loop hands it to the prebuilt-response hook: views into the connection's buffer,
+// valid during the call. Header values are trimmed; Accept-Encoding arrives renamed to
+// kAcceptEncodingHeader, as handlers see it.
+struct PrebuiltRequest {
+  std::string_view method, target, version;
+  std::vector<std::pair<std::string_view, std::string_view>> headers;
+  std::size_t head_bytes = 0;  // request line and headers, as received
+};
+
+// A response the loop writes itself: `head` (status line, headers, blank line) followed by
+// `body_length` bytes of `*body` from `body_offset`, sent from that shared buffer (no copy).
+struct PrebuiltResponse {
+  std::string head;
+  std::shared_ptr<const std::string> body;
+  std::size_t body_offset = 0;
+  std::size_t body_length = 0;
+  int status = 200;  // for the log
+};
+
+// Returns a response, or nothing to let the request go to a handler thread as usual.
+using PrebuiltHook = std::function<std::optional<PrebuiltResponse>(const PrebuiltRequest&)>;
+
 // httplib's router with its request processing reachable: process_request parses one request
 // from a stream, routes it and writes the response (protected in httplib 0.11).
 class Router : public httplib::Server {
@@ -72,6 +107,7 @@ struct HttpFrontStats {
   std::uint64_t requests = 0;
   std::uint64_t nodelay_set = 0;        // accepted sockets with TCP_NODELAY on (read back by getsockopt)
   std::uint64_t refused_busy = 0;       // 503: too many unread responses held
+  std::uint64_t prebuilt = 0;           // requests answered by the loop from a prebuilt response (of `requests`)
   std::size_t pending_output_bytes = 0; // responses (or their rest) not yet taken by the kernel
 };
 
@@ -82,6 +118,9 @@ class HttpFront {
   ~HttpFront();
   HttpFront(const HttpFront&) = delete;
   HttpFront& operator=(const HttpFront&) = delete;
+
+  // Installs the prebuilt-response hook (see the top of this file). Call before run().
+  void set_prebuilt(PrebuiltHook hook) { prebuilt_ = std::move(hook); }
 
   // Binds and listens (backlog 1024, SO_REUSEADDR only). Returns the port; throws on failure.
   int bind();
@@ -102,10 +141,19 @@ class HttpFront {
   void on_writable(const ConnectionPtr& c);
   // Looks for a complete request in c->in; dispatches it, answers an error, or waits for more.
   void advance(const ConnectionPtr& c);
+  // One request of c->in: false when nothing more can be done now (waiting, handed on, closed).
+  bool advance_one(const ConnectionPtr& c);
+  bool try_prebuilt(const ConnectionPtr& c, const std::string& in, std::size_t header_end, bool last);
+  // Sends from c's output (head, then its shared body) as far as the socket takes it; the
+  // result of the last send (or 1 when everything is out).
+  static ssize_t send_output(Connection& c, int flags);
   void dispatch(const ConnectionPtr& c, std::string request_bytes, bool last);
   void handler_loop();
   void finish_handled(const ConnectionPtr& c);
-  void send_from_handler(Connection& c);
+  // True when the whole response went out.
+  bool send_from_handler(Connection& c);
+  // From a handler thread: registers c's socket for reading again (it was removed at dispatch).
+  bool rearm_reading(Connection& c);
   void start_writing(const ConnectionPtr& c);
   void answer_error(const ConnectionPtr& c, int status, const std::string& code, const std::string& message);
   void close_connection(const ConnectionPtr& c);
@@ -117,6 +165,7 @@ class HttpFront {
 
   Router& app_;
   const HttpFrontOptions options_;
+  PrebuiltHook prebuilt_;
   int listen_fd_ = -1;
   int epoll_fd_ = -1;
   int wake_fd_ = -1;

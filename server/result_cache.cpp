@@ -2,11 +2,12 @@
 
 namespace scole::server {
 
-std::shared_ptr<const std::string> ResultCache::get(const std::string& id, bool gzip) {
+std::shared_ptr<const std::string> ResultCache::get(const std::string& id, bool gzip, bool count_miss) {
+  const Key key = key_of(id, gzip);
   std::lock_guard lock(mutex_);
-  auto it = entries_.find(key_of(id, gzip));
+  auto it = entries_.find(key);
   if (it == entries_.end()) {
-    ++misses_;
+    if (count_miss) ++misses_;
     return nullptr;
   }
   ++hits_;

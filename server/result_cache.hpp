@@ -6,7 +6,8 @@
 // per request, which kept a 270 KB result at 0.06-0.12 of nginx's requests per second
 // (bench/README.md). Entries are the exact bytes the store holds (identity and gzip forms), keyed
 // by job id, evicted least recently used first when their total would pass the byte budget.
-// Thread-safe; the bytes are shared (a request holds its entry alive while it copies it out).
+// Thread-safe; the bytes are shared and immutable: a response holds its entry alive while it is
+// written (the event loop sends them straight from the entry, server/http_front.hpp).
 #include <cstddef>
 #include <cstdint>
 #include <list>
@@ -30,8 +31,10 @@ class ResultCache {
   // than an eighth of the capacity is not kept: one huge result must not evict all the others.
   explicit ResultCache(std::size_t capacity_bytes) : capacity_(capacity_bytes) {}
 
-  // The form (`gzip` or identity) of job `id`'s result, if held.
-  std::shared_ptr<const std::string> get(const std::string& id, bool gzip);
+  // The form (`gzip` or identity) of job `id`'s result, if held. count_miss false: a miss is
+  // not counted (the caller goes on to a path that asks again: the event loop's prebuilt
+  // response hands a miss to the handler, which counts it).
+  std::shared_ptr<const std::string> get(const std::string& id, bool gzip, bool count_miss = true);
   void put(const std::string& id, bool gzip, std::string bytes);
   ResultCacheStats stats() const;
 

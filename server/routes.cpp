@@ -226,12 +226,53 @@ void require_succeeded(Service& s, const db::JobRecord& rec) {
   if (rec.status == db::kCancelled) throw ApiError(409, "job_cancelled", "job " + rec.id + " was cancelled");
 }
 
-void send_stored_result(httplib::Response& res, bool gzip, std::string bytes) {
+// What cached_result_response builds without httplib: keep the two in step.
+void send_stored_result(httplib::Response& res, bool gzip, const std::string& bytes) {
   res.status = 200;
   res.set_header("Vary", "Accept-Encoding");
   if (gzip) res.set_header("Content-Encoding", "gzip");
-  res.set_content(std::move(bytes), "application/json");
+  res.set_content(bytes, "application/json");  // httplib 0.11 copies whatever it is given
 }
+
+}  // namespace
+
+std::optional<PrebuiltResponse> cached_result_response(Service& s, const std::string& id, bool gzip,
+                                                      const httplib::Headers& default_headers,
+                                                      const std::string& keep_alive) {
+  auto held = s.result_cache().get(id, gzip, /*count_miss=*/false);  // a miss: get_result counts it
+  if (!held) return std::nullopt;
+  // The headers in the order httplib 0.11 adds them for send_stored_result's response to a GET
+  // without Range on a kept-alive connection (a multimap ordered by name, case-insensitively,
+  // equal names in insertion order): the server's default headers (process_request), Vary and
+  // Content-Encoding (send_stored_result), Content-Type (set_content), Content-Length
+  // (apply_ranges), Keep-Alive (write_response_core), then the post-routing handler's second
+  // Vary for an identity body of 1 KiB or more (service.cpp). A test compares these bytes with
+  // what httplib writes for the same result (http_front_test.cpp, PrebuiltResult*).
+  httplib::Headers h;
+  for (const auto& d : default_headers)
+    if (h.find(d.first) == h.end()) h.insert(d);
+  h.emplace("Vary", "Accept-Encoding");
+  if (gzip) h.emplace("Content-Encoding", "gzip");
+  h.emplace("Content-Type", "application/json");
+  h.emplace("Content-Length", std::to_string(held->size()));
+  h.emplace("Keep-Alive", keep_alive);
+  if (!gzip && held->size() >= 1024 && is_compressible("application/json")) h.emplace("Vary", "Accept-Encoding");
+  PrebuiltResponse r;
+  r.head.reserve(256);
+  r.head = "HTTP/1.1 200 OK\r\n";
+  for (const auto& [k, v] : h) {
+    r.head += k;
+    r.head += ": ";
+    r.head += v;
+    r.head += "\r\n";
+  }
+  r.head += "\r\n";
+  r.body_length = held->size();
+  r.body = std::move(held);
+  return r;
+}
+
+namespace {
 
 void get_result(Service& s, const httplib::Request& req, httplib::Response& res) {
   // The client's Accept-Encoding, as the HTTP front end passes it on (it keeps httplib from
@@ -248,7 +289,7 @@ void get_result(Service& s, const httplib::Request& req, httplib::Response& res)
     auto bytes = gzip ? s.store().result_gzip(rec.id) : s.store().result(rec.id);
     if (!bytes) throw ApiError(500, "result_missing", "job " + rec.id + " succeeded but its result is not stored");
     s.result_cache().put(rec.id, gzip, *bytes);
-    return send_stored_result(res, gzip, std::move(*bytes));
+    return send_stored_result(res, gzip, *bytes);
   }
   auto body = s.store().result(rec.id);
   if (!body) throw ApiError(500, "result_missing", "job " + rec.id + " succeeded but its result is not stored");

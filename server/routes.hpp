@@ -2,11 +2,14 @@
 // The route table: one entry per REST route, the single source of both the httplib
 // registration (service.cpp) and the OpenAPI document (api/openapi.cpp).
 #include <functional>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include <httplib.h>
 
 #include "api/openapi.hpp"
+#include "server/http_front.hpp"
 
 namespace scole::server {
 
@@ -19,5 +22,14 @@ struct Route {
 
 // Handlers may throw api::ApiError; the service turns it into the JSON error body.
 std::vector<Route> build_routes(Service& service);
+
+// GET /api/jobs/{id}/result answered from the result cache without a handler (the event loop's
+// prebuilt response, server/http_front.hpp): the same bytes send_stored_result has httplib
+// write, the body shared with the cache; nothing when the form is not cached. The caller has
+// checked the request (policy, no Range, no query, kept alive); `default_headers` and
+// `keep_alive` (the Keep-Alive value) are what the router was given.
+std::optional<PrebuiltResponse> cached_result_response(Service& service, const std::string& id, bool gzip,
+                                                      const httplib::Headers& default_headers,
+                                                      const std::string& keep_alive);
 
 }  // namespace scole::server

@@ -3,6 +3,7 @@
 #include <httplib.h>
 #include <spdlog/spdlog.h>
 
+#include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <map>
@@ -45,6 +46,13 @@ void send_error(httplib::Response& res, int status, const std::string& code, con
   res.status = status;
   res.set_content(api::error_body(code, message, field).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace),
                   "application/json");
+}
+
+bool iequals(std::string_view a, std::string_view b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i)
+    if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i]))) return false;
+  return true;
 }
 
 const char* default_code(int status) {
@@ -131,6 +139,10 @@ int Service::start() {
   fo.max_connections_per_client = config_.max_connections_per_client;
   fo.max_pending_output_bytes = config_.max_pending_output_bytes;
   front_ = std::make_unique<HttpFront>(*router_, fo);
+  keep_alive_header_ = "timeout=" + std::to_string(static_cast<time_t>(config_.keep_alive_timeout_s)) +
+                       ", max=" + std::to_string(static_cast<size_t>(config_.keep_alive_max_requests));
+  if (config_.result_cache_bytes > 0)
+    front_->set_prebuilt([this](const PrebuiltRequest& r) { return prebuilt_response(r); });
   const int port = front_->bind();
   port_ = port;
   workers_->start(config_.api_only ? 0 : config_.workers);
@@ -159,6 +171,37 @@ void Service::stop() {
   workers_->stop();
   front_->stop();  // every client socket is closed now, whatever its client does
   spdlog::info("stopped");
+}
+
+std::optional<PrebuiltResponse> Service::prebuilt_response(const PrebuiltRequest& r) const {
+  // Only what is answered exactly as the route would: GET /api/jobs/{id}/result, HTTP/1.1,
+  // no query or fragment, no Range (httplib cuts it) and no Connection header (httplib decides
+  // about closing), the request policy passed, the form held in the result cache. Anything
+  // else, a refusal included, goes to a handler.
+  static constexpr std::string_view kPrefix = "/api/jobs/", kSuffix = "/result";
+  if (r.method != "GET" || r.version != "HTTP/1.1" || r.head_bytes > 8192) return std::nullopt;
+  const std::string_view t = r.target;
+  if (t.size() <= kPrefix.size() + kSuffix.size() || t.substr(0, kPrefix.size()) != kPrefix ||
+      t.substr(t.size() - kSuffix.size()) != kSuffix)
+    return std::nullopt;
+  const std::string_view id = t.substr(kPrefix.size(), t.size() - kPrefix.size() - kSuffix.size());
+  if (id.size() > 64) return std::nullopt;
+  for (char ch : id)  // the route's ([A-Za-z0-9_-]{1,64})
+    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_' && ch != '-') return std::nullopt;
+  httplib::Request req;
+  req.method = "GET";
+  req.version = "HTTP/1.1";
+  req.target = req.path = std::string(t);
+  for (const auto& [name, value] : r.headers) {
+    // httplib drops a header with an empty value and URL-decodes values: leave those to it.
+    if (value.empty() || value.find('%') != std::string_view::npos) return std::nullopt;
+    std::string n(name);
+    if (iequals(n, "Connection") || iequals(n, "Range")) return std::nullopt;
+    req.headers.emplace(std::move(n), std::string(value));
+  }
+  if (policy_.check(req)) return std::nullopt;
+  const bool gzip = accepts_gzip(req.get_header_value(kAcceptEncodingHeader));
+  return cached_result_response(const_cast<Service&>(*this), std::string(id), gzip, default_headers_, keep_alive_header_);
 }
 
 void Service::install_routes() {
@@ -245,7 +288,8 @@ void Service::install_routes() {
   });
 
   if (!config_.cors_origin.empty()) {
-    svr.set_default_headers({{"Access-Control-Allow-Origin", config_.cors_origin}, {"Vary", "Origin"}});
+    default_headers_ = {{"Access-Control-Allow-Origin", config_.cors_origin}, {"Vary", "Origin"}};
+    svr.set_default_headers(default_headers_);
     svr.Options("/api/.*", [](const httplib::Request&, httplib::Response& res) {
       res.status = 204;
       res.set_header("Access-Control-Allow-Methods", "GET, POST, DELETE, OPTIONS");

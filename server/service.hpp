@@ -6,6 +6,7 @@
 #include <chrono>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -61,6 +62,8 @@ class Service {
 
  private:
   void install_routes();
+  // The event loop's prebuilt responses (server/http_front.hpp): a cached stored result.
+  std::optional<PrebuiltResponse> prebuilt_response(const PrebuiltRequest& request) const;
 
   ServiceConfig config_;
   std::unique_ptr<db::JobStore> store_;
@@ -72,6 +75,8 @@ class Service {
   std::unique_ptr<HttpFront> front_;  // sockets, deadlines, limits (server/http_front.hpp)
   std::vector<api::RouteDoc> route_docs_;
   RequestPolicy policy_;
+  httplib::Headers default_headers_;  // the router's default headers (CORS), for prebuilt responses
+  std::string keep_alive_header_;     // the router's Keep-Alive value, for prebuilt responses
   std::string web_root_;
   int port_ = -1;
   std::chrono::steady_clock::time_point started_at_;

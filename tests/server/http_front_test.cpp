@@ -406,3 +406,200 @@ TEST_F(HttpFrontTest, ResponsesAreSentWithTcpNoDelayInOneWrite) {
 }
 
 }  // namespace
+
+// ---- prebuilt responses: a cached stored result answered by the event loop (server/http_front.hpp)
+
+namespace {
+
+std::string get_request(const std::string& target, const std::string& extra_headers = "") {
+  return "GET " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\n" + extra_headers + "\r\n";
+}
+
+// Reads `count` whole responses (each framed by its Content-Length) from `s`.
+std::vector<std::string> read_responses(const RawSocket& s, std::size_t count, double timeout_s = 10) {
+  std::vector<std::string> out;
+  std::string buf;
+  const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
+  while (out.size() < count && Clock::now() < end) {
+    const auto head_end = buf.find("\r\n\r\n");
+    if (head_end != std::string::npos) {
+      std::size_t length = 0;
+      const auto cl = buf.find("Content-Length: ");
+      if (cl != std::string::npos && cl < head_end) length = std::stoul(buf.substr(cl + 16));
+      if (buf.size() >= head_end + 4 + length) {
+        out.push_back(buf.substr(0, head_end + 4 + length));
+        buf.erase(0, head_end + 4 + length);
+        continue;
+      }
+    }
+    pollfd p{s.fd, POLLIN, 0};
+    if (::poll(&p, 1, 20) <= 0) continue;
+    char chunk[65536];
+    const ssize_t n = ::recv(s.fd, chunk, sizeof chunk, 0);
+    if (n <= 0) break;
+    buf.append(chunk, static_cast<size_t>(n));
+  }
+  return out;
+}
+
+std::string body_of(const std::string& response) { return response.substr(response.find("\r\n\r\n") + 4); }
+
+}  // namespace
+
+struct PrebuiltResultTest : HttpFrontTest {
+  std::string big, small;  // job ids: a result of about 200 KB, and one under 1 KiB
+  void start_with_results(scole::server::ServiceConfig cfg) {
+    svc.reset();  // one service per database file
+    start(cfg);
+    auto c = svc->client();
+    if (!cfg.token.empty()) c.set_bearer_token_auth(cfg.token);
+    json spec = selftest_spec(2, 0);
+    spec["params"]["result_kb"] = 200;
+    big = submit(c, spec);
+    small = submit(c, selftest_spec(1, 0));
+    ASSERT_EQ(wait_for(c, big)["status"], "succeeded");
+    ASSERT_EQ(wait_for(c, small)["status"], "succeeded");
+  }
+  std::string url(const std::string& id) const { return "/api/jobs/" + id + "/result"; }
+  std::uint64_t prebuilt() const { return svc->service->http_stats().prebuilt; }
+  // One request on a fresh connection: the whole response.
+  std::string fetch(const std::string& request) const {
+    RawSocket s(svc->port);
+    s.send(request);
+    auto r = read_responses(s, 1);
+    return r.empty() ? std::string() : r[0];
+  }
+};
+
+// The loop's answer must be the handler's, byte for byte: identity (with the post-routing
+// handler's second Vary above 1 KiB) and gzip, with and without the CORS default headers.
+TEST_F(PrebuiltResultTest, TheLoopsAnswerIsTheHandlersByteForByte) {
+  for (const std::string cors : {"", "http://lab.example"}) {
+    auto cfg = config();
+    cfg.cors_origin = cors;
+    start_with_results(cfg);
+    for (const std::string& id : {big, small}) {
+      for (const std::string enc : {"", "Accept-Encoding: gzip\r\n"}) {
+        const auto before = prebuilt();
+        const std::string from_store = fetch(get_request(url(id), enc));  // a miss: the handler reads the store
+        EXPECT_EQ(prebuilt(), before) << "the first read is the handler's";
+        // A cache hit on the handler's path: a Connection header keeps a request off the loop's.
+        const std::string from_handler = fetch(get_request(url(id), enc + "Connection: keep-alive\r\n"));
+        EXPECT_EQ(prebuilt(), before);
+        const std::string from_loop = fetch(get_request(url(id), enc));
+        EXPECT_EQ(prebuilt(), before + 1) << "a cached result comes from the loop";
+        ASSERT_EQ(status_of(from_store), 200) << from_store.substr(0, 300);
+        EXPECT_EQ(from_loop, from_store) << "cors '" << cors << "' " << enc << " " << from_loop.substr(0, 300);
+        EXPECT_EQ(from_loop, from_handler);
+        const std::string head = from_loop.substr(0, from_loop.find("\r\n\r\n"));
+        EXPECT_EQ(head.find("Content-Encoding: gzip") != std::string::npos, !enc.empty()) << head;
+        EXPECT_EQ(head.find("Access-Control-Allow-Origin: " + cors) != std::string::npos, !cors.empty()) << head;
+        if (!enc.empty()) EXPECT_EQ(json::parse(gunzip(body_of(from_loop)))["steps"], id == big ? 2 : 1);
+        if (enc.empty()) EXPECT_EQ(json::parse(body_of(from_loop))["steps"], id == big ? 2 : 1);
+      }
+    }
+    EXPECT_GT(body_of(fetch(get_request(url(big)))).size(), 200u * 1000);
+    EXPECT_LT(body_of(fetch(get_request(url(small)))).size(), 1024u);
+  }
+}
+
+// What the loop cannot answer exactly goes to the handler, with httplib's semantics.
+TEST_F(PrebuiltResultTest, RangeCloseQueriesHeadAndEncodedPathsGoToTheHandler) {
+  start_with_results(config());
+  const std::string whole = fetch(get_request(url(big)));  // cached now
+  const std::string body = body_of(whole);
+  const auto before = prebuilt();
+
+  const std::string ranged = fetch(get_request(url(big), "Range: bytes=10-19\r\n"));
+  EXPECT_NE(ranged.find("Content-Range: bytes 10-19/" + std::to_string(body.size())), std::string::npos) << ranged.substr(0, 300);
+  EXPECT_EQ(body_of(ranged), body.substr(10, 10));
+
+  RawSocket s(svc->port);
+  s.send(get_request(url(big), "Connection: close\r\n"));
+  const auto closing = read_responses(s, 1);
+  ASSERT_EQ(closing.size(), 1u);
+  EXPECT_NE(closing[0].find("Connection: close"), std::string::npos) << closing[0].substr(0, 300);
+  EXPECT_EQ(body_of(closing[0]), body);
+  EXPECT_TRUE(s.closed_within(5));
+
+  EXPECT_EQ(json::parse(body_of(fetch(get_request(url(big) + "?fields=steps")))), json({{"steps", 2}}));
+  const std::string encoded = "/api/jobs/" + big + "/resul%74";  // httplib decodes the path
+  EXPECT_EQ(body_of(fetch(get_request(encoded))), body);
+  RawSocket h(svc->port);
+  h.send("HEAD " + url(big) + " HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n");
+  const std::string head = h.read(5, "\r\n\r\n");
+  EXPECT_EQ(status_of(head), 200) << head;
+  EXPECT_EQ(prebuilt(), before) << "none of these is the loop's";
+}
+
+// The request policy holds on the loop's path: token, Host, Origin.
+TEST_F(PrebuiltResultTest, ACachedResultStillNeedsTheTokenAndAnAllowedHostAndOrigin) {
+  auto cfg = config();
+  cfg.token = "s3cret";
+  start_with_results(cfg);
+  const std::string auth = "Authorization: Bearer s3cret\r\n";
+  const std::string ok = fetch(get_request(url(big), auth));  // cached now
+  ASSERT_EQ(status_of(ok), 200);
+  const auto before = prebuilt();
+  EXPECT_EQ(status_of(fetch(get_request(url(big)))), 401);
+  EXPECT_EQ(status_of(fetch(get_request(url(big), "X-Scole-Token: wrong\r\n"))), 401);
+  EXPECT_EQ(status_of(fetch("GET " + url(big) + " HTTP/1.1\r\nHost: evil.example\r\n" + auth + "\r\n")), 403);
+  EXPECT_EQ(status_of(fetch(get_request(url(big), auth + "Origin: http://evil.example\r\n"))), 403);
+  EXPECT_EQ(prebuilt(), before) << "refusals are the handler's";
+  EXPECT_EQ(fetch(get_request(url(big), auth)), ok);
+  EXPECT_EQ(fetch(get_request(url(big), "X-Scole-Token: s3cret\r\n")), ok);
+  EXPECT_EQ(prebuilt(), before + 2);
+}
+
+// Pipelined: the loop answers many cached results with a handler's request and a small result
+// among them, in order and whole, to a client that starts reading late (so the server's sends
+// fill the socket and the rest goes out on EPOLLOUT, from the middle of a shared body).
+TEST_F(PrebuiltResultTest, PipelinedPrebuiltResponsesComeWholeAndInOrderToALateReader) {
+  start_with_results(config());
+  const std::string big_response = fetch(get_request(url(big)));
+  const std::string small_response = fetch(get_request(url(small)));
+  const auto before = prebuilt();
+  RawSocket s(svc->port);
+  std::string pipeline;
+  const int n = 40;  // 8 MB of responses: more than the socket buffers hold
+  for (int i = 0; i < n; ++i)
+    pipeline += i == 7 ? get_request("/api/health") : i == 20 ? get_request(url(small)) : get_request(url(big));
+  s.send(pipeline);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const auto got = read_responses(s, n, 30);
+  ASSERT_EQ(got.size(), static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    if (i == 7) {
+      EXPECT_EQ(json::parse(body_of(got[7]))["status"], "ok");
+    } else {
+      EXPECT_EQ(got[static_cast<size_t>(i)], i == 20 ? small_response : big_response) << i;
+    }
+  }
+  EXPECT_EQ(prebuilt(), before + n - 1);
+  s.send(get_request(url(small)));  // the connection stays open
+  const auto again = read_responses(s, 1);
+  ASSERT_EQ(again.size(), 1u);
+  EXPECT_EQ(again[0], small_response);
+}
+
+// The memory budget for unread responses holds for the loop's answers too.
+TEST_F(PrebuiltResultTest, ACachedResultIsRefusedWhileTooManyResponsesAreUnread) {
+  auto cfg = config();
+  cfg.max_pending_output_bytes = 1u << 20;
+  write_file(dir.path / "web" / "js" / "huge.js", std::string(8u << 20, 'x'));
+  start_with_results(cfg);
+  ASSERT_EQ(status_of(fetch(get_request(url(big)))), 200);  // cached now
+  RawSocket stalled(svc->port);
+  int small_buf = 4096;
+  ::setsockopt(stalled.fd, SOL_SOCKET, SO_RCVBUF, &small_buf, sizeof small_buf);
+  stalled.send(get_request("/js/huge.js"));  // and never read
+  const auto end = Clock::now() + std::chrono::seconds(10);
+  while (svc->service->http_stats().pending_output_bytes <= cfg.max_pending_output_bytes && Clock::now() < end)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_GT(svc->service->http_stats().pending_output_bytes, cfg.max_pending_output_bytes);
+  const auto before = prebuilt();
+  const std::string refused = fetch(get_request(url(big)));
+  EXPECT_EQ(status_of(refused), 503) << refused.substr(0, 300);
+  EXPECT_NE(refused.find("\"busy\""), std::string::npos) << refused.substr(0, 300);
+  EXPECT_EQ(prebuilt(), before);
+}
