@@ -256,6 +256,7 @@ struct HttpFront::Connection {
   std::size_t out_pos = 0;  // of out.size() + body_length
   bool advancing = false;   // advance() is running for this connection (no recursion)
   bool rearmed = false;     // the handler registered the socket for reading again (under done_mutex_)
+  bool pipelined = false;   // at dispatch, c->in held more (the loop must take it up at once)
   std::size_t counted_output = 0;  // bytes of `out` counted in pending_output_bytes_
   bool close_after_write = false;
   // The handler thread sends the response itself as far as the socket takes it (one wake-up of
@@ -659,6 +660,7 @@ void HttpFront::dispatch(const ConnectionPtr& c, std::string request_bytes, bool
     return;
   }
   c->state = Connection::State::Handling;
+  c->pipelined = !c->in.empty();
   c->request = std::move(request_bytes);
   c->last = last;
   watch(c, 0);  // nothing to read until the response is out
@@ -707,12 +709,13 @@ void HttpFront::handler_loop() {
     }
     bool rearmed = false;
     {
-      // Sent whole on a connection that stays open: the handler watches for the next request
-      // itself, so the loop need not be woken for this completion (it books it at its next
-      // wake-up: that request's event, or its 50 ms tick). Under done_mutex_, so the loop sees
-      // the completion no later than any event the new registration brings.
+      // Sent whole on a connection that stays open with no pipelined request waiting: the
+      // handler watches for the next request itself, so the loop need not be woken for this
+      // completion (it books it at its next wake-up: that request's event, or its 50 ms tick).
+      // Under done_mutex_, so the loop sees the completion no later than any event the new
+      // registration brings.
       std::lock_guard lock(done_mutex_);
-      if (sent_whole && !c->close_after_write) rearmed = c->rearmed = rearm_reading(*c);
+      if (sent_whole && !c->close_after_write && !c->pipelined) rearmed = c->rearmed = rearm_reading(*c);
       done_.push_back(std::move(c));
     }
     if (!rearmed) {

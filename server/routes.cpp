@@ -110,24 +110,19 @@ db::JobRecord must_get(Service& s, const std::string& id) {
 
 // ---- handlers ------------------------------------------------------------------------
 
-void health(Service& s, const httplib::Request&, httplib::Response& res) {
-  std::string why;
-  const bool db_ok = s.store().ping(&why);
-  if (!db_ok) {
-    spdlog::error("health: the database {} cannot be read: {}", s.store().path(), why);
-    res.set_header("Retry-After", "5");
-    throw ApiError(503, "database_unavailable", "the database cannot be read (see the server log)");
-  }
+}  // namespace
+
+// The health document: the store's part as read by the last health request (`st`), the rest live.
+std::string health_body(Service& s, const StoreHealth& st) {
   json kinds = json::array();
   for (const auto& k : api::job_kinds()) kinds.push_back(k.name);
   const auto& c = s.config();
   const StoreWriteHealth store_writes = s.workers().store_write_health();
   const ResultCacheStats cache = s.result_cache().stats();
-  const auto jobs = s.store().count_by_status();
+  const auto& jobs = st.jobs;
   // PostgreSQL: the queue is the store's queued jobs, shared by every process.
   const std::size_t queue_depth = s.shared_store() ? static_cast<std::size_t>(jobs.at(db::kQueued)) : s.queue().depth();
-  send_json(res, 200,
-            {{"status", store_writes.degraded ? "degraded" : "ok"},
+  return dump({{"status", store_writes.degraded ? "degraded" : "ok"},
              {"store",
               {{"write_failures", store_writes.write_failures},
                {"last_write_error", store_writes.last_write_error ? json(*store_writes.last_write_error) : json(nullptr)},
@@ -135,8 +130,8 @@ void health(Service& s, const httplib::Request&, httplib::Response& res) {
              {"version", SCOLE_VERSION},
              // Names only: the health route needs no token, and paths tell a stranger too much.
              {"database", std::filesystem::path(s.store().path()).filename().string()},
-             {"database_ok", db_ok},
-             {"schema_version", s.store().schema_version()},
+             {"database_ok", true},
+             {"schema_version", st.schema_version},
              {"workers", s.worker_count()},
              {"queue_depth", queue_depth},
              {"queue", {{"depth", queue_depth}, {"capacity", s.queue().capacity()}, {"running", s.workers().running()}}},
@@ -160,6 +155,25 @@ void health(Service& s, const httplib::Request&, httplib::Response& res) {
                {"max_attempts", c.max_attempts}}}});
 }
 
+namespace {
+
+void health(Service& s, const httplib::Request&, httplib::Response& res) {
+  std::string why;
+  const bool db_ok = s.store().ping(&why);
+  if (!db_ok) {
+    s.forget_store_health();  // the loop answers no health until a handler has read the store again
+    spdlog::error("health: the database {} cannot be read: {}", s.store().path(), why);
+    res.set_header("Retry-After", "5");
+    throw ApiError(503, "database_unavailable", "the database cannot be read (see the server log)");
+  }
+  StoreHealth st;
+  st.schema_version = s.store().schema_version();
+  st.jobs = s.store().count_by_status();
+  res.status = 200;
+  res.set_content(health_body(s, st), "application/json");
+  s.note_store_health(std::move(st));
+}
+
 void submit(Service& s, const httplib::Request& req, httplib::Response& res) {
   const bool use_cache = bool_query(req, "cache", true);
   if (req.body.empty()) throw ApiError(400, "invalid_json", "the request body is empty: send a job spec {kind, model, params}");
@@ -176,6 +190,7 @@ void submit(Service& s, const httplib::Request& req, httplib::Response& res) {
   const std::string hash = db::sha256_hex(canonical);
   const std::string kind = normalized.at("kind").get<std::string>();
 
+  s.forget_store_health();  // health's job counts change now (counted again by the next health)
   if (use_cache)
     if (auto rec = s.store().create_from_cache(kind, canonical, hash)) {
       res.set_header("Location", "/api/jobs/" + rec->id);
@@ -236,6 +251,53 @@ void send_stored_result(httplib::Response& res, bool gzip, const std::string& by
 
 }  // namespace
 
+namespace {
+
+// Status line and headers as httplib 0.11's write_response_core writes them (detail::write_headers).
+std::string response_head(const httplib::Headers& h) {
+  std::string head = "HTTP/1.1 200 OK\r\n";
+  for (const auto& [k, v] : h) {
+    head += k;
+    head += ": ";
+    head += v;
+    head += "\r\n";
+  }
+  head += "\r\n";
+  return head;
+}
+
+httplib::Headers with_defaults(const httplib::Headers& default_headers) {
+  httplib::Headers h;  // process_request: the server's default headers first
+  for (const auto& d : default_headers)
+    if (h.find(d.first) == h.end()) h.insert(d);
+  return h;
+}
+
+}  // namespace
+
+std::optional<PrebuiltResponse> health_response(Service& s, bool gzip, const httplib::Headers& default_headers,
+                                                const std::string& keep_alive) {
+  auto st = s.recent_store_health();
+  if (!st) return std::nullopt;
+  auto body = std::make_shared<const std::string>(health_body(s, *st));
+  // The post-routing handler (service.cpp) gzips a body of 1 KiB or more for a client that
+  // takes gzip: that stays the handler's.
+  const bool big = body->size() >= 1024;
+  if (big && gzip) return std::nullopt;
+  // health(): set_content; write_response_core: Content-Length (apply_ranges), Keep-Alive; the
+  // post-routing handler: Vary for a body of 1 KiB or more.
+  httplib::Headers h = with_defaults(default_headers);
+  h.emplace("Content-Type", "application/json");
+  h.emplace("Content-Length", std::to_string(body->size()));
+  h.emplace("Keep-Alive", keep_alive);
+  if (big) h.emplace("Vary", "Accept-Encoding");
+  PrebuiltResponse r;
+  r.head = response_head(h);
+  r.body_length = body->size();
+  r.body = std::move(body);
+  return r;
+}
+
 std::optional<PrebuiltResponse> cached_result_response(Service& s, const std::string& id, bool gzip,
                                                       const httplib::Headers& default_headers,
                                                       const std::string& keep_alive) {
@@ -248,9 +310,7 @@ std::optional<PrebuiltResponse> cached_result_response(Service& s, const std::st
   // (apply_ranges), Keep-Alive (write_response_core), then the post-routing handler's second
   // Vary for an identity body of 1 KiB or more (service.cpp). A test compares these bytes with
   // what httplib writes for the same result (http_front_test.cpp, PrebuiltResult*).
-  httplib::Headers h;
-  for (const auto& d : default_headers)
-    if (h.find(d.first) == h.end()) h.insert(d);
+  httplib::Headers h = with_defaults(default_headers);
   h.emplace("Vary", "Accept-Encoding");
   if (gzip) h.emplace("Content-Encoding", "gzip");
   h.emplace("Content-Type", "application/json");
@@ -258,15 +318,7 @@ std::optional<PrebuiltResponse> cached_result_response(Service& s, const std::st
   h.emplace("Keep-Alive", keep_alive);
   if (!gzip && held->size() >= 1024 && is_compressible("application/json")) h.emplace("Vary", "Accept-Encoding");
   PrebuiltResponse r;
-  r.head.reserve(256);
-  r.head = "HTTP/1.1 200 OK\r\n";
-  for (const auto& [k, v] : h) {
-    r.head += k;
-    r.head += ": ";
-    r.head += v;
-    r.head += "\r\n";
-  }
-  r.head += "\r\n";
+  r.head = response_head(h);
   r.body_length = held->size();
   r.body = std::move(held);
   return r;
@@ -349,6 +401,7 @@ void list_jobs(Service& s, const httplib::Request& req, httplib::Response& res) 
 
 void cancel_job(Service& s, const httplib::Request& req, httplib::Response& res) {
   const std::string id = req.matches[1];
+  s.forget_store_health();
   auto rec = must_get(s, id);
   if (db::is_terminal_status(rec.status))
     throw ApiError(409, "already_finished", "job " + id + " has already finished (" + rec.status + ")");

@@ -32,4 +32,15 @@ std::optional<PrebuiltResponse> cached_result_response(Service& service, const s
                                                       const httplib::Headers& default_headers,
                                                       const std::string& keep_alive);
 
+// GET /api/health from the store's part read by a recent health request (Service::
+// recent_store_health) and the rest live, as the handler writes it; nothing without a recent
+// reading (the handler reads the store, and answers 503 if it cannot) or when the handler
+// would gzip it.
+std::optional<PrebuiltResponse> health_response(Service& service, bool gzip, const httplib::Headers& default_headers,
+                                                const std::string& keep_alive);
+
+struct StoreHealth;
+// The health document (JSON text), shared by the handler and health_response.
+std::string health_body(Service& service, const StoreHealth& store_part);
+
 }  // namespace scole::server

@@ -95,6 +95,23 @@ double Service::uptime_s() const {
 
 const std::string& Service::web_root() const { return web_root_; }
 
+std::optional<StoreHealth> Service::recent_store_health() const {
+  std::lock_guard lock(store_health_mutex_);
+  if (!store_health_ || std::chrono::steady_clock::now() - store_health_at_ >= kStoreHealthTtl) return std::nullopt;
+  return store_health_;
+}
+
+void Service::note_store_health(StoreHealth h) {
+  std::lock_guard lock(store_health_mutex_);
+  store_health_ = std::move(h);
+  store_health_at_ = std::chrono::steady_clock::now();
+}
+
+void Service::forget_store_health() {
+  std::lock_guard lock(store_health_mutex_);
+  store_health_.reset();
+}
+
 int Service::start() {
   started_at_ = std::chrono::steady_clock::now();
   db::JobStoreOptions store_options;
@@ -141,8 +158,7 @@ int Service::start() {
   front_ = std::make_unique<HttpFront>(*router_, fo);
   keep_alive_header_ = "timeout=" + std::to_string(static_cast<time_t>(config_.keep_alive_timeout_s)) +
                        ", max=" + std::to_string(static_cast<size_t>(config_.keep_alive_max_requests));
-  if (config_.result_cache_bytes > 0)
-    front_->set_prebuilt([this](const PrebuiltRequest& r) { return prebuilt_response(r); });
+  front_->set_prebuilt([this](const PrebuiltRequest& r) { return prebuilt_response(r); });
   const int port = front_->bind();
   port_ = port;
   workers_->start(config_.api_only ? 0 : config_.workers);
@@ -173,21 +189,25 @@ void Service::stop() {
   spdlog::info("stopped");
 }
 
-std::optional<PrebuiltResponse> Service::prebuilt_response(const PrebuiltRequest& r) const {
-  // Only what is answered exactly as the route would: GET /api/jobs/{id}/result, HTTP/1.1,
-  // no query or fragment, no Range (httplib cuts it) and no Connection header (httplib decides
-  // about closing), the request policy passed, the form held in the result cache. Anything
-  // else, a refusal included, goes to a handler.
-  static constexpr std::string_view kPrefix = "/api/jobs/", kSuffix = "/result";
+std::optional<PrebuiltResponse> Service::prebuilt_response(const PrebuiltRequest& r) {
+  // Only what is answered exactly as the route would: GET /api/health (with a recent store
+  // reading) or GET /api/jobs/{id}/result (held in the result cache), HTTP/1.1, no query or
+  // fragment, no Range (httplib cuts it) and no Connection header (httplib decides about
+  // closing), the request policy passed. Anything else, a refusal included, goes to a handler.
+  static constexpr std::string_view kPrefix = "/api/jobs/", kSuffix = "/result", kHealth = "/api/health";
   if (r.method != "GET" || r.version != "HTTP/1.1" || r.head_bytes > 8192) return std::nullopt;
   const std::string_view t = r.target;
-  if (t.size() <= kPrefix.size() + kSuffix.size() || t.substr(0, kPrefix.size()) != kPrefix ||
-      t.substr(t.size() - kSuffix.size()) != kSuffix)
-    return std::nullopt;
-  const std::string_view id = t.substr(kPrefix.size(), t.size() - kPrefix.size() - kSuffix.size());
-  if (id.size() > 64) return std::nullopt;
-  for (char ch : id)  // the route's ([A-Za-z0-9_-]{1,64})
-    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_' && ch != '-') return std::nullopt;
+  const bool is_health = t == kHealth;
+  std::string_view id;
+  if (!is_health) {
+    if (t.size() <= kPrefix.size() + kSuffix.size() || t.substr(0, kPrefix.size()) != kPrefix ||
+        t.substr(t.size() - kSuffix.size()) != kSuffix)
+      return std::nullopt;
+    id = t.substr(kPrefix.size(), t.size() - kPrefix.size() - kSuffix.size());
+    if (id.size() > 64) return std::nullopt;
+    for (char ch : id)  // the route's ([A-Za-z0-9_-]{1,64})
+      if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_' && ch != '-') return std::nullopt;
+  }
   httplib::Request req;
   req.method = "GET";
   req.version = "HTTP/1.1";
@@ -201,7 +221,9 @@ std::optional<PrebuiltResponse> Service::prebuilt_response(const PrebuiltRequest
   }
   if (policy_.check(req)) return std::nullopt;
   const bool gzip = accepts_gzip(req.get_header_value(kAcceptEncodingHeader));
-  return cached_result_response(const_cast<Service&>(*this), std::string(id), gzip, default_headers_, keep_alive_header_);
+  auto& self = *this;
+  if (is_health) return health_response(self, gzip, default_headers_, keep_alive_header_);
+  return cached_result_response(self, std::string(id), gzip, default_headers_, keep_alive_header_);
 }
 
 void Service::install_routes() {

@@ -4,6 +4,8 @@
 //   Service s(cfg); int port = s.start(); std::thread t([&]{ s.run(); }); ... s.stop(); t.join();
 #include <atomic>
 #include <chrono>
+#include <cstdint>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -28,8 +30,20 @@ class WorkerPool;
 class StaticFiles;
 struct Route;
 
+// The part of /api/health read from the store (routes.cpp), kept briefly for the event loop.
+struct StoreHealth {
+  std::map<std::string, std::int64_t> jobs;  // count_by_status
+  int schema_version = 0;
+};
+
 class Service {
  public:
+  // How long the store's part of a health reading may answer health on the event loop
+  // (its job counts are at most this old; a database that cannot be read is reported by
+  // the next handler's reading, at most this much later). Submitting or cancelling a job
+  // forgets it at once.
+  static constexpr std::chrono::milliseconds kStoreHealthTtl{50};
+
   explicit Service(ServiceConfig config);
   ~Service();
   Service(const Service&) = delete;
@@ -58,12 +72,16 @@ class Service {
   WorkerPool& workers() { return *workers_; }
   ResultCache& result_cache() { return result_cache_; }
   double uptime_s() const;
+  // The store's part of the last health reading if it is younger than kStoreHealthTtl.
+  std::optional<StoreHealth> recent_store_health() const;
+  void note_store_health(StoreHealth h);
+  void forget_store_health();
   const std::string& web_root() const;
 
  private:
   void install_routes();
   // The event loop's prebuilt responses (server/http_front.hpp): a cached stored result.
-  std::optional<PrebuiltResponse> prebuilt_response(const PrebuiltRequest& request) const;
+  std::optional<PrebuiltResponse> prebuilt_response(const PrebuiltRequest& request);
 
   ServiceConfig config_;
   std::unique_ptr<db::JobStore> store_;
@@ -75,6 +93,9 @@ class Service {
   std::unique_ptr<HttpFront> front_;  // sockets, deadlines, limits (server/http_front.hpp)
   std::vector<api::RouteDoc> route_docs_;
   RequestPolicy policy_;
+  mutable std::mutex store_health_mutex_;
+  std::optional<StoreHealth> store_health_;
+  std::chrono::steady_clock::time_point store_health_at_;
   httplib::Headers default_headers_;  // the router's default headers (CORS), for prebuilt responses
   std::string keep_alive_header_;     // the router's Keep-Alive value, for prebuilt responses
   std::string web_root_;

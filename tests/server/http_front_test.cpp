@@ -11,7 +11,9 @@
 #include <zlib.h>
 
 #include <future>
+#include <sstream>
 
+#include "db/sqlite.hpp"
 #include "test_support.hpp"
 
 using namespace scole::test;
@@ -601,5 +603,79 @@ TEST_F(PrebuiltResultTest, ACachedResultIsRefusedWhileTooManyResponsesAreUnread)
   const std::string refused = fetch(get_request(url(big)));
   EXPECT_EQ(status_of(refused), 503) << refused.substr(0, 300);
   EXPECT_NE(refused.find("\"busy\""), std::string::npos) << refused.substr(0, 300);
+  EXPECT_EQ(prebuilt(), before);
+}
+
+// Health on the loop: the store's part from the last handler's reading (at most
+// Service::kStoreHealthTtl old), the rest live; the same document and headers as the handler's.
+TEST_F(PrebuiltResultTest, HealthFromTheLoopIsTheHandlersDocument) {
+  for (const std::string cors : {"", "http://lab.example"}) {
+    auto cfg = config();
+    cfg.cors_origin = cors;
+    start_with_results(cfg);
+    ASSERT_EQ(status_of(fetch(get_request(url(big)))), 200);
+    // The second right after the first: the handler reads the store, the loop answers the next
+    // (unless the machine stalled the loop past the TTL: then try again).
+    std::vector<std::string> got;
+    bool from_loop = false;
+    for (int attempt = 0; attempt < 5 && !from_loop; ++attempt) {
+      std::this_thread::sleep_for(scole::server::Service::kStoreHealthTtl);  // no reading left
+      const auto before = prebuilt();
+      RawSocket s(svc->port);
+      s.send(get_request("/api/health") + get_request("/api/health"));
+      got = read_responses(s, 2);
+      ASSERT_EQ(got.size(), 2u);
+      from_loop = prebuilt() == before + 1;
+    }
+    EXPECT_TRUE(from_loop) << "the loop never answered health";
+    json a = json::parse(body_of(got[0])), b = json::parse(body_of(got[1]));
+    EXPECT_LE(a["uptime_s"].get<double>(), b["uptime_s"].get<double>());
+    a.erase("uptime_s");
+    b.erase("uptime_s");
+    EXPECT_EQ(a, b);
+    EXPECT_EQ(b["database_ok"], true);
+    EXPECT_GE(b["jobs"]["succeeded"].get<int>(), 2);
+    EXPECT_EQ(b["result_cache"]["hits"], 0) << "live: the cache's figures now";
+    auto head_lines = [](const std::string& r) {
+      std::vector<std::string> lines;
+      std::stringstream ss(r.substr(0, r.find("\r\n\r\n")));
+      for (std::string l; std::getline(ss, l);)
+        if (l.rfind("Content-Length:", 0) != 0) lines.push_back(l);  // uptime_s has its own digits
+      return lines;
+    };
+    EXPECT_EQ(head_lines(got[0]), head_lines(got[1])) << got[1].substr(0, 300);
+    EXPECT_EQ(head_lines(got[1])[0], "HTTP/1.1 200 OK\r");
+  }
+}
+
+// Submitting forgets the reading (the next health counts the new job), and a database that
+// cannot be read is reported by health once the reading is older than the TTL.
+TEST_F(PrebuiltResultTest, HealthCountsANewJobAtOnceAndReportsAnUnreadableDatabase) {
+  start_with_results(config());
+  const std::string post_body = selftest_spec(500, 10).dump();
+  RawSocket s(svc->port);
+  s.send(get_request("/api/health") + "POST /api/jobs?cache=false HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\nContent-Length: " +
+         std::to_string(post_body.size()) + "\r\n\r\n" + post_body + get_request("/api/health"));
+  const auto got = read_responses(s, 3);
+  ASSERT_EQ(got.size(), 3u);
+  ASSERT_EQ(status_of(got[1]), 202) << got[1];
+  auto total = [](const json& h) {
+    std::int64_t n = 0;
+    for (auto& [k, v] : h["jobs"].items()) n += v.get<std::int64_t>();
+    return n;
+  };
+  EXPECT_EQ(total(json::parse(body_of(got[2]))), total(json::parse(body_of(got[0]))) + 1);
+
+  ASSERT_EQ(status_of(fetch(get_request("/api/health"))), 200);  // a fresh reading
+  {
+    scole::db::Connection c(dir.file("scole.db"));
+    c.exec_script("PRAGMA foreign_keys=OFF; PRAGMA legacy_alter_table=ON; ALTER TABLE jobs RENAME TO jobs_gone;");
+  }
+  std::this_thread::sleep_for(scole::server::Service::kStoreHealthTtl + std::chrono::milliseconds(20));
+  const std::string broken = fetch(get_request("/api/health"));
+  EXPECT_EQ(status_of(broken), 503) << broken.substr(0, 300);
+  EXPECT_NE(broken.find("database_unavailable"), std::string::npos) << broken.substr(0, 300);
+  const auto before = prebuilt();
+  EXPECT_EQ(status_of(fetch(get_request("/api/health"))), 503) << "no reading is kept from a failed one";
   EXPECT_EQ(prebuilt(), before);
 }
