@@ -112,47 +112,83 @@ db::JobRecord must_get(Service& s, const std::string& id) {
 
 }  // namespace
 
-// The health document: the store's part as read by the last health request (`st`), the rest live.
-std::string health_body(Service& s, const StoreHealth& st) {
+namespace {
+
+// What in the health document may change while the server runs (but its uptime), read once.
+struct HealthInputs {
+  StoreWriteHealth store_writes;
+  ResultCacheStats cache;
+  std::size_t queue_depth = 0, queue_capacity = 0, running = 0;
+  int workers = 0;
+  std::string key(const StoreHealth& st) const {
+    std::string k = std::to_string(st.reading);
+    for (auto n : {static_cast<std::uint64_t>(store_writes.write_failures), static_cast<std::uint64_t>(store_writes.degraded),
+                   static_cast<std::uint64_t>(cache.entries), static_cast<std::uint64_t>(cache.bytes),
+                   static_cast<std::uint64_t>(cache.capacity_bytes), cache.hits, cache.misses, cache.evictions,
+                   static_cast<std::uint64_t>(queue_depth), static_cast<std::uint64_t>(queue_capacity),
+                   static_cast<std::uint64_t>(running), static_cast<std::uint64_t>(workers)})
+      k += ' ' + std::to_string(n);
+    k += '\n' + store_writes.last_write_error.value_or("-") + '\n' + store_writes.last_write_error_at.value_or("-");
+    return k;
+  }
+};
+
+HealthInputs health_inputs(Service& s, const StoreHealth& st) {
+  HealthInputs in;
+  in.store_writes = s.workers().store_write_health();
+  in.cache = s.result_cache().stats();
+  // PostgreSQL: the queue is the store's queued jobs, shared by every process.
+  in.queue_depth = s.shared_store() ? static_cast<std::size_t>(st.jobs.at(db::kQueued)) : s.queue().depth();
+  in.queue_capacity = s.queue().capacity();
+  in.running = s.workers().running();
+  in.workers = s.worker_count();
+  return in;
+}
+
+// The health document: the store's part as read by a health request (`st`), the rest live.
+json health_document(Service& s, const StoreHealth& st, const HealthInputs& in, double uptime_s) {
   json kinds = json::array();
   for (const auto& k : api::job_kinds()) kinds.push_back(k.name);
   const auto& c = s.config();
-  const StoreWriteHealth store_writes = s.workers().store_write_health();
-  const ResultCacheStats cache = s.result_cache().stats();
-  const auto& jobs = st.jobs;
-  // PostgreSQL: the queue is the store's queued jobs, shared by every process.
-  const std::size_t queue_depth = s.shared_store() ? static_cast<std::size_t>(jobs.at(db::kQueued)) : s.queue().depth();
-  return dump({{"status", store_writes.degraded ? "degraded" : "ok"},
-             {"store",
-              {{"write_failures", store_writes.write_failures},
-               {"last_write_error", store_writes.last_write_error ? json(*store_writes.last_write_error) : json(nullptr)},
-               {"last_write_error_at", store_writes.last_write_error_at ? json(*store_writes.last_write_error_at) : json(nullptr)}}},
-             {"version", SCOLE_VERSION},
-             // Names only: the health route needs no token, and paths tell a stranger too much.
-             {"database", std::filesystem::path(s.store().path()).filename().string()},
-             {"database_ok", true},
-             {"schema_version", st.schema_version},
-             {"workers", s.worker_count()},
-             {"queue_depth", queue_depth},
-             {"queue", {{"depth", queue_depth}, {"capacity", s.queue().capacity()}, {"running", s.workers().running()}}},
-             {"jobs", jobs},
-             {"result_cache",
-              {{"entries", cache.entries},
-               {"bytes", cache.bytes},
-               {"capacity_bytes", cache.capacity_bytes},
-               {"hits", cache.hits},
-               {"misses", cache.misses},
-               {"evictions", cache.evictions}}},
-             {"kinds", kinds},
-             {"uptime_s", s.uptime_s()},
-             {"auth_required", !c.token.empty()},
-             {"web", !s.web_root().empty()},
-             {"limits",
-              {{"max_body_bytes", c.max_body_bytes},
-               {"queue_capacity", c.queue_capacity},
-               {"job_timeout_s", c.job_timeout_s},
-               {"max_result_bytes", c.max_result_bytes},
-               {"max_attempts", c.max_attempts}}}});
+  const StoreWriteHealth& store_writes = in.store_writes;
+  const ResultCacheStats& cache = in.cache;
+  return {{"status", store_writes.degraded ? "degraded" : "ok"},
+          {"store",
+           {{"write_failures", store_writes.write_failures},
+            {"last_write_error", store_writes.last_write_error ? json(*store_writes.last_write_error) : json(nullptr)},
+            {"last_write_error_at", store_writes.last_write_error_at ? json(*store_writes.last_write_error_at) : json(nullptr)}}},
+          {"version", SCOLE_VERSION},
+          // Names only: the health route needs no token, and paths tell a stranger too much.
+          {"database", std::filesystem::path(s.store().path()).filename().string()},
+          {"database_ok", true},
+          {"schema_version", st.schema_version},
+          {"workers", in.workers},
+          {"queue_depth", in.queue_depth},
+          {"queue", {{"depth", in.queue_depth}, {"capacity", in.queue_capacity}, {"running", in.running}}},
+          {"jobs", st.jobs},
+          {"result_cache",
+           {{"entries", cache.entries},
+            {"bytes", cache.bytes},
+            {"capacity_bytes", cache.capacity_bytes},
+            {"hits", cache.hits},
+            {"misses", cache.misses},
+            {"evictions", cache.evictions}}},
+          {"kinds", kinds},
+          {"uptime_s", uptime_s},
+          {"auth_required", !c.token.empty()},
+          {"web", !s.web_root().empty()},
+          {"limits",
+           {{"max_body_bytes", c.max_body_bytes},
+            {"queue_capacity", c.queue_capacity},
+            {"job_timeout_s", c.job_timeout_s},
+            {"max_result_bytes", c.max_result_bytes},
+            {"max_attempts", c.max_attempts}}}};
+}
+
+}  // namespace
+
+std::string health_body(Service& s, const StoreHealth& st) {
+  return dump(health_document(s, st, health_inputs(s, st), s.uptime_s()));
 }
 
 namespace {
@@ -279,7 +315,22 @@ std::optional<PrebuiltResponse> health_response(Service& s, bool gzip, const htt
                                                 const std::string& keep_alive) {
   auto st = s.recent_store_health();
   if (!st) return std::nullopt;
-  auto body = std::make_shared<const std::string>(health_body(s, *st));
+  // The document is rebuilt only when something in it but the uptime changed; the uptime is
+  // written between the kept text before and after it, as nlohmann's dump writes a double.
+  const HealthInputs in = health_inputs(s, *st);
+  std::string key = in.key(*st);
+  Service::HealthText& text = s.health_text();
+  if (text.key != key) {
+    static constexpr double kMark = 1234567.25;  // exact in binary: printed as 1234567.25
+    const std::string whole = dump(health_document(s, *st, in, kMark));
+    const std::string field = "\"uptime_s\":" + json(kMark).dump();
+    const auto at = whole.find(field);
+    if (at == std::string::npos) return std::nullopt;  // cannot happen; the handler answers
+    text.before = whole.substr(0, at + field.size() - json(kMark).dump().size());
+    text.after = whole.substr(at + field.size());
+    text.key = std::move(key);
+  }
+  auto body = std::make_shared<const std::string>(text.before + json(s.uptime_s()).dump() + text.after);
   // The post-routing handler (service.cpp) gzips a body of 1 KiB or more for a client that
   // takes gzip: that stays the handler's.
   const bool big = body->size() >= 1024;

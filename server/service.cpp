@@ -103,6 +103,7 @@ std::optional<StoreHealth> Service::recent_store_health() const {
 
 void Service::note_store_health(StoreHealth h) {
   std::lock_guard lock(store_health_mutex_);
+  h.reading = ++store_readings_;
   store_health_ = std::move(h);
   store_health_at_ = std::chrono::steady_clock::now();
 }

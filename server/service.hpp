@@ -34,6 +34,7 @@ struct Route;
 struct StoreHealth {
   std::map<std::string, std::int64_t> jobs;  // count_by_status
   int schema_version = 0;
+  std::uint64_t reading = 0;  // numbered by note_store_health
 };
 
 class Service {
@@ -76,6 +77,12 @@ class Service {
   std::optional<StoreHealth> recent_store_health() const;
   void note_store_health(StoreHealth h);
   void forget_store_health();
+  // The health document the loop last built, as the text before and after its uptime, and
+  // what it was built from (routes.cpp health_response). The event loop's only.
+  struct HealthText {
+    std::string key, before, after;
+  };
+  HealthText& health_text() { return health_text_; }
   const std::string& web_root() const;
 
  private:
@@ -96,6 +103,8 @@ class Service {
   mutable std::mutex store_health_mutex_;
   std::optional<StoreHealth> store_health_;
   std::chrono::steady_clock::time_point store_health_at_;
+  std::uint64_t store_readings_ = 0;
+  HealthText health_text_;
   httplib::Headers default_headers_;  // the router's default headers (CORS), for prebuilt responses
   std::string keep_alive_header_;     // the router's Keep-Alive value, for prebuilt responses
   std::string web_root_;

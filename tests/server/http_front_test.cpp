@@ -679,3 +679,28 @@ TEST_F(PrebuiltResultTest, HealthCountsANewJobAtOnceAndReportsAnUnreadableDataba
   EXPECT_EQ(status_of(fetch(get_request("/api/health"))), 503) << "no reading is kept from a failed one";
   EXPECT_EQ(prebuilt(), before);
 }
+
+// The loop keeps the health text it built while nothing in it changes but the uptime: a change
+// (here the result cache's hits) is in the next answer, and the uptime is always the current one.
+TEST_F(PrebuiltResultTest, HealthFromTheLoopFollowsEveryLiveChange) {
+  start_with_results(config());
+  ASSERT_EQ(status_of(fetch(get_request(url(big)))), 200);  // cached now
+  bool from_loop = false;
+  for (int attempt = 0; attempt < 5 && !from_loop; ++attempt) {
+    std::this_thread::sleep_for(scole::server::Service::kStoreHealthTtl);  // no reading left
+    const auto before = prebuilt();
+    RawSocket s(svc->port);
+    s.send(get_request("/api/health") + get_request("/api/health") + get_request("/api/health") + get_request(url(big)) +
+           get_request("/api/health"));
+    const auto got = read_responses(s, 5);
+    ASSERT_EQ(got.size(), 5u);
+    from_loop = prebuilt() == before + 4;
+    if (!from_loop) continue;  // the machine stalled the loop past the TTL: again
+    const json h1 = json::parse(body_of(got[1])), h2 = json::parse(body_of(got[2])), h3 = json::parse(body_of(got[4]));
+    EXPECT_LT(h1["uptime_s"].get<double>(), h2["uptime_s"].get<double>());
+    EXPECT_LT(h2["uptime_s"].get<double>(), h3["uptime_s"].get<double>());
+    EXPECT_EQ(h2["result_cache"]["hits"], h1["result_cache"]["hits"]);
+    EXPECT_EQ(h3["result_cache"]["hits"].get<int>(), h2["result_cache"]["hits"].get<int>() + 1);
+  }
+  EXPECT_TRUE(from_loop) << "the loop never answered health";
+}
