@@ -582,7 +582,7 @@ bool HttpFront::advance_one(const ConnectionPtr& c) {
   }
   const bool last = c->requests + 1 >= options_.keep_alive_max_requests;
   if (body == 0 && prebuilt_ && !last && pending_output_bytes_ <= options_.max_pending_output_bytes &&
-      try_prebuilt(c, h.rewritten, h.header_end, last)) {
+      try_prebuilt(c, h.rewritten, h.header_end)) {
     // Answered by the loop; written whole, the connection is reading again (a pipelined next?).
     auto it = connections_.find(c->fd);
     return it != connections_.end() && it->second == c && c->state == Connection::State::Reading;
@@ -595,8 +595,8 @@ bool HttpFront::advance_one(const ConnectionPtr& c) {
   return false;
 }
 
-bool HttpFront::try_prebuilt(const ConnectionPtr& c, const std::string& head, std::size_t header_end, bool last) {
-  (void)last;  // only ever false here: the last request's Connection: close is httplib's
+bool HttpFront::try_prebuilt(const ConnectionPtr& c, const std::string& head, std::size_t header_end) {
+  // Never a connection's last request (advance_one): its Connection: close is httplib's.
   if (head.compare(0, 4, "GET ") != 0) return false;
   // `head` is the request as httplib would get it (parse_head has checked every line).
   PrebuiltRequest r;

@@ -22,13 +22,18 @@
 //
 // Prebuilt responses (set_prebuilt): a complete GET without a body may be answered by the event
 // loop itself, without a handler thread and without httplib, when the owner's hook says so
-// (e.g. a stored result held in the result cache: header built for it, body shared with the
-// cache). The loop writes the head and the shared body with one sendmsg of two pieces, so the
-// body is never copied in user space. The hook runs on the loop thread: it must not block (no
-// store query, no lock held for long) and answers nothing it cannot answer exactly as the
-// handler would; everything else (and every request refused by a limit above) goes the
-// ordinary way. It is offered only requests within the output budget that are not the
-// connection's last, so Connection handling stays httplib's.
+// (Service: a stored result held in the result cache, its body shared with the cache; health
+// from a recent store reading). The loop writes the head and the shared body with one sendmsg
+// of two pieces, so the body is never copied in user space. The hook runs on the loop thread:
+// it must not block (no store query, no lock held for long) and answers nothing it cannot
+// answer exactly as the handler would; everything else (and every request refused by a limit
+// above) goes the ordinary way. It is offered only requests within the output budget that are
+// not the connection's last, so Connection handling stays httplib's. Pipelined requests the
+// loop answers are taken one after the other in a loop (no recursion).
+//
+// A handler that sent its whole response on a kept-alive connection with nothing pipelined
+// registers the socket for reading again itself and does not wake the loop, which books the
+// completion at its next wake-up (that connection's next request, or its 50 ms tick).
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -143,7 +148,9 @@ class HttpFront {
   void advance(const ConnectionPtr& c);
   // One request of c->in: false when nothing more can be done now (waiting, handed on, closed).
   bool advance_one(const ConnectionPtr& c);
-  bool try_prebuilt(const ConnectionPtr& c, const std::string& in, std::size_t header_end, bool last);
+  // Offers the complete bodiless GET whose head (as rewritten for httplib) is `head` to the
+  // prebuilt hook; on an answer, consumes it from c->in and starts writing.
+  bool try_prebuilt(const ConnectionPtr& c, const std::string& head, std::size_t header_end);
   // Sends from c's output (head, then its shared body) as far as the socket takes it; the
   // result of the last send (or 1 when everything is out).
   static ssize_t send_output(Connection& c, int flags);

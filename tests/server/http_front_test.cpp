@@ -496,8 +496,8 @@ TEST_F(PrebuiltResultTest, TheLoopsAnswerIsTheHandlersByteForByte) {
         const std::string head = from_loop.substr(0, from_loop.find("\r\n\r\n"));
         EXPECT_EQ(head.find("Content-Encoding: gzip") != std::string::npos, !enc.empty()) << head;
         EXPECT_EQ(head.find("Access-Control-Allow-Origin: " + cors) != std::string::npos, !cors.empty()) << head;
-        if (!enc.empty()) EXPECT_EQ(json::parse(gunzip(body_of(from_loop)))["steps"], id == big ? 2 : 1);
-        if (enc.empty()) EXPECT_EQ(json::parse(body_of(from_loop))["steps"], id == big ? 2 : 1);
+        const std::string text = enc.empty() ? body_of(from_loop) : gunzip(body_of(from_loop));
+        EXPECT_EQ(json::parse(text)["steps"], id == big ? 2 : 1);
       }
     }
     EXPECT_GT(body_of(fetch(get_request(url(big)))).size(), 200u * 1000);
