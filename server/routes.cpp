@@ -110,54 +110,104 @@ db::JobRecord must_get(Service& s, const std::string& id) {
 
 // ---- handlers ------------------------------------------------------------------------
 
+}  // namespace
+
+namespace {
+
+// What in the health document may change while the server runs (but its uptime), read once.
+struct HealthInputs {
+  StoreWriteHealth store_writes;
+  ResultCacheStats cache;
+  std::size_t queue_depth = 0, queue_capacity = 0, running = 0;
+  int workers = 0;
+  std::string key(const StoreHealth& st) const {
+    std::string k = std::to_string(st.reading);
+    for (auto n : {static_cast<std::uint64_t>(store_writes.write_failures), static_cast<std::uint64_t>(store_writes.degraded),
+                   static_cast<std::uint64_t>(cache.entries), static_cast<std::uint64_t>(cache.bytes),
+                   static_cast<std::uint64_t>(cache.capacity_bytes), cache.hits, cache.misses, cache.evictions,
+                   static_cast<std::uint64_t>(queue_depth), static_cast<std::uint64_t>(queue_capacity),
+                   static_cast<std::uint64_t>(running), static_cast<std::uint64_t>(workers)})
+      k += ' ' + std::to_string(n);
+    k += '\n' + store_writes.last_write_error.value_or("-") + '\n' + store_writes.last_write_error_at.value_or("-");
+    return k;
+  }
+};
+
+HealthInputs health_inputs(Service& s, const StoreHealth& st) {
+  HealthInputs in;
+  in.store_writes = s.workers().store_write_health();
+  in.cache = s.result_cache().stats();
+  // PostgreSQL: the queue is the store's queued jobs, shared by every process.
+  in.queue_depth = s.shared_store() ? static_cast<std::size_t>(st.jobs.at(db::kQueued)) : s.queue().depth();
+  in.queue_capacity = s.queue().capacity();
+  in.running = s.workers().running();
+  in.workers = s.worker_count();
+  return in;
+}
+
+// The health document: the store's part as read by a health request (`st`), the rest live.
+json health_document(Service& s, const StoreHealth& st, const HealthInputs& in, double uptime_s) {
+  json kinds = json::array();
+  for (const auto& k : api::job_kinds()) kinds.push_back(k.name);
+  const auto& c = s.config();
+  const StoreWriteHealth& store_writes = in.store_writes;
+  const ResultCacheStats& cache = in.cache;
+  return {{"status", store_writes.degraded ? "degraded" : "ok"},
+          {"store",
+           {{"write_failures", store_writes.write_failures},
+            {"last_write_error", store_writes.last_write_error ? json(*store_writes.last_write_error) : json(nullptr)},
+            {"last_write_error_at", store_writes.last_write_error_at ? json(*store_writes.last_write_error_at) : json(nullptr)}}},
+          {"version", SCOLE_VERSION},
+          // Names only: the health route needs no token, and paths tell a stranger too much.
+          {"database", std::filesystem::path(s.store().path()).filename().string()},
+          {"database_ok", true},
+          {"schema_version", st.schema_version},
+          {"workers", in.workers},
+          {"queue_depth", in.queue_depth},
+          {"queue", {{"depth", in.queue_depth}, {"capacity", in.queue_capacity}, {"running", in.running}}},
+          {"jobs", st.jobs},
+          {"result_cache",
+           {{"entries", cache.entries},
+            {"bytes", cache.bytes},
+            {"capacity_bytes", cache.capacity_bytes},
+            {"hits", cache.hits},
+            {"misses", cache.misses},
+            {"evictions", cache.evictions}}},
+          {"kinds", kinds},
+          {"uptime_s", uptime_s},
+          {"auth_required", !c.token.empty()},
+          {"web", !s.web_root().empty()},
+          {"limits",
+           {{"max_body_bytes", c.max_body_bytes},
+            {"queue_capacity", c.queue_capacity},
+            {"job_timeout_s", c.job_timeout_s},
+            {"max_result_bytes", c.max_result_bytes},
+            {"max_attempts", c.max_attempts}}}};
+}
+
+}  // namespace
+
+std::string health_body(Service& s, const StoreHealth& st) {
+  return dump(health_document(s, st, health_inputs(s, st), s.uptime_s()));
+}
+
+namespace {
+
 void health(Service& s, const httplib::Request&, httplib::Response& res) {
   std::string why;
   const bool db_ok = s.store().ping(&why);
   if (!db_ok) {
+    s.forget_store_health();  // the loop answers no health until a handler has read the store again
     spdlog::error("health: the database {} cannot be read: {}", s.store().path(), why);
     res.set_header("Retry-After", "5");
     throw ApiError(503, "database_unavailable", "the database cannot be read (see the server log)");
   }
-  json kinds = json::array();
-  for (const auto& k : api::job_kinds()) kinds.push_back(k.name);
-  const auto& c = s.config();
-  const StoreWriteHealth store_writes = s.workers().store_write_health();
-  const ResultCacheStats cache = s.result_cache().stats();
-  const auto jobs = s.store().count_by_status();
-  // PostgreSQL: the queue is the store's queued jobs, shared by every process.
-  const std::size_t queue_depth = s.shared_store() ? static_cast<std::size_t>(jobs.at(db::kQueued)) : s.queue().depth();
-  send_json(res, 200,
-            {{"status", store_writes.degraded ? "degraded" : "ok"},
-             {"store",
-              {{"write_failures", store_writes.write_failures},
-               {"last_write_error", store_writes.last_write_error ? json(*store_writes.last_write_error) : json(nullptr)},
-               {"last_write_error_at", store_writes.last_write_error_at ? json(*store_writes.last_write_error_at) : json(nullptr)}}},
-             {"version", SCOLE_VERSION},
-             // Names only: the health route needs no token, and paths tell a stranger too much.
-             {"database", std::filesystem::path(s.store().path()).filename().string()},
-             {"database_ok", db_ok},
-             {"schema_version", s.store().schema_version()},
-             {"workers", s.worker_count()},
-             {"queue_depth", queue_depth},
-             {"queue", {{"depth", queue_depth}, {"capacity", s.queue().capacity()}, {"running", s.workers().running()}}},
-             {"jobs", jobs},
-             {"result_cache",
-              {{"entries", cache.entries},
-               {"bytes", cache.bytes},
-               {"capacity_bytes", cache.capacity_bytes},
-               {"hits", cache.hits},
-               {"misses", cache.misses},
-               {"evictions", cache.evictions}}},
-             {"kinds", kinds},
-             {"uptime_s", s.uptime_s()},
-             {"auth_required", !c.token.empty()},
-             {"web", !s.web_root().empty()},
-             {"limits",
-              {{"max_body_bytes", c.max_body_bytes},
-               {"queue_capacity", c.queue_capacity},
-               {"job_timeout_s", c.job_timeout_s},
-               {"max_result_bytes", c.max_result_bytes},
-               {"max_attempts", c.max_attempts}}}});
+  StoreHealth st;
+  st.schema_version = s.store().schema_version();
+  st.jobs = s.store().count_by_status();
+  res.status = 200;
+  res.set_content(health_body(s, st), "application/json");
+  s.note_store_health(std::move(st));
 }
 
 void submit(Service& s, const httplib::Request& req, httplib::Response& res) {
@@ -176,6 +226,7 @@ void submit(Service& s, const httplib::Request& req, httplib::Response& res) {
   const std::string hash = db::sha256_hex(canonical);
   const std::string kind = normalized.at("kind").get<std::string>();
 
+  s.forget_store_health();  // health's job counts change now (counted again by the next health)
   if (use_cache)
     if (auto rec = s.store().create_from_cache(kind, canonical, hash)) {
       res.set_header("Location", "/api/jobs/" + rec->id);
@@ -226,12 +277,105 @@ void require_succeeded(Service& s, const db::JobRecord& rec) {
   if (rec.status == db::kCancelled) throw ApiError(409, "job_cancelled", "job " + rec.id + " was cancelled");
 }
 
-void send_stored_result(httplib::Response& res, bool gzip, std::string bytes) {
+// What cached_result_response builds without httplib: keep the two in step.
+void send_stored_result(httplib::Response& res, bool gzip, const std::string& bytes) {
   res.status = 200;
   res.set_header("Vary", "Accept-Encoding");
   if (gzip) res.set_header("Content-Encoding", "gzip");
-  res.set_content(std::move(bytes), "application/json");
+  res.set_content(bytes, "application/json");  // httplib 0.11 copies whatever it is given
 }
+
+}  // namespace
+
+namespace {
+
+// Status line and headers as httplib 0.11's write_response_core writes them (detail::write_headers).
+std::string response_head(const httplib::Headers& h) {
+  std::string head = "HTTP/1.1 200 OK\r\n";
+  for (const auto& [k, v] : h) {
+    head += k;
+    head += ": ";
+    head += v;
+    head += "\r\n";
+  }
+  head += "\r\n";
+  return head;
+}
+
+httplib::Headers with_defaults(const httplib::Headers& default_headers) {
+  httplib::Headers h;  // process_request: the server's default headers first
+  for (const auto& d : default_headers)
+    if (h.find(d.first) == h.end()) h.insert(d);
+  return h;
+}
+
+}  // namespace
+
+std::optional<PrebuiltResponse> health_response(Service& s, bool gzip, const httplib::Headers& default_headers,
+                                                const std::string& keep_alive) {
+  auto st = s.recent_store_health();
+  if (!st) return std::nullopt;
+  // The document is rebuilt only when something in it but the uptime changed; the uptime is
+  // written between the kept text before and after it, as nlohmann's dump writes a double.
+  const HealthInputs in = health_inputs(s, *st);
+  std::string key = in.key(*st);
+  Service::HealthText& text = s.health_text();
+  if (text.key != key) {
+    static constexpr double kMark = 1234567.25;  // exact in binary: printed as 1234567.25
+    const std::string whole = dump(health_document(s, *st, in, kMark));
+    const std::string field = "\"uptime_s\":" + json(kMark).dump();
+    const auto at = whole.find(field);
+    if (at == std::string::npos) return std::nullopt;  // cannot happen; the handler answers
+    text.before = whole.substr(0, at + field.size() - json(kMark).dump().size());
+    text.after = whole.substr(at + field.size());
+    text.key = std::move(key);
+  }
+  auto body = std::make_shared<const std::string>(text.before + json(s.uptime_s()).dump() + text.after);
+  // The post-routing handler (service.cpp) gzips a body of 1 KiB or more for a client that
+  // takes gzip: that stays the handler's.
+  const bool big = body->size() >= 1024;
+  if (big && gzip) return std::nullopt;
+  // health(): set_content; write_response_core: Content-Length (apply_ranges), Keep-Alive; the
+  // post-routing handler: Vary for a body of 1 KiB or more.
+  httplib::Headers h = with_defaults(default_headers);
+  h.emplace("Content-Type", "application/json");
+  h.emplace("Content-Length", std::to_string(body->size()));
+  h.emplace("Keep-Alive", keep_alive);
+  if (big) h.emplace("Vary", "Accept-Encoding");
+  PrebuiltResponse r;
+  r.head = response_head(h);
+  r.body_length = body->size();
+  r.body = std::move(body);
+  return r;
+}
+
+std::optional<PrebuiltResponse> cached_result_response(Service& s, const std::string& id, bool gzip,
+                                                      const httplib::Headers& default_headers,
+                                                      const std::string& keep_alive) {
+  auto held = s.result_cache().get(id, gzip, /*count_miss=*/false);  // a miss: get_result counts it
+  if (!held) return std::nullopt;
+  // The headers in the order httplib 0.11 adds them for send_stored_result's response to a GET
+  // without Range on a kept-alive connection (a multimap ordered by name, case-insensitively,
+  // equal names in insertion order): the server's default headers (process_request), Vary and
+  // Content-Encoding (send_stored_result), Content-Type (set_content), Content-Length
+  // (apply_ranges), Keep-Alive (write_response_core), then the post-routing handler's second
+  // Vary for an identity body of 1 KiB or more (service.cpp). A test compares these bytes with
+  // what httplib writes for the same result (http_front_test.cpp, PrebuiltResult*).
+  httplib::Headers h = with_defaults(default_headers);
+  h.emplace("Vary", "Accept-Encoding");
+  if (gzip) h.emplace("Content-Encoding", "gzip");
+  h.emplace("Content-Type", "application/json");
+  h.emplace("Content-Length", std::to_string(held->size()));
+  h.emplace("Keep-Alive", keep_alive);
+  if (!gzip && held->size() >= 1024 && is_compressible("application/json")) h.emplace("Vary", "Accept-Encoding");
+  PrebuiltResponse r;
+  r.head = response_head(h);
+  r.body_length = held->size();
+  r.body = std::move(held);
+  return r;
+}
+
+namespace {
 
 void get_result(Service& s, const httplib::Request& req, httplib::Response& res) {
   // The client's Accept-Encoding, as the HTTP front end passes it on (it keeps httplib from
@@ -248,7 +392,7 @@ void get_result(Service& s, const httplib::Request& req, httplib::Response& res)
     auto bytes = gzip ? s.store().result_gzip(rec.id) : s.store().result(rec.id);
     if (!bytes) throw ApiError(500, "result_missing", "job " + rec.id + " succeeded but its result is not stored");
     s.result_cache().put(rec.id, gzip, *bytes);
-    return send_stored_result(res, gzip, std::move(*bytes));
+    return send_stored_result(res, gzip, *bytes);
   }
   auto body = s.store().result(rec.id);
   if (!body) throw ApiError(500, "result_missing", "job " + rec.id + " succeeded but its result is not stored");
@@ -308,6 +452,7 @@ void list_jobs(Service& s, const httplib::Request& req, httplib::Response& res) 
 
 void cancel_job(Service& s, const httplib::Request& req, httplib::Response& res) {
   const std::string id = req.matches[1];
+  s.forget_store_health();
   auto rec = must_get(s, id);
   if (db::is_terminal_status(rec.status))
     throw ApiError(409, "already_finished", "job " + id + " has already finished (" + rec.status + ")");
