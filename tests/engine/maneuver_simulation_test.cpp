@@ -168,15 +168,19 @@ TEST(QuasimodalModel, TableProgressStaysOnTheCallingThreadAndCancellationStopsTh
   });
   EXPECT_FALSE(other_thread);
   EXPECT_GE(table_calls, 1);
+  // Cancelled at the table's first report: the calling thread reports before it takes each
+  // angle, but how many angles it gets while the other threads run depends on the scheduler
+  // (asking for the third report failed 1 run in ~40 under load once the table got faster), so
+  // the first report is the one every run makes.
   int seen = 0;
   EXPECT_THROW(QuasimodalModel(l.fs, qs,
                                [&](double, std::string_view stage) {
                                  other_thread |= std::this_thread::get_id() != caller;
-                                 return !(stage == "gravity stiffness vs angle" && ++seen == 3);
+                                 return !(stage == "gravity stiffness vs angle" && ++seen == 1);
                                }),
                Cancelled);
   EXPECT_FALSE(other_thread);
-  EXPECT_EQ(seen, 3);
+  EXPECT_EQ(seen, 1);
 }
 
 TEST(ManeuverSimulation, AYawAboutTheCableWithDistributedForcesExcitesNothing) {
