@@ -7,15 +7,17 @@
 
 using namespace scole;
 
-static void ActualCase20Modes(benchmark::State& state) {
+// The whole modes computation of the actual case, from the lab's parameters to 20 described modes.
+static void actual_case_20_modes(benchmark::State& state, JointPlacement placement) {
   for (auto _ : state) {
-    const LabCaseModel m = build_lab_case(LabCase::Actual, lab_defaults(), SystemOptions{}, 0, JointPlacement::AboveTrueMassCenter);
+    const LabCaseModel m = build_lab_case(LabCase::Actual, lab_defaults(), SystemOptions{}, 0, placement);
     FloatingSystem fs(m.structure, m.options);
     ModalOptions o = m.modal;
     o.eigen.count = 20;
     benchmark::DoNotOptimize(modal_analysis(fs, o));
   }
 }
+static void ActualCase20Modes(benchmark::State& state) { actual_case_20_modes(state, JointPlacement::AboveTrueMassCenter); }
 // Process CPU time (like the sweep below, whose angles run on worker threads), for the issue 11
 // ratio StabilitySweep181/1 over this.
 BENCHMARK(ActualCase20Modes)->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
@@ -24,15 +26,7 @@ BENCHMARK(ActualCase20Modes)->MeasureProcessCPUTime()->Unit(benchmark::kMillisec
 // `joint_placement: table3`): no second system for the true mass centre. Issue 11 target 2
 // compares this whole job with SciPy's eigsh on the matrices `scole export-matrices` writes
 // (the default job's).
-static void ActualCase20ModesTable3Joint(benchmark::State& state) {
-  for (auto _ : state) {
-    const LabCaseModel m = build_lab_case(LabCase::Actual, lab_defaults(), SystemOptions{}, 0, JointPlacement::Table3);
-    FloatingSystem fs(m.structure, m.options);
-    ModalOptions o = m.modal;
-    o.eigen.count = 20;
-    benchmark::DoNotOptimize(modal_analysis(fs, o));
-  }
-}
+static void ActualCase20ModesTable3Joint(benchmark::State& state) { actual_case_20_modes(state, JointPlacement::Table3); }
 BENCHMARK(ActualCase20ModesTable3Joint)->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
 
 // Issue 11, target 3: the same case with every member's element count multiplied by the

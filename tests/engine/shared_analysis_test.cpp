@@ -42,6 +42,21 @@ bool bitwise_equal(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   return a.rows() == b.rows() && a.cols() == b.cols() && std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
 }
 
+// The lab at Fig. 10's z_B2 and a roll sweep with the bending frequencies (Fig. 9).
+LabCaseModel lab_at_zb2() {
+  LabParams p = lab_defaults();
+  p.joint_z = 0.493662;
+  return build_lab_case(LabCase::Actual, p, SystemOptions{}, 0, JointPlacement::Table3);
+}
+StabilityOptions bending_sweep(double from_deg, double to_deg, double step_deg) {
+  StabilityOptions o;
+  o.roll_from_deg = from_deg;
+  o.roll_to_deg = to_deg;
+  o.step_deg = step_deg;
+  o.bending = true;
+  return o;
+}
+
 TEST(LdltAnalysisCache, AdoptedAnalysisGivesTheSameBitsAsCompute) {
   const LdltAnalysisCache cache;
   const Eigen::MatrixXd rhs = Eigen::MatrixXd::Random(200, 3);
@@ -107,15 +122,9 @@ TEST(LowerSymmetricProduct, EigensolverWithAndWithoutSharedAnalysisAgreeBitwise)
 // with the bending frequencies (the shared analyses, the cached ground solution and the worker
 // threads change nothing).
 TEST(LabStability, SweepPointsEqualOneAngleSweepsBitwise) {
-  LabParams p = lab_defaults();
-  p.joint_z = 0.493662;
-  const LabCaseModel m = build_lab_case(LabCase::Actual, p, SystemOptions{}, 0, JointPlacement::Table3);
+  const LabCaseModel m = lab_at_zb2();
   const FloatingSystem fs(m.structure, m.options);
-  StabilityOptions o;
-  o.roll_from_deg = -40;
-  o.roll_to_deg = 40;
-  o.step_deg = 10;
-  o.bending = true;
+  const StabilityOptions o = bending_sweep(-40, 40, 10);
   const StabilityResult sweep = stability_sweep(fs, o);
   ASSERT_EQ(sweep.points.size(), 9u);
   for (const StabilityPoint& pt : sweep.points) {
@@ -139,16 +148,9 @@ namespace {
 // The sweep asks for the 7 lowest modes first: its bending pair must be the pair the 10 lowest
 // give (Fig. 9), to round-off.
 TEST(LabStability, BendingPairFromSevenModesEqualsTheTenModeSolve) {
-  LabParams p = lab_defaults();
-  p.joint_z = 0.493662;
-  const LabCaseModel m = build_lab_case(LabCase::Actual, p, SystemOptions{}, 0, JointPlacement::Table3);
+  const LabCaseModel m = lab_at_zb2();
   const FloatingSystem fs(m.structure, m.options);
-  StabilityOptions o;
-  o.roll_from_deg = -90;
-  o.roll_to_deg = 90;
-  o.step_deg = 45;
-  o.bending = true;
-  for (const StabilityPoint& pt : stability_sweep(fs, o).points) {
+  for (const StabilityPoint& pt : stability_sweep(fs, bending_sweep(-90, 90, 45)).points) {
     const LinearSystem lin = fs.linearize(fs.solve_held(Eigen::AngleAxisd(deg2rad(pt.roll_deg), Vector3d::UnitX()).toRotationMatrix()));
     const SparseMatrix Ks = SparseMatrix(0.5 * (lin.K + SparseMatrix(lin.K.transpose())));
     EigenOptions eo;
