@@ -4,14 +4,10 @@
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
-#include <atomic>
-#include <condition_variable>
-#include <exception>
-#include <mutex>
-#include <thread>
 
 #include "engine/analysis/eigen_solver.hpp"
 #include "engine/common/errors.hpp"
+#include "engine/common/parallel_for.hpp"
 
 namespace scole {
 
@@ -73,11 +69,11 @@ StabilityResult stability_sweep(const FloatingSystem& fs, const StabilityOptions
   StabilityResult out;
   const int n = static_cast<int>(std::floor((opt.roll_to_deg - opt.roll_from_deg) / opt.step_deg + 1e-9)) + 1;
   const Vector3d axis = opt.axis.normalized();
-  // One angle is independent of the others (the FloatingSystem is read-only): worker threads
-  // take the next angle from a counter and the calling thread reports progress and checks for
-  // cancellation as angles finish. Each angle is computed the same way whichever thread takes
-  // it, so the result does not depend on the thread count or the order (deterministic). The
-  // sweep's K - sigma M factorisations share their symbolic analysis (same numbers).
+  // One angle is independent of the others (the FloatingSystem is read-only): the angles run on
+  // one thread per core (parallel_for: progress and cancellation on the calling thread). Each
+  // angle is computed the same way whichever thread takes it, so the result does not depend on
+  // the thread count or the order. The sweep's K - sigma M factorisations share their symbolic
+  // analysis (same numbers).
   const LdltAnalysisCache shift_invert_analyses;
   auto one_angle = [&](int i) {
     StabilityPoint p;
@@ -122,48 +118,8 @@ StabilityResult stability_sweep(const FloatingSystem& fs, const StabilityOptions
     return p;
   };
   out.points.resize(n);
-  const int threads = std::min(n, static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
-  std::atomic<int> next{0};
-  std::atomic<bool> stop{false};
-  std::mutex mutex;
-  std::condition_variable finished;
-  int done = 0;
-  std::exception_ptr error;
-  auto worker = [&] {
-    for (int i = next++; i < n && !stop; i = next++) {
-      try {
-        out.points[i] = one_angle(i);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!error) error = std::current_exception();
-        stop = true;
-      }
-      std::lock_guard<std::mutex> lock(mutex);
-      ++done;
-      finished.notify_one();
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-  try {
-    std::unique_lock<std::mutex> lock(mutex);
-    int reported = -1;
-    while (done < n && !stop) {
-      if (done != reported) {
-        reported = done;
-        lock.unlock();
-        report_progress(progress, double(reported) / n, "roll sweep");  // may throw Cancelled
-        lock.lock();
-      }
-      finished.wait(lock, [&] { return done != reported || stop; });
-    }
-  } catch (...) {
-    stop = true;
-    for (std::thread& t : pool) t.join();
-    throw;
-  }
-  for (std::thread& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
+  parallel_for(n, 0, [&](int i) { out.points[i] = one_angle(i); },
+               [&](int done) { report_progress(progress, double(done) / n, "roll sweep"); });
   for (size_t i = 0; i < out.points.size();) {
     if (!out.points[i].stable) {
       ++i;

@@ -189,3 +189,62 @@ TEST(LinearizeParts, StiffnessOnlyIsTheSameKAndLeavesTheRestEmpty) {
 
 }  // namespace
 }  // namespace scole
+
+#include <sys/resource.h>
+
+#include <fstream>
+
+namespace scole {
+namespace {
+
+// Bytes of address space this process has mapped (VmSize).
+long mapped_bytes() {
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("VmSize:", 0) == 0) return std::stol(line.substr(7)) * 1024;
+  return -1;
+}
+
+// A job process runs under an address-space limit (--job-memory-mb). Where no thread stack fits
+// any more, the sweep must still finish on the calling thread (a std::thread that cannot start
+// throws std::system_error; thrown past running threads it would end the process).
+TEST(LabStability, SweepFinishesWhenNoThreadCanStart) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer reserves its shadow memory: an address-space limit does not apply";
+#else
+  // A re-executed child: the parent's earlier tests leave freed thread stacks that glibc would
+  // hand out again without mapping anything.
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  const LabCaseModel m = lab_at_zb2();
+  const FloatingSystem fs(m.structure, m.options);
+  StabilityOptions o = bending_sweep(-20, 20, 10);
+  o.bending = false;
+  EXPECT_EXIT(
+      {
+        const long now = mapped_bytes();
+        rlimit limit{};
+        limit.rlim_cur = limit.rlim_max = static_cast<rlim_t>(now + (6l << 20));  // below one 8 MiB thread stack
+        if (now < 0 || setrlimit(RLIMIT_AS, &limit) != 0) std::_Exit(2);
+        bool threads_refused = false;
+        try {
+          std::thread t([] {});
+          t.join();
+        } catch (const std::system_error&) {
+          threads_refused = true;
+        }
+        if (!threads_refused) std::_Exit(3);  // the limit did not bite: nothing tested
+        const StabilityResult r = stability_sweep(fs, o);
+        bool same = r.points.size() == 5;
+        for (size_t i = 0; same && i < r.points.size(); ++i) {  // each angle alone: one item, no thread
+          StabilityOptions one = o;
+          one.roll_from_deg = one.roll_to_deg = r.points[i].roll_deg;
+          same = r.points[i].eigenvalues == stability_sweep(fs, one).points.at(0).eigenvalues;
+        }
+        std::_Exit(same ? 0 : 1);
+      },
+      ::testing::ExitedWithCode(0), "");
+#endif
+}
+
+}  // namespace
+}  // namespace scole

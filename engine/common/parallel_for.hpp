@@ -1,0 +1,55 @@
+#pragma once
+// The engine's one parallel loop: independent items of a computation (a stability sweep's roll
+// angles, a maneuver's gravity-stiffness table) on worker threads, the calling thread included.
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <system_error>
+#include <thread>
+#include <vector>
+
+namespace scole {
+
+// f(i) for i in [0, n) on up to `threads` threads (0: one per core), the calling thread
+// included; `progress(done)` runs on the calling thread only, before each item it takes (it may
+// throw, e.g. Cancelled: the others stop after their current item). Results go by index, so
+// nothing depends on the scheduling; an item's exception is rethrown after all threads stopped,
+// the lowest index's first (the one a serial loop would have thrown: items are taken in order).
+template <class F, class P>
+void parallel_for(int n, int threads, const F& f, const P& progress) {
+  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  threads = std::max(1, std::min(threads, n));
+  std::atomic<int> next{0}, done{0};
+  std::atomic<bool> stop{false};
+  std::vector<std::exception_ptr> errors(n);
+  auto take = [&](int& i) { return !stop.load() && (i = next.fetch_add(1)) < n; };
+  auto run = [&](int i) {
+    try {
+      f(i);
+    } catch (...) {
+      errors[i] = std::current_exception();
+      stop = true;
+    }
+    done.fetch_add(1);
+  };
+  std::vector<std::thread> pool;
+  try {
+    for (int t = 1; t < threads; ++t) pool.emplace_back([&] {
+      for (int i; take(i);) run(i);
+    });
+  } catch (const std::system_error&) {  // no more threads (e.g. a job's address-space limit): fewer,
+  }                                      // down to the calling thread alone
+  std::exception_ptr caller_error;
+  try {
+    for (int i; (progress(done.load()), take(i));) run(i);
+  } catch (...) {
+    caller_error = std::current_exception();
+    stop = true;
+  }
+  for (std::thread& t : pool) t.join();
+  if (caller_error) std::rethrow_exception(caller_error);
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
+}  // namespace scole
