@@ -14,6 +14,7 @@
 
 #include "api/job_failure.hpp"
 #include "api/job_kind.hpp"
+#include "engine/common/thread_budget.hpp"
 #include "server/cli.hpp"
 #include "server/job_process.hpp"
 
@@ -23,7 +24,7 @@ namespace {
 
 using server::job_process::kProtocolFd;
 
-int job_runner(std::size_t memory_mb) {
+int job_runner(std::size_t memory_mb, bool thread_tokens) {
   // Never outlive the worker thread that started us (e.g. the server was killed).
   prctl(PR_SET_PDEATHSIG, SIGKILL);
   if (::fcntl(kProtocolFd, F_GETFD) < 0) {
@@ -36,6 +37,10 @@ int job_runner(std::size_t memory_mb) {
     const rlimit limit{bytes, bytes};
     if (setrlimit(RLIMIT_AS, &limit) != 0) std::perror("scole job-runner: setrlimit(RLIMIT_AS)");
   }
+  // The server's share of the cores (server/thread_tokens.hpp): this job's parallel loops take
+  // their extra threads from it, as the server's other jobs do.
+  if (thread_tokens && ::fcntl(server::job_process::kThreadTokensReadFd, F_GETFD) >= 0)
+    thread_budget::use_pipe(server::job_process::kThreadTokensReadFd, server::job_process::kThreadTokensWriteFd);
   api::set_dedicated_job_process(true);
   server::job_process::ProtocolWriter out(kProtocolFd);
   nlohmann::json spec;
@@ -61,11 +66,14 @@ int job_runner(std::size_t memory_mb) {
 
 Command add_job_runner_command(CLI::App& parent) {
   auto memory_mb = std::make_shared<std::size_t>(0);
+  auto thread_tokens = std::make_shared<bool>(false);
   CLI::App* sub = parent.add_subcommand(server::job_process::kSubcommand,
                                         "Run one job for `scole serve` (internal; reads the spec on stdin)");
   sub->group("");  // not listed in --help
   sub->add_option("--memory-mb", *memory_mb, "Address-space limit of this process, MiB (0 = none)");
-  return {sub, [memory_mb] { return job_runner(*memory_mb); }};
+  sub->add_flag(server::job_process::kThreadTokensFlag, *thread_tokens,
+                "Take parallel loops' extra threads from the server's token pipe on fds 4 and 5");
+  return {sub, [memory_mb, thread_tokens] { return job_runner(*memory_mb, *thread_tokens); }};
 }
 
 }  // namespace scole::cli

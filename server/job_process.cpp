@@ -51,14 +51,6 @@ void write_all(int fd, const char* p, std::size_t n) {
   }
 }
 
-// A pipe end that is neither 0-3 (the child's stdin, stdout, stderr, protocol fd), so that the
-// dup2 file actions never see fd == newfd. Keeps O_CLOEXEC.
-int above_protocol_fd(int fd) {
-  if (fd > kProtocolFd) return fd;
-  const int moved = ::fcntl(fd, F_DUPFD_CLOEXEC, kProtocolFd + 1);
-  ::close(fd);
-  return moved;
-}
 
 struct Fd {
   int fd = -1;
@@ -90,6 +82,13 @@ struct SigpipeBlock {
 };
 
 }  // namespace
+
+int above_inherited_fds(int fd) {
+  if (fd > kThreadTokensWriteFd) return fd;
+  const int moved = ::fcntl(fd, F_DUPFD_CLOEXEC, kThreadTokensWriteFd + 1);
+  ::close(fd);
+  return moved;
+}
 
 std::string describe_signal(int sig) {
   const char* abbrev = sigabbrev_np(sig);
@@ -138,20 +137,25 @@ ChildOutcome run_in_child(const ChildOptions& o, const std::string& spec_text,
     out.failure = {"internal_error", std::string("cannot create a pipe for the job process: ") + std::strerror(errno), ""};
     return out;
   }
-  Fd in_r{above_protocol_fd(in_pipe[0])}, in_w{above_protocol_fd(in_pipe[1])};
+  Fd in_r{above_inherited_fds(in_pipe[0])}, in_w{above_inherited_fds(in_pipe[1])};
   if (::pipe2(proto_pipe, O_CLOEXEC) != 0) {
     out.failure = {"internal_error", std::string("cannot create a pipe for the job process: ") + std::strerror(errno), ""};
     return out;
   }
-  Fd proto_r{above_protocol_fd(proto_pipe[0])}, proto_w{above_protocol_fd(proto_pipe[1])};
+  Fd proto_r{above_inherited_fds(proto_pipe[0])}, proto_w{above_inherited_fds(proto_pipe[1])};
 
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_adddup2(&actions, in_r.fd, STDIN_FILENO);
   posix_spawn_file_actions_adddup2(&actions, STDERR_FILENO, STDOUT_FILENO);  // stray prints go to the log
   posix_spawn_file_actions_adddup2(&actions, proto_w.fd, kProtocolFd);
+  const bool tokens = o.thread_tokens_read_fd > kThreadTokensWriteFd && o.thread_tokens_write_fd > kThreadTokensWriteFd;
+  if (tokens) {
+    posix_spawn_file_actions_adddup2(&actions, o.thread_tokens_read_fd, kThreadTokensReadFd);
+    posix_spawn_file_actions_adddup2(&actions, o.thread_tokens_write_fd, kThreadTokensWriteFd);
+  }
   // Nothing else of the server (sockets of HTTP clients, the listening socket) in the child.
-  posix_spawn_file_actions_addclosefrom_np(&actions, kProtocolFd + 1);
+  posix_spawn_file_actions_addclosefrom_np(&actions, kThreadTokensWriteFd + 1);
   posix_spawnattr_t attr;
   posix_spawnattr_init(&attr);
   sigset_t no_signals, all_signals;
@@ -164,7 +168,9 @@ ChildOutcome run_in_child(const ChildOptions& o, const std::string& spec_text,
 
   const std::string memory = std::to_string(o.memory_mb);
   std::vector<char*> argv = {const_cast<char*>(o.executable.c_str()), const_cast<char*>(kSubcommand),
-                             const_cast<char*>("--memory-mb"), const_cast<char*>(memory.c_str()), nullptr};
+                             const_cast<char*>("--memory-mb"), const_cast<char*>(memory.c_str())};
+  if (tokens) argv.push_back(const_cast<char*>(kThreadTokensFlag));
+  argv.push_back(nullptr);
   pid_t pid = -1;
   const int rc = ::posix_spawn(&pid, o.executable.c_str(), &actions, &attr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);

@@ -20,7 +20,15 @@
 namespace scole::server::job_process {
 
 inline constexpr int kProtocolFd = 3;
+// The server's thread-token pipe (server/thread_tokens.hpp), when it gives one: the child's
+// parallel loops share the machine's cores with the other jobs through it.
+inline constexpr int kThreadTokensReadFd = 4, kThreadTokensWriteFd = 5;
+inline constexpr const char* kThreadTokensFlag = "--thread-tokens";
 inline constexpr const char* kSubcommand = "job-runner";
+
+// `fd` moved above the fds a child receives (0-5), so that the dup2 file actions of a spawn
+// never see fd == newfd. Keeps O_CLOEXEC; closes `fd` when it moves it.
+int above_inherited_fds(int fd);
 
 // ---- child side (scole job-runner) ----------------------------------------------------
 
@@ -46,6 +54,7 @@ struct ChildOptions {
   std::string executable;            // the `scole` binary
   std::size_t memory_mb = 0;         // RLIMIT_AS of the child; 0 = none
   std::size_t max_result_bytes = 0;  // a longer result kills the child (result_too_large)
+  int thread_tokens_read_fd = -1, thread_tokens_write_fd = -1;  // the pool, or -1: none
 };
 
 struct ChildOutcome {

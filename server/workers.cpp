@@ -25,7 +25,7 @@ std::string seconds_text(double s) { return fmt::format("{:g} s", s); }
 }  // namespace
 
 WorkerPool::WorkerPool(db::JobStore& store, JobQueue& queue, const ServiceConfig& config)
-    : store_(store), queue_(queue), config_(config), claims_(store.shared()) {
+    : store_(store), queue_(queue), config_(config), claims_(store.shared()), thread_tokens_(-1, config.job_runner == "thread") {
   if (config_.job_runner != "process" && config_.job_runner != "thread")
     throw std::runtime_error("unknown job runner '" + config_.job_runner + "' (process or thread)");
   if (config_.job_runner == "process") {
@@ -193,9 +193,7 @@ void WorkerPool::claim_loop() {
     } catch (const std::exception& e) {
       spdlog::error("job {}: worker error: {}", job.id, e.what());
     }
-    // Only this run's entry: after a lost lease this process may have claimed the job again.
-    std::lock_guard lock(running_mutex_);
-    if (auto it = running_.find(job.id); it != running_.end() && it->second == r) running_.erase(it);
+    unregister_running(job.id, r);
   }
 }
 
@@ -239,6 +237,14 @@ void WorkerPool::lease_loop() {
   }
 }
 
+void WorkerPool::unregister_running(const std::string& id, const std::shared_ptr<Running>& r) {
+  std::lock_guard lock(running_mutex_);
+  // Only this run's entry: after a lost lease this process may have claimed the job again.
+  if (auto it = running_.find(id); it != running_.end() && it->second == r) running_.erase(it);
+  // No job runs, so none holds a thread token: put back any a killed job process took with it.
+  if (running_.empty()) thread_tokens_.refill();
+}
+
 void WorkerPool::run_one(const std::string& id) {
   int read_failures = 0;
   auto rec = with_store_retry("read the job", id, false, read_failures, [&] { return store_.get(id); });
@@ -256,10 +262,7 @@ void WorkerPool::run_one(const std::string& id) {
     WorkerPool* pool;
     const std::string& id;
     const std::shared_ptr<Running>& r;
-    ~Unregister() {
-      std::lock_guard lock(pool->running_mutex_);
-      if (auto it = pool->running_.find(id); it != pool->running_.end() && it->second == r) pool->running_.erase(it);
-    }
+    ~Unregister() { pool->unregister_running(id, r); }
   } unregister{this, id, r};
 
   int mark_failures = 0;
@@ -367,7 +370,8 @@ WorkerPool::Outcome WorkerPool::failed_outcome(const db::JobRecord& rec, const a
 
 WorkerPool::Outcome WorkerPool::run_in_child(const db::JobRecord& rec, Running& r, Clock::time_point deadline) {
   using job_process::StopRequest;
-  const job_process::ChildOptions options{config_.runner_executable, config_.job_memory_mb, config_.max_result_bytes};
+  const job_process::ChildOptions options{config_.runner_executable, config_.job_memory_mb, config_.max_result_bytes,
+                                          thread_tokens_.read_fd(), thread_tokens_.write_fd()};
   const auto child = job_process::run_in_child(
       options, rec.spec, [&](double fraction, std::string_view stage) { relay_progress(rec.id, r, fraction, stage); },
       [&] {

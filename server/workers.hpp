@@ -32,6 +32,7 @@
 #include "db/job_store.hpp"
 #include "server/config.hpp"
 #include "server/job_queue.hpp"
+#include "server/thread_tokens.hpp"
 
 namespace scole::server {
 
@@ -130,6 +131,9 @@ class WorkerPool {
   std::vector<std::thread> threads_;
   std::thread lease_thread_;
   bool claims_ = false;  // the store is shared: claim jobs from it
+  // The cores its jobs' parallel loops share (thread_tokens.hpp); refilled whenever no job runs.
+  ThreadTokens thread_tokens_;
+  void unregister_running(const std::string& id, const std::shared_ptr<Running>& r);
   std::atomic<bool> stopping_{false};
   std::mutex stop_mutex_;
   std::condition_variable stop_cv_;

@@ -8,6 +8,8 @@
 #include <thread>
 #include <vector>
 
+#include "engine/common/thread_budget.hpp"
+
 namespace scole {
 
 // f(i) for i in [0, n) on up to `threads` threads (0: one per core), the calling thread
@@ -15,6 +17,8 @@ namespace scole {
 // throw, e.g. Cancelled: the others stop after their current item). Results go by index, so
 // nothing depends on the scheduling; an item's exception is rethrown after all threads stopped,
 // the lowest index's first (the one a serial loop would have thrown: items are taken in order).
+// The threads beyond the calling one come from the machine's budget (thread_budget.hpp): fewer,
+// or none, while other jobs' loops hold the cores.
 template <class F, class P>
 void parallel_for(int n, int threads, const F& f, const P& progress) {
   if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -32,9 +36,13 @@ void parallel_for(int n, int threads, const F& f, const P& progress) {
     }
     done.fetch_add(1);
   };
+  struct Tokens {  // back to the budget however the loop ends
+    int held;
+    ~Tokens() { thread_budget::give_back(held); }
+  } tokens{thread_budget::take(threads - 1)};
   std::vector<std::thread> pool;
   try {
-    for (int t = 1; t < threads; ++t) pool.emplace_back([&] {
+    for (int t = 0; t < tokens.held; ++t) pool.emplace_back([&] {
       for (int i; take(i);) run(i);
     });
   } catch (const std::system_error&) {  // no more threads (e.g. a job's address-space limit): fewer,

@@ -3,6 +3,13 @@
 #include "test_support.hpp"
 
 #include "server/job_process.hpp"
+#include "server/thread_tokens.hpp"
+#include "api/job_kind.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <thread>
 
 using namespace scole::test;
 
@@ -184,6 +191,39 @@ TEST(JobProcess, TheProtocolCarriesProgressAndTheResultAndAStopKillsTheChild) {
   out = run_in_child({SCOLE_EXE, 4096, 1000}, blocking, {}, [&] { return ++asked > 5 ? StopRequest::cancel : StopRequest::none; });
   EXPECT_EQ(out.kind, ChildOutcome::Kind::stopped);
   EXPECT_EQ(out.stop, StopRequest::cancel);
+}
+
+}  // namespace
+
+namespace {
+
+// The server's share of the cores (server/thread_tokens.hpp) reaches its job processes: a
+// stability sweep in a child takes its loop's extra thread from the pool while it runs, gives it
+// back when it ends, and a pool missing tokens (a child killed inside a loop) is refilled.
+TEST(JobProcess, AChildTakesItsLoopsThreadsFromTheServersTokensAndGivesThemBack) {
+  using namespace scole::server::job_process;
+  if (std::thread::hardware_concurrency() < 2) GTEST_SKIP() << "one core: a loop asks for no extra thread";
+  scole::server::ThreadTokens pool(3);
+  ASSERT_EQ(pool.free_tokens(), 3);
+  // About 1,800 angles, a second or so: long enough to see the loop from here.
+  const std::string spec = scole::api::normalize_spec(json::parse(R"({"kind":"stability","params":{"step_deg":0.1,"bending":true}})")).dump();
+  int fewest_free = pool.tokens();
+  auto out = run_in_child({SCOLE_EXE, 4096, 64 << 20, pool.read_fd(), pool.write_fd()}, spec,
+                          [&](double f, std::string_view stage) {
+                            if (stage == "roll sweep" && f < 0.8) fewest_free = std::min(fewest_free, pool.free_tokens());
+                          },
+                          [] { return StopRequest::none; });
+  ASSERT_EQ(out.kind, ChildOutcome::Kind::result) << out.failure.code << ": " << out.failure.message;
+  EXPECT_EQ(fewest_free, pool.tokens() - 1) << "the sweep's loop (one thread per core, 2 here at least) held a token";
+  EXPECT_EQ(pool.free_tokens(), pool.tokens()) << "and gave it back";
+  // A token that never comes back (its process was killed with it) is put back by refill.
+  char token;
+  ASSERT_EQ(::read(pool.read_fd(), &token, 1), 1);
+  EXPECT_EQ(pool.free_tokens(), pool.tokens() - 1);
+  pool.refill();
+  EXPECT_EQ(pool.free_tokens(), pool.tokens());
+  pool.refill();
+  EXPECT_EQ(pool.free_tokens(), pool.tokens()) << "refill tops up, never above the pool's size";
 }
 
 }  // namespace
