@@ -894,6 +894,7 @@ await check('studies view: a joint-height sweep plots a line, a Monte Carlo a sc
   const csv = await download(() => page.click('#study-csv'));
   checkCsv(readFileSync(csv.path, 'utf8'), { keys: ['title', 'spec', 'job_id', 'cases', 'base_kind'], header: 'case,params.joint_z,stable_ranges_deg[0][1],status' });
   assert(/#\/studies\?job=/.test(page.url()), `the address holds no study: ${page.url()}`);
+  const sweepUrl = page.url();
   await page.selectOption('#study-mode', 'mc');
   await page.fill('#study-samples', '6');
   await page.fill('#study-seed', '7');
@@ -901,8 +902,33 @@ await check('studies view: a joint-height sweep plots a line, a Monte Carlo a sc
   await page.waitForFunction(() => Number(document.getElementById('study-plot')?.dataset.points) === 6 && Number(document.getElementById('study-histogram')?.dataset.points) === 6 &&
     !document.querySelector('#study-run').disabled, null, { timeout: 180000 });
   const mc = await page.textContent('#study-summary');
+  const mcUrl = page.url();
   assert(/Monte Carlo, seed 7/.test(mc), `summary: ${mc}`);
   await shot('studies', { fullPage: true });
+  // A reopened study (reload, or a link to it) shows its form as it ran, not the defaults.
+  const formNow = () => page.evaluate(() => Object.fromEntries(['study-kind', 'study-param', 'study-mode', 'study-from', 'study-to', 'study-count',
+    'study-samples', 'study-seed', 'study-sigma', 'study-outputs', 'study-example'].map((id) => [id, document.getElementById(id)?.value])));
+  await page.goto(sweepUrl);
+  await reloadPage();
+  await page.waitForFunction(() => Number(document.getElementById('study-plot')?.dataset.points) === 5, null, { timeout: 30000 });
+  let form = await formNow();
+  for (const [id, want] of Object.entries({ 'study-kind': 'stability', 'study-param': 'joint_z', 'study-mode': 'grid', 'study-from': '0.5', 'study-to': '1.2',
+    'study-count': '5', 'study-outputs': 'stable_ranges_deg[0][1]', 'study-example': '' }))
+    assert(form[id] === want, `reopened sweep: #${id} is ${form[id]}, not ${want}`);
+  assert(await page.isHidden('#study-form-note'), 'a sweep the form can show needs no note');
+  // Run again from the restored form: the same spec (the same base case), so the store's cached result.
+  const sweepJob = new URL(sweepUrl).hash.split('job=')[1];
+  await page.click('#study-run');
+  await page.waitForFunction((id) => /job=/.test(location.hash) && !location.hash.includes(`job=${id}`) && !document.querySelector('#study-run').disabled, sweepJob, { timeout: 30000 });
+  const rerun = await page.evaluate(async () => (await fetch(`/api/jobs/${location.hash.split('job=')[1]}`)).json());
+  assert(rerun.cached === true, `the restored form ran another spec: ${JSON.stringify({ cached: rerun.cached, stage: rerun.stage })}`);
+  await page.goto(mcUrl);
+  await reloadPage();
+  await page.waitForFunction(() => Number(document.getElementById('study-histogram')?.dataset.points) === 6, null, { timeout: 30000 });
+  form = await formNow();
+  for (const [id, want] of Object.entries({ 'study-mode': 'mc', 'study-samples': '6', 'study-seed': '7', 'study-sigma': '0.05', 'study-param': 'joint_z' }))
+    assert(form[id] === want, `reopened Monte Carlo: #${id} is ${form[id]}, not ${want}`);
+  assert(await page.isVisible('#study-samples'), 'the Monte Carlo fields are shown');
 }, { skipIf: hasStudy && hasStability ? '' : 'the server has no "study" or "stability" kind' });
 
 const VIEWS = ['model', 'tables', 'stability', 'maneuver', 'studies', 'jobs'];

@@ -104,10 +104,14 @@ async function mount(root, ctx) {
       fields[k].showError('');
     }
   };
-  kind.addEventListener('change', fillParams);
+  // The base case of a study opened from the address (restoreForm); the form's runs keep it
+  // until another computation or an example is chosen.
+  const forgetOpenedBase = () => { state.openedBase = null; };
+  kind.addEventListener('change', () => { forgetOpenedBase(); fillParams(); });
   param.addEventListener('change', fillRange);
   mode.addEventListener('change', () => { gridRow.hidden = mode.value !== 'grid'; mcRow.hidden = mode.value === 'grid'; });
   example.addEventListener('change', () => {
+    forgetOpenedBase();
     const ex = examples[Number(example.value)];
     if (!ex) return;
     const p = ex.spec.params;
@@ -138,8 +142,9 @@ function specFromForm() {
     return null;
   }
   const path = `params.${s.param.value}`;
-  const base = { kind: s.kind.value, params: {} };
-  if (s.kind.value === 'stability') Object.assign(base.params, { step_deg: 2, bending: false });
+  const base = s.openedBase?.kind === s.kind.value ? structuredClone(s.openedBase) : { kind: s.kind.value, params: {} };
+  base.params ??= {};
+  if (!s.openedBase && s.kind.value === 'stability') Object.assign(base.params, { step_deg: 2, bending: false });
   if (s.mode.value === 'grid') {
     const a = s.fields.from.check(), b = s.fields.to.check(), n = s.fields.count.check();
     if (a === undefined || b === undefined || n === undefined) return null;
@@ -188,10 +193,66 @@ async function openJob(id) {
   const s = state;
   try {
     const { job, result } = await s.ctx.fetchJob(id);
-    if (state === s && job.kind === 'study') show(job, result);
+    if (state !== s || job.kind !== 'study') return;
+    show(job, result);
+    const left = restoreForm(job.spec);
+    if (left) s.msg.append(el('div', { class: 'notice warn', id: 'study-form-note' }, left));
   } catch (e) {
     if (state === s) s.msg.append(errorNotice(s.ctx, e));
   }
+}
+
+// The form set to the opened study's spec (the stored, normalized one), so that it can be read
+// and run again with changes on the same base case. Returns what the form cannot show (e.g. a
+// grid of two parameters, unevenly spaced values, a dispersion of the model), or ''.
+export function formFromSpec(spec) {
+  const p = spec?.params || {};
+  const f = { kind: p.base?.kind, outputs: (p.outputs || []).join(', '), base: p.base };
+  const param = (path) => /^params\.([A-Za-z0-9_]+)$/.exec(path || '')?.[1];
+  if (p.grid) {
+    const entries = Object.entries(p.grid);
+    const [path, values] = entries[0] || [];
+    f.mode = 'grid';
+    f.param = param(path);
+    if (Array.isArray(values) && values.length) Object.assign(f, { from: values[0], to: values[values.length - 1], count: values.length });
+    const same = (integer) => {
+      const v = sweepValues(f.from, f.to, f.count, integer);
+      return v.length === values.length && v.every((x, i) => Math.abs(x - values[i]) <= 1e-9 * Math.max(1, Math.abs(x)));
+    };
+    const even = f.count && (same(false) || same(true));
+    if (entries.length !== 1 || !f.param || !even)
+      f.left = `This study's grid (${entries.map(([k, v]) => `${k}: ${Array.isArray(v) ? v.length : '?'} values`).join('; ')}) is not one evenly spaced sweep of a parameter: the form shows ${f.param ? 'its first' : 'none'} of it.`;
+  } else if (p.monte_carlo) {
+    const mc = p.monte_carlo;
+    const entries = Object.entries(mc.dispersions || {});
+    const [path, d] = entries[0] || [];
+    Object.assign(f, { mode: 'mc', param: param(path), samples: mc.samples, seed: mc.seed, sigma: d?.rel_sigma });
+    if (entries.length !== 1 || !f.param || d?.dist !== 'normal')
+      f.left = `This study disperses ${entries.map(([k, v]) => `${k} (${v?.dist})`).join(', ')}: the form shows ${f.param && d?.dist === 'normal' ? 'its first' : 'none'} of it; it sets a normal dispersion of one parameter.`;
+  }
+  return f;
+}
+
+function restoreForm(spec) {
+  const s = state;
+  const f = formFromSpec(spec);
+  if (!f.kind || ![...s.kind.options].some((o) => o.value === f.kind)) return `The form cannot show this study: its computation (${f.kind}) has no numeric parameter here.`;
+  s.example.value = '';
+  s.kind.value = f.kind;
+  s.kind.dispatchEvent(new Event('change'));  // the kind's parameters
+  s.openedBase = f.base;
+  if (f.param && [...s.param.options].some((o) => o.value === f.param)) {
+    s.param.value = f.param;
+    s.param.dispatchEvent(new Event('change'));
+  }
+  if (f.mode) {
+    s.mode.value = f.mode;
+    s.mode.dispatchEvent(new Event('change'));
+  }
+  for (const k of ['from', 'to', 'count', 'samples', 'seed', 'sigma'])
+    if (num(f[k])) s.fields[k].input.value = String(f[k]);
+  s.outputs.value = f.outputs;
+  return f.left || '';
 }
 
 function show(job, result) {
