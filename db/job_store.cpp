@@ -527,5 +527,6 @@ std::optional<JobRecord> JobStore::claim_next() { only_shared("claiming jobs"); 
 std::map<std::string, LeaseState> JobStore::renew_leases(const std::vector<std::string>&) { only_shared("leases"); }
 bool JobStore::request_cancel(const std::string&) { return false; }
 RecoveryReport JobStore::expire_leases(int) { only_shared("leases"); }
+bool JobStore::wait_for_queued(std::chrono::milliseconds) { return false; }
 
 }  // namespace scole::db

@@ -9,6 +9,7 @@
 //    lease that they renew while the job runs; a job whose lease expired (its worker died) is
 //    queued again, or failed after max_attempts starts, as SQLite's start-up recovery does.
 // Thread-safe. A result is stored once, with its gzip: jobs answered from the cache reference it.
+#include <chrono>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -183,6 +184,11 @@ class JobStore {
   // Jobs whose lease expired go back to "queued", or to "failed" (code "interrupted") once
   // started max_attempts times: what recover() does at an SQLite start, done continuously.
   virtual RecoveryReport expire_leases(int max_attempts);
+  // Waits up to `timeout` for word that a job was queued, by any process (a shared store's
+  // notification); true when word came. A store that sends none (SQLite: its only queue is the
+  // server's own) returns false at once, and its workers poll.
+  virtual bool wait_for_queued(std::chrono::milliseconds timeout);
+  virtual bool notifies_queued() const { return false; }
 };
 
 // A file path opens SqliteJobStore; a postgresql:// or postgres:// URL opens PgJobStore.

@@ -2,8 +2,10 @@
 
 #include <libpq-fe.h>
 #include <sqlite3.h>  // SQLITE_TOOBIG: DbError's code for "the data itself is refused"
+#include <poll.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -59,6 +61,19 @@ CREATE TABLE study_cases (
   PRIMARY KEY (study_id, case_index)
 );
 )SQL",
+      // 1 -> 2: word of every job that becomes queued, so idle workers wake at once (LISTEN
+      // scole_job_queued) instead of finding it at their next poll. One trigger covers every
+      // path: a submission, a study's cases, a shutdown's or an expired lease's re-queue.
+      R"SQL(
+CREATE FUNCTION scole_notify_job_queued() RETURNS trigger LANGUAGE plpgsql AS $$
+BEGIN
+  PERFORM pg_notify('scole_job_queued', '');
+  RETURN NULL;
+END
+$$;
+CREATE TRIGGER jobs_notify_queued AFTER INSERT OR UPDATE OF status ON jobs
+  FOR EACH ROW WHEN (NEW.status = 'queued') EXECUTE FUNCTION scole_notify_job_queued();
+)SQL",
   };
   return m;
 }
@@ -74,7 +89,6 @@ struct Param {
   bool binary = false;
 };
 Param P(const std::string& s) { return {s, false}; }
-Param P(const char* s) { return {std::string(s), false}; }
 Param P(const std::optional<std::string>& s) { return {s, false}; }
 Param P(std::int64_t v) { return {std::to_string(v), false}; }
 Param P(int v) { return {std::to_string(v), false}; }
@@ -484,6 +498,34 @@ namespace {
 constexpr const char* kStartRunning =
     "UPDATE jobs SET status = 'running', attempts = attempts + 1, progress = 0, stage = 'starting', "
     "started_at = $1, updated_at = $1, worker = $2, lease_expires_at = now() + $3::interval, cancel_requested = false ";
+}
+
+bool PgJobStore::wait_for_queued(std::chrono::milliseconds timeout) {
+  std::lock_guard lock(listen_mutex_);
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  if (!listener_ || PQstatus(listener_->handle()) != CONNECTION_OK) {
+    listener_.reset();
+    listener_ = std::make_unique<Conn>(url_);  // throws DbError when the database is away
+    listener_->script(std::string("LISTEN ") + kQueuedChannel);
+  }
+  PGconn* c = listener_->handle();
+  bool heard = false;
+  for (;;) {
+    if (PQconsumeInput(c) == 0) {  // the connection broke: a new one next time
+      const std::string why = PQerrorMessage(c);
+      listener_.reset();
+      throw DbError(0, "PostgreSQL: listening for queued jobs: " + why);
+    }
+    while (PGnotify* n = PQnotifies(c)) {
+      heard = true;
+      PQfreemem(n);
+    }
+    if (heard) return true;
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0) return false;
+    pollfd p{PQsocket(c), POLLIN, 0};
+    if (::poll(&p, 1, static_cast<int>(left.count())) < 0 && errno != EINTR) return false;
+  }
 }
 
 std::optional<JobRecord> PgJobStore::claim_next() {

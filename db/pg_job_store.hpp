@@ -24,7 +24,7 @@ namespace scole::db {
 
 class PgJobStore : public JobStore {
  public:
-  static constexpr int kSchemaVersion = 1;
+  static constexpr int kSchemaVersion = 2;
 
   // Connects, applies pending migrations (under an advisory lock: processes starting together
   // migrate once). Throws DbError.
@@ -60,6 +60,12 @@ class PgJobStore : public JobStore {
   std::map<std::string, LeaseState> renew_leases(const std::vector<std::string>& ids) override;
   bool request_cancel(const std::string& id) override;
   RecoveryReport expire_leases(int max_attempts) override;
+  // LISTEN on the channel a trigger notifies whenever a job row becomes queued (inserted,
+  // re-queued, its lease expired), on a connection of its own. One waiter at a time (the worker
+  // pool's listener thread); a broken connection is opened again on the next call.
+  bool wait_for_queued(std::chrono::milliseconds timeout) override;
+  bool notifies_queued() const override { return true; }
+  static constexpr const char* kQueuedChannel = "scole_job_queued";
 
   class Conn;  // one libpq connection (pg_job_store.cpp)
 
@@ -71,6 +77,8 @@ class PgJobStore : public JobStore {
   std::string url_, display_, worker_, lease_;
   std::mutex mutex_;
   std::vector<std::unique_ptr<Conn>> idle_;
+  std::mutex listen_mutex_;
+  std::unique_ptr<Conn> listener_;
 };
 
 // The URL without its password, for logs.

@@ -82,6 +82,11 @@ Command add_worker_command(CLI::App& parent) {
   sub->add_option("--lease-s", c.lease_s, "Seconds a running job's lease lasts unless renewed (renewed every third of it)")
       ->capture_default_str()
       ->check(CLI::Range(0.5, 3600.0));
+  sub->add_option("--claim-poll-s", c.claim_poll_s,
+                  "Seconds between an idle slot's looks for a queued job while the store's word of queued jobs "
+                  "(LISTEN) is not heard; while it is, every max(this, 5) s as a safety net")
+      ->capture_default_str()
+      ->check(CLI::Range(0.05, 3600.0));
   sub->add_option("--max-attempts", c.max_attempts, "Starts of a job whose worker died before it is failed")->capture_default_str()->check(CLI::Range(1, 100));
   add_job_execution_options(sub, c, o->max_result_mb, o->log_level, "this process");
   sub->add_option("--study-window", c.study_window, "A study's cases submitted and unfinished at a time (claimed by every worker)")

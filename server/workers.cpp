@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <utility>
 
 #include "api/job_failure.hpp"
 #include "api/job_kind.hpp"
@@ -46,6 +47,7 @@ WorkerPool::~WorkerPool() { stop(); }
 void WorkerPool::start(int n) {
   for (int i = 0; i < n; ++i) threads_.emplace_back([this] { claims_ ? claim_loop() : loop(); });
   if (claims_ && n > 0) lease_thread_ = std::thread([this] { lease_loop(); });
+  if (claims_ && n > 0 && store_.notifies_queued()) listen_thread_ = std::thread([this] { listen_loop(); });
 }
 
 void WorkerPool::stop() {
@@ -63,6 +65,7 @@ void WorkerPool::stop() {
     if (t.joinable()) t.join();
   threads_.clear();
   if (lease_thread_.joinable()) lease_thread_.join();
+  if (listen_thread_.joinable()) listen_thread_.join();
 }
 
 bool WorkerPool::request_cancel(const std::string& id) {
@@ -120,6 +123,45 @@ void WorkerPool::note_write(bool ok, const std::string& error) {
   health_.degraded = true;
 }
 
+namespace {
+constexpr auto kListenSlice = std::chrono::milliseconds(250);  // stop() waits for the listener no longer
+constexpr auto kPollWhileListening = std::chrono::milliseconds(5000);
+}  // namespace
+
+void WorkerPool::listen_loop() {
+  bool warned = false;  // once per outage
+  while (!stopping_) {
+    try {
+      const bool heard = store_.wait_for_queued(kListenSlice);
+      warned = false;
+      if (!listening_.exchange(true)) spdlog::info("listening for queued jobs in the shared store");
+      if (heard) {
+        {
+          std::lock_guard lock(stop_mutex_);
+          ++queued_word_;
+        }
+        stop_cv_.notify_all();
+      }
+    } catch (const std::exception& e) {
+      listening_ = false;
+      if (!std::exchange(warned, true))
+        spdlog::warn("not listening for queued jobs (workers poll every {} s meanwhile): {}", config_.claim_poll_s, e.what());
+      if (!sleep_unless_stopping(std::chrono::milliseconds(1000))) break;
+    }
+  }
+}
+
+std::uint64_t WorkerPool::queued_word() {
+  std::lock_guard lock(stop_mutex_);
+  return queued_word_;
+}
+
+bool WorkerPool::wait_for_work(std::chrono::milliseconds d, std::uint64_t seen) {
+  std::unique_lock lock(stop_mutex_);
+  stop_cv_.wait_for(lock, d, [&] { return stopping_.load() || queued_word_ != seen; });
+  return !stopping_;
+}
+
 bool WorkerPool::sleep_unless_stopping(std::chrono::milliseconds d) {
   std::unique_lock lock(stop_mutex_);
   return !stop_cv_.wait_for(lock, d, [&] { return stopping_.load(); });
@@ -170,6 +212,7 @@ void WorkerPool::claim_loop() {
   while (!stopping_) {
     int failures = 0;
     std::optional<std::optional<db::JobRecord>> claimed;
+    const std::uint64_t seen = queued_word();  // before the claim: word that comes during it counts
     try {
       claimed = with_store_retry("claim a job", "-", true, failures, [&] { return store_.claim_next(); });
     } catch (const std::exception& e) {
@@ -179,7 +222,7 @@ void WorkerPool::claim_loop() {
     }
     if (!claimed) break;  // stopping
     if (!*claimed) {
-      if (!sleep_unless_stopping(idle)) break;
+      if (!wait_for_work(listening_ ? std::max(idle, kPollWhileListening) : idle, seen)) break;
       continue;
     }
     const db::JobRecord& job = **claimed;

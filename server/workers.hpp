@@ -137,6 +137,16 @@ class WorkerPool {
   std::atomic<bool> stopping_{false};
   std::mutex stop_mutex_;
   std::condition_variable stop_cv_;
+  // Shared store with notifications (PostgreSQL's LISTEN): a listener thread counts the word of
+  // queued jobs (under stop_mutex_) and wakes the idle claimers at once; while it listens they
+  // poll only as a safety net, every kPollWhileListening.
+  std::thread listen_thread_;
+  std::uint64_t queued_word_ = 0;
+  std::atomic<bool> listening_{false};
+  void listen_loop();
+  std::uint64_t queued_word();
+  // Waits until word of a queued job newer than `seen`, `d` or the pool's stop; false if it stopped.
+  bool wait_for_work(std::chrono::milliseconds d, std::uint64_t seen);
   mutable std::mutex running_mutex_;
   std::unordered_map<std::string, std::shared_ptr<Running>> running_;
   std::mutex finished_mutex_;

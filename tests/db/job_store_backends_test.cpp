@@ -369,3 +369,41 @@ TEST_F(PgStore, ASecondStudyHolderFindsTheFirstOnesLinks) {
 }
 
 }  // namespace
+
+namespace {
+
+// Word of queued jobs (LISTEN/NOTIFY, a trigger on every row that becomes queued): what a
+// submission, a shutdown's re-queue and an expired lease's re-queue send to other processes.
+TEST_F(PgStore, AJobThatBecomesQueuedWakesAListenerInAnotherStore) {
+  auto listener = open("listener"), other = open("other", 0.3);
+  EXPECT_TRUE(listener->notifies_queued());
+  EXPECT_FALSE(listener->wait_for_queued(std::chrono::milliseconds(200))) << "no job, no word";
+  // Submitted by another "process" while this one waits (a generous timeout: the answer, not the
+  // time, is what is checked).
+  std::atomic<bool> heard{false};
+  std::thread waiter([&] { heard = listener->wait_for_queued(std::chrono::seconds(20)); });
+  const auto j = other->create_queued("k", "1", "1");
+  waiter.join();
+  EXPECT_TRUE(heard) << "a submission sent no word";
+  EXPECT_FALSE(listener->wait_for_queued(std::chrono::milliseconds(100))) << "one word per change, heard once";
+  // Claimed (running: no word), then its lease expires and it is queued again: word again.
+  ASSERT_TRUE(other->claim_next());
+  EXPECT_FALSE(listener->wait_for_queued(std::chrono::milliseconds(100))) << "a claim is not a queued job";
+  ASSERT_TRUE(eventually([&] { return listener->expire_leases(3).requeued == 1; }));
+  EXPECT_TRUE(listener->wait_for_queued(std::chrono::seconds(20))) << "a re-queue sent no word";
+  EXPECT_EQ(listener->get(j.id)->status, kQueued);
+}
+
+TEST(SqliteStore, SendsNoWordOfQueuedJobsAndDoesNotWait) {
+  const fs::path dir = fs::temp_directory_path() / ("scole-notify-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  {
+    auto s = open_job_store((dir / "jobs.db").string());
+    EXPECT_FALSE(s->notifies_queued());
+    s->create_queued("k", "1", "1");
+    EXPECT_FALSE(s->wait_for_queued(std::chrono::hours(1))) << "returns at once: its workers poll";
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace

@@ -25,6 +25,7 @@ CASES_BLOCK = list(range(100))  # params.block_ms: 0..99 ms
 CASES_STEPS = [1, 2, 3, 4, 5]   # params.steps
 N_CASES = len(CASES_BLOCK) * len(CASES_STEPS)
 LEASE_S = 3
+IDLE_POLL_S = 30
 
 
 def main():
@@ -91,8 +92,11 @@ def run(scole, url, tmp, procs):
     base = "http://127.0.0.1:" + m.group(1)
     workers = []
     for i in range(3):
+        # Idle slots look for work only every 30 s: jobs start sooner only on the store's word
+        # (LISTEN/NOTIFY), which the last check below relies on.
         w = subprocess.Popen([scole, "worker", "--db", url, "--workers", "2", "--lease-s", str(LEASE_S),
-                              "--job-runner", "thread", "--log-level", "warn"], stdout=subprocess.DEVNULL, stderr=log)
+                              "--claim-poll-s", str(IDLE_POLL_S), "--job-runner", "thread", "--log-level", "warn"],
+                             stdout=subprocess.DEVNULL, stderr=log)
         procs.append(w)
         workers.append(w)
 
@@ -157,7 +161,13 @@ def run(scole, url, tmp, procs):
     print("ok: %d cases, each finished exactly once, with a worker killed mid-run" % N_CASES)
 
     # Progress and cancellation of a job running in a worker, through the API process.
+    # Every slot is idle now and polls only every 30 s: a job that starts within 10 s was
+    # started on the store's word that it was queued.
     long = http(base, "POST", "/api/jobs?cache=false", {"kind": "selftest", "params": {"steps": 600, "step_ms": 50}})["id"]
+    t_submit = time.monotonic()
+    wait_until("a job submitted to idle workers to start on the store's word (they poll every %d s)" % IDLE_POLL_S, 10,
+               lambda: http(base, "GET", "/api/jobs/" + long)["status"] == "running", every=0.05)
+    print("ok: started %.2f s after its submission, on the store's word (idle poll every %d s)" % (time.monotonic() - t_submit, IDLE_POLL_S))
     j = wait_until("progress of a running job, read by the API process", 60,
                    lambda: (lambda j: j if j["status"] == "running" and j["progress"] > 0 else None)(http(base, "GET", "/api/jobs/" + long)))
     print("running elsewhere, seen by the API: progress %.3f (%s)" % (j["progress"], j["stage"]))
