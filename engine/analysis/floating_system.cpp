@@ -10,6 +10,7 @@
 #include <set>
 
 #include "engine/common/errors.hpp"
+#include "engine/sim/wide_loops.hpp"
 
 namespace scole {
 
@@ -195,6 +196,7 @@ FloatingSystem::FloatingSystem(const Structure& s, const SystemOptions& opt) : s
     const Element& el = mesh_.elements[e];
     unit_geometric_.push_back(element_geometric(mesh_, el, 1.0));
   }
+  build_preloaded_plan();
   const Eigen::VectorXd rho = appendage_positions();
   appendage_mass_ = (rigidA_.leftCols(3).transpose() * (MA_ * rigidA_.leftCols(3)))(0, 0);
   const Vector3d c = body.mass_center - B;
@@ -295,34 +297,7 @@ FloatingSystem::AppendageSolution FloatingSystem::solve_appendage(const Vector3d
   out.K_qq_factor = K0qq_ldlt_;
   if (opt_.geometric_stiffness) {
     out.K_qq_factor.reset();
-    Triplets t;
-    t.reserve(unit_geometric_.size() * 144);
-    for (size_t k = 0; k < unit_geometric_.size(); ++k) {
-      const Element& el = mesh_.elements[app_.elements[k]];
-      const int base[2] = {6 * app_.local_of[el.a], 6 * app_.local_of[el.b]};
-      for (int i = 0; i < 12; ++i)
-        for (int j = 0; j < 12; ++j) {
-          const double v = out.axial[k] * unit_geometric_[k](i, j);
-          if (v != 0.0) t.emplace_back(base[i / 6] + i % 6, base[j / 6] + j % 6, v);
-        }
-    }
-    if (!q_of_appendage_dof_.empty()) {
-      // P selects q from d_A: P^T K_G P is K_G's entries relabelled, assembled directly in q
-      // (the same sums of the same terms in the same order as the product: the same bits).
-      std::size_t kept = 0;
-      for (auto& tr : t) {
-        const int r = q_of_appendage_dof_[tr.row()], c = q_of_appendage_dof_[tr.col()];
-        if (r >= 0 && c >= 0) t[kept++] = Eigen::Triplet<double>(r, c, tr.value());
-      }
-      t.resize(kept);
-      SparseMatrix KGq(P_.cols(), P_.cols());
-      KGq.setFromTriplets(t.begin(), t.end());
-      out.K_qq += KGq;
-    } else {
-      SparseMatrix KG(app_.dofs(), app_.dofs());
-      KG.setFromTriplets(t.begin(), t.end());
-      out.K_qq += SparseMatrix(P_.transpose() * KG * P_);
-    }
+    out.K_qq = preloaded_appendage_stiffness(out.axial);
     if (opt_.second_order_static) {
       // Same pattern at every attitude and Newton iterate: the analysis is shared (bit-identical).
       std::shared_ptr<const Eigen::SimplicialLDLT<SparseMatrix>> ldlt = ldlt_cache_->factorize(out.K_qq);
@@ -332,6 +307,117 @@ FloatingSystem::AppendageSolution FloatingSystem::solve_appendage(const Vector3d
   }
   out.d = d;
   return out;
+}
+
+SparseMatrix FloatingSystem::preloaded_appendage_stiffness(const std::vector<double>& axial, bool by_plan) const {
+  SparseMatrix K;
+  if (by_plan && preloaded_plan_ && assemble_preloaded(axial, K)) return K;
+  K = K0qq_;
+  Triplets t;
+  t.reserve(unit_geometric_.size() * 144);
+  for (size_t k = 0; k < unit_geometric_.size(); ++k) {
+    const Element& el = mesh_.elements[app_.elements[k]];
+    const int base[2] = {6 * app_.local_of[el.a], 6 * app_.local_of[el.b]};
+    for (int i = 0; i < 12; ++i)
+      for (int j = 0; j < 12; ++j) {
+        const double v = axial[k] * unit_geometric_[k](i, j);
+        if (v != 0.0) t.emplace_back(base[i / 6] + i % 6, base[j / 6] + j % 6, v);
+      }
+  }
+  if (!q_of_appendage_dof_.empty()) {
+    // P selects q from d_A: P^T K_G P is K_G's entries relabelled, assembled directly in q
+    // (the same sums of the same terms in the same order as the product: the same bits).
+    std::size_t kept = 0;
+    for (auto& tr : t) {
+      const int r = q_of_appendage_dof_[tr.row()], c = q_of_appendage_dof_[tr.col()];
+      if (r >= 0 && c >= 0) t[kept++] = Eigen::Triplet<double>(r, c, tr.value());
+    }
+    t.resize(kept);
+    SparseMatrix KGq(P_.cols(), P_.cols());
+    KGq.setFromTriplets(t.begin(), t.end());
+    K += KGq;
+  } else {
+    SparseMatrix KG(app_.dofs(), app_.dofs());
+    KG.setFromTriplets(t.begin(), t.end());
+    K += SparseMatrix(P_.transpose() * KG * P_);
+  }
+  return K;
+}
+
+// The triplet assembly above, planned once: the terms it keeps for nonzero preloads (in its
+// order), where setFromTriplets puts each (the first of an entry is copied, the rest added in
+// turn) and how the sum K0qq + K_G forms each value of the union pattern (a + b where both
+// have the entry, a + 0 or 0 + b where one has it, as Eigen's sparse sum evaluates it).
+void FloatingSystem::build_preloaded_plan() {
+  if (q_of_appendage_dof_.empty() || P_.cols() == 0 || !opt_.geometric_stiffness) return;
+  auto plan = std::make_shared<PreloadedStiffnessPlan>();
+  const int nq = static_cast<int>(P_.cols());
+  std::vector<std::pair<int, int>> at;  // (row, column) of each term
+  for (size_t k = 0; k < unit_geometric_.size(); ++k) {
+    const Element& el = mesh_.elements[app_.elements[k]];
+    const int base[2] = {6 * app_.local_of[el.a], 6 * app_.local_of[el.b]};
+    for (int i = 0; i < 12; ++i)
+      for (int j = 0; j < 12; ++j) {
+        if (unit_geometric_[k](i, j) == 0.0) continue;  // zero for every preload
+        const int r = q_of_appendage_dof_[base[i / 6] + i % 6], c = q_of_appendage_dof_[base[j / 6] + j % 6];
+        if (r < 0 || c < 0) continue;
+        plan->element.push_back(static_cast<int>(k));
+        plan->offset.push_back(i + 12 * j);
+        at.emplace_back(r, c);
+      }
+  }
+  // The union pattern: K0qq's entries (value) and K_G's (marked by 1 in a second matrix).
+  Triplets t0, tg;
+  for (int c = 0; c < K0qq_.outerSize(); ++c)
+    for (SparseMatrix::InnerIterator it(K0qq_, c); it; ++it) t0.emplace_back(it.row(), it.col(), 1.0);
+  for (const auto& [r, c] : at) tg.emplace_back(r, c, 1.0);
+  SparseMatrix has0(nq, nq), hasg(nq, nq);
+  has0.setFromTriplets(t0.begin(), t0.end());
+  hasg.setFromTriplets(tg.begin(), tg.end());
+  hasg.coeffs().setOnes();  // duplicates were summed
+  SparseMatrix pattern = has0 + 2.0 * hasg;  // 1: K0 only, 2: K_G only, 3: both
+  pattern.makeCompressed();
+  auto index_of = [&](int r, int c) {
+    const int* b = pattern.innerIndexPtr() + pattern.outerIndexPtr()[c];
+    const int* e = pattern.innerIndexPtr() + pattern.outerIndexPtr()[c + 1];
+    const int* p = std::lower_bound(b, e, r);
+    if (p == e || *p != r) throw std::logic_error("preloaded stiffness plan: entry not in the pattern");
+    return static_cast<int>(p - pattern.innerIndexPtr());
+  };
+  std::vector<char> seen(pattern.nonZeros(), 0);
+  for (const auto& [r, c] : at) {
+    const int d = index_of(r, c);
+    plan->dest.push_back(d);
+    plan->first.push_back(seen[d] ? 0 : 1);
+    seen[d] = 1;
+  }
+  for (int v = 0; v < pattern.nonZeros(); ++v) {
+    const double kind = pattern.valuePtr()[v];
+    (kind == 3.0 ? plan->both : kind == 1.0 ? plan->k0_only : plan->kg_only).push_back(v);
+    pattern.valuePtr()[v] = 0.0;
+  }
+  for (int c = 0; c < K0qq_.outerSize(); ++c)
+    for (SparseMatrix::InnerIterator it(K0qq_, c); it; ++it) pattern.valuePtr()[index_of(it.row(), c)] = it.value();
+  plan->pattern = std::move(pattern);
+  preloaded_plan_ = std::move(plan);
+}
+
+bool FloatingSystem::assemble_preloaded(const std::vector<double>& axial, SparseMatrix& K) const {
+  const PreloadedStiffnessPlan& plan = *preloaded_plan_;
+  if (axial.size() != unit_geometric_.size()) return false;
+  std::vector<double> g(plan.pattern.nonZeros());
+  for (std::size_t p = 0; p < plan.dest.size(); ++p) {
+    const double v = axial[plan.element[p]] * unit_geometric_[plan.element[p]].data()[plan.offset[p]];
+    if (v == 0.0) return false;  // dropped by the assembly: K_G would have another pattern
+    double& s = g[plan.dest[p]];
+    s = plan.first[p] ? v : s + v;
+  }
+  K = plan.pattern;
+  double* val = K.valuePtr();
+  for (int v : plan.both) val[v] = val[v] + g[v];
+  for (int v : plan.k0_only) val[v] = val[v] + 0.0;
+  for (int v : plan.kg_only) val[v] = 0.0 + g[v];
+  return true;
 }
 
 void FloatingSystem::solve_ground(StaticState& st) const {
@@ -554,6 +640,60 @@ LinearSystem FloatingSystem::linearize(const StaticState& st, LinearParts parts)
   L.M_ground = ground_M_padded_;
   L.M_elastic = has_body() ? elastic_M_padded_ : SparseMatrix(n, n);
   return L;
+}
+
+Eigen::MatrixXd FloatingSystem::stiffness_times(const StaticState& st, const Eigen::MatrixXd& X) const {
+  // Eigen's column-major sparse * dense product adds, for each column j of K in order, K(r, j) *
+  // X(j, m) to Y(r, m) (from zero), one term per stored entry. K's columns here: the cable's
+  // block (stored entries), the rotations' (Kbb's and Kbq^T's nonzeros, as linearize's
+  // add_block keeps them) and the elastic coordinates' (Kbq's nonzeros and Kqq's stored
+  // entries); no entry is summed from two blocks. Visiting the columns in order gives each
+  // Y(r, m) the same terms in the same order; the order within a column does not matter (its
+  // entries go to different rows). Y is built row-major (k contiguous values per row: the
+  // inner loop runs over X's columns) and returned column-major.
+  const int n = dofs(), k = static_cast<int>(X.cols());
+  if (X.rows() != n) throw std::invalid_argument("stiffness_times: X must have dofs() rows");
+  const int n_ground = static_cast<int>(gnd_free_.size());
+  const int off_rot = n_ground + ((has_body() && !structure_.joint) ? 3 : 0), off_el = off_rot + 3;
+  const Eigen::MatrixXd Xt = X.transpose();  // column j: row j of X
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Yt = Eigen::MatrixXd::Zero(n, k);
+  auto sparse_columns = [&](const SparseMatrix& A, int offset) {
+    for (int j = 0; j < A.outerSize(); ++j) {
+      const int b = A.outerIndexPtr()[j];
+      const int count = A.isCompressed() ? A.outerIndexPtr()[j + 1] - b : A.innerNonZeroPtr()[j];
+      add_scaled_rows(Yt.data(), k, A.innerIndexPtr() + b, A.valuePtr() + b, count, offset, Xt.col(offset + j).data());
+    }
+  };
+  auto one = [&](int r, double v, const double* x) {
+    if (v == 0.0) return;  // add_block leaves zeros out
+    double* y = Yt.data() + static_cast<std::ptrdiff_t>(r) * k;
+    for (int m = 0; m < k; ++m) y[m] += v * x[m];
+  };
+  SparseMatrix own_Kcf;
+  const bool cached_ground = !ground_error_ && st.ground_axial == ground_axial0_;
+  if (!cached_ground) own_Kcf = ground_stiffness(st.ground_axial);
+  sparse_columns(cached_ground ? ground_K0_ : own_Kcf, 0);
+  if (has_body()) {
+    const Vector3d g_b = st.orientation.transpose() * structure_.gravity;
+    SparseMatrix storage;
+    const SparseMatrix& Kqq = appendage_stiffness(st, storage);
+    const Matrix3d Kbb = rigid_body_gravity_stiffness(st, g_b);
+    const Eigen::MatrixXd Kbq = skew(g_b) * phibarP_;
+    const int nq = static_cast<int>(P_.cols());
+    for (int a = 0; a < 3; ++a) {
+      const double* x = Xt.col(off_rot + a).data();
+      for (int i = 0; i < 3; ++i) one(off_rot + i, Kbb(i, a), x);
+      for (int e = 0; e < nq; ++e) one(off_el + e, Kbq(a, e), x);
+    }
+    for (int e = 0; e < nq; ++e) {
+      const double* x = Xt.col(off_el + e).data();
+      for (int i = 0; i < 3; ++i) one(off_rot + i, Kbq(i, e), x);
+      const int b = Kqq.outerIndexPtr()[e];
+      const int count = Kqq.isCompressed() ? Kqq.outerIndexPtr()[e + 1] - b : Kqq.innerNonZeroPtr()[e];
+      add_scaled_rows(Yt.data(), k, Kqq.innerIndexPtr() + b, Kqq.valuePtr() + b, count, off_el, x);
+    }
+  }
+  return Eigen::MatrixXd(Yt);
 }
 
 std::vector<DofLabel> FloatingSystem::dof_labels() const {

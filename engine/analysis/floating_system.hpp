@@ -104,6 +104,14 @@ class FloatingSystem {
   // K the same bits), e.g. for the maneuver's gravity-stiffness table X^T K(theta) X.
   enum class LinearParts { All, StiffnessOnly };
   LinearSystem linearize(const StaticState& st, LinearParts parts = LinearParts::All) const;
+  // linearize(st, StiffnessOnly).K * X, bit for bit (the same products summed in the same
+  // order as Eigen's sparse * dense product), without assembling K: the maneuver's
+  // gravity-stiffness table X^T K(theta) X at each angle.
+  Eigen::MatrixXd stiffness_times(const StaticState& st, const Eigen::MatrixXd& X) const;
+  // P^T (K_A + K_G) P for these appendage element axial forces (lb), as the static solve builds
+  // it: from the precomputed plan where it applies, else (or with by_plan = false) by the
+  // triplet assembly; both give the same matrix bit for bit (tested).
+  SparseMatrix preloaded_appendage_stiffness(const std::vector<double>& axial, bool by_plan = true) const;
   // `st` with the appendage stiffness of `reading` (linearize and rotational_stiffness use the
   // state's appendage stiffness): Preloaded returns `st` unchanged, ElasticOnly replaces
   // P^T (K_A + K_G) P by P^T K_A P.
@@ -155,6 +163,20 @@ class FloatingSystem {
     std::shared_ptr<const Eigen::SimplicialLDLT<SparseMatrix>> K_qq_factor;  // when one was made
   };
   AppendageSolution solve_appendage(const Vector3d& g_body) const;
+  // P^T (K_A + K_G(axial)) P without the triplet assembly: every term added in the order
+  // setFromTriplets and the sparse sum add it (same bits). Built once (P a selection with the
+  // geometric stiffness on); false where an element term is exactly zero (the assembly drops
+  // it: another pattern), and the caller assembles as before.
+  struct PreloadedStiffnessPlan {
+    SparseMatrix pattern;                // K0qq + K_G's pattern, K0qq's values (0 elsewhere)
+    std::vector<int> element, offset;    // per term, in assembly order: element, entry of unit_geometric_ (column-major)
+    std::vector<int> dest;               // the term's value index in `pattern`
+    std::vector<char> first;             // the first term of its entry
+    std::vector<int> both, k0_only, kg_only;  // value indices: K0 + K_G, K0 alone, K_G alone
+  };
+  void build_preloaded_plan();
+  bool assemble_preloaded(const std::vector<double>& axial, SparseMatrix& K) const;
+  std::shared_ptr<const PreloadedStiffnessPlan> preloaded_plan_;
   const SparseMatrix& appendage_stiffness(const StaticState& st, SparseMatrix& storage) const;
   void solve_ground(StaticState& st) const;           // the cached ground solution
   void solve_ground_uncached(StaticState& st) const;  // solved from the matrices

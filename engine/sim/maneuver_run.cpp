@@ -167,9 +167,17 @@ void ManeuverRun::reference(double t, const Eigen::VectorXd& u, const Eigen::Vec
   ref_kkt_.bottomLeftCorner(3, k) = Xbeta;
   ref_kkt_.bottomRightCorner(3, 3).setZero();
   // Minimum-norm where the held structure has no stiffness (a free-floating body's translations).
-  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> kkt;
-  kkt.setThreshold(1e-12);
-  kkt.compute(ref_kkt_);
+  // Factorised again only when the matrix changed (a bitwise comparison: the same input gives
+  // the decomposition the same bits, so reusing it changes no number).
+  if (!ref_cod_reuse_ || !ref_cod_valid_ || ref_kkt_factored_.size() != ref_kkt_.size() ||
+      std::memcmp(ref_kkt_factored_.data(), ref_kkt_.data(), sizeof(double) * ref_kkt_.size()) != 0) {
+    ref_cod_.setThreshold(1e-12);
+    ref_cod_.compute(ref_kkt_);
+    ref_kkt_factored_ = ref_kkt_;
+    ref_cod_valid_ = true;
+    ++ref_factorisations_;
+  }
+  const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>& kkt = ref_cod_;
   Eigen::VectorXd r(k + 3);
   r.head(k) = ref_rhs_;
   r.tail(3) = Xbeta * u;  // held at the shuttle's actual attitude

@@ -75,6 +75,10 @@ class ManeuverRun {
   // motion). Outside the right-hand side: called in increasing t (record_sample), it integrates
   // f_ol between calls.
   void reference(double t, const Eigen::VectorXd& u, const Eigen::VectorXd& v, Eigen::VectorXd& u_ref, Eigen::VectorXd& v_ref);
+  // How many KKT matrices reference() has factorised, and (tests) factorising every sample's
+  // afresh, as before the reuse.
+  int reference_factorisations() const { return ref_factorisations_; }
+  void reuse_reference_factorisation(bool reuse) { ref_cod_reuse_ = reuse; }
 
   // The terms whose powers add up to dE/dt, E = sum (u'^2 + lambda u^2) / 2 (the energy from the
   // undeformed structure), and their values at (t, y).
@@ -109,6 +113,13 @@ class ManeuverRun {
   double ol_t_ = 0;                    // f_ol_ holds the output at this time
   Eigen::VectorXd f_ol_, ol_c0_, ol_c1_, ref_gravity_change_, ref_gravity_load_, ref_rhs_, ref_rhs2_, ref_u_, ref_v_, ref_y_;
   Eigen::MatrixXd ref_A_, ref_A2_, ref_kkt_;
+  // The last factorised KKT matrix and its decomposition: a sample whose matrix has the same
+  // bits (after the maneuver the attitude and the moments stay) reuses it, the same numbers.
+  Eigen::MatrixXd ref_kkt_factored_;
+  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> ref_cod_;
+  bool ref_cod_valid_ = false, ref_cod_reuse_ = true;
+  int ref_factorisations_ = 0;
+
 };
 
 }  // namespace scole

@@ -154,8 +154,8 @@ QuasimodalModel::QuasimodalModel(const FloatingSystem& fs, const QuasimodalSetup
   }
   std::vector<Eigen::MatrixXd> stiffness(angles.size());
   parallel_for(static_cast<int>(angles.size()), setup.threads, [&](int j) {
-    const LinearSystem L = fs.linearize(fs.solve_held(orientation(angles[j])), FloatingSystem::LinearParts::StiffnessOnly);
-    stiffness[j] = Eigen::MatrixXd(X_.transpose() * (L.K * X_));
+    // X^T (K X), K X as linearize's K times X (FloatingSystem::stiffness_times: the same bits).
+    stiffness[j] = Eigen::MatrixXd(X_.transpose() * fs.stiffness_times(fs.solve_held(orientation(angles[j])), X_));
   }, [&](int done) { report_progress(progress, 0.1 + 0.9 * done / static_cast<double>(angles.size()), "gravity stiffness vs angle"); });
   const Eigen::MatrixXd& K0 = stiffness[0];
   gravity_stiffness_.reserve(n);

@@ -31,4 +31,13 @@ SCOLE_WIDE void combine(double* out, std::ptrdiff_t n, int count, const double* 
   }
 }
 
+SCOLE_WIDE void add_scaled_rows(double* __restrict yt, int k, const int* rows, const double* values, std::ptrdiff_t count,
+                                int row_offset, const double* __restrict x) {
+  for (std::ptrdiff_t p = 0; p < count; ++p) {
+    double* __restrict y = yt + static_cast<std::ptrdiff_t>(rows[p] + row_offset) * k;
+    const double v = values[p];
+    for (int m = 0; m < k; ++m) y[m] += v * x[m];
+  }
+}
+
 }  // namespace scole

@@ -24,4 +24,12 @@ namespace scole {
 // `c0 * M0 + c1 * M1 + c2 * M2` and then `K += c * M`: ((c0 m0 + c1 m1) + c2 m2) + ...
 void combine(double* out, std::ptrdiff_t n, int count, const double* c, const double* const* m);
 
+// One stored column of a sparse A times the row x (k values) added to the rows of a row-major
+// k-wide Y: for each entry (rows[p] + row_offset, values[p]), y_r[m] += values[p] * x[m], each
+// product and sum rounded on its own. Every y_r[m] gets the terms Eigen's column-major
+// sparse * dense product (A * X) adds to Y(r, m) for this column, in the same order when the
+// columns are visited in order (FloatingSystem::stiffness_times).
+void add_scaled_rows(double* yt, int k, const int* rows, const double* values, std::ptrdiff_t count, int row_offset,
+                     const double* x);
+
 }  // namespace scole

@@ -608,6 +608,31 @@ TEST(ManeuverRun, TheStateLayoutNamesItsBlocks) {
   EXPECT_EQ(ManeuverRun(*lab().model, roll20()).layout().size, 3 * k + 1);
 }
 
+// The quasi-static reference reuses its last factorisation while the KKT matrix keeps its bits
+// (after the maneuver): the same numbers as factorising every sample afresh, and fewer
+// factorisations than samples.
+TEST(ManeuverRun, ReusedReferenceFactorisationGivesTheSameBits) {
+  ManeuverSimulationSpec s = roll20();
+  s.shape_control = true;
+  s.feedback.law = FeedbackLaw::Natural;
+  ManeuverRun reuse(*lab().model, s), fresh(*lab().model, s);
+  fresh.reuse_reference_factorisation(false);
+  const int k = lab().model->size();
+  const Eigen::VectorXd y0 = reuse.initial_state();
+  const Eigen::VectorXd u = reuse.layout().u.of(y0), v = Eigen::VectorXd::LinSpaced(k, -1e-3, 1e-3);
+  Eigen::VectorXd ur1(k), vr1(k), ur2(k), vr2(k);
+  int samples = 0;
+  for (int i = 0; i <= 400; ++i, ++samples) {
+    const double t = 0.02 * i;
+    reuse.reference(t, u, v, ur1, vr1);
+    fresh.reference(t, u, v, ur2, vr2);
+    ASSERT_EQ(std::memcmp(ur1.data(), ur2.data(), sizeof(double) * k), 0) << "t = " << t;
+    ASSERT_EQ(std::memcmp(vr1.data(), vr2.data(), sizeof(double) * k), 0) << "t = " << t;
+  }
+  EXPECT_EQ(fresh.reference_factorisations(), samples);
+  EXPECT_LT(reuse.reference_factorisations(), samples * 3 / 4);
+}
+
 TEST(ControlLaws, EveryLawIsRegisteredOnceWithAName) {
   std::set<int> laws;
   std::set<std::string> names;
