@@ -9,6 +9,7 @@
 #include "engine/common/errors.hpp"
 #include "engine/sim/control_laws/registry.hpp"
 #include "engine/sim/maneuver_loads.hpp"
+#include "engine/sim/wide_loops.hpp"
 
 namespace scole {
 
@@ -255,15 +256,18 @@ void ManeuverRun::evaluate_loads(const ManeuverPoint& p) {
       plant_.gyroscopic(p.w, ws_.gyroscopic);
       plant_.stiffness_change(p.rigid.theta, p.w, p.wdot, shuttle, ws_.stiffness);
     }
-    ws_.scratch.noalias() = ws_.gyroscopic * v;
-    ws_.scratch.noalias() += ws_.stiffness * u;
+    // scratch = G v; scratch += K u; ...; scratch = F u, as Eigen's products compute them (gemv:
+    // the same sums in the same order, the same bits).
+    const int k = plant_.size();
+    gemv(ws_.scratch.data(), ws_.gyroscopic.data(), k, k, k, v.data(), false);
+    gemv(ws_.scratch.data(), ws_.stiffness.data(), k, k, k, u.data(), true);
     ws_.acceleration -= ws_.scratch;
     if (!ws_.follower_valid || std::memcmp(ws_.follower_moment.data(), ws_.shuttle_moment.data(), sizeof(double) * 3) != 0) {
       plant_.follower_moment_stiffness(ws_.shuttle_moment, ws_.follower);
       ws_.follower_moment = ws_.shuttle_moment;
       ws_.follower_valid = true;
     }
-    ws_.scratch.noalias() = ws_.follower * u;
+    gemv(ws_.scratch.data(), ws_.follower.data(), k, k, k, u.data(), false);
     ws_.acceleration -= ws_.scratch;
   }
   ws_.attitude = attitude;

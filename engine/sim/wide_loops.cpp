@@ -31,6 +31,54 @@ SCOLE_WIDE void combine(double* out, std::ptrdiff_t n, int count, const double* 
   }
 }
 
+namespace {
+typedef double v4d __attribute__((vector_size(32), aligned(8)));
+}
+
+SCOLE_WIDE void gemv(double* __restrict y, const double* __restrict A, int rows, int cols, int ld, const double* __restrict x,
+                     bool accumulate) {
+  int i = 0;
+  for (; i + 16 <= rows; i += 16) {
+    v4d c0 = {0, 0, 0, 0}, c1 = c0, c2 = c0, c3 = c0;
+    for (int j = 0; j < cols; ++j) {
+      const double* a = A + static_cast<std::ptrdiff_t>(j) * ld + i;
+      const double b = x[j];
+      const v4d bj = {b, b, b, b};
+      v4d a0, a1, a2, a3;
+      __builtin_memcpy(&a0, a, 32);
+      __builtin_memcpy(&a1, a + 4, 32);
+      __builtin_memcpy(&a2, a + 8, 32);
+      __builtin_memcpy(&a3, a + 12, 32);
+      c0 = c0 + a0 * bj;
+      c1 = c1 + a1 * bj;
+      c2 = c2 + a2 * bj;
+      c3 = c3 + a3 * bj;
+    }
+    const double* c[4] = {reinterpret_cast<const double*>(&c0), reinterpret_cast<const double*>(&c1),
+                          reinterpret_cast<const double*>(&c2), reinterpret_cast<const double*>(&c3)};
+    for (int r = 0; r < 16; ++r) {
+      const double s = c[r / 4][r % 4];
+      y[i + r] = accumulate ? s + y[i + r] : s + 0.0;
+    }
+  }
+  for (; i + 4 <= rows; i += 4) {
+    v4d c0 = {0, 0, 0, 0};
+    for (int j = 0; j < cols; ++j) {
+      const double b = x[j];
+      const v4d bj = {b, b, b, b};
+      v4d a0;
+      __builtin_memcpy(&a0, A + static_cast<std::ptrdiff_t>(j) * ld + i, 32);
+      c0 = c0 + a0 * bj;
+    }
+    for (int r = 0; r < 4; ++r) y[i + r] = accumulate ? c0[r] + y[i + r] : c0[r] + 0.0;
+  }
+  for (; i < rows; ++i) {
+    double c0 = 0;
+    for (int j = 0; j < cols; ++j) c0 += A[static_cast<std::ptrdiff_t>(j) * ld + i] * x[j];
+    y[i] = accumulate ? c0 + y[i] : c0 + 0.0;
+  }
+}
+
 SCOLE_WIDE void add_scaled_rows(double* __restrict yt, int k, const int* rows, const double* values, std::ptrdiff_t count,
                                 int row_offset, const double* __restrict x) {
   for (std::ptrdiff_t p = 0; p < count; ++p) {

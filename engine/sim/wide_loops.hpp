@@ -24,6 +24,12 @@ namespace scole {
 // `c0 * M0 + c1 * M1 + c2 * M2` and then `K += c * M`: ((c0 m0 + c1 m1) + c2 m2) + ...
 void combine(double* out, std::ptrdiff_t n, int count, const double* c, const double* const* m);
 
+// y = A x (accumulate = false) or y += A x (true) for a column-major rows x cols A (leading
+// dimension ld), as Eigen's column-major matrix * vector product computes each element: the
+// row's sum c_i = (((0 + a_i0 x_0) + a_i1 x_1) + ...) in column order, then y_i = c_i + y_i
+// (y_i = 0 for the assignment). Rows are taken 16 at a time in registers.
+void gemv(double* y, const double* A, int rows, int cols, int ld, const double* x, bool accumulate);
+
 // One stored column of a sparse A times the row x (k values) added to the rows of a row-major
 // k-wide Y: for each entry (rows[p] + row_offset, values[p]), y_r[m] += values[p] * x[m], each
 // product and sum rounded on its own. Every y_r[m] gets the terms Eigen's column-major

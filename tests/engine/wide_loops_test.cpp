@@ -51,3 +51,27 @@ TEST(WideLoops, CombineIsTheEigenSumTermByTerm) {
 
 }  // namespace
 }  // namespace scole
+
+namespace scole {
+namespace {
+
+// The right-hand side's matrix * vector products (y = A x, y += A x) by gemv: Eigen's bits.
+TEST(WideLoops, GemvIsEigensMatrixTimesVector) {
+  for (int rows : {1, 2, 3, 4, 5, 12, 15, 16, 17, 33, 37, 40, 41, 121})
+    for (int cols : {1, 3, 12, 40, 121}) {
+      const Eigen::MatrixXd A = values(rows, cols, 7 * rows + cols);
+      const Eigen::VectorXd x = values(cols, 1, 11 * rows + cols), y0 = values(rows, 1, 13 * rows + cols);
+      Eigen::VectorXd want(rows), got(rows);
+      want.noalias() = A * x;
+      gemv(got.data(), A.data(), rows, cols, rows, x.data(), false);
+      EXPECT_TRUE(same_bits(want, got)) << rows << " x " << cols << " (=)";
+      want = y0;
+      want.noalias() += A * x;
+      got = y0;
+      gemv(got.data(), A.data(), rows, cols, rows, x.data(), true);
+      EXPECT_TRUE(same_bits(want, got)) << rows << " x " << cols << " (+=)";
+    }
+}
+
+}  // namespace
+}  // namespace scole
