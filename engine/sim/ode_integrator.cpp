@@ -118,6 +118,7 @@ OdeStats OdeIntegrator::stats() const {
   OdeStats s;
   CVodeGetNumSteps(impl_->cvode, &s.steps);
   CVodeGetNumRhsEvals(impl_->cvode, &s.rhs_evaluations);
+  s.factorisations_reused = impl_->LS ? sundials_ops::reused_factorisations(impl_->LS) : 0;
   s.steps += before_reinit_.steps;
   s.rhs_evaluations += before_reinit_.rhs_evaluations;
   return s;

@@ -25,6 +25,7 @@ struct OdeOptions {
 
 struct OdeStats {
   long steps = 0, rhs_evaluations = 0;
+  long factorisations_reused = 0;  // linear-solver setups that took the kept LU (the same matrix bits)
 };
 
 class OdeIntegrator {

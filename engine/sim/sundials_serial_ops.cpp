@@ -9,7 +9,13 @@
 
 #include "engine/sim/wide_loops.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <new>
+#include <type_traits>
+#include <vector>
 #include <utility>
 
 // The hot loops also in an AVX2 version (engine/sim/wide_loops.hpp): the same bits.
@@ -127,9 +133,31 @@ SUNMatrix mat_clone(SUNMatrix A) {  // SUNMatClone_Dense, with these operations
   return B;
 }
 
+// The dense solver's content with the last factorisation kept: SUNDIALS' own content first (its
+// functions read it at the start of S->content), then the cache.
+struct FactorCache {
+  std::vector<realtype> input, factors;
+  std::vector<sunindextype> pivots;
+  sunindextype flag = 0;
+  bool valid = false;
+  long reused = 0;
+};
+struct CachedDenseContent {
+  _SUNLinearSolverContent_Dense dense;
+  FactorCache* cache;
+};
+static_assert(std::is_standard_layout_v<CachedDenseContent>);
+
+int ls_free(SUNLinearSolver S) {
+  if (S == nullptr) return SUNLS_SUCCESS;
+  if (S->content) delete static_cast<CachedDenseContent*>(S->content)->cache;
+  return SUNLinSolFree_Dense(S);  // frees the pivots, the content (malloc'd), the ops and S
+}
+
 int ls_setup(SUNLinearSolver S, SUNMatrix A) {
   if (A == nullptr || S == nullptr) return SUNLS_MEM_NULL;
   auto* content = static_cast<SUNLinearSolverContent_Dense>(S->content);
+  FactorCache* cache = S->ops->free == ls_free ? static_cast<CachedDenseContent*>(S->content)->cache : nullptr;
   if (SUNMatGetID(A) != SUNMATRIX_DENSE) {
     content->last_flag = SUNLS_ILL_INPUT;
     return SUNLS_ILL_INPUT;
@@ -139,7 +167,27 @@ int ls_setup(SUNLinearSolver S, SUNMatrix A) {
     content->last_flag = SUNLS_MEM_FAIL;
     return SUNLS_MEM_FAIL;
   }
-  content->last_flag = dense_getrf(cols, SUNDenseMatrix_Rows(A), SUNDenseMatrix_Columns(A), content->pivots);
+  // CVODE sets up again where gamma or the Jacobian changed, but often the matrix I - gamma J
+  // has the same bits as at the last setup (the same step size and saved Jacobian): then the
+  // factorisation is the one kept (the same input gives getrf's output the same bits).
+  const sunindextype m = SUNDenseMatrix_Rows(A), n = SUNDenseMatrix_Columns(A);
+  realtype* data = SUNDenseMatrix_Data(A);
+  const std::size_t size = static_cast<std::size_t>(m) * static_cast<std::size_t>(n);
+  if (cache && cache->valid && cache->input.size() == size && std::memcmp(cache->input.data(), data, size * sizeof(realtype)) == 0) {
+    std::memcpy(data, cache->factors.data(), size * sizeof(realtype));
+    std::memcpy(content->pivots, cache->pivots.data(), cache->pivots.size() * sizeof(sunindextype));
+    content->last_flag = cache->flag;
+    ++cache->reused;
+  } else {
+    if (cache) cache->input.assign(data, data + size);
+    content->last_flag = dense_getrf(cols, m, n, content->pivots);
+    if (cache) {
+      cache->factors.assign(data, data + size);
+      cache->pivots.assign(content->pivots, content->pivots + std::min(m, n));
+      cache->flag = content->last_flag;
+      cache->valid = true;
+    }
+  }
   if (content->last_flag > 0) return SUNLS_LUFACT_FAIL;
   return SUNLS_SUCCESS;
 }
@@ -517,9 +565,21 @@ void install(SUNMatrix A) {
   A->ops->scaleaddi = mat_scale_add_identity;
 }
 
-void install(SUNLinearSolver S) {
+void install(SUNLinearSolver S, bool reuse_factorisation) {
   S->ops->setup = ls_setup;
   S->ops->solve = ls_solve;
+  if (!reuse_factorisation || S->ops->free == ls_free) return;
+  auto* content = static_cast<CachedDenseContent*>(std::malloc(sizeof(CachedDenseContent)));
+  if (content == nullptr) throw std::bad_alloc();
+  content->dense = *static_cast<SUNLinearSolverContent_Dense>(S->content);
+  content->cache = new FactorCache;
+  std::free(S->content);
+  S->content = content;
+  S->ops->free = ls_free;
+}
+
+long reused_factorisations(SUNLinearSolver S) {
+  return S->ops->free == ls_free ? static_cast<CachedDenseContent*>(S->content)->cache->reused : 0;
 }
 
 }  // namespace scole::sundials_ops

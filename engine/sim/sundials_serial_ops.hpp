@@ -23,8 +23,12 @@ namespace scole::sundials_ops {
 void install(N_Vector serial);
 // Replace the operations of a dense matrix; its clones (CVODE's saved Jacobian) get them too.
 void install(SUNMatrix dense);
-// Replace setup (LU) and solve of a SUNLinSol_Dense solver.
-void install(SUNLinearSolver dense);
+// Replace setup (LU) and solve of a SUNLinSol_Dense solver. With reuse_factorisation, a setup
+// whose matrix has the bits of the last one factorised takes the kept factors and pivots
+// instead of factorising again (the same numbers; CVODE often sets up I - gamma J unchanged).
+void install(SUNLinearSolver dense, bool reuse_factorisation = true);
+// How many setups took the kept factorisation.
+long reused_factorisations(SUNLinearSolver dense);
 
 // The copies themselves (for the test that compares them with the library's).
 void linear_sum(realtype a, N_Vector x, realtype b, N_Vector y, N_Vector z);

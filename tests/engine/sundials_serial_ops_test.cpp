@@ -7,6 +7,7 @@
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sundials/sundials_dense.h>
+#include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <cstring>
@@ -222,6 +223,48 @@ TEST(SundialsSerialOps, AWholeManeuverIsBitIdenticalToTheLibraryOperations) {
   EXPECT_TRUE(same_bits(matrix(ours.power), matrix(lib.power)));
   EXPECT_TRUE(same_bits(matrix(ours.shuttle_moment), matrix(lib.shuttle_moment)));
   EXPECT_GT(ours.stats.steps, 1000);
+  EXPECT_GT(ours.stats.factorisations_reused, 0);  // the kept LU was taken, and changed no bit
+  EXPECT_EQ(lib.stats.factorisations_reused, 0);
+}
+
+// The dense solver keeps its last factorisation: a setup of the same matrix bits takes it (the
+// factors and pivots getrf gives), one of another matrix factorises.
+TEST(SundialsSerialOps, DenseSetupOfTheSameMatrixTakesTheKeptFactorisation) {
+  Context c;
+  const int n = 13;
+  N_Vector y = N_VNew_Serial(n, c.ctx);
+  SUNMatrix A = SUNDenseMatrix(n, n, c.ctx);
+  SUNLinearSolver S = SUNLinSol_Dense(y, A, c.ctx);
+  ops::install(S);
+  ASSERT_EQ(SUNLinSolInitialize(S), SUNLS_SUCCESS);
+  const std::vector<double> a = values(n * n, 5), b = values(n * n, 6);
+  auto setup = [&](const std::vector<double>& m) {
+    std::memcpy(SUNDenseMatrix_Data(A), m.data(), m.size() * sizeof(double));
+    EXPECT_EQ(SUNLinSolSetup(S, A), SUNLS_SUCCESS);
+    return std::vector<double>(SUNDenseMatrix_Data(A), SUNDenseMatrix_Data(A) + n * n);
+  };
+  std::vector<double> fresh = a;
+  std::vector<double*> cols(n);
+  for (int j = 0; j < n; ++j) cols[j] = fresh.data() + j * n;
+  std::vector<sunindextype> p(n);
+  ops::reference_getrf(cols.data(), n, n, p.data());
+  auto pivots = [&] {
+    const sunindextype* q = static_cast<SUNLinearSolverContent_Dense>(S->content)->pivots;
+    return std::vector<sunindextype>(q, q + n);
+  };
+  EXPECT_TRUE(same_bits(setup(a), fresh));
+  EXPECT_EQ(ops::reused_factorisations(S), 0);
+  EXPECT_TRUE(same_bits(setup(a), fresh));
+  EXPECT_EQ(pivots(), p);
+  EXPECT_EQ(ops::reused_factorisations(S), 1);
+  setup(b);
+  EXPECT_EQ(ops::reused_factorisations(S), 1);
+  EXPECT_TRUE(same_bits(setup(a), fresh));  // a again after b: factorised (only the last is kept)
+  EXPECT_EQ(pivots(), p);
+  EXPECT_EQ(ops::reused_factorisations(S), 1);
+  SUNLinSolFree(S);
+  SUNMatDestroy(A);
+  N_VDestroy(y);
 }
 
 }  // namespace
