@@ -293,10 +293,10 @@ FloatingSystem::AppendageSolution FloatingSystem::solve_appendage(const Vector3d
   const Eigen::VectorXd f = gravity_basis_ * g_body;
   Eigen::VectorXd d = P_ * K0qq_ldlt_->solve(f);
   out.axial = preload(app_, element_axial_forces(mesh_, app_, d, g_body), g_body, appendage_mass_);
-  out.K_qq = K0qq_;
-  out.K_qq_factor = K0qq_ldlt_;
-  if (opt_.geometric_stiffness) {
-    out.K_qq_factor.reset();
+  if (!opt_.geometric_stiffness) {
+    out.K_qq = K0qq_;
+    out.K_qq_factor = K0qq_ldlt_;
+  } else {
     out.K_qq = preloaded_appendage_stiffness(out.axial);
     if (opt_.second_order_static) {
       // Same pattern at every attitude and Newton iterate: the analysis is shared (bit-identical).
@@ -680,10 +680,21 @@ Eigen::MatrixXd FloatingSystem::stiffness_times(const StaticState& st, const Eig
     const Matrix3d Kbb = rigid_body_gravity_stiffness(st, g_b);
     const Eigen::MatrixXd Kbq = skew(g_b) * phibarP_;
     const int nq = static_cast<int>(P_.cols());
+    std::vector<int> rows;
+    std::vector<double> vals;
+    rows.reserve(nq);
+    vals.reserve(nq);
     for (int a = 0; a < 3; ++a) {
       const double* x = Xt.col(off_rot + a).data();
       for (int i = 0; i < 3; ++i) one(off_rot + i, Kbb(i, a), x);
-      for (int e = 0; e < nq; ++e) one(off_el + e, Kbq(a, e), x);
+      rows.clear();
+      vals.clear();
+      for (int e = 0; e < nq; ++e)
+        if (Kbq(a, e) != 0.0) {  // add_block leaves zeros out
+          rows.push_back(e);
+          vals.push_back(Kbq(a, e));
+        }
+      add_scaled_rows(Yt.data(), k, rows.data(), vals.data(), static_cast<std::ptrdiff_t>(rows.size()), off_el, x);
     }
     for (int e = 0; e < nq; ++e) {
       const double* x = Xt.col(off_el + e).data();

@@ -135,12 +135,22 @@ SUNMatrix mat_clone(SUNMatrix A) {  // SUNMatClone_Dense, with these operations
 
 // The dense solver's content with the last factorisation kept: SUNDIALS' own content first (its
 // functions read it at the start of S->content), then the cache.
+//
+// CVODE sets up again where gamma or the Jacobian changed, but often the matrix I - gamma J
+// has the same bits as at the last setup (the same step size and saved Jacobian): then the
+// factorisation kept is the one getrf would give (the same input, the same output bits) and
+// setup does nothing. To keep the factors without copying them, the factorised buffer is
+// swapped out of A (A gets the previous one: CVODE writes A afresh before every setup and
+// reads it nowhere else) and the solve uses the kept factors; only the input is copied (to
+// compare the next setup's with it).
 struct FactorCache {
-  std::vector<realtype> input, factors;
-  std::vector<sunindextype> pivots;
+  std::vector<realtype> input;       // the last matrix factorised, as it came in
+  realtype* factors = nullptr;       // its LU factors (malloc'd: the buffers trade places with A's)
+  std::vector<realtype*> factor_cols;
   sunindextype flag = 0;
   bool valid = false;
   long reused = 0;
+  ~FactorCache() { std::free(factors); }
 };
 struct CachedDenseContent {
   _SUNLinearSolverContent_Dense dense;
@@ -154,10 +164,13 @@ int ls_free(SUNLinearSolver S) {
   return SUNLinSolFree_Dense(S);  // frees the pivots, the content (malloc'd), the ops and S
 }
 
+FactorCache* cache_of(SUNLinearSolver S) {
+  return S->ops->free == ls_free ? static_cast<CachedDenseContent*>(S->content)->cache : nullptr;
+}
+
 int ls_setup(SUNLinearSolver S, SUNMatrix A) {
   if (A == nullptr || S == nullptr) return SUNLS_MEM_NULL;
   auto* content = static_cast<SUNLinearSolverContent_Dense>(S->content);
-  FactorCache* cache = S->ops->free == ls_free ? static_cast<CachedDenseContent*>(S->content)->cache : nullptr;
   if (SUNMatGetID(A) != SUNMATRIX_DENSE) {
     content->last_flag = SUNLS_ILL_INPUT;
     return SUNLS_ILL_INPUT;
@@ -167,29 +180,41 @@ int ls_setup(SUNLinearSolver S, SUNMatrix A) {
     content->last_flag = SUNLS_MEM_FAIL;
     return SUNLS_MEM_FAIL;
   }
-  // CVODE sets up again where gamma or the Jacobian changed, but often the matrix I - gamma J
-  // has the same bits as at the last setup (the same step size and saved Jacobian): then the
-  // factorisation is the one kept (the same input gives getrf's output the same bits).
   const sunindextype m = SUNDenseMatrix_Rows(A), n = SUNDenseMatrix_Columns(A);
+  FactorCache* cache = cache_of(S);
+  if (cache == nullptr) {
+    content->last_flag = dense_getrf(cols, m, n, content->pivots);
+    return content->last_flag > 0 ? SUNLS_LUFACT_FAIL : SUNLS_SUCCESS;
+  }
   realtype* data = SUNDenseMatrix_Data(A);
   const std::size_t size = static_cast<std::size_t>(m) * static_cast<std::size_t>(n);
-  if (cache && cache->valid && cache->input.size() == size && std::memcmp(cache->input.data(), data, size * sizeof(realtype)) == 0) {
-    std::memcpy(data, cache->factors.data(), size * sizeof(realtype));
-    std::memcpy(content->pivots, cache->pivots.data(), cache->pivots.size() * sizeof(sunindextype));
-    content->last_flag = cache->flag;
+  if (cache->valid && cache->input.size() == size && std::memcmp(cache->input.data(), data, size * sizeof(realtype)) == 0) {
+    content->last_flag = cache->flag;  // the pivots are still those of that factorisation
     ++cache->reused;
-  } else {
-    if (cache) cache->input.assign(data, data + size);
-    content->last_flag = dense_getrf(cols, m, n, content->pivots);
-    if (cache) {
-      cache->factors.assign(data, data + size);
-      cache->pivots.assign(content->pivots, content->pivots + std::min(m, n));
-      cache->flag = content->last_flag;
-      cache->valid = true;
-    }
+    return content->last_flag > 0 ? SUNLS_LUFACT_FAIL : SUNLS_SUCCESS;
   }
-  if (content->last_flag > 0) return SUNLS_LUFACT_FAIL;
-  return SUNLS_SUCCESS;
+  if (cache->input.size() != size) {
+    std::free(cache->factors);
+    cache->factors = static_cast<realtype*>(std::malloc(size * sizeof(realtype)));
+    if (cache->factors == nullptr) {
+      cache->input.clear();
+      cache->valid = false;
+      content->last_flag = SUNLS_MEM_FAIL;
+      return SUNLS_MEM_FAIL;
+    }
+    cache->factor_cols.resize(n);
+  }
+  cache->input.assign(data, data + size);
+  content->last_flag = dense_getrf(cols, m, n, content->pivots);
+  SUNMatrixContent_Dense a = SM_CONTENT_D(A);
+  std::swap(a->data, cache->factors);
+  for (sunindextype j = 0; j < n; j++) {
+    a->cols[j] = a->data + j * m;
+    cache->factor_cols[j] = cache->factors + j * m;
+  }
+  cache->flag = content->last_flag;
+  cache->valid = true;
+  return content->last_flag > 0 ? SUNLS_LUFACT_FAIL : SUNLS_SUCCESS;
 }
 int ls_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, realtype /*tol*/) {
   if (A == nullptr || S == nullptr || x == nullptr || b == nullptr) return SUNLS_MEM_NULL;
@@ -201,7 +226,8 @@ int ls_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, realtype /*
     content->last_flag = SUNLS_MEM_FAIL;
     return SUNLS_MEM_FAIL;
   }
-  dense_getrs(cols, SUNDenseMatrix_Rows(A), content->pivots, xd);
+  FactorCache* cache = cache_of(S);
+  dense_getrs(cache && cache->valid ? cache->factor_cols.data() : cols, SUNDenseMatrix_Rows(A), content->pivots, xd);
   content->last_flag = SUNLS_SUCCESS;
   return SUNLS_SUCCESS;
 }

@@ -228,43 +228,52 @@ TEST(SundialsSerialOps, AWholeManeuverIsBitIdenticalToTheLibraryOperations) {
 }
 
 // The dense solver keeps its last factorisation: a setup of the same matrix bits takes it (the
-// factors and pivots getrf gives), one of another matrix factorises.
+// solve gives what getrf's factors and pivots give), one of another matrix factorises.
 TEST(SundialsSerialOps, DenseSetupOfTheSameMatrixTakesTheKeptFactorisation) {
   Context c;
   const int n = 13;
-  N_Vector y = N_VNew_Serial(n, c.ctx);
+  N_Vector y = N_VNew_Serial(n, c.ctx), x = N_VNew_Serial(n, c.ctx), rhs = N_VNew_Serial(n, c.ctx);
   SUNMatrix A = SUNDenseMatrix(n, n, c.ctx);
   SUNLinearSolver S = SUNLinSol_Dense(y, A, c.ctx);
   ops::install(S);
   ASSERT_EQ(SUNLinSolInitialize(S), SUNLS_SUCCESS);
-  const std::vector<double> a = values(n * n, 5), b = values(n * n, 6);
-  auto setup = [&](const std::vector<double>& m) {
+  const std::vector<double> a = values(n * n, 5), b = values(n * n, 6), r = values(n, 7);
+  // The library's factorisation and solve of m, r.
+  auto library = [&](const std::vector<double>& m) {
+    std::vector<double> lu = m, out = r;
+    std::vector<double*> cols(n);
+    for (int j = 0; j < n; ++j) cols[j] = lu.data() + j * n;
+    std::vector<sunindextype> p(n);
+    SUNDlsMat_denseGETRF(cols.data(), n, n, p.data());
+    SUNDlsMat_denseGETRS(cols.data(), n, p.data(), out.data());
+    return out;
+  };
+  // As CVODE does: A written afresh, set up, then solved (perhaps more than once).
+  auto setup_and_solve = [&](const std::vector<double>& m) {
     std::memcpy(SUNDenseMatrix_Data(A), m.data(), m.size() * sizeof(double));
     EXPECT_EQ(SUNLinSolSetup(S, A), SUNLS_SUCCESS);
-    return std::vector<double>(SUNDenseMatrix_Data(A), SUNDenseMatrix_Data(A) + n * n);
+    std::vector<double> out;
+    for (int twice = 0; twice < 2; ++twice) {
+      std::memcpy(N_VGetArrayPointer(rhs), r.data(), n * sizeof(double));
+      EXPECT_EQ(SUNLinSolSolve(S, A, x, rhs, 0.0), SUNLS_SUCCESS);
+      out.assign(N_VGetArrayPointer(x), N_VGetArrayPointer(x) + n);
+    }
+    return out;
   };
-  std::vector<double> fresh = a;
-  std::vector<double*> cols(n);
-  for (int j = 0; j < n; ++j) cols[j] = fresh.data() + j * n;
-  std::vector<sunindextype> p(n);
-  ops::reference_getrf(cols.data(), n, n, p.data());
-  auto pivots = [&] {
-    const sunindextype* q = static_cast<SUNLinearSolverContent_Dense>(S->content)->pivots;
-    return std::vector<sunindextype>(q, q + n);
-  };
-  EXPECT_TRUE(same_bits(setup(a), fresh));
+  const std::vector<double> want_a = library(a), want_b = library(b);
+  EXPECT_TRUE(same_bits(setup_and_solve(a), want_a));
   EXPECT_EQ(ops::reused_factorisations(S), 0);
-  EXPECT_TRUE(same_bits(setup(a), fresh));
-  EXPECT_EQ(pivots(), p);
+  EXPECT_TRUE(same_bits(setup_and_solve(a), want_a));
   EXPECT_EQ(ops::reused_factorisations(S), 1);
-  setup(b);
+  EXPECT_TRUE(same_bits(setup_and_solve(b), want_b));
   EXPECT_EQ(ops::reused_factorisations(S), 1);
-  EXPECT_TRUE(same_bits(setup(a), fresh));  // a again after b: factorised (only the last is kept)
-  EXPECT_EQ(pivots(), p);
+  EXPECT_TRUE(same_bits(setup_and_solve(a), want_a));  // a again after b: factorised (only the last is kept)
   EXPECT_EQ(ops::reused_factorisations(S), 1);
+  EXPECT_TRUE(same_bits(setup_and_solve(a), want_a));
+  EXPECT_EQ(ops::reused_factorisations(S), 2);
   SUNLinSolFree(S);
   SUNMatDestroy(A);
-  N_VDestroy(y);
+  for (N_Vector v : {y, x, rhs}) N_VDestroy(v);
 }
 
 }  // namespace
