@@ -73,8 +73,8 @@ int share_count(const ManeuverSimulationSpec& s, const std::vector<int>& command
 
 ManeuverWorkspace::ManeuverWorkspace(int k, int n)
     : gravity_change(k), gravity_load(k), force(k), load(k), acceleration(k), scratch(k), modal_command(k),
-      discrete_command(n), control_force(k), gyroscopic(k, k), stiffness(k, k), follower(k, k), term_force(k),
-      share_command(k) {}
+      discrete_command(n), control_force(k), gyroscopic(k, k), stiffness(k, k), follower(k, k), gv_sums(k), ku_sums(k),
+      fu_sums(k), gv_v(k), ku_u(k), fu_u(k), term_force(k), share_command(k) {}
 
 ManeuverRun::ManeuverRun(const QuasimodalModel& plant, const ManeuverSimulationSpec& spec)
     : plant_(plant),
@@ -255,20 +255,37 @@ void ManeuverRun::evaluate_loads(const ManeuverPoint& p) {
     if (!same_attitude) {
       plant_.gyroscopic(p.w, ws_.gyroscopic);
       plant_.stiffness_change(p.rigid.theta, p.w, p.wdot, shuttle, ws_.stiffness);
+      ws_.gv_valid = ws_.ku_valid = false;
     }
-    // scratch = G v; scratch += K u; ...; scratch = F u, as Eigen's products compute them (gemv:
-    // the same sums in the same order, the same bits).
+    // Written as scratch = G v; scratch += K u; acceleration -= scratch; scratch = F u;
+    // acceleration -= scratch. Eigen's products give element i the row sum c_i of the
+    // product plus what scratch held (0 for the assignment): here the same row sums in the same
+    // order (gemv_sums), kept while matrix and vector keep their bits, and the same additions.
     const int k = plant_.size();
-    gemv(ws_.scratch.data(), ws_.gyroscopic.data(), k, k, k, v.data(), false);
-    gemv(ws_.scratch.data(), ws_.stiffness.data(), k, k, k, u.data(), true);
-    ws_.acceleration -= ws_.scratch;
+    auto same = [k](const Eigen::VectorXd& kept, const double* x) { return std::memcmp(kept.data(), x, sizeof(double) * k) == 0; };
+    if (!ws_.gv_valid || !same(ws_.gv_v, v.data())) {
+      gemv_sums(ws_.gv_sums.data(), ws_.gyroscopic.data(), k, k, k, v.data());
+      ws_.gv_v = v;
+      ws_.gv_valid = true;
+    }
+    if (!ws_.ku_valid || !same(ws_.ku_u, u.data())) {
+      gemv_sums(ws_.ku_sums.data(), ws_.stiffness.data(), k, k, k, u.data());
+      ws_.ku_u = u;
+      ws_.ku_valid = true;
+    }
+    for (int i = 0; i < k; ++i) ws_.acceleration(i) -= ws_.ku_sums(i) + (ws_.gv_sums(i) + 0.0);
     if (!ws_.follower_valid || std::memcmp(ws_.follower_moment.data(), ws_.shuttle_moment.data(), sizeof(double) * 3) != 0) {
       plant_.follower_moment_stiffness(ws_.shuttle_moment, ws_.follower);
       ws_.follower_moment = ws_.shuttle_moment;
       ws_.follower_valid = true;
+      ws_.fu_valid = false;
     }
-    gemv(ws_.scratch.data(), ws_.follower.data(), k, k, k, u.data(), false);
-    ws_.acceleration -= ws_.scratch;
+    if (!ws_.fu_valid || !same(ws_.fu_u, u.data())) {
+      gemv_sums(ws_.fu_sums.data(), ws_.follower.data(), k, k, k, u.data());
+      ws_.fu_u = u;
+      ws_.fu_valid = true;
+    }
+    for (int i = 0; i < k; ++i) ws_.acceleration(i) -= ws_.fu_sums(i) + 0.0;
   }
   ws_.attitude = attitude;
   ws_.attitude_valid = true;

@@ -34,6 +34,11 @@ struct ManeuverWorkspace {
   bool attitude_valid = false;
   Vector3d follower_moment = Vector3d::Zero();
   bool follower_valid = false;
+  // The row sums of G v, K u and F u (gemv_sums) and the v and u they were computed for: kept
+  // while the matrix and the vector keep their bits (CVODE's difference-quotient Jacobian moves
+  // one state component per evaluation), so an evaluation recomputes only what changed.
+  Eigen::VectorXd gv_sums, ku_sums, fu_sums, gv_v, ku_u, fu_u;
+  bool gv_valid = false, ku_valid = false, fu_valid = false;
   // For powers(): one contribution's load at a time; and one commander's modal command.
   Eigen::VectorXd term_force, share_command;
   ManeuverWorkspace(int modes, int discrete);

@@ -35,8 +35,15 @@ namespace {
 typedef double v4d __attribute__((vector_size(32), aligned(8)));
 }
 
-SCOLE_WIDE void gemv(double* __restrict y, const double* __restrict A, int rows, int cols, int ld, const double* __restrict x,
-                     bool accumulate) {
+namespace {
+enum class Store { Assign, Accumulate, Sums };
+inline double stored(double c, double y, Store mode) {
+  return mode == Store::Accumulate ? c + y : mode == Store::Assign ? c + 0.0 : c;
+}
+}  // namespace
+
+SCOLE_WIDE static void gemv_impl(double* __restrict y, const double* __restrict A, int rows, int cols, int ld,
+                                 const double* __restrict x, Store mode) {
   int i = 0;
   for (; i + 16 <= rows; i += 16) {
     v4d c0 = {0, 0, 0, 0}, c1 = c0, c2 = c0, c3 = c0;
@@ -58,7 +65,7 @@ SCOLE_WIDE void gemv(double* __restrict y, const double* __restrict A, int rows,
                           reinterpret_cast<const double*>(&c2), reinterpret_cast<const double*>(&c3)};
     for (int r = 0; r < 16; ++r) {
       const double s = c[r / 4][r % 4];
-      y[i + r] = accumulate ? s + y[i + r] : s + 0.0;
+      y[i + r] = stored(s, y[i + r], mode);
     }
   }
   for (; i + 4 <= rows; i += 4) {
@@ -70,13 +77,21 @@ SCOLE_WIDE void gemv(double* __restrict y, const double* __restrict A, int rows,
       __builtin_memcpy(&a0, A + static_cast<std::ptrdiff_t>(j) * ld + i, 32);
       c0 = c0 + a0 * bj;
     }
-    for (int r = 0; r < 4; ++r) y[i + r] = accumulate ? c0[r] + y[i + r] : c0[r] + 0.0;
+    for (int r = 0; r < 4; ++r) y[i + r] = stored(c0[r], y[i + r], mode);
   }
   for (; i < rows; ++i) {
     double c0 = 0;
     for (int j = 0; j < cols; ++j) c0 += A[static_cast<std::ptrdiff_t>(j) * ld + i] * x[j];
-    y[i] = accumulate ? c0 + y[i] : c0 + 0.0;
+    y[i] = stored(c0, y[i], mode);
   }
+}
+
+void gemv(double* y, const double* A, int rows, int cols, int ld, const double* x, bool accumulate) {
+  gemv_impl(y, A, rows, cols, ld, x, accumulate ? Store::Accumulate : Store::Assign);
+}
+
+void gemv_sums(double* c, const double* A, int rows, int cols, int ld, const double* x) {
+  gemv_impl(c, A, rows, cols, ld, x, Store::Sums);
 }
 
 SCOLE_WIDE void add_scaled_rows(double* __restrict yt, int k, const int* rows, const double* values, std::ptrdiff_t count,

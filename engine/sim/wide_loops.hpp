@@ -29,6 +29,9 @@ void combine(double* out, std::ptrdiff_t n, int count, const double* c, const do
 // row's sum c_i = (((0 + a_i0 x_0) + a_i1 x_1) + ...) in column order, then y_i = c_i + y_i
 // (y_i = 0 for the assignment). Rows are taken 16 at a time in registers.
 void gemv(double* y, const double* A, int rows, int cols, int ld, const double* x, bool accumulate);
+// The row sums c_i alone (c = gemv's sums before they are added to y): y = A x is c_i + 0.0,
+// y += A x is c_i + y_i.
+void gemv_sums(double* c, const double* A, int rows, int cols, int ld, const double* x);
 
 // One stored column of a sparse A times the row x (k values) added to the rows of a row-major
 // k-wide Y: for each entry (rows[p] + row_offset, values[p]), y_r[m] += values[p] * x[m], each

@@ -70,6 +70,14 @@ TEST(WideLoops, GemvIsEigensMatrixTimesVector) {
       got = y0;
       gemv(got.data(), A.data(), rows, cols, rows, x.data(), true);
       EXPECT_TRUE(same_bits(want, got)) << rows << " x " << cols << " (+=)";
+      // The row sums alone, added as Eigen adds them.
+      Eigen::VectorXd sums(rows);
+      gemv_sums(sums.data(), A.data(), rows, cols, rows, x.data());
+      for (int i = 0; i < rows; ++i) got(i) = sums(i) + y0(i);
+      EXPECT_TRUE(same_bits(want, got)) << rows << " x " << cols << " (sums, +=)";
+      want.noalias() = A * x;
+      for (int i = 0; i < rows; ++i) got(i) = sums(i) + 0.0;
+      EXPECT_TRUE(same_bits(want, got)) << rows << " x " << cols << " (sums, =)";
     }
 }
 
