@@ -87,6 +87,10 @@ json openapi_document(const std::vector<RouteDoc>& routes) {
       params.push_back({{"name", "id"}, {"in", "path"}, {"required", true}, {"schema", {{"type", "string"}}}});
     for (const auto& q : r.query)
       params.push_back({{"name", q.name}, {"in", "query"}, {"required", false}, {"description", q.description}, {"schema", q.schema}});
+    if (r.byte_ranges)
+      params.push_back({{"name", "Range"}, {"in", "header"}, {"required", false},
+                        {"description", "one byte range, e.g. bytes=0-1023 (several: the whole body); not with a query"},
+                        {"schema", {{"type", "string"}}}});
     if (!params.empty()) op["parameters"] = params;
     if (!r.request_schema.empty())
       op["requestBody"] = {{"required", true}, {"content", {{"application/json", {{"schema", ref(r.request_schema)}}}}}};
@@ -98,6 +102,10 @@ json openapi_document(const std::vector<RouteDoc>& routes) {
       else if (!r.response_schema.empty())
         resp["content"] = {{r.response_media_type, {{"schema", ref(r.response_schema)}}}};
       responses[std::to_string(status)] = resp;
+    }
+    if (r.byte_ranges) {
+      responses["206"] = {{"description", "the byte range asked for (Range), identity-encoded"}};
+      responses["416"] = {{"description", "the range lies outside the body"}};
     }
     if (responses.empty()) responses["200"] = {{"description", "OK"}};
     op["responses"] = responses;

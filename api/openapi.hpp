@@ -24,6 +24,10 @@ struct RouteDoc {
   std::string response_schema;               // component schema name of the 2xx body, or empty
   std::vector<std::pair<int, std::string>> responses;  // status -> description
   std::string response_media_type = "application/json";  // of the 2xx body (e.g. "application/x-matlab-data")
+  // A download that answers a single `Range: bytes=...` (without a query) with 206 and that
+  // part: the HTTP front passes Range on for these targets only (and for static files); every
+  // other route answers whole (RFC 9110 lets a server ignore Range).
+  bool byte_ranges = false;
 };
 
 nlohmann::json openapi_document(const std::vector<RouteDoc>& routes);

@@ -155,7 +155,7 @@ struct RequestHead {
 // Parses the head in `in` (which holds at least up to header_end). Rewrites it for httplib:
 // Accept-Encoding is renamed (handlers compress, httplib never does), Expect is answered here,
 // a multi-range Range is dropped (the whole entity is sent instead of building every part).
-RequestHead parse_head(const std::string& in, std::size_t header_end) {
+RequestHead parse_head(const std::string& in, std::size_t header_end, const std::function<bool(std::string_view)>& range_policy) {
   RequestHead h;
   h.header_end = header_end;
   std::string_view head(in.data(), header_end - 4);  // without the final CRLFCRLF
@@ -170,6 +170,8 @@ RequestHead parse_head(const std::string& in, std::size_t header_end) {
     h.bad_reason = "malformed request line";
     return h;
   }
+  const std::string_view target = request_line.substr(sp1 + 1, sp2 - sp1 - 1);
+  bool range_checked = false, range_kept = true;  // the policy is asked only when a Range comes
   h.rewritten.reserve(header_end + 64);
   h.rewritten.append(request_line);
   h.rewritten += "\r\n";
@@ -217,8 +219,13 @@ RequestHead parse_head(const std::string& in, std::size_t header_end) {
       continue;
     } else if (iequals(name, kAcceptEncodingHeader)) {
       continue;  // only the front sets it
-    } else if (iequals(name, "Range") && value.find(',') != std::string_view::npos) {
-      continue;  // several ranges: answered whole (RFC 9110 lets a server ignore Range)
+    } else if (iequals(name, "Range")) {
+      if (value.find(',') != std::string_view::npos) continue;  // several ranges: answered whole (RFC 9110 lets a server ignore Range)
+      if (!range_checked) {
+        range_kept = !range_policy || range_policy(target);
+        range_checked = true;
+      }
+      if (!range_kept) continue;  // a target without byte ranges: answered whole
     }
     h.rewritten.append(line);
     h.rewritten += "\r\n";
@@ -553,7 +560,7 @@ bool HttpFront::advance_one(const ConnectionPtr& c) {
                  "the request line and headers exceed " + std::to_string(options_.max_header_bytes) + " bytes");
     return false;
   }
-  RequestHead h = parse_head(c->in, end + 4);
+  RequestHead h = parse_head(c->in, end + 4, range_policy_);
   if (h.bad) return answer_error(c, 400, "bad_request", h.bad_reason), false;
   if (h.chunked_or_other_transfer_encoding)
     return answer_error(c, 411, "length_required",

@@ -126,6 +126,11 @@ class HttpFront {
 
   // Installs the prebuilt-response hook (see the top of this file). Call before run().
   void set_prebuilt(PrebuiltHook hook) { prebuilt_ = std::move(hook); }
+  // Which request targets get their (single) Range passed on to the handler; for the others the
+  // front drops it and the answer is whole (RFC 9110 15.3.1 lets a server ignore Range): httplib
+  // would otherwise cut any 200 body to the range and still say 200. Default: every target.
+  // Call before run().
+  void set_range_policy(std::function<bool(std::string_view target)> policy) { range_policy_ = std::move(policy); }
 
   // Binds and listens (backlog 1024, SO_REUSEADDR only). Returns the port; throws on failure.
   int bind();
@@ -173,6 +178,7 @@ class HttpFront {
   Router& app_;
   const HttpFrontOptions options_;
   PrebuiltHook prebuilt_;
+  std::function<bool(std::string_view)> range_policy_;
   int listen_fd_ = -1;
   int epoll_fd_ = -1;
   int wake_fd_ = -1;

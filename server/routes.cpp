@@ -278,8 +278,9 @@ void require_succeeded(Service& s, const db::JobRecord& rec) {
 }
 
 // What cached_result_response builds without httplib: keep the two in step.
+// The status stays unset: httplib makes it 200, or 206 for a Range (which the front passes on
+// only for a byte_ranges route, and then without gzip).
 void send_stored_result(httplib::Response& res, bool gzip, const std::string& bytes) {
-  res.status = 200;
   res.set_header("Vary", "Accept-Encoding");
   if (gzip) res.set_header("Content-Encoding", "gzip");
   res.set_content(bytes, "application/json");  // httplib 0.11 copies whatever it is given
@@ -358,16 +359,15 @@ std::optional<PrebuiltResponse> cached_result_response(Service& s, const std::st
   // without Range on a kept-alive connection (a multimap ordered by name, case-insensitively,
   // equal names in insertion order): the server's default headers (process_request), Vary and
   // Content-Encoding (send_stored_result), Content-Type (set_content), Content-Length
-  // (apply_ranges), Keep-Alive (write_response_core), then the post-routing handler's second
-  // Vary for an identity body of 1 KiB or more (service.cpp). A test compares these bytes with
-  // what httplib writes for the same result (http_front_test.cpp, PrebuiltResult*).
+  // (apply_ranges), Keep-Alive (write_response_core); the post-routing handler (service.cpp)
+  // adds no second Vary. A test compares these bytes with what httplib writes for the same
+  // result (http_front_test.cpp, PrebuiltResult*).
   httplib::Headers h = with_defaults(default_headers);
   h.emplace("Vary", "Accept-Encoding");
   if (gzip) h.emplace("Content-Encoding", "gzip");
   h.emplace("Content-Type", "application/json");
   h.emplace("Content-Length", std::to_string(held->size()));
   h.emplace("Keep-Alive", keep_alive);
-  if (!gzip && held->size() >= 1024 && is_compressible("application/json")) h.emplace("Vary", "Accept-Encoding");
   PrebuiltResponse r;
   r.head = response_head(h);
   r.body_length = held->size();
@@ -381,7 +381,8 @@ void get_result(Service& s, const httplib::Request& req, httplib::Response& res)
   // The client's Accept-Encoding, as the HTTP front end passes it on (it keeps httplib from
   // compressing by itself). Results are gzip or identity, never brotli: brotli at its default
   // quality took 10.7 s for a 4 MB result.
-  const bool gzip = accepts_gzip(req.get_header_value("X-Scole-Accept-Encoding"));
+  // A byte range is of the identity body, as for static files.
+  const bool gzip = !req.has_header("Range") && accepts_gzip(req.get_header_value("X-Scole-Accept-Encoding"));
   auto fields = query(req, "fields");
   // Only a succeeded job's result is ever cached, and it never changes: no store read at all.
   if (!fields)
@@ -429,7 +430,7 @@ void get_result_mat(Service& s, const httplib::Request& req, httplib::Response& 
   require_succeeded(s, rec);
   auto body = s.store().result(rec.id);
   if (!body) throw ApiError(500, "result_missing", "job " + rec.id + " succeeded but its result is not stored");
-  res.status = 200;
+  // Status unset: 200, or 206 for a Range (byte_ranges route).
   res.set_header("Content-Disposition", "attachment; filename=\"" + rec.kind + "-" + rec.id + ".mat\"");
   res.set_content(state_space_mat(json::parse(*body)), "application/x-matlab-data");
 }
@@ -521,12 +522,14 @@ std::vector<Route> build_routes(Service& s) {
                      "", "Result",
                      {{200, "the result"}, {400, "unknown field"}, {404, "unknown job"}, {409, "not finished, failed or cancelled"}}},
                     bind(get_result)});
+  routes.back().doc.byte_ranges = true;
   routes.push_back({{"GET", "/api/jobs/{id}/result.mat",
                      "The result of a succeeded state-space job as a MATLAB v5 file (A, B, C, D, frequencies_hz, names; docs/state-space.md)",
                      false, {}, "", "MatFile",
                      {{200, "the .mat file"}, {404, "unknown job"}, {409, "not a state-space job, or not finished, failed or cancelled"}},
                      "application/x-matlab-data"},
                     bind(get_result_mat)});
+  routes.back().doc.byte_ranges = true;
   routes.push_back({{"GET", "/api/presets", "The lab model, the job kinds with their params_schema, named scenarios", false, {}, "",
                      "Presets", {{200, "presets"}}},
                     bind([](Service&, const httplib::Request&, httplib::Response& res) {

@@ -26,6 +26,14 @@ using nlohmann::json;
 
 namespace {
 
+// Whether a Vary header already names Accept-Encoding (a stored result's does): once is enough.
+bool varies_on_accept_encoding(const httplib::Response& res) {
+  const auto [from, to] = res.headers.equal_range("Vary");
+  for (auto it = from; it != to; ++it)
+    if (it->second.find("Accept-Encoding") != std::string::npos) return true;
+  return false;
+}
+
 std::string path_regex(const std::string& openapi_path) {
   std::string out;
   for (size_t i = 0; i < openapi_path.size(); ++i) {
@@ -160,6 +168,7 @@ int Service::start() {
   keep_alive_header_ = "timeout=" + std::to_string(static_cast<time_t>(config_.keep_alive_timeout_s)) +
                        ", max=" + std::to_string(static_cast<size_t>(config_.keep_alive_max_requests));
   front_->set_prebuilt([this](const PrebuiltRequest& r) { return prebuilt_response(r); });
+  front_->set_range_policy([this](std::string_view target) { return serves_byte_ranges(target); });
   const int port = front_->bind();
   port_ = port;
   workers_->start(config_.api_only ? 0 : config_.workers);
@@ -188,6 +197,15 @@ void Service::stop() {
   workers_->stop();
   front_->stop();  // every client socket is closed now, whatever its client does
   spdlog::info("stopped");
+}
+
+bool Service::serves_byte_ranges(std::string_view target) const {
+  if (target.rfind("/api/", 0) != 0 && target != "/api") return true;  // a static file (httplib answers 206)
+  if (target.find('?') != std::string_view::npos) return false;      // a computed answer (e.g. ?fields)
+  const std::string path(target);
+  for (const auto& re : byte_range_paths_)
+    if (std::regex_match(path, re)) return true;
+  return false;
 }
 
 std::optional<PrebuiltResponse> Service::prebuilt_response(const PrebuiltRequest& r) {
@@ -245,7 +263,7 @@ void Service::install_routes() {
   svr.set_post_routing_handler([](const httplib::Request& req, httplib::Response& res) {
     if (res.body.size() < 1024 || res.has_header("Content-Encoding") || req.has_header("Range")) return;
     if (!is_compressible(res.get_header_value("Content-Type"))) return;
-    res.set_header("Vary", "Accept-Encoding");
+    if (!varies_on_accept_encoding(res)) res.set_header("Vary", "Accept-Encoding");
     if (!accepts_gzip(req.get_header_value(kAcceptEncodingHeader))) return;
     res.body = gzip_compress(res.body, 1);
     res.set_header("Content-Encoding", "gzip");
@@ -257,6 +275,7 @@ void Service::install_routes() {
   std::map<std::string, std::set<std::string>> methods_by_path;
   for (auto& r : routes) {
     route_docs_.push_back(r.doc);
+    if (r.doc.byte_ranges) byte_range_paths_.emplace_back(path_regex(r.doc.path));
     methods_by_path[r.doc.path].insert(r.doc.method);
     auto handler = [h = r.handler](const httplib::Request& req, httplib::Response& res) {
       try {

@@ -9,7 +9,9 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <regex>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "api/openapi.hpp"
@@ -89,6 +91,9 @@ class Service {
   void install_routes();
   // The event loop's prebuilt responses (server/http_front.hpp): a cached stored result.
   std::optional<PrebuiltResponse> prebuilt_response(const PrebuiltRequest& request);
+  // Whether a Range on this request target is passed on (HttpFront::set_range_policy): static
+  // files, and the byte_ranges routes without a query.
+  bool serves_byte_ranges(std::string_view target) const;
 
   ServiceConfig config_;
   std::unique_ptr<db::JobStore> store_;
@@ -99,6 +104,7 @@ class Service {
   std::unique_ptr<Router> router_;     // httplib's routes and handlers
   std::unique_ptr<HttpFront> front_;  // sockets, deadlines, limits (server/http_front.hpp)
   std::vector<api::RouteDoc> route_docs_;
+  std::vector<std::regex> byte_range_paths_;
   RequestPolicy policy_;
   mutable std::mutex store_health_mutex_;
   std::optional<StoreHealth> store_health_;

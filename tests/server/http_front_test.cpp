@@ -473,8 +473,8 @@ struct PrebuiltResultTest : HttpFrontTest {
   }
 };
 
-// The loop's answer must be the handler's, byte for byte: identity (with the post-routing
-// handler's second Vary above 1 KiB) and gzip, with and without the CORS default headers.
+// The loop's answer must be the handler's, byte for byte: identity and gzip, with and without
+// the CORS default headers.
 TEST_F(PrebuiltResultTest, TheLoopsAnswerIsTheHandlersByteForByte) {
   for (const std::string cors : {"", "http://lab.example"}) {
     auto cfg = config();
@@ -513,6 +513,7 @@ TEST_F(PrebuiltResultTest, RangeCloseQueriesHeadAndEncodedPathsGoToTheHandler) {
   const auto before = prebuilt();
 
   const std::string ranged = fetch(get_request(url(big), "Range: bytes=10-19\r\n"));
+  EXPECT_EQ(status_of(ranged), 206) << ranged.substr(0, 300);
   EXPECT_NE(ranged.find("Content-Range: bytes 10-19/" + std::to_string(body.size())), std::string::npos) << ranged.substr(0, 300);
   EXPECT_EQ(body_of(ranged), body.substr(10, 10));
 
@@ -532,6 +533,34 @@ TEST_F(PrebuiltResultTest, RangeCloseQueriesHeadAndEncodedPathsGoToTheHandler) {
   const std::string head = h.read(5, "\r\n\r\n");
   EXPECT_EQ(status_of(head), 200) << head;
   EXPECT_EQ(prebuilt(), before) << "none of these is the loop's";
+}
+
+// A Range is a byte range only of the downloads (the stored result, result.mat) and static
+// files: 206 with that part of the identity body. Any other route answers whole with 200 (it
+// used to answer 200 with the body cut to the range, which a client stores as the whole).
+TEST_F(PrebuiltResultTest, ARangeIsAByteRangeOfADownloadAndIgnoredElsewhere) {
+  start_with_results(config());
+  const std::string body = body_of(fetch(get_request(url(big))));
+  const std::string total = std::to_string(body.size());
+  for (const std::string enc : {"", "Accept-Encoding: gzip\r\n"}) {
+    const std::string part = fetch(get_request(url(big), enc + "Range: bytes=100-\r\n"));
+    EXPECT_EQ(status_of(part), 206) << part.substr(0, 300);
+    EXPECT_NE(part.find("Content-Range: bytes 100-" + std::to_string(body.size() - 1) + "/" + total), std::string::npos) << part.substr(0, 300);
+    EXPECT_EQ(part.substr(0, part.find("\r\n\r\n")).find("Content-Encoding"), std::string::npos) << "a range of the identity body";
+    EXPECT_EQ(body_of(part), body.substr(100));
+  }
+  for (const std::string target : {"/api/jobs/" + big, std::string("/api/health"), url(big) + "?fields=steps", std::string("/api/jobs")}) {
+    const std::string r = fetch(get_request(target, "Range: bytes=0-9\r\n"));
+    EXPECT_EQ(status_of(r), 200) << target << ": " << r.substr(0, 300);
+    EXPECT_EQ(r.find("Content-Range"), std::string::npos) << target;
+    EXPECT_NO_THROW(json::parse(body_of(r))) << target << ": the whole document, not 10 bytes";
+  }
+  // One Vary for Accept-Encoding on a stored result (the post-routing handler added a second).
+  const std::string whole = fetch(get_request(url(big), "Connection: keep-alive\r\n"));
+  const std::string head = whole.substr(0, whole.find("\r\n\r\n"));
+  std::size_t varies = 0;
+  for (std::size_t at = head.find("Vary: Accept-Encoding"); at != std::string::npos; at = head.find("Vary: Accept-Encoding", at + 1)) ++varies;
+  EXPECT_EQ(varies, 1u) << head;
 }
 
 // The request policy holds on the loop's path: token, Host, Origin.
