@@ -929,6 +929,25 @@ await check('studies view: a joint-height sweep plots a line, a Monte Carlo a sc
   for (const [id, want] of Object.entries({ 'study-mode': 'mc', 'study-samples': '6', 'study-seed': '7', 'study-sigma': '0.05', 'study-param': 'joint_z' }))
     assert(form[id] === want, `reopened Monte Carlo: #${id} is ${form[id]}, not ${want}`);
   assert(await page.isVisible('#study-samples'), 'the Monte Carlo fields are shown');
+  // Run unchanged: the base case keeps its joint height (not the middle of the range), so the
+  // store answers from its cache.
+  const mcJob = new URL(mcUrl).hash.split('job=')[1];
+  await page.click('#study-run');
+  await page.waitForFunction((id) => /job=/.test(location.hash) && !location.hash.includes(`job=${id}`) && !document.querySelector('#study-run').disabled, mcJob, { timeout: 60000 });
+  const mcRerun = await page.evaluate(async () => (await fetch(`/api/jobs/${location.hash.split('job=')[1]}`)).json());
+  assert(mcRerun.cached === true, `the restored Monte Carlo form ran another spec: ${JSON.stringify(mcRerun.spec?.params?.base?.params)}`);
+  // A study posted by a script, its base at 0.55 ft (not the form's middle of the range): reopened
+  // and run unchanged, it is the same study.
+  const scripted = await page.evaluate(async () => (await (await fetch('/api/jobs', { method: 'POST', headers: { 'Content-Type': 'application/json' },
+    body: JSON.stringify({ kind: 'study', params: { base: { kind: 'stability', params: { step_deg: 5, bending: false, joint_z: 0.55 } },
+      monte_carlo: { samples: 3, seed: 2, dispersions: { 'params.joint_z': { dist: 'normal', rel_sigma: 0.02 } } }, outputs: ['stable_ranges_deg[0][1]'] } }) })).json()).id);
+  await page.goto(`${base}/#/studies?job=${scripted}`);
+  await reloadPage();
+  await page.waitForFunction(() => Number(document.getElementById('study-histogram')?.dataset.points) === 3, null, { timeout: 60000 });
+  await page.click('#study-run');
+  await page.waitForFunction((id) => /job=/.test(location.hash) && !location.hash.includes(`job=${id}`) && !document.querySelector('#study-run').disabled, scripted, { timeout: 60000 });
+  const scriptedRerun = await page.evaluate(async () => (await fetch(`/api/jobs/${location.hash.split('job=')[1]}`)).json());
+  assert(scriptedRerun.cached === true, `the reopened scripted study ran with base ${JSON.stringify(scriptedRerun.spec?.params?.base?.params?.joint_z)}, not 0.55`);
 }, { skipIf: hasStudy && hasStability ? '' : 'the server has no "study" or "stability" kind' });
 
 const VIEWS = ['model', 'tables', 'stability', 'maneuver', 'studies', 'jobs'];

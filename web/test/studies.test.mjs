@@ -31,3 +31,17 @@ test('a normal Monte Carlo dispersion of one parameter fills the form', () => {
   assert.deepEqual({ mode: f.mode, param: f.param, samples: f.samples, seed: f.seed, sigma: f.sigma, left: f.left },
     { mode: 'mc', param: 'joint_z', samples: 6, seed: 7, sigma: 0.05, left: undefined });
 });
+
+test('a grid of text values is not a sweep the form can show, and does not break it', () => {
+  const f = formFromSpec({ params: { base: { kind: 'modes' }, grid: { 'params.case': ['actual', 'zero-gravity'] }, outputs: ['frequencies_hz[0]'] } });
+  assert.equal(f.param, undefined);
+  assert.equal(f.outputs, 'frequencies_hz[0]');
+  assert.match(f.left, /not one evenly spaced sweep/);
+});
+
+test('an absolute sigma or a mean is said to be lost, not silently replaced', () => {
+  const disp = (d) => formFromSpec({ params: { base, monte_carlo: { samples: 4, seed: 3, dispersions: { 'params.joint_z': d } } } }).left;
+  assert.match(disp({ dist: 'normal', sigma: 0.01, mean: 0.5 }), /sigma 0.01, mean 0.5.*changes the study/);
+  assert.match(disp({ dist: 'normal', rel_sigma: 0.02, mean: 0.5 }), /mean 0.5/);
+  assert.equal(disp({ dist: 'normal', rel_sigma: 0.02 }), undefined);
+});

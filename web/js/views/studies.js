@@ -52,11 +52,13 @@ async function mount(root, ctx) {
   const mode = el('select', { id: 'study-mode', 'aria-label': 'Study type' },
     el('option', { value: 'grid' }, 'Sweep (evenly spaced values)'), el('option', { value: 'mc' }, 'Monte Carlo (normal dispersion)'));
   const outputs = el('input', { id: 'study-outputs', type: 'text', placeholder: 'e.g. stable_ranges_deg[0][1], summary.final_energy' });
+  // The server's limit on a study's cases (its params_schema), for a sweep's values as for samples.
+  const maxCases = ctx.kindInfo('study')?.params_schema?.properties?.monte_carlo?.properties?.samples?.maximum ?? 10000;
   const fields = {
     from: numberField({ id: 'study-from', label: 'From' }),
     to: numberField({ id: 'study-to', label: 'To' }),
-    count: numberField({ id: 'study-count', label: 'Values', prop: { type: 'integer', minimum: 1, maximum: 200 }, value: 8 }),
-    samples: numberField({ id: 'study-samples', label: 'Samples', prop: { type: 'integer', minimum: 1, maximum: 10000 }, value: 40 }),
+    count: numberField({ id: 'study-count', label: 'Values', prop: { type: 'integer', minimum: 1, maximum: maxCases }, value: 8 }),
+    samples: numberField({ id: 'study-samples', label: 'Samples', prop: { type: 'integer', minimum: 1, maximum: maxCases }, value: 40 }),
     seed: numberField({ id: 'study-seed', label: 'Seed', prop: { type: 'integer', minimum: 0 }, value: 1 }),
     sigma: numberField({ id: 'study-sigma', label: 'Relative sigma', prop: { type: 'number', minimum: 0, maximum: 10 }, value: 0.05 }),
   };
@@ -156,7 +158,8 @@ function specFromForm() {
   // A parameter without a default (e.g. joint_z) is dispersed about the middle of its range.
   const prop = paramSchema(s.ctx.kindInfo(s.kind.value)?.params_schema, s.param.value);
   const disp = { dist: 'normal', rel_sigma: sigma };
-  if (!num(prop.default)) {
+  // (An opened study's base keeps its own value.)
+  if (!num(prop.default) && !num(base.params[s.param.value])) {
     const mid = num(prop.minimum) && num(prop.maximum) ? (prop.minimum + prop.maximum) / 2 : 1;
     base.params[s.param.value] = mid;
   }
@@ -213,13 +216,14 @@ export function formFromSpec(spec) {
     const entries = Object.entries(p.grid);
     const [path, values] = entries[0] || [];
     f.mode = 'grid';
-    f.param = param(path);
-    if (Array.isArray(values) && values.length) Object.assign(f, { from: values[0], to: values[values.length - 1], count: values.length });
+    const numeric = Array.isArray(values) && values.length > 0 && values.every(num);
+    f.param = numeric ? param(path) : undefined;  // the form sweeps numbers only
+    if (numeric) Object.assign(f, { from: values[0], to: values[values.length - 1], count: values.length });
     const same = (integer) => {
       const v = sweepValues(f.from, f.to, f.count, integer);
       return v.length === values.length && v.every((x, i) => Math.abs(x - values[i]) <= 1e-9 * Math.max(1, Math.abs(x)));
     };
-    const even = f.count && (same(false) || same(true));
+    const even = numeric && (same(false) || same(true));
     if (entries.length !== 1 || !f.param || !even)
       f.left = `This study's grid (${entries.map(([k, v]) => `${k}: ${Array.isArray(v) ? v.length : '?'} values`).join('; ')}) is not one evenly spaced sweep of a parameter: the form shows ${f.param ? 'its first' : 'none'} of it.`;
   } else if (p.monte_carlo) {
@@ -227,8 +231,11 @@ export function formFromSpec(spec) {
     const entries = Object.entries(mc.dispersions || {});
     const [path, d] = entries[0] || [];
     Object.assign(f, { mode: 'mc', param: param(path), samples: mc.samples, seed: mc.seed, sigma: d?.rel_sigma });
-    if (entries.length !== 1 || !f.param || d?.dist !== 'normal')
-      f.left = `This study disperses ${entries.map(([k, v]) => `${k} (${v?.dist})`).join(', ')}: the form shows ${f.param && d?.dist === 'normal' ? 'its first' : 'none'} of it; it sets a normal dispersion of one parameter.`;
+    // The form sets a normal dispersion of one parameter with a relative sigma about the base's value.
+    const shown = entries.length === 1 && f.param && d?.dist === 'normal' && num(d?.rel_sigma) && !num(d?.mean);
+    const what = ([k, v]) => `${k} (${v?.dist}${num(v?.sigma) ? `, sigma ${v.sigma}` : ''}${num(v?.mean) ? `, mean ${v.mean}` : ''})`;
+    if (!shown)
+      f.left = `This study disperses ${entries.map(what).join(', ')}: the form sets a normal dispersion of one parameter with a relative sigma about the base case's value, so running it changes the study.`;
   }
   return f;
 }
