@@ -9,8 +9,11 @@
 
 #include <cerrno>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -82,6 +85,15 @@ struct SigpipeBlock {
 };
 
 }  // namespace
+
+// Threads: of /proc/PID/status, 0 when it cannot be read.
+int threads_of(pid_t pid) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(status, line))
+    if (line.rfind("Threads:", 0) == 0) return std::atoi(line.c_str() + 8);
+  return 0;
+}
 
 int above_inherited_fds(int fd) {
   if (fd > kThreadTokensWriteFd) return fd;
@@ -311,6 +323,7 @@ ChildOutcome run_in_child(const ChildOptions& o, const std::string& spec_text,
   proto_r.reset();
 
   const auto kill_and_reap = [&](int& st) {
+    out.threads_when_killed = threads_of(pid);
     ::kill(pid, SIGKILL);
     while (::waitpid(pid, &st, 0) < 0 && errno == EINTR) {
     }

@@ -67,6 +67,9 @@ struct ChildOutcome {
   std::string result;
   api::JobFailure failure;
   StopRequest stop = StopRequest::none;
+  // The child's threads just before it was killed (/proc/PID/status), 0 when it was not: each
+  // beyond the first ran a parallel loop on a thread token it will never give back.
+  int threads_when_killed = 0;
 };
 
 // Runs `spec_text` in a child process and blocks until it has ended (and been reaped).

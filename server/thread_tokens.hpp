@@ -22,10 +22,15 @@ class ThreadTokens {
   int free_tokens() const;  // in the pipe now
 
   // Puts back the tokens that are missing, for a moment when no job runs (nothing holds any):
-  // a job process killed inside a loop never gave its tokens back.
+  // a job process killed inside a loop never gave its tokens back. Also takes out any beyond
+  // the pool's size (a give_back_lost that guessed too many).
   void refill();
+  // Puts back `n` tokens a killed job process held (its threads beyond the first), at once
+  // rather than at the next idle moment, never filling the pipe beyond the pool's size.
+  void give_back_lost(int n);
 
  private:
+  void put(int n);  // under refill_mutex_
   int tokens_ = 0;
   int read_fd_ = -1, write_fd_ = -1;
   std::mutex refill_mutex_;

@@ -423,6 +423,9 @@ WorkerPool::Outcome WorkerPool::run_in_child(const db::JobRecord& rec, Running& 
         if (Clock::now() > deadline) return StopRequest::timeout;
         return StopRequest::none;
       });
+  // A child killed inside a parallel loop took its thread tokens with it: back at once, so the
+  // jobs still running or still to come do not run short until the pool is idle.
+  if (child.threads_when_killed > 1) thread_tokens_.give_back_lost(child.threads_when_killed - 1);
   switch (child.kind) {
     case job_process::ChildOutcome::Kind::result:
       return {Outcome::Kind::succeeded, child.result, {}, {}, {}};

@@ -3,6 +3,7 @@
 // angles, a maneuver's gravity-stiffness table) on worker threads, the calling thread included.
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <exception>
 #include <system_error>
 #include <thread>
@@ -41,15 +42,37 @@ void parallel_for(int n, int threads, const F& f, const P& progress) {
     ~Tokens() { thread_budget::give_back(held); }
   } tokens{thread_budget::take(threads - 1)};
   std::vector<std::thread> pool;
-  try {
-    for (int t = 0; t < tokens.held; ++t) pool.emplace_back([&] {
-      for (int i; take(i);) run(i);
-    });
-  } catch (const std::system_error&) {  // no more threads (e.g. a job's address-space limit): fewer,
-  }                                      // down to the calling thread alone
+  const auto worker = [&] {
+    for (int i; take(i);) run(i);
+  };
+  // A thread for a token taken (false: none could start; its token goes back with the rest at the end).
+  const auto add_thread = [&] {
+    try {
+      pool.emplace_back(worker);
+      return true;
+    } catch (const std::system_error&) {  // no more threads (e.g. a job's address-space limit): fewer,
+      return false;                        // down to the calling thread alone
+    }
+  };
+  for (int t = 0; t < tokens.held; ++t)
+    if (!add_thread()) break;
+  // Tokens that other loops give back while this one runs are taken up (at most every few ms):
+  // a long loop that started while the cores were busy does not run alone to its end.
+  using Clock = std::chrono::steady_clock;
+  auto next_look = Clock::now() + std::chrono::milliseconds(5);
+  const auto take_up_freed_tokens = [&] {
+    if (static_cast<int>(pool.size()) >= threads - 1 || next.load() >= n - 1 || Clock::now() < next_look) return;
+    next_look = Clock::now() + std::chrono::milliseconds(5);
+    if (thread_budget::take(1) != 1) return;
+    ++tokens.held;
+    if (!add_thread()) next_look = Clock::time_point::max();
+  };
   std::exception_ptr caller_error;
   try {
-    for (int i; (progress(done.load()), take(i));) run(i);
+    for (int i; (progress(done.load()), take(i));) {
+      run(i);
+      take_up_freed_tokens();
+    }
   } catch (...) {
     caller_error = std::current_exception();
     stop = true;

@@ -94,8 +94,7 @@ TEST(ThreadBudget, ConcurrentLoopsShareTheTokensAndGiveThemBack) {
   std::thread b([&] { observe(12, 4, now, most, m, ids_b); });
   a.join();
   b.join();
-  EXPECT_LE(most.load(), 3);
-  EXPECT_LE(ids_a.size() + ids_b.size(), 3u);
+  EXPECT_LE(most.load(), 3);  // (one loop may take the token over when the other gives it back)
   EXPECT_EQ(pool.free_tokens(), 1) << "the token went back";
 }
 
@@ -105,6 +104,32 @@ TEST(ThreadBudget, ALoopThatThrowsGivesItsTokensBack) {
   EXPECT_EQ(pool.free_tokens(), 2);
   EXPECT_EQ(thread_budget::take(5), 2) << "a loop gets the tokens that are free, not more";
   thread_budget::give_back(2);
+}
+
+TEST(ThreadBudget, ALoopTakesUpATokenFreedWhileItRuns) {
+  // The loop starts with no token free (another job's loop holds the only one); when that one
+  // comes back mid-run, the loop starts its second thread instead of running alone to its end.
+  Pool pool(0);
+  std::atomic<int> items_done{0};
+  std::mutex m;
+  std::set<std::thread::id> ids;
+  std::thread other_job([&] {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (items_done.load() < 3 && std::chrono::steady_clock::now() < deadline) std::this_thread::yield();
+    thread_budget::give_back(1);
+  });
+  parallel_for(60, 2, [&](int) {
+    {
+      std::lock_guard lock(m);
+      ids.insert(std::this_thread::get_id());
+    }
+    const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(3);
+    while (std::chrono::steady_clock::now() < until) std::this_thread::yield();
+    ++items_done;
+  }, [](int) {});
+  other_job.join();
+  EXPECT_EQ(ids.size(), 2u) << "the freed token was not taken up";
+  EXPECT_EQ(pool.free_tokens(), 1) << "and it went back at the end";
 }
 
 }  // namespace

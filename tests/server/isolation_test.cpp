@@ -224,6 +224,30 @@ TEST(JobProcess, AChildTakesItsLoopsThreadsFromTheServersTokensAndGivesThemBack)
   EXPECT_EQ(pool.free_tokens(), pool.tokens());
   pool.refill();
   EXPECT_EQ(pool.free_tokens(), pool.tokens()) << "refill tops up, never above the pool's size";
+  ASSERT_EQ(::write(pool.write_fd(), "++", 2), 2);
+  pool.refill();
+  EXPECT_EQ(pool.free_tokens(), pool.tokens()) << "and takes out what a wrong guess put beyond it";
+}
+
+// A child killed inside its loop keeps its token: the parent sees its threads before the kill
+// and puts that many back at once (the worker pool does, ThreadTokens::give_back_lost), never
+// beyond the pool's size.
+TEST(JobProcess, AChildKilledInItsLoopIsSeenHoldingItsTokenWhichGoesBack) {
+  using namespace scole::server::job_process;
+  if (std::thread::hardware_concurrency() < 2) GTEST_SKIP() << "one core: a loop asks for no extra thread";
+  scole::server::ThreadTokens pool(3);
+  const std::string spec = scole::api::normalize_spec(json::parse(R"({"kind":"stability","params":{"step_deg":0.1,"bending":true}})")).dump();
+  bool in_loop = false;
+  auto out = run_in_child({SCOLE_EXE, 4096, 64 << 20, pool.read_fd(), pool.write_fd()}, spec,
+                          [&](double f, std::string_view stage) { in_loop = in_loop || (stage == "roll sweep" && f < 0.8 && pool.free_tokens() == 2); },
+                          [&] { return in_loop ? StopRequest::cancel : StopRequest::none; });
+  ASSERT_EQ(out.kind, ChildOutcome::Kind::stopped) << "the sweep ended before it was seen in its loop";
+  EXPECT_EQ(out.threads_when_killed, 2);
+  EXPECT_EQ(pool.free_tokens(), 2) << "the killed child's token is gone";
+  pool.give_back_lost(out.threads_when_killed - 1);
+  EXPECT_EQ(pool.free_tokens(), 3);
+  pool.give_back_lost(5);
+  EXPECT_EQ(pool.free_tokens(), 3) << "never beyond the pool's size";
 }
 
 }  // namespace
