@@ -5,6 +5,9 @@
 #include <Spectra/MatOp/SparseSymMatProd.h>
 #include <Spectra/MatOp/SymShiftInvert.h>
 #include <Spectra/SymGEigsShiftSolver.h>
+#include <Spectra/Util/SimpleRandom.h>
+#include <limits>
+#include <optional>
 #include <algorithm>
 #include <cstring>
 #include <numeric>
@@ -15,6 +18,8 @@
 namespace scole {
 
 namespace {
+
+constexpr double kTolerance = 1e-11;  // Ritz residual relative to |theta| (Spectra's test)
 
 EigenResult dense_modes(const SparseMatrix& K, const SparseMatrix& M, int count) {
   const Eigen::MatrixXd Kd(K), Md(M);
@@ -49,6 +54,7 @@ class LdltShiftInvert {
     Eigen::Map<Eigen::VectorXd> y(y_out, K_.rows());
     y = ldlt_.solve(x);
   }
+  const PatternLdlt& factor() const { return ldlt_; }
 
  private:
   const SparseMatrix& K_;
@@ -57,7 +63,109 @@ class LdltShiftInvert {
   PatternLdlt ldlt_;
 };
 
-EigenResult shift_invert_modes(const SparseMatrix& K, const SparseMatrix& M, int count, double shift, const LdltAnalysisCache* cache) {
+// Lanczos for the `count` largest-magnitude eigenvalues theta of the shift-invert operator
+// A = (K - sigma M)^-1 M, self-adjoint in the M inner product, i.e. the eigenvalues
+// lambda = sigma + 1/theta of K x = lambda M x nearest the shift. Full M-reorthogonalisation
+// (classical Gram-Schmidt twice) against the kept basis V and its products M V, so a step costs
+// one solve and one product with M. Spectra's implicitly restarted Lanczos recomputes M w for
+// every inner product and norm and repeats the orthogonalisation test up to five times (four
+// products with M per step on the lab); it has no restart here: the basis grows until the
+// Ritz pairs meet Spectra's test (|beta s_m| < tol max(eps^2/3, |theta|)), and a problem that
+// needs more than `max_steps` returns nothing (the caller falls back to Spectra). The start
+// vector is Spectra's deterministic one, like Spectra's first mapped through A (into A's range:
+// M may be singular, e.g. the cable's massless DOFs).
+std::optional<EigenResult> lanczos_modes(const PatternLdlt& factor, const LowerSymmetricProduct& B, int count, double shift, double tol,
+                                         int max_steps) {
+  const int n = static_cast<int>(B.rows());
+  max_steps = std::min(max_steps, n);
+  if (count < 1 || max_steps < count + 1) return std::nullopt;
+  auto solve = [&](const double* x_in, double* y_out) {
+    Eigen::Map<const Eigen::VectorXd> x(x_in, n);
+    Eigen::Map<Eigen::VectorXd> y(y_out, n);
+    y = factor.solve(x);
+  };
+  Eigen::MatrixXd V(n, max_steps + 1), BV(n, max_steps + 1);
+  Eigen::VectorXd alpha(max_steps), beta(max_steps);
+  Eigen::VectorXd w(n), Bw(n), c(max_steps + 1);
+  int operations = 0;
+  // The first basis vector: A v0, M-normalised.
+  {
+    const Eigen::VectorXd v0 = Spectra::SimpleRandom<double>(0).random_vec(n);
+    B.lower_product(v0.data(), Bw.data());
+    solve(Bw.data(), w.data());
+    ++operations;
+    B.lower_product(w.data(), Bw.data());
+    const double nrm = std::sqrt(w.dot(Bw));
+    if (!(nrm > 0) || !std::isfinite(nrm)) return std::nullopt;
+    V.col(0) = w / nrm;
+    BV.col(0) = Bw / nrm;
+  }
+  const double eps = std::numeric_limits<double>::epsilon(), eps23 = std::pow(eps, 2.0 / 3.0);
+  const int check_every = std::max(1, count / 5);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> tri;
+  for (int j = 0; j < max_steps; ++j) {
+    // w = A v_j = (K - sigma M)^-1 (M v_j), M v_j kept.
+    solve(BV.col(j).data(), w.data());
+    ++operations;
+    // Orthogonalise against v_0..v_j in the M inner product, twice.
+    const auto Vj = V.leftCols(j + 1), BVj = BV.leftCols(j + 1);
+    alpha(j) = 0.0;
+    for (int pass = 0; pass < 2; ++pass) {
+      c.head(j + 1).noalias() = BVj.transpose() * w;
+      w.noalias() -= Vj * c.head(j + 1);
+      alpha(j) += c(j);
+    }
+    B.lower_product(w.data(), Bw.data());
+    const double b = std::sqrt(std::max(0.0, w.dot(Bw)));
+    beta(j) = b;
+    const int m = j + 1;
+    const bool invariant = !(b > eps * std::abs(alpha(j)));  // the Krylov space is invariant (or B-null)
+    if (m >= count && (invariant || m == max_steps || (m - count) % check_every == 0)) {
+      tri.computeFromTridiagonal(alpha.head(m), beta.head(m - 1), Eigen::ComputeEigenvectors);
+      if (tri.info() != Eigen::Success) return std::nullopt;
+      const Eigen::VectorXd& theta = tri.eigenvalues();  // ascending
+      std::vector<int> order(m);
+      std::iota(order.begin(), order.end(), 0);
+      std::stable_sort(order.begin(), order.end(), [&](int a, int bb) { return std::abs(theta(a)) > std::abs(theta(bb)); });
+      bool converged = true;
+      for (int i = 0; i < count && converged; ++i) {
+        const int k = order[i];
+        const double resid = invariant ? 0.0 : std::abs(tri.eigenvectors()(m - 1, k)) * b;
+        converged = resid < tol * std::max(eps23, std::abs(theta(k)));
+      }
+      if (converged) {
+        std::vector<int> sel(order.begin(), order.begin() + count);
+        // Ascending lambda = sigma + 1/theta.
+        std::sort(sel.begin(), sel.end(), [&](int a, int bb) { return shift + 1.0 / theta(a) < shift + 1.0 / theta(bb); });
+        EigenResult r;
+        r.eigenvalues.resize(count);
+        Eigen::MatrixXd S(m, count);
+        for (int i = 0; i < count; ++i) {
+          r.eigenvalues(i) = shift + 1.0 / theta(sel[i]);
+          S.col(i) = tri.eigenvectors().col(sel[i]);
+        }
+        r.vectors.noalias() = V.leftCols(m) * S;
+        r.method_used = EigenMethod::ShiftInvert;
+        r.operations = operations;
+        return r;
+      }
+    }
+    if (invariant) return std::nullopt;
+    V.col(j + 1) = w / b;
+    BV.col(j + 1) = Bw / b;
+  }
+  return std::nullopt;
+}
+
+EigenResult shift_invert_modes(const SparseMatrix& K, const SparseMatrix& M, int count, const EigenOptions& opt) {
+  const double shift = opt.shift;
+  const LdltAnalysisCache* cache = opt.analysis_cache;
+  if (opt.own_lanczos) {
+    LdltShiftInvert op(K, M, cache);
+    op.set_shift(shift);
+    std::optional<EigenResult> r = lanczos_modes(op.factor(), LowerSymmetricProduct(M), count, shift, kTolerance, 3 * count + 30);
+    if (r) return std::move(*r);
+  }
   using Op = LdltShiftInvert;
   using BOp = LowerSymmetricProduct;
   Op op(K, M, cache);
@@ -66,7 +174,7 @@ EigenResult shift_invert_modes(const SparseMatrix& K, const SparseMatrix& M, int
   const int ncv = std::min(n, std::max(count + 10, 2 * count));
   Spectra::SymGEigsShiftSolver<Op, BOp, Spectra::GEigsMode::ShiftInvert> solver(op, bop, count, ncv, shift);
   solver.init();
-  solver.compute(Spectra::SortRule::LargestMagn, 1000, 1e-11);
+  solver.compute(Spectra::SortRule::LargestMagn, 1000, kTolerance);
   if (solver.info() != Spectra::CompInfo::Successful) throw NumericalError("shift-invert eigensolver did not converge");
   EigenResult r;
   Eigen::VectorXd lam = solver.eigenvalues();
@@ -81,10 +189,31 @@ EigenResult shift_invert_modes(const SparseMatrix& K, const SparseMatrix& M, int
     r.vectors.col(i) = vec.col(order[i]);
   }
   r.method_used = EigenMethod::ShiftInvert;
+  r.operations = static_cast<int>(solver.num_operations());
   return r;
 }
 
 }  // namespace
+
+EigenResult lowest_modes_of_symmetric_part(const SparseMatrix& K, const SparseMatrix& M, const EigenOptions& opt) {
+  const int n = static_cast<int>(K.rows());
+  const int count = std::min(opt.count, n);
+  EigenMethod method = opt.method;
+  if (method == EigenMethod::Auto) method = (n > 3 * count + 40) ? EigenMethod::ShiftInvert : EigenMethod::Dense;
+  if (method == EigenMethod::ShiftInvert && n <= count + 1) method = EigenMethod::Dense;
+  if (method == EigenMethod::ShiftInvert && opt.own_lanczos && K.isCompressed() && M.isCompressed()) {
+    const LdltAnalysisCache local;
+    const LdltAnalysisCache& cache = opt.analysis_cache ? *opt.analysis_cache : local;
+    const auto plan = cache.pencil_plan(K, M);
+    PatternLdlt factor;
+    plan->factorize(K, M, opt.shift, factor);
+    if (factor.info() != Eigen::Success) throw NumericalError("shift-invert: K - sigma M is singular");
+    const LowerSymmetricProduct B(plan->lower_mass(M), LowerSymmetricProduct::FromLower{});
+    std::optional<EigenResult> r = lanczos_modes(factor, B, count, opt.shift, kTolerance, 3 * count + 30);
+    if (r) return std::move(*r);
+  }
+  return lowest_modes(SparseMatrix(0.5 * (K + SparseMatrix(K.transpose()))), M, opt);
+}
 
 EigenResult lowest_modes(const SparseMatrix& K, const SparseMatrix& M, const EigenOptions& opt, const std::vector<int>& condense) {
   const int n = static_cast<int>(K.rows());
@@ -114,7 +243,7 @@ EigenResult lowest_modes(const SparseMatrix& K, const SparseMatrix& M, const Eig
   EigenMethod method = opt.method;
   if (method == EigenMethod::Auto) method = (nr > 3 * count + 40) ? EigenMethod::ShiftInvert : EigenMethod::Dense;
   if (method == EigenMethod::ShiftInvert && nr <= count + 1) method = EigenMethod::Dense;
-  EigenResult r = method == EigenMethod::Dense ? dense_modes(Kr, Mr, count) : shift_invert_modes(Kr, Mr, count, opt.shift, opt.analysis_cache);
+  EigenResult r = method == EigenMethod::Dense ? dense_modes(Kr, Mr, count) : shift_invert_modes(Kr, Mr, count, opt);
 
   if (cond.empty()) return r;
   EigenResult full = r;

@@ -96,13 +96,13 @@ StabilityResult stability_sweep(const FloatingSystem& fs, const StabilityOptions
       // lowest 10. The 7 lowest are asked for first (on the lab the pair is modes 6-7 at every
       // roll angle: three rotations and two pendulum modes lie below it) and the 10 only when
       // fewer than two are among them: the same modes, a quarter less Lanczos work per angle.
-      const SparseMatrix Ks = SparseMatrix(0.5 * (lin.K + SparseMatrix(lin.K.transpose())));
       EigenOptions eo;
       eo.shift = -1.0;
       eo.analysis_cache = &shift_invert_analyses;
+      eo.own_lanczos = true;
       for (const int count : {7, 10}) {
         eo.count = count;
-        const EigenResult er = lowest_modes(Ks, lin.M, eo);
+        const EigenResult er = lowest_modes_of_symmetric_part(lin.K, lin.M, eo);
         int found = 0;
         p.bending_hz[0] = p.bending_hz[1] = 0.0;
         for (int k = 0; k < er.eigenvalues.size() && found < 2; ++k) {

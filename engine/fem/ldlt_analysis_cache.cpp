@@ -4,7 +4,7 @@
 
 namespace scole {
 
-void PatternLdlt::factorize_with_analysis_of(const PatternLdlt& analysed, const SparseMatrix& a) {
+void PatternLdlt::adopt_analysis_of(const PatternLdlt& analysed) {
   // Eigen keeps the "initialized" flag private to its base: analysing a 1x1 matrix sets it (and
   // every member below is then overwritten with the real analysis).
   if (!m_analysisIsOk) {
@@ -24,7 +24,23 @@ void PatternLdlt::factorize_with_analysis_of(const PatternLdlt& analysed, const 
   m_info = analysed.m_info;
   m_analysisIsOk = analysed.m_analysisIsOk;
   m_factorizationIsOk = false;
+}
+
+void PatternLdlt::factorize_with_analysis_of(const PatternLdlt& analysed, const SparseMatrix& a) {
+  adopt_analysis_of(analysed);
   factorize(a);
+}
+
+void PatternLdlt::factorize_permuted_with_analysis_of(const PatternLdlt& analysed, const SparseMatrix& ap) {
+  adopt_analysis_of(analysed);
+  factorize_preordered<true>(ap);  // what factorize(a) does after building ap
+}
+
+SparseMatrix PatternLdlt::permuted_upper(const SparseMatrix& a) const {
+  // As SimplicialCholeskyBase::factorize (with an ordering): the same expression.
+  SparseMatrix tmp(a.rows(), a.cols());
+  tmp.selfadjointView<Eigen::Upper>() = a.selfadjointView<Eigen::Lower>().twistedBy(m_P);
+  return tmp;
 }
 
 namespace {
@@ -68,6 +84,102 @@ std::shared_ptr<PatternLdlt> LdltAnalysisCache::factorize(const SparseMatrix& a)
   auto out = std::make_shared<PatternLdlt>();
   factorize(a, *out);
   return out;
+}
+
+ShiftedPencilPlan::ShiftedPencilPlan(const SparseMatrix& K, const SparseMatrix& M)
+    : k_outer_(K.outerIndexPtr(), K.outerIndexPtr() + K.outerSize() + 1),
+      k_inner_(K.innerIndexPtr(), K.innerIndexPtr() + K.nonZeros()),
+      m_outer_(M.outerIndexPtr(), M.outerIndexPtr() + M.outerSize() + 1),
+      m_inner_(M.innerIndexPtr(), M.innerIndexPtr() + M.nonZeros()) {
+  // The lower triangle of the pencil's pattern (the union of K's, K^T's and M's, as the sparse
+  // sums make it), each entry's value the index of its sources in the lists below.
+  const int n = static_cast<int>(K.rows());
+  std::vector<std::vector<std::pair<int, int>>> kt(n);  // column j of K^T: (row i, index of K_ji)
+  for (int c = 0; c < n; ++c)
+    for (int p = k_outer_[c]; p < k_outer_[c + 1]; ++p) kt[k_inner_[p]].emplace_back(c, p);
+  std::vector<int> k1, k2, mm;
+  std::vector<Eigen::Triplet<double>> t;
+  for (int j = 0; j < n; ++j) {
+    // Merge the three sorted columns K(:, j), K^T(:, j), M(:, j), rows >= j.
+    int a = k_outer_[j], ae = k_outer_[j + 1], b = 0, be = static_cast<int>(kt[j].size()), m = m_outer_[j], me = m_outer_[j + 1];
+    while (a < ae && k_inner_[a] < j) ++a;
+    while (b < be && kt[j][b].first < j) ++b;
+    while (m < me && m_inner_[m] < j) ++m;
+    for (;;) {
+      int row = n;
+      if (a < ae) row = std::min(row, k_inner_[a]);
+      if (b < be) row = std::min(row, kt[j][b].first);
+      if (m < me) row = std::min(row, m_inner_[m]);
+      if (row == n) break;
+      k1.push_back(a < ae && k_inner_[a] == row ? a++ : -1);
+      k2.push_back(b < be && kt[j][b].first == row ? kt[j][b++].second : -1);
+      mm.push_back(m < me && m_inner_[m] == row ? m++ : -1);
+      t.emplace_back(row, j, static_cast<double>(k1.size() - 1));
+    }
+  }
+  SparseMatrix lower(n, n);
+  lower.setFromTriplets(t.begin(), t.end());
+  analysed_.analyzePattern(lower);
+  ap_ = analysed_.permuted_upper(lower);
+  const int nnz = static_cast<int>(ap_.nonZeros());
+  src_k1_.resize(nnz);
+  src_k2_.resize(nnz);
+  src_m_.resize(nnz);
+  for (int p = 0; p < nnz; ++p) {
+    const int e = static_cast<int>(ap_.valuePtr()[p]);
+    src_k1_[p] = k1[e];
+    src_k2_[p] = k2[e];
+    src_m_[p] = mm[e];
+  }
+  // M's lower triangle, each entry's value its index in M.
+  SparseMatrix mi = M;
+  for (int p = 0; p < mi.nonZeros(); ++p) mi.valuePtr()[p] = p;
+  m_lower_ = mi.triangularView<Eigen::Lower>();
+  m_lower_.makeCompressed();
+  m_lower_src_.resize(m_lower_.nonZeros());
+  for (int p = 0; p < m_lower_.nonZeros(); ++p) m_lower_src_[p] = static_cast<int>(m_lower_.valuePtr()[p]);
+}
+
+bool ShiftedPencilPlan::matches(const SparseMatrix& K, const SparseMatrix& M) const {
+  return K.isCompressed() && M.isCompressed() && same_pattern(K, k_outer_, k_inner_) && same_pattern(M, m_outer_, m_inner_);
+}
+
+void ShiftedPencilPlan::factorize(const SparseMatrix& K, const SparseMatrix& M, double sigma, PatternLdlt& into) const {
+  SparseMatrix ap = ap_;
+  const double* kv = K.valuePtr();
+  const double* mv = M.valuePtr();
+  double* v = ap.valuePtr();
+  for (std::size_t p = 0; p < src_k1_.size(); ++p) {
+    // As 0.5 * (K + K^T) - sigma * M evaluates each entry (Eigen's sparse sums: a missing
+    // operand is zero, x + 0 = x, 0 - y = -y).
+    const int a = src_k1_[p], b = src_k2_[p], m = src_m_[p];
+    double ks = 0.0;
+    const bool has_k = a >= 0 || b >= 0;
+    if (has_k) ks = 0.5 * (a >= 0 && b >= 0 ? kv[a] + kv[b] : a >= 0 ? kv[a] : kv[b]);
+    if (m >= 0) v[p] = has_k ? ks - sigma * mv[m] : 0.0 - sigma * mv[m];
+    else v[p] = ks;
+  }
+  into.factorize_permuted_with_analysis_of(analysed_, ap);
+}
+
+SparseMatrix ShiftedPencilPlan::lower_mass(const SparseMatrix& M) const {
+  SparseMatrix out = m_lower_;
+  for (std::size_t p = 0; p < m_lower_src_.size(); ++p) out.valuePtr()[p] = M.valuePtr()[m_lower_src_[p]];
+  return out;
+}
+
+std::shared_ptr<const ShiftedPencilPlan> LdltAnalysisCache::pencil_plan(const SparseMatrix& K, const SparseMatrix& M) const {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& plan : plans_)
+      if (plan->matches(K, M)) return plan;
+  }
+  auto plan = std::make_shared<const ShiftedPencilPlan>(K, M);
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (const auto& other : plans_)
+    if (other->matches(K, M)) return other;
+  if (plans_.size() < max_patterns_) plans_.push_back(plan);
+  return plan;
 }
 
 std::size_t LdltAnalysisCache::patterns() const {

@@ -26,6 +26,43 @@ class PatternLdlt : public Eigen::SimplicialLDLT<SparseMatrix> {
   // `analysed` has run analyzePattern on a matrix of exactly `a`'s pattern. Afterwards *this
   // holds the factorisation compute(a) would have made (same ordering, same numbers).
   void factorize_with_analysis_of(const PatternLdlt& analysed, const SparseMatrix& a);
+  // The same from the matrix already in the form factorize() would make of `a` (the upper
+  // triangle of P a P^T, `permuted_upper` below): the copy and the permutation left out.
+  void factorize_permuted_with_analysis_of(const PatternLdlt& analysed, const SparseMatrix& ap);
+  // The upper triangle of P a P^T as this (analysed) object's factorize(a) builds it, `a`'s lower
+  // triangle read: the matrix factorize_preordered works on.
+  SparseMatrix permuted_upper(const SparseMatrix& a) const;
+
+ private:
+  void adopt_analysis_of(const PatternLdlt& analysed);
+};
+
+// (K + K^T)/2 - sigma M assembled straight into the storage an LDL^T factorisation works on.
+//
+// Why: a sweep's shift-invert step symmetrised K, formed K_s - sigma M, and the factorisation
+// then copied its lower triangle into the permuted upper one: three sparse passes that made a
+// third of the cost of the factorisation itself. The plan (built once per pair of patterns)
+// holds, for every entry of the permuted matrix, the K and M entries it is made of; filling it
+// does each entry's arithmetic exactly as the sparse expressions did (0.5 (k_ij + k_ji) -
+// sigma m_ij, a missing entry taken as zero), so the factors are bit-identical to
+// SimplicialLDLT(K_s - sigma M) (tests/engine/ldlt_analysis_cache_test.cpp).
+class ShiftedPencilPlan {
+ public:
+  // K square (any pattern), M symmetric of K's size.
+  ShiftedPencilPlan(const SparseMatrix& K, const SparseMatrix& M);
+  bool matches(const SparseMatrix& K, const SparseMatrix& M) const;
+  // LDL^T of (K + K^T)/2 - sigma M into `into` (check its info()).
+  void factorize(const SparseMatrix& K, const SparseMatrix& M, double sigma, PatternLdlt& into) const;
+  // M's lower triangle (with M's values), compressed: what LowerSymmetricProduct holds.
+  SparseMatrix lower_mass(const SparseMatrix& M) const;
+
+ private:
+  std::vector<int> k_outer_, k_inner_, m_outer_, m_inner_;  // the patterns the plan is for
+  PatternLdlt analysed_;                                    // analysis of the pencil's pattern
+  SparseMatrix ap_;                                         // permuted upper pattern (values overwritten)
+  std::vector<int> src_k1_, src_k2_, src_m_;                // per entry of ap_: K_ij, K_ji, M_ij (-1: none)
+  SparseMatrix m_lower_;                                    // M's lower pattern
+  std::vector<int> m_lower_src_;                            // M index of each of its entries
 };
 
 // A thread-safe store of analyses by pattern (at most `max_patterns`; beyond that a pattern is
@@ -45,6 +82,10 @@ class LdltAnalysisCache {
 
   std::size_t patterns() const;
 
+  // The plan for K's and M's patterns (made on first use; at most `max_patterns` kept, beyond
+  // that one is made for each call).
+  std::shared_ptr<const ShiftedPencilPlan> pencil_plan(const SparseMatrix& K, const SparseMatrix& M) const;
+
  private:
   struct Entry {
     std::vector<int> outer, inner;  // the pattern (compressed column storage)
@@ -55,6 +96,7 @@ class LdltAnalysisCache {
   std::size_t max_patterns_;
   mutable std::mutex mutex_;
   mutable std::vector<Entry> entries_;
+  mutable std::vector<std::shared_ptr<const ShiftedPencilPlan>> plans_;
 };
 
 }  // namespace scole

@@ -23,6 +23,11 @@ class LowerSymmetricProduct {
   explicit LowerSymmetricProduct(const SparseMatrix& M) : lower_(M.triangularView<Eigen::Lower>()), last_in_(M.rows()), last_out_(M.rows()) {
     lower_.makeCompressed();
   }
+  // From M's lower triangle itself (compressed), e.g. ShiftedPencilPlan::lower_mass.
+  struct FromLower {};
+  LowerSymmetricProduct(SparseMatrix lower, FromLower) : lower_(std::move(lower)), last_in_(lower_.rows()), last_out_(lower_.rows()) {
+    lower_.makeCompressed();
+  }
   Eigen::Index rows() const { return lower_.rows(); }
   Eigen::Index cols() const { return lower_.cols(); }
   void perform_op(const double* x_in, double* y_out) const {

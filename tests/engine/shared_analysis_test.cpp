@@ -248,3 +248,75 @@ TEST(LabStability, SweepFinishesWhenNoThreadCanStart) {
 
 }  // namespace
 }  // namespace scole
+
+namespace scole {
+namespace {
+
+// (K + K^T)/2 - sigma M assembled straight into the factorisation's permuted storage: the same
+// factors, bit for bit, as factorising the matrix the sparse expressions build (an unsymmetric
+// K with entries on one side only, and the lab's linear system at an angle off equilibrium).
+TEST(ShiftedPencilPlan, SameFactorsAsTheSparseExpressions) {
+  std::vector<std::pair<SparseMatrix, SparseMatrix>> cases;
+  {
+    SparseMatrix K = spd(150, 3), M = spd(150, 4, true);
+    K.coeffRef(10, 3) += 0.25;  // unsymmetric, and an entry whose mirror is missing
+    K.coeffRef(100, 20) = 0.125;
+    K.makeCompressed();
+    cases.emplace_back(K, M);
+  }
+  const LabCaseModel m = lab_at_zb2();
+  const FloatingSystem fs(m.structure, m.options);
+  const LinearSystem lin = fs.linearize(fs.solve_held(Eigen::AngleAxisd(0.4, Vector3d::UnitX()).toRotationMatrix()));
+  cases.emplace_back(lin.K, lin.M);
+  const LdltAnalysisCache cache;
+  for (const auto& [K, M] : cases) {
+    const double sigma = -1.0;
+    const SparseMatrix Ks = SparseMatrix(0.5 * (K + SparseMatrix(K.transpose())));
+    const Eigen::SimplicialLDLT<SparseMatrix> expected(SparseMatrix(Ks - sigma * M));
+    ASSERT_EQ(expected.info(), Eigen::Success);
+    for (int twice = 0; twice < 2; ++twice) {  // the plan made, then found again
+      PatternLdlt f;
+      cache.pencil_plan(K, M)->factorize(K, M, sigma, f);
+      ASSERT_EQ(f.info(), Eigen::Success);
+      EXPECT_TRUE(bitwise_equal(expected.vectorD(), f.vectorD()));
+      EXPECT_TRUE(bitwise_equal(Eigen::MatrixXd(expected.matrixL().nestedExpression()), Eigen::MatrixXd(f.matrixL().nestedExpression())));
+      EXPECT_EQ(expected.permutationP().indices(), f.permutationP().indices());
+    }
+    const SparseMatrix lower = M.triangularView<Eigen::Lower>();
+    EXPECT_TRUE(bitwise_equal(Eigen::MatrixXd(lower), Eigen::MatrixXd(cache.pencil_plan(K, M)->lower_mass(M))));
+  }
+}
+
+// The sweep's own Lanczos finds the modes Spectra's finds, to round-off, from K's symmetric
+// part (the plan) as from (K + K^T)/2 itself.
+TEST(OwnLanczos, SameModesAsSpectra) {
+  const LabCaseModel m = lab_at_zb2();
+  const FloatingSystem fs(m.structure, m.options);
+  for (const double roll : {-1.2, 0.0, 0.7}) {
+    const LinearSystem lin = fs.linearize(fs.solve_held(Eigen::AngleAxisd(roll, Vector3d::UnitX()).toRotationMatrix()));
+    const SparseMatrix Ks = SparseMatrix(0.5 * (lin.K + SparseMatrix(lin.K.transpose())));
+    for (const int count : {7, 20}) {
+      EigenOptions o;
+      o.count = count;
+      o.shift = -1.0;
+      const EigenResult spectra = lowest_modes(Ks, lin.M, o);
+      o.own_lanczos = true;
+      const EigenResult own = lowest_modes_of_symmetric_part(lin.K, lin.M, o);
+      const EigenResult own_ks = lowest_modes(Ks, lin.M, o);
+      ASSERT_EQ(own.eigenvalues.size(), count);
+      EXPECT_LT(own.operations, spectra.operations) << roll << " rad, " << count << " modes";
+      EXPECT_TRUE(bitwise_equal(own.eigenvalues, own_ks.eigenvalues));  // the plan's factors are the same bits
+      EXPECT_TRUE(bitwise_equal(own.vectors, own_ks.vectors));
+      const double scale = std::abs(spectra.eigenvalues(count - 1));
+      for (int k = 0; k < count; ++k) {
+        EXPECT_NEAR(own.eigenvalues(k), spectra.eigenvalues(k), 1e-12 * scale) << roll << " rad, mode " << k;
+        // The same mode up to sign, mass-normalised.
+        const double c = own.vectors.col(k).dot(lin.M * spectra.vectors.col(k));
+        EXPECT_NEAR(std::abs(c), 1.0, 1e-8) << roll << " rad, mode " << k;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace scole
