@@ -49,10 +49,10 @@ class LdltShiftInvert {
     else ldlt_.compute(A);
     if (ldlt_.info() != Eigen::Success) throw NumericalError("shift-invert: K - sigma M is singular");
   }
+  // y = ldlt.solve(x), bit-identical (engine/fem/ldlt_analysis_cache.hpp).
   void perform_op(const double* x_in, double* y_out) const {
-    Eigen::Map<const Eigen::VectorXd> x(x_in, K_.rows());
-    Eigen::Map<Eigen::VectorXd> y(y_out, K_.rows());
-    y = ldlt_.solve(x);
+    work_.resize(K_.rows());
+    ldlt_.solve_into(x_in, y_out, work_.data());
   }
   const PatternLdlt& factor() const { return ldlt_; }
 
@@ -61,6 +61,7 @@ class LdltShiftInvert {
   const SparseMatrix& M_;
   const LdltAnalysisCache* cache_;
   PatternLdlt ldlt_;
+  mutable std::vector<double> work_;
 };
 
 // Lanczos for the `count` largest-magnitude eigenvalues theta of the shift-invert operator
@@ -79,12 +80,11 @@ std::optional<EigenResult> lanczos_modes(const PatternLdlt& factor, const LowerS
   const int n = static_cast<int>(B.rows());
   max_steps = std::min(max_steps, n);
   if (count < 1 || max_steps < count + 1) return std::nullopt;
-  auto solve = [&](const double* x_in, double* y_out) {
-    Eigen::Map<const Eigen::VectorXd> x(x_in, n);
-    Eigen::Map<Eigen::VectorXd> y(y_out, n);
-    y = factor.solve(x);
-  };
-  Eigen::MatrixXd V(n, max_steps + 1), BV(n, max_steps + 1);
+  std::vector<double> work(n);
+  auto solve = [&](const double* x_in, double* y_out) { factor.solve_into(x_in, y_out, work.data()); };
+  // The basis grows in blocks (a lab sweep's 7 modes take 14 columns): allocating all
+  // max_steps + 1 columns at once would map and fault in ~160 KB per matrix on every call.
+  Eigen::MatrixXd V(n, std::min(max_steps + 1, 2 * count + 8)), BV(n, V.cols());
   Eigen::VectorXd alpha(max_steps), beta(max_steps);
   Eigen::VectorXd w(n), Bw(n), c(max_steps + 1);
   int operations = 0;
@@ -101,7 +101,9 @@ std::optional<EigenResult> lanczos_modes(const PatternLdlt& factor, const LowerS
     BV.col(0) = Bw / nrm;
   }
   const double eps = std::numeric_limits<double>::epsilon(), eps23 = std::pow(eps, 2.0 / 3.0);
-  const int check_every = std::max(1, count / 5);
+  // Ritz pairs are tested from step count + 3 (no lab problem converged earlier), then every
+  // max(1, count / 5) steps: the test costs an m x m tridiagonal eigensolution.
+  const int first_check = std::min(max_steps, count + 3), check_every = std::max(1, count / 5);
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> tri;
   for (int j = 0; j < max_steps; ++j) {
     // w = A v_j = (K - sigma M)^-1 (M v_j), M v_j kept.
@@ -120,7 +122,7 @@ std::optional<EigenResult> lanczos_modes(const PatternLdlt& factor, const LowerS
     beta(j) = b;
     const int m = j + 1;
     const bool invariant = !(b > eps * std::abs(alpha(j)));  // the Krylov space is invariant (or B-null)
-    if (m >= count && (invariant || m == max_steps || (m - count) % check_every == 0)) {
+    if (m >= count && (invariant || m == max_steps || (m >= first_check && (m - first_check) % check_every == 0))) {
       tri.computeFromTridiagonal(alpha.head(m), beta.head(m - 1), Eigen::ComputeEigenvectors);
       if (tri.info() != Eigen::Success) return std::nullopt;
       const Eigen::VectorXd& theta = tri.eigenvalues();  // ascending
@@ -151,6 +153,11 @@ std::optional<EigenResult> lanczos_modes(const PatternLdlt& factor, const LowerS
       }
     }
     if (invariant) return std::nullopt;
+    if (j + 1 >= V.cols()) {
+      const Eigen::Index cols = std::min<Eigen::Index>(max_steps + 1, 2 * V.cols());
+      V.conservativeResize(Eigen::NoChange, cols);
+      BV.conservativeResize(Eigen::NoChange, cols);
+    }
     V.col(j + 1) = w / b;
     BV.col(j + 1) = Bw / b;
   }

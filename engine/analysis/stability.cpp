@@ -19,8 +19,7 @@ namespace {
 // FloatingSystem::appendage_factor): the same numbers as factorising the block again.
 void reduced_rotation(const LinearSystem& lin, Matrix3d& K_red, Matrix3d& M_red,
                       const Eigen::SimplicialLDLT<SparseMatrix>* Kqq_factor = nullptr) {
-  const int r0 = lin.offset_rotation(), q0 = lin.offset_elastic(), nq = lin.n_elastic;
-  const SparseMatrix Mqq = lin.M.block(q0, q0, nq, nq);
+  const int r0 = lin.offset_rotation(), q0 = lin.offset_elastic(), nq = lin.n_elastic, n = lin.size();
   const Eigen::MatrixXd Kqb = lin.K.block(q0, r0, nq, 3), Kbq = lin.K.block(r0, q0, 3, nq);
   const Eigen::MatrixXd Mqb = lin.M.block(q0, r0, nq, 3);
   const Matrix3d Kbb = Eigen::MatrixXd(lin.K.block(r0, r0, 3, 3)), Mbb = Eigen::MatrixXd(lin.M.block(r0, r0, 3, 3));
@@ -28,9 +27,21 @@ void reduced_rotation(const LinearSystem& lin, Matrix3d& K_red, Matrix3d& M_red,
   if (!Kqq_factor) own.compute(SparseMatrix(lin.K.block(q0, q0, nq, nq)));
   const Eigen::SimplicialLDLT<SparseMatrix>& ldlt = Kqq_factor ? *Kqq_factor : own;
   if (ldlt.info() != Eigen::Success) throw NumericalError("singular appendage stiffness in the stability reduction");
-  const Eigen::MatrixXd Tq = -ldlt.solve(Kqb);
+  // Tq = -K_qq^-1 K_qb, padded to x's rows (zero outside q): ldlt.solve column by column, the same
+  // bits (ldlt_solve).
+  Eigen::MatrixXd T = Eigen::MatrixXd::Zero(n, 3);
+  {
+    const Eigen::VectorXd d = ldlt.vectorD();
+    std::vector<double> work(nq);
+    for (int c = 0; c < 3; ++c) ldlt_solve(ldlt, d.data(), Kqb.col(c).data(), T.col(c).data() + q0, work.data());
+    T.middleRows(q0, nq) = -T.middleRows(q0, nq);
+  }
+  const auto Tq = T.middleRows(q0, nq);
   K_red = Kbb + Kbq * Tq;
-  M_red = Mbb + Mqb.transpose() * Tq + Tq.transpose() * Mqb + Tq.transpose() * (Mqq * Tq);
+  // M_qq Tq from M_elastic (the q block of M, zero elsewhere) on the padded T: the same sums in
+  // the same order as the block's product, without copying the block.
+  const Eigen::MatrixXd MqqTq = (lin.M_elastic * T).middleRows(q0, nq);
+  M_red = Mbb + Mqb.transpose() * Tq + Tq.transpose() * Mqb + Tq.transpose() * MqqTq;
 }
 
 std::vector<double> eigenvalues_of(const Matrix3d& K, const Matrix3d& M) {
@@ -105,9 +116,12 @@ StabilityResult stability_sweep(const FloatingSystem& fs, const StabilityOptions
         const EigenResult er = lowest_modes_of_symmetric_part(lin.K, lin.M, eo);
         int found = 0;
         p.bending_hz[0] = p.bending_hz[1] = 0.0;
+        // Elastic-dominated: more than half the kinetic energy in the appendage's relative
+        // motion. The modes are mass-normalised (x^T M x = 1 to round-off), so the test is
+        // x^T M_elastic x > 1/2; M_elastic X in one product.
+        const Eigen::MatrixXd MeX = lin.M_elastic * er.vectors;
         for (int k = 0; k < er.eigenvalues.size() && found < 2; ++k) {
-          const Eigen::VectorXd x = er.vectors.col(k);
-          if (x.dot(lin.M_elastic * x) > 0.5 * x.dot(lin.M * x)) {
+          if (er.vectors.col(k).dot(MeX.col(k)) > 0.5) {
             const double l = er.eigenvalues(k);
             p.bending_hz[found++] = (l < 0 ? -1 : 1) * std::sqrt(std::abs(l)) / (2 * kPi);
           }

@@ -43,6 +43,54 @@ SparseMatrix PatternLdlt::permuted_upper(const SparseMatrix& a) const {
   return tmp;
 }
 
+void ldlt_solve(const Eigen::SimplicialLDLT<SparseMatrix>& ldlt, const double* d, const double* b, double* x, double* work) {
+  const SparseMatrix& L = ldlt.matrixL().nestedExpression();
+  const int n = static_cast<int>(L.rows());
+  const int* Lp = L.outerIndexPtr();
+  const int* Li = L.innerIndexPtr();
+  const double* Lx = L.valuePtr();
+  const int* nnz = L.innerNonZeroPtr();  // null when compressed
+  const bool permuted = ldlt.permutationP().size() > 0;
+  const int* P = ldlt.permutationP().indices().data();
+  const int* Pinv = ldlt.permutationPinv().indices().data();
+  double* y = work;
+  if (permuted)
+    for (int i = 0; i < n; ++i) y[P[i]] = b[i];  // dest = P b
+  else
+    std::copy(b, b + n, y);
+  if (L.nonZeros() > 0) {
+    // L^-1 (unit lower, column-major): each column's entries below the diagonal.
+    for (int i = 0; i < n; ++i) {
+      const double t = y[i];
+      if (t != 0.0) {
+        int p = Lp[i];
+        const int end = nnz ? p + nnz[i] : Lp[i + 1];
+        while (p < end && Li[p] < i) ++p;
+        if (p < end && Li[p] == i) ++p;
+        for (; p < end; ++p) y[Li[p]] -= t * Lx[p];
+      }
+    }
+  }
+  if (d != nullptr)
+    for (int i = 0; i < n; ++i) y[i] = (1.0 / d[i]) * y[i];  // D^-1 as asDiagonal().inverse()
+  if (L.nonZeros() > 0) {
+    // L^-T (unit upper; row i of L^T is column i of L).
+    for (int i = n - 1; i >= 0; --i) {
+      double t = y[i];
+      int p = Lp[i];
+      const int end = nnz ? p + nnz[i] : Lp[i + 1];
+      while (p < end && Li[p] < i) ++p;
+      if (p < end && Li[p] == i) ++p;
+      for (; p < end; ++p) t -= Lx[p] * y[Li[p]];
+      y[i] = t;
+    }
+  }
+  if (permuted)
+    for (int i = 0; i < n; ++i) x[Pinv[i]] = y[i];  // dest = P^-1 dest
+  else
+    std::copy(y, y + n, x);
+}
+
 namespace {
 bool same_pattern(const SparseMatrix& a, const std::vector<int>& outer, const std::vector<int>& inner) {
   const std::size_t cols = static_cast<std::size_t>(a.outerSize());

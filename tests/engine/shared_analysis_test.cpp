@@ -3,7 +3,9 @@
 // analyses and worker threads. Each is compared bit for bit with the computation it replaces.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/SparseCholesky>
+#include <algorithm>
 #include <random>
 
 #include "engine/analysis/eigen_solver.hpp"
@@ -314,6 +316,64 @@ TEST(OwnLanczos, SameModesAsSpectra) {
         const double c = own.vectors.col(k).dot(lin.M * spectra.vectors.col(k));
         EXPECT_NEAR(std::abs(c), 1.0, 1e-8) << roll << " rad, mode " << k;
       }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace scole
+
+namespace scole {
+namespace {
+
+// The 3x3 reduction solves K_qq Tq = -K_qb column by column with ldlt_solve and takes M_qq Tq
+// from M_elastic: the same eigenvalues, bit for bit, as the formula on copied blocks.
+TEST(LabStability, ReducedRotationSameBitsAsTheBlockFormula) {
+  const LabCaseModel m = lab_at_zb2();
+  const FloatingSystem fs(m.structure, m.options);
+  for (const double roll : {-0.9, 0.0, 0.3}) {
+    const LinearSystem lin = fs.linearize(fs.solve_held(Eigen::AngleAxisd(roll, Vector3d::UnitX()).toRotationMatrix()));
+    const int r0 = lin.offset_rotation(), q0 = lin.offset_elastic(), nq = lin.n_elastic;
+    const SparseMatrix Mqq = lin.M.block(q0, q0, nq, nq);
+    const Eigen::MatrixXd Kqb = lin.K.block(q0, r0, nq, 3), Kbq = lin.K.block(r0, q0, 3, nq);
+    const Eigen::MatrixXd Mqb = lin.M.block(q0, r0, nq, 3);
+    const Matrix3d Kbb = Eigen::MatrixXd(lin.K.block(r0, r0, 3, 3)), Mbb = Eigen::MatrixXd(lin.M.block(r0, r0, 3, 3));
+    const Eigen::SimplicialLDLT<SparseMatrix> ldlt(SparseMatrix(lin.K.block(q0, q0, nq, nq)));
+    const Eigen::MatrixXd Tq = -ldlt.solve(Kqb);
+    const Matrix3d K = Kbb + Kbq * Tq;
+    const Matrix3d M = Mbb + Mqb.transpose() * Tq + Tq.transpose() * Mqb + Tq.transpose() * (Mqq * Tq);
+    Eigen::EigenSolver<Matrix3d> es(M.inverse() * K);
+    std::vector<double> expected;
+    for (int i = 0; i < 3; ++i) expected.push_back(es.eigenvalues()(i).real());
+    std::sort(expected.begin(), expected.end());
+    EXPECT_EQ(rotational_eigenvalues(lin), expected) << roll;
+  }
+}
+
+}  // namespace
+}  // namespace scole
+
+namespace scole {
+namespace {
+
+// ldlt_solve, without Eigen's expression machinery: the same bits as SimplicialLDLT::solve.
+TEST(LdltSolve, SameBitsAsEigensSolve) {
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    const SparseMatrix A = spd(240, seed, seed == 2);
+    PatternLdlt f;
+    f.compute(A);
+    ASSERT_EQ(f.info(), Eigen::Success);
+    const Eigen::VectorXd d = f.vectorD();
+    std::vector<double> work(240);
+    for (int k = 0; k < 3; ++k) {
+      Eigen::VectorXd b = Eigen::VectorXd::Random(240);
+      if (k == 2) b.head(17).setZero();  // zero entries: the forward solve skips their columns
+      const Eigen::VectorXd expected = f.solve(b);
+      Eigen::VectorXd x(240), y(240);
+      f.solve_into(b.data(), x.data(), work.data());
+      ldlt_solve(f, d.data(), b.data(), y.data(), work.data());
+      EXPECT_TRUE(bitwise_equal(expected, x)) << "seed " << seed << " rhs " << k;
+      EXPECT_TRUE(bitwise_equal(expected, y)) << "seed " << seed << " rhs " << k;
     }
   }
 }
