@@ -212,9 +212,18 @@ EigenResult lowest_modes_of_symmetric_part(const SparseMatrix& K, const SparseMa
     const LdltAnalysisCache local;
     const LdltAnalysisCache& cache = opt.analysis_cache ? *opt.analysis_cache : local;
     const auto plan = cache.pencil_plan(K, M);
-    PatternLdlt factor;
-    plan->factorize(K, M, opt.shift, factor);
-    if (factor.info() != Eigen::Success) throw NumericalError("shift-invert: K - sigma M is singular");
+    // The thread's workspace: over a sweep's angles (one plan) the analysis and the permuted
+    // storage stay in place. `keep` holds the plan the workspace was set up for alive.
+    thread_local ShiftedPencilPlan::Workspace ws;
+    thread_local std::shared_ptr<const ShiftedPencilPlan> keep;
+    if (keep != plan) ws.plan = nullptr;
+    keep = plan;
+    plan->factorize(K, M, opt.shift, ws);
+    const PatternLdlt& factor = ws.factor;
+    if (factor.info() != Eigen::Success) {
+      ws.plan = nullptr;
+      throw NumericalError("shift-invert: K - sigma M is singular");
+    }
     const LowerSymmetricProduct B(plan->lower_mass(M), LowerSymmetricProduct::FromLower{});
     std::optional<EigenResult> r = lanczos_modes(factor, B, count, opt.shift, kTolerance, 3 * count + 30);
     if (r) return std::move(*r);

@@ -486,7 +486,7 @@ StaticState FloatingSystem::solve_free(const Matrix3d& start, int max_iterations
 }
 
 LinearSystem FloatingSystem::linearize(const StaticState& st, LinearParts parts) const {
-  const bool all = parts == LinearParts::All;
+  const bool all = parts != LinearParts::StiffnessOnly, bookkeeping = parts == LinearParts::All;  // all: M too
   LinearSystem L;
   L.n_ground = static_cast<int>(gnd_free_.size());
   L.n_body_translation = (has_body() && !structure_.joint) ? 3 : 0;
@@ -539,20 +539,21 @@ LinearSystem FloatingSystem::linearize(const StaticState& st, LinearParts parts)
     add_block(tk, L.offset_rotation(), L.offset_elastic(), Kbq);
     add_block(tk, L.offset_elastic(), L.offset_rotation(), Kbq.transpose());
     add_sparse(tk, L.offset_elastic(), L.offset_elastic(), Kqq);
-    if (all) add_sparse(tka, L.offset_elastic(), L.offset_elastic(), Kqq);
+    if (bookkeeping) add_sparse(tka, L.offset_elastic(), L.offset_elastic(), Kqq);
   }
   L.K.resize(n, n);
   L.K.setFromTriplets(tk.begin(), tk.end());
   if (!all) return L;
   L.M.resize(n, n);
-  L.K_appendage.resize(n, n);
   L.M.setFromTriplets(tm.begin(), tm.end());
+  L.M_elastic = has_body() ? elastic_M_padded_ : SparseMatrix(n, n);
+  if (!bookkeeping) return L;
+  L.K_appendage.resize(n, n);
   L.K_appendage.setFromTriplets(tka.begin(), tka.end());
   // The bookkeeping blocks: the cable's stiffness and mass and the appendage's relative mass,
   // zero-padded to x (the same for every state with the cached ground preload).
   L.K_ground = cached_ground ? ground_K_padded_ : padded(Kcf, 0, n);
   L.M_ground = ground_M_padded_;
-  L.M_elastic = has_body() ? elastic_M_padded_ : SparseMatrix(n, n);
   return L;
 }
 

@@ -101,8 +101,10 @@ class FloatingSystem {
   StaticState solve_held(const Matrix3d& orientation) const;
 
   // What linearize builds: everything, or K alone (M and the bookkeeping matrices left empty;
-  // K the same bits), e.g. for the maneuver's gravity-stiffness table X^T K(theta) X.
-  enum class LinearParts { All, StiffnessOnly };
+  // K the same bits), e.g. for the maneuver's gravity-stiffness table X^T K(theta) X, or K, M
+  // and M_elastic (K_appendage, K_ground and M_ground left empty; the same bits), e.g. for the
+  // stability sweep's bending modes.
+  enum class LinearParts { All, StiffnessOnly, StiffnessAndMass };
   LinearSystem linearize(const StaticState& st, LinearParts parts = LinearParts::All) const;
   // `st` with the appendage stiffness of `reading` (linearize and rotational_stiffness use the
   // state's appendage stiffness): Preloaded returns `st` unchanged, ElasticOnly replaces

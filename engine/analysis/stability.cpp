@@ -92,7 +92,7 @@ StabilityResult stability_sweep(const FloatingSystem& fs, const StabilityOptions
     const Matrix3d R = Eigen::AngleAxisd(deg2rad(p.roll_deg), axis).toRotationMatrix();
     const StaticState st = fs.solve_held(R);
     p.holding_moment = st.holding_moment;
-    const LinearSystem lin = fs.linearize(st);
+    const LinearSystem lin = fs.linearize(st, FloatingSystem::LinearParts::StiffnessAndMass);  // K, M, M_elastic
     // The reduction reuses the held state's factorisation of the appendage stiffness.
     std::vector<double> lam = opt.stiffness == StabilityStiffness::Preloaded ? rotational_eigenvalues(fs, st, lin)
                                                                              : rotational_eigenvalues(fs, st, opt.stiffness);

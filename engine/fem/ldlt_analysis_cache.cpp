@@ -194,6 +194,24 @@ bool ShiftedPencilPlan::matches(const SparseMatrix& K, const SparseMatrix& M) co
 
 void ShiftedPencilPlan::factorize(const SparseMatrix& K, const SparseMatrix& M, double sigma, PatternLdlt& into) const {
   SparseMatrix ap = ap_;
+  fill(K, M, sigma, ap);
+  into.factorize_permuted_with_analysis_of(analysed_, ap);
+}
+
+void ShiftedPencilPlan::factorize(const SparseMatrix& K, const SparseMatrix& M, double sigma, Workspace& ws) const {
+  if (ws.plan != this) {
+    ws.plan = nullptr;
+    ws.ap = ap_;
+    fill(K, M, sigma, ws.ap);
+    ws.factor.factorize_permuted_with_analysis_of(analysed_, ws.ap);
+    ws.plan = this;
+    return;
+  }
+  fill(K, M, sigma, ws.ap);
+  ws.factor.refactorize_permuted(ws.ap);
+}
+
+void ShiftedPencilPlan::fill(const SparseMatrix& K, const SparseMatrix& M, double sigma, SparseMatrix& ap) const {
   const double* kv = K.valuePtr();
   const double* mv = M.valuePtr();
   double* v = ap.valuePtr();
@@ -207,7 +225,6 @@ void ShiftedPencilPlan::factorize(const SparseMatrix& K, const SparseMatrix& M, 
     if (m >= 0) v[p] = has_k ? ks - sigma * mv[m] : 0.0 - sigma * mv[m];
     else v[p] = ks;
   }
-  into.factorize_permuted_with_analysis_of(analysed_, ap);
 }
 
 SparseMatrix ShiftedPencilPlan::lower_mass(const SparseMatrix& M) const {

@@ -38,6 +38,8 @@ class PatternLdlt : public Eigen::SimplicialLDLT<SparseMatrix> {
   // The same from the matrix already in the form factorize() would make of `a` (the upper
   // triangle of P a P^T, `permuted_upper` below): the copy and the permutation left out.
   void factorize_permuted_with_analysis_of(const PatternLdlt& analysed, const SparseMatrix& ap);
+  // The same when *this holds that analysis already (an earlier factorisation with it).
+  void refactorize_permuted(const SparseMatrix& ap) { factorize_preordered<true>(ap); }
   // The upper triangle of P a P^T as this (analysed) object's factorize(a) builds it, `a`'s lower
   // triangle read: the matrix factorize_preordered works on.
   SparseMatrix permuted_upper(const SparseMatrix& a) const;
@@ -64,6 +66,15 @@ class ShiftedPencilPlan {
   bool matches(const SparseMatrix& K, const SparseMatrix& M) const;
   // LDL^T of (K + K^T)/2 - sigma M into `into` (check its info()).
   void factorize(const SparseMatrix& K, const SparseMatrix& M, double sigma, PatternLdlt& into) const;
+  // The same with a workspace kept between calls (e.g. a thread's, over a sweep's angles): when
+  // it last factorised with this plan, its analysis and permuted storage are used as they are
+  // (nothing copied); otherwise they are taken from the plan. The same bits either way.
+  struct Workspace {
+    const ShiftedPencilPlan* plan = nullptr;  // the plan `factor` and `ap` were set up for
+    PatternLdlt factor;
+    SparseMatrix ap;
+  };
+  void factorize(const SparseMatrix& K, const SparseMatrix& M, double sigma, Workspace& ws) const;
   // M's lower triangle (with M's values), compressed: what LowerSymmetricProduct holds.
   SparseMatrix lower_mass(const SparseMatrix& M) const;
 
@@ -74,6 +85,7 @@ class ShiftedPencilPlan {
   std::vector<int> src_k1_, src_k2_, src_m_;                // per entry of ap_: K_ij, K_ji, M_ij (-1: none)
   SparseMatrix m_lower_;                                    // M's lower pattern
   std::vector<int> m_lower_src_;                            // M index of each of its entries
+  void fill(const SparseMatrix& K, const SparseMatrix& M, double sigma, SparseMatrix& ap) const;
 };
 
 // A thread-safe store of analyses by pattern (at most `max_patterns`; beyond that a pattern is

@@ -187,6 +187,13 @@ TEST(LinearizeParts, StiffnessOnlyIsTheSameKAndLeavesTheRestEmpty) {
   EXPECT_EQ(k_only.M.nonZeros(), 0);
   EXPECT_EQ(k_only.size(), all.size());
   EXPECT_EQ(k_only.offset_elastic(), all.offset_elastic());
+  // The stability sweep's parts: K, M and M_elastic, the same bits; no bookkeeping matrices.
+  const LinearSystem km = fs.linearize(st, FloatingSystem::LinearParts::StiffnessAndMass);
+  EXPECT_TRUE(bitwise_equal(Eigen::MatrixXd(all.K), Eigen::MatrixXd(km.K)));
+  EXPECT_TRUE(bitwise_equal(Eigen::MatrixXd(all.M), Eigen::MatrixXd(km.M)));
+  EXPECT_TRUE(bitwise_equal(Eigen::MatrixXd(all.M_elastic), Eigen::MatrixXd(km.M_elastic)));
+  EXPECT_EQ(km.K_appendage.nonZeros(), 0);
+  EXPECT_EQ(km.M_ground.nonZeros(), 0);
 }
 
 }  // namespace
@@ -284,6 +291,18 @@ TEST(ShiftedPencilPlan, SameFactorsAsTheSparseExpressions) {
       EXPECT_TRUE(bitwise_equal(Eigen::MatrixXd(expected.matrixL().nestedExpression()), Eigen::MatrixXd(f.matrixL().nestedExpression())));
       EXPECT_EQ(expected.permutationP().indices(), f.permutationP().indices());
     }
+    // Through a kept workspace: set up, then refactorised in place (another shift, then this one).
+    ShiftedPencilPlan::Workspace ws;
+    const auto plan = cache.pencil_plan(K, M);
+    for (const double s : {sigma, -2.0, sigma}) {
+      plan->factorize(K, M, s, ws);
+      PatternLdlt fresh;
+      plan->factorize(K, M, s, fresh);
+      ASSERT_EQ(ws.factor.info(), Eigen::Success);
+      EXPECT_TRUE(bitwise_equal(fresh.vectorD(), ws.factor.vectorD())) << s;
+      EXPECT_TRUE(bitwise_equal(Eigen::MatrixXd(fresh.matrixL().nestedExpression()), Eigen::MatrixXd(ws.factor.matrixL().nestedExpression())));
+    }
+    EXPECT_TRUE(bitwise_equal(expected.vectorD(), ws.factor.vectorD()));
     const SparseMatrix lower = M.triangularView<Eigen::Lower>();
     EXPECT_TRUE(bitwise_equal(Eigen::MatrixXd(lower), Eigen::MatrixXd(cache.pencil_plan(K, M)->lower_mass(M))));
   }
