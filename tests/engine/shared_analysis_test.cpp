@@ -3,7 +3,9 @@
 // analyses and worker threads. Each is compared bit for bit with the computation it replaces.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/SparseCholesky>
+#include <algorithm>
 #include <random>
 
 #include "engine/analysis/eigen_solver.hpp"
@@ -185,6 +187,13 @@ TEST(LinearizeParts, StiffnessOnlyIsTheSameKAndLeavesTheRestEmpty) {
   EXPECT_EQ(k_only.M.nonZeros(), 0);
   EXPECT_EQ(k_only.size(), all.size());
   EXPECT_EQ(k_only.offset_elastic(), all.offset_elastic());
+  // The stability sweep's parts: K, M and M_elastic, the same bits; no bookkeeping matrices.
+  const LinearSystem km = fs.linearize(st, FloatingSystem::LinearParts::StiffnessAndMass);
+  EXPECT_TRUE(bitwise_equal(Eigen::MatrixXd(all.K), Eigen::MatrixXd(km.K)));
+  EXPECT_TRUE(bitwise_equal(Eigen::MatrixXd(all.M), Eigen::MatrixXd(km.M)));
+  EXPECT_TRUE(bitwise_equal(Eigen::MatrixXd(all.M_elastic), Eigen::MatrixXd(km.M_elastic)));
+  EXPECT_EQ(km.K_appendage.nonZeros(), 0);
+  EXPECT_EQ(km.M_ground.nonZeros(), 0);
 }
 
 }  // namespace
@@ -244,6 +253,148 @@ TEST(LabStability, SweepFinishesWhenNoThreadCanStart) {
       },
       ::testing::ExitedWithCode(0), "");
 #endif
+}
+
+}  // namespace
+}  // namespace scole
+
+namespace scole {
+namespace {
+
+// (K + K^T)/2 - sigma M assembled straight into the factorisation's permuted storage: the same
+// factors, bit for bit, as factorising the matrix the sparse expressions build (an unsymmetric
+// K with entries on one side only, and the lab's linear system at an angle off equilibrium).
+TEST(ShiftedPencilPlan, SameFactorsAsTheSparseExpressions) {
+  std::vector<std::pair<SparseMatrix, SparseMatrix>> cases;
+  {
+    SparseMatrix K = spd(150, 3), M = spd(150, 4, true);
+    K.coeffRef(10, 3) += 0.25;  // unsymmetric, and an entry whose mirror is missing
+    K.coeffRef(100, 20) = 0.125;
+    K.makeCompressed();
+    cases.emplace_back(K, M);
+  }
+  const LabCaseModel m = lab_at_zb2();
+  const FloatingSystem fs(m.structure, m.options);
+  const LinearSystem lin = fs.linearize(fs.solve_held(Eigen::AngleAxisd(0.4, Vector3d::UnitX()).toRotationMatrix()));
+  cases.emplace_back(lin.K, lin.M);
+  const LdltAnalysisCache cache;
+  for (const auto& [K, M] : cases) {
+    const double sigma = -1.0;
+    const SparseMatrix Ks = SparseMatrix(0.5 * (K + SparseMatrix(K.transpose())));
+    const Eigen::SimplicialLDLT<SparseMatrix> expected(SparseMatrix(Ks - sigma * M));
+    ASSERT_EQ(expected.info(), Eigen::Success);
+    for (int twice = 0; twice < 2; ++twice) {  // the plan made, then found again
+      PatternLdlt f;
+      cache.pencil_plan(K, M)->factorize(K, M, sigma, f);
+      ASSERT_EQ(f.info(), Eigen::Success);
+      EXPECT_TRUE(bitwise_equal(expected.vectorD(), f.vectorD()));
+      EXPECT_TRUE(bitwise_equal(Eigen::MatrixXd(expected.matrixL().nestedExpression()), Eigen::MatrixXd(f.matrixL().nestedExpression())));
+      EXPECT_EQ(expected.permutationP().indices(), f.permutationP().indices());
+    }
+    // Through a kept workspace: set up, then refactorised in place (another shift, then this one).
+    ShiftedPencilPlan::Workspace ws;
+    const auto plan = cache.pencil_plan(K, M);
+    for (const double s : {sigma, -2.0, sigma}) {
+      plan->factorize(K, M, s, ws);
+      PatternLdlt fresh;
+      plan->factorize(K, M, s, fresh);
+      ASSERT_EQ(ws.factor.info(), Eigen::Success);
+      EXPECT_TRUE(bitwise_equal(fresh.vectorD(), ws.factor.vectorD())) << s;
+      EXPECT_TRUE(bitwise_equal(Eigen::MatrixXd(fresh.matrixL().nestedExpression()), Eigen::MatrixXd(ws.factor.matrixL().nestedExpression())));
+    }
+    EXPECT_TRUE(bitwise_equal(expected.vectorD(), ws.factor.vectorD()));
+    const SparseMatrix lower = M.triangularView<Eigen::Lower>();
+    EXPECT_TRUE(bitwise_equal(Eigen::MatrixXd(lower), Eigen::MatrixXd(cache.pencil_plan(K, M)->lower_mass(M))));
+  }
+}
+
+// The sweep's own Lanczos finds the modes Spectra's finds, to round-off, from K's symmetric
+// part (the plan) as from (K + K^T)/2 itself.
+TEST(OwnLanczos, SameModesAsSpectra) {
+  const LabCaseModel m = lab_at_zb2();
+  const FloatingSystem fs(m.structure, m.options);
+  for (const double roll : {-1.2, 0.0, 0.7}) {
+    const LinearSystem lin = fs.linearize(fs.solve_held(Eigen::AngleAxisd(roll, Vector3d::UnitX()).toRotationMatrix()));
+    const SparseMatrix Ks = SparseMatrix(0.5 * (lin.K + SparseMatrix(lin.K.transpose())));
+    for (const int count : {7, 20}) {
+      EigenOptions o;
+      o.count = count;
+      o.shift = -1.0;
+      const EigenResult spectra = lowest_modes(Ks, lin.M, o);
+      o.own_lanczos = true;
+      const EigenResult own = lowest_modes_of_symmetric_part(lin.K, lin.M, o);
+      const EigenResult own_ks = lowest_modes(Ks, lin.M, o);
+      ASSERT_EQ(own.eigenvalues.size(), count);
+      EXPECT_LT(own.operations, spectra.operations) << roll << " rad, " << count << " modes";
+      EXPECT_TRUE(bitwise_equal(own.eigenvalues, own_ks.eigenvalues));  // the plan's factors are the same bits
+      EXPECT_TRUE(bitwise_equal(own.vectors, own_ks.vectors));
+      const double scale = std::abs(spectra.eigenvalues(count - 1));
+      for (int k = 0; k < count; ++k) {
+        EXPECT_NEAR(own.eigenvalues(k), spectra.eigenvalues(k), 1e-12 * scale) << roll << " rad, mode " << k;
+        // The same mode up to sign, mass-normalised.
+        const double c = own.vectors.col(k).dot(lin.M * spectra.vectors.col(k));
+        EXPECT_NEAR(std::abs(c), 1.0, 1e-8) << roll << " rad, mode " << k;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace scole
+
+namespace scole {
+namespace {
+
+// The 3x3 reduction solves K_qq Tq = -K_qb column by column with ldlt_solve and takes M_qq Tq
+// from M_elastic: the same eigenvalues, bit for bit, as the formula on copied blocks.
+TEST(LabStability, ReducedRotationSameBitsAsTheBlockFormula) {
+  const LabCaseModel m = lab_at_zb2();
+  const FloatingSystem fs(m.structure, m.options);
+  for (const double roll : {-0.9, 0.0, 0.3}) {
+    const LinearSystem lin = fs.linearize(fs.solve_held(Eigen::AngleAxisd(roll, Vector3d::UnitX()).toRotationMatrix()));
+    const int r0 = lin.offset_rotation(), q0 = lin.offset_elastic(), nq = lin.n_elastic;
+    const SparseMatrix Mqq = lin.M.block(q0, q0, nq, nq);
+    const Eigen::MatrixXd Kqb = lin.K.block(q0, r0, nq, 3), Kbq = lin.K.block(r0, q0, 3, nq);
+    const Eigen::MatrixXd Mqb = lin.M.block(q0, r0, nq, 3);
+    const Matrix3d Kbb = Eigen::MatrixXd(lin.K.block(r0, r0, 3, 3)), Mbb = Eigen::MatrixXd(lin.M.block(r0, r0, 3, 3));
+    const Eigen::SimplicialLDLT<SparseMatrix> ldlt(SparseMatrix(lin.K.block(q0, q0, nq, nq)));
+    const Eigen::MatrixXd Tq = -ldlt.solve(Kqb);
+    const Matrix3d K = Kbb + Kbq * Tq;
+    const Matrix3d M = Mbb + Mqb.transpose() * Tq + Tq.transpose() * Mqb + Tq.transpose() * (Mqq * Tq);
+    Eigen::EigenSolver<Matrix3d> es(M.inverse() * K);
+    std::vector<double> expected;
+    for (int i = 0; i < 3; ++i) expected.push_back(es.eigenvalues()(i).real());
+    std::sort(expected.begin(), expected.end());
+    EXPECT_EQ(rotational_eigenvalues(lin), expected) << roll;
+  }
+}
+
+}  // namespace
+}  // namespace scole
+
+namespace scole {
+namespace {
+
+// ldlt_solve, without Eigen's expression machinery: the same bits as SimplicialLDLT::solve.
+TEST(LdltSolve, SameBitsAsEigensSolve) {
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    const SparseMatrix A = spd(240, seed, seed == 2);
+    PatternLdlt f;
+    f.compute(A);
+    ASSERT_EQ(f.info(), Eigen::Success);
+    const Eigen::VectorXd d = f.vectorD();
+    std::vector<double> work(240);
+    for (int k = 0; k < 3; ++k) {
+      Eigen::VectorXd b = Eigen::VectorXd::Random(240);
+      if (k == 2) b.head(17).setZero();  // zero entries: the forward solve skips their columns
+      const Eigen::VectorXd expected = f.solve(b);
+      Eigen::VectorXd x(240), y(240);
+      f.solve_into(b.data(), x.data(), work.data());
+      ldlt_solve(f, d.data(), b.data(), y.data(), work.data());
+      EXPECT_TRUE(bitwise_equal(expected, x)) << "seed " << seed << " rhs " << k;
+      EXPECT_TRUE(bitwise_equal(expected, y)) << "seed " << seed << " rhs " << k;
+    }
+  }
 }
 
 }  // namespace
