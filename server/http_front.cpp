@@ -155,6 +155,12 @@ struct RequestHead {
 // Parses the head in `in` (which holds at least up to header_end). Rewrites it for httplib:
 // Accept-Encoding is renamed (handlers compress, httplib never does), Expect is answered here,
 // a multi-range Range is dropped (the whole entity is sent instead of building every part).
+bool has_bare_lf(std::string_view text) {
+  for (std::size_t at = text.find('\n'); at != std::string_view::npos; at = text.find('\n', at + 1))
+    if (at == 0 || text[at - 1] != '\r') return true;
+  return false;
+}
+
 RequestHead parse_head(const std::string& in, std::size_t header_end, const std::function<bool(std::string_view)>& range_policy) {
   RequestHead h;
   h.header_end = header_end;
@@ -549,6 +555,10 @@ bool HttpFront::advance_one(const ConnectionPtr& c) {
   if (skip) c->in.erase(0, skip);
   if (c->in.empty()) return false;
   const auto end = c->in.find("\r\n\r\n");
+  // A line ended by a bare LF (RFC 9112 2.2: CRLF; a lenient peer may read it otherwise) is
+  // refused at once rather than waited on until the request timeout.
+  if (const std::string_view head(c->in.data(), end == std::string::npos ? c->in.size() : end); has_bare_lf(head))
+    return answer_error(c, 400, "bad_request", "request lines must end in CRLF, not a bare LF"), false;
   if (end == std::string::npos) {
     if (c->in.size() > options_.max_header_bytes)
       answer_error(c, 431, "headers_too_large",

@@ -384,6 +384,8 @@ void get_result(Service& s, const httplib::Request& req, httplib::Response& res)
   // A byte range is of the identity body, as for static files.
   const bool gzip = !req.has_header("Range") && accepts_gzip(req.get_header_value("X-Scole-Accept-Encoding"));
   auto fields = query(req, "fields");
+  if (fields && fields->find_first_not_of(", ") == std::string::npos)
+    throw api::invalid_field("fields", "name at least one top-level field (comma separated), or leave out ?fields for the whole result");
   // Only a succeeded job's result is ever cached, and it never changes: no store read at all.
   if (!fields)
     if (auto held = s.result_cache().get(req.matches[1], gzip)) return send_stored_result(res, gzip, *held);

@@ -199,11 +199,17 @@ Structure structure_of(const ModelSpec& model, const std::string& case_name, boo
       .structure;
 }
 
+// Whole mode numbers, each once (the engine refuses a repeated one too, but only when the job
+// runs: here it is a 400 at submission).
 void check_mode_numbers(const json& list, const std::string& path) {
   if (list.is_null()) return;
-  for (std::size_t i = 0; i < list.size(); ++i)
-    if (std::floor(list[i].get<double>()) != list[i].get<double>())
-      throw invalid_field(path + "[" + std::to_string(i) + "]", "must be an integer (a mode number)");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const double v = list[i].get<double>();
+    if (std::floor(v) != v) throw invalid_field(path + "[" + std::to_string(i) + "]", "must be an integer (a mode number)");
+    for (std::size_t j = 0; j < i; ++j)
+      if (list[j].get<double>() == v)
+        throw invalid_field(path + "[" + std::to_string(i) + "]", "mode " + std::to_string(static_cast<long long>(v)) + " is listed twice");
+  }
 }
 
 json normalize_state_space(const json& spec) {

@@ -74,6 +74,7 @@ TEST(StateSpaceKind, RejectsBadParamsNamingTheField) {
   EXPECT_EQ(error_field(custom({{"rigid_modes", "maybe"}})), "params.rigid_modes");
   EXPECT_EQ(error_field(custom({{"mode_indices", {1, 2.5}}})), "params.mode_indices[1]");
   EXPECT_EQ(error_field(custom({{"mode_indices", {0}}})), "params.mode_indices[0]");
+  EXPECT_EQ(error_field(custom({{"mode_indices", {2, 5, 2}}})), "params.mode_indices[2]") << "a repeated mode is refused at submission";
   EXPECT_EQ(error_field(custom({{"mode_indices", {1, 3}}, {"modes", 4}})), "params.modes");
   EXPECT_EQ(error_field(custom({{"mode_indices", {1, 3}}})), "(accepted)");
   EXPECT_EQ(error_field(custom({{"damping_per_mode", {0.1, 0.2}}})), "params.damping_per_mode");  // 10 modes

@@ -198,6 +198,24 @@ TEST_F(HttpFrontTest, ExpectContinueWithAHugeBodyGets413NotContinue) {
   EXPECT_NE(got.find("payload_too_large"), std::string::npos);
 }
 
+// Lines ended by a bare LF are refused at once (they waited for the request timeout's 408), in
+// the request line, a header, or the blank line; so is a bare LF inside a header's value.
+TEST_F(HttpFrontTest, ABareLineFeedIsRefusedAtOnce) {
+  start(config());
+  for (const std::string request : {std::string("GET /api/health HTTP/1.1\nHost: 127.0.0.1\n\n"),
+                                    std::string("GET /api/health HTTP/1.1\r\nHost: 127.0.0.1\n\r\n"),
+                                    std::string("GET /api/health HTTP/1.1\r\nHost: 127.0.0.1\r\nX-A: b\nX-B: c\r\n\r\n")}) {
+    RawSocket s(svc->port);
+    s.send(request);
+    const std::string got = s.read(5, "}}");
+    EXPECT_EQ(status_of(got), 400) << got;
+    EXPECT_NE(got.find("CRLF"), std::string::npos) << got;
+  }
+  RawSocket ok(svc->port);
+  ok.send("GET /api/health HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n");
+  EXPECT_EQ(status_of(ok.read(5, "}")), 200) << "CRLF requests are served as before";
+}
+
 TEST_F(HttpFrontTest, ExpectContinueWithinTheLimitIsAnswered) {
   start(config());
   RawSocket s(svc->port);

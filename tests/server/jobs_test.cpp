@@ -49,6 +49,9 @@ TEST_F(JobsTest, SubmitPollAndFetchTheResult) {
   ASSERT_TRUE(r);
   EXPECT_EQ(json::parse(r->body), json({{"steps", 3}}));
   expect_error(c.Get(("/api/jobs/" + id + "/result?fields=steps,nope").c_str()), 400, "invalid_field");
+  // An empty list of fields is a mistake, not a request for nothing ({}).
+  for (const char* empty : {"?fields=", "?fields=,", "?fields=%20"})
+    expect_error(c.Get(("/api/jobs/" + id + "/result" + empty).c_str()), 400, "invalid_field");
 }
 
 TEST_F(JobsTest, ProgressAndStageAreReportedWhileRunning) {
