@@ -327,6 +327,24 @@ Study parse_study(const json& spec) {
       }
       // The path must be one the base kind accepts: the base with its nominal (or mean) set.
       normalized_with(st.base, {{&v, dist == "normal" ? n["mean"] : n["min"]}}, f);
+      // A continuous dispersion of a parameter that takes whole numbers only (e.g. a count)
+      // would fail every case: refused here. Told by the values half a unit either side of the
+      // centre (a whole number) both being refused where the centre is accepted.
+      const double centre = dist == "normal" ? n["mean"].get<double>() : 0.5 * (n["min"].get<double>() + n["max"].get<double>());
+      const bool spread = dist == "normal" ? n["sigma"].get<double>() > 0 : n["max"].get<double>() > n["min"].get<double>();
+      if (spread && std::floor(centre) == centre && std::abs(centre) < 1e15) {
+        auto accepted = [&](double x) {
+          try {
+            normalized_with(st.base, {{&v, x}}, f);
+            return true;
+          } catch (const ApiError&) {
+            return false;
+          }
+        };
+        if (accepted(centre) && !accepted(centre + 0.5) && !accepted(centre - 0.5))
+          throw invalid_field(f, "takes whole numbers only: a " + dist +
+                                     " dispersion gives fractional values and every case would fail; sweep it with a grid instead");
+      }
       nd[it.key()] = given;
       st.resolved[it.key()] = n;
       st.varied.push_back(std::move(v));

@@ -166,6 +166,15 @@ TEST(StudyKind, RefusesWithTheFieldNamed) {
   s = gravity_mc(3, 1);
   s["model"] = json::object();
   EXPECT_EQ(field_of(s), "model");
+  // A continuous dispersion of a whole-number parameter (every case would fail) is refused; of
+  // a number parameter whose base value happens to be whole, it is not.
+  s = gravity_mc(3, 1);
+  s["params"]["monte_carlo"]["dispersions"] = {{"params.count", {{"dist", "normal"}, {"rel_sigma", 0.2}}}};
+  EXPECT_EQ(field_of(s), "params.monte_carlo.dispersions.params.count");
+  s["params"]["monte_carlo"]["dispersions"] = {{"model.overrides.mast_elements", {{"dist", "uniform"}, {"min", 8}, {"max", 12}}}};
+  EXPECT_EQ(field_of(s), "params.monte_carlo.dispersions.model.overrides.mast_elements");
+  s["params"]["monte_carlo"]["dispersions"] = {{"model.overrides.cable_length", {{"dist", "normal"}, {"sigma", 0.5}, {"mean", 11}}}};
+  EXPECT_NO_THROW(normalize_spec(s)) << "cable_length takes any number; its mean 11 is only whole by chance";
 }
 
 TEST(StudyKind, GridRunsInlineWithRowsStatisticsAndFailures) {
