@@ -155,6 +155,31 @@ struct RequestHead {
 // Parses the head in `in` (which holds at least up to header_end). Rewrites it for httplib:
 // Accept-Encoding is renamed (handlers compress, httplib never does), Expect is answered here,
 // a multi-range Range is dropped (the whole entity is sent instead of building every part).
+// uri-host [":" port] (RFC 9110 7.2): a reg-name, IPv4 or [IPv6] without spaces, "@" or "/",
+// then digits for the port. Empty is allowed (a target without authority).
+bool valid_host(std::string_view v) {
+  std::size_t port_at = std::string_view::npos;
+  if (!v.empty() && v.front() == '[') {
+    const auto close = v.find(']');
+    if (close == std::string_view::npos) return false;
+    if (close + 1 < v.size()) {
+      if (v[close + 1] != ':') return false;
+      port_at = close + 2;
+    }
+  } else {
+    const auto colon = v.find(':');
+    if (colon != std::string_view::npos) port_at = colon + 1;
+    for (std::size_t i = 0; i < std::min(colon, v.size()); ++i) {
+      const unsigned char ch = static_cast<unsigned char>(v[i]);
+      if (ch <= ' ' || ch == '@' || ch == '/' || ch == '\\' || ch == '[' || ch == ']' || ch >= 0x7f) return false;
+    }
+  }
+  if (port_at != std::string_view::npos)
+    for (std::size_t i = port_at; i < v.size(); ++i)
+      if (v[i] < '0' || v[i] > '9') return false;
+  return true;
+}
+
 bool has_bare_lf(std::string_view text) {
   for (std::size_t at = text.find('\n'); at != std::string_view::npos; at = text.find('\n', at + 1))
     if (at == 0 || text[at - 1] != '\r') return true;
@@ -177,6 +202,8 @@ RequestHead parse_head(const std::string& in, std::size_t header_end, const std:
     return h;
   }
   const std::string_view target = request_line.substr(sp1 + 1, sp2 - sp1 - 1);
+  const bool http11 = request_line.substr(sp2 + 1) != "HTTP/1.0";
+  int hosts = 0;
   bool range_checked = false, range_kept = true;  // the policy is asked only when a Range comes
   h.rewritten.reserve(header_end + 64);
   h.rewritten.append(request_line);
@@ -198,7 +225,14 @@ RequestHead parse_head(const std::string& in, std::size_t header_end, const std:
     }
     const std::string_view name = line.substr(0, colon);
     const std::string_view value = trim(line.substr(colon + 1));
-    if (iequals(name, "Content-Length")) {
+    if (iequals(name, "Host")) {
+      // RFC 9112 3.2: one Host line, uri-host [":" port]; the policy checks which hosts.
+      if (++hosts > 1 || !valid_host(value)) {
+        h.bad = true;
+        h.bad_reason = hosts > 1 ? "more than one Host header" : "invalid Host header";
+        return h;
+      }
+    } else if (iequals(name, "Content-Length")) {
       std::size_t n = 0;
       auto [p, ec] = std::from_chars(value.data(), value.data() + value.size(), n);
       if (value.empty() || ec != std::errc() || p != value.data() + value.size() ||
@@ -235,6 +269,11 @@ RequestHead parse_head(const std::string& in, std::size_t header_end, const std:
     }
     h.rewritten.append(line);
     h.rewritten += "\r\n";
+  }
+  if (http11 && hosts == 0) {  // RFC 9112 3.2: a server MUST answer 400
+    h.bad = true;
+    h.bad_reason = "an HTTP/1.1 request needs a Host header";
+    return h;
   }
   h.rewritten += "\r\n";
   return h;

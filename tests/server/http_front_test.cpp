@@ -216,6 +216,28 @@ TEST_F(HttpFrontTest, ABareLineFeedIsRefusedAtOnce) {
   EXPECT_EQ(status_of(ok.read(5, "}")), 200) << "CRLF requests are served as before";
 }
 
+// RFC 9112 3.2: an HTTP/1.1 request without Host, with two Host lines or with an invalid one
+// gets 400 (they were served; a proxy in front might have read another Host than ours).
+TEST_F(HttpFrontTest, HostMustBeThereOnceAndWellFormed) {
+  start(config());
+  const std::string port = std::to_string(svc->port);
+  for (const std::string headers : {std::string(""), std::string("Host: 127.0.0.1\r\nHost: evil.example\r\n"), std::string("Host: localhost:abc\r\n"),
+                                    std::string("Host: a b\r\n"), std::string("Host: user@127.0.0.1\r\n"), std::string("Host: [::1\r\n")}) {
+    RawSocket s(svc->port);
+    s.send("GET /api/health HTTP/1.1\r\n" + headers + "\r\n");
+    const std::string got = s.read(5, "}}");
+    EXPECT_EQ(status_of(got), 400) << headers << ": " << got;
+  }
+  for (const std::string request : {"GET /api/health HTTP/1.1\r\nHost: 127.0.0.1:" + port + "\r\n\r\n",
+                                    std::string("GET /api/health HTTP/1.1\r\nHost: localhost\r\n\r\n"),
+                                    std::string("GET /api/health HTTP/1.1\r\nHost: [::1]:") + port + "\r\n\r\n",
+                                    std::string("GET /api/health HTTP/1.0\r\n\r\n")}) {
+    RawSocket s(svc->port);
+    s.send(request);
+    EXPECT_EQ(status_of(s.read(5, "}")), 200) << request;
+  }
+}
+
 TEST_F(HttpFrontTest, ExpectContinueWithinTheLimitIsAnswered) {
   start(config());
   RawSocket s(svc->port);
