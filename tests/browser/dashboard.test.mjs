@@ -532,7 +532,9 @@ await check('stability view: sweep through the UI, Fig. 10 and Fig. 9 plotted', 
   await page.waitForSelector('#stability-run');
   await page.fill('#roll-step', '5');
   await page.click('#stability-run');
-  await page.waitForSelector('#stability-jobs .progress');
+  // The run shows a progress bar per job; a sweep now takes ~30 ms, so the bar may be hidden
+  // again before a check for visibility sees it: its being there is what is checked.
+  await page.waitForSelector('#stability-jobs .progress', { state: 'attached' });
   await page.waitForFunction(() => {
     const plots = [...document.querySelectorAll('.fig10-plot, #fig9-plot')];
     return plots.length >= 3 && plots.every((p) => Number(p.dataset.points) > 0) && !document.querySelector('#stability-run').disabled;

@@ -221,8 +221,20 @@ async function runAll() {
   if (s.alive) s.runBtn.disabled = false;
 }
 
+// The jobs of a run finish within milliseconds of each other (a sweep takes ~30 ms), and each
+// result renders the plots anew. A render purges the plots the previous one drew; purging one
+// that plotly is still laying out (its automargin redraw) threw inside plotly ("reading
+// '_redrawFromAutoMarginCount'"). So renders run one after the other, each after the previous
+// one's drawings have finished.
 function renderPlots() {
   const s = state;
+  s.rendering = (s.rendering || Promise.resolve()).then(() => (state === s && s.alive !== false ? renderPlotsNow() : undefined)).catch(() => {});
+  return s.rendering;
+}
+
+function renderPlotsNow() {
+  const s = state;
+  const draws = [];
   for (const p of s.plots) purge(p);
   s.plots = [];
   clear(s.fig10);
@@ -259,7 +271,7 @@ function renderPlots() {
       shapes.push(paperItem({ type: 'line', xref: 'x', yref: 'paper', x0: 0, x1: 0, y0: 0, y1: 1, line: { color: '#9333ea', width: 1.2, dash: 'dash' } }));
       annotations.push(paperItem({ xref: 'x', yref: 'paper', x: 0, y: 1, yanchor: 'bottom', text: `paper: first two modes unstable at 0°${flag}`, showarrow: false, font: purple }));
     }
-    linePlot(card.plot, { traces, shapes, annotations, x: { label: 'Roll angle θ', unit: 'deg' }, y: { label: 'Eigenvalue λ', unit: 'rad²/s²' }, filename: `scole-fig10${letter}` });
+    draws.push(linePlot(card.plot, { traces, shapes, annotations, x: { label: 'Roll angle θ', unit: 'deg' }, y: { label: 'Eigenvalue λ', unit: 'rad²/s²' }, filename: `scole-fig10${letter}` }));
     s.plots.push(card.plot);
     const badge = verdict.status === 'none' ? el('span', { class: 'muted' }, '—')
       : el('span', { class: `badge ${verdict.status}`, title: verdict.note }, verdict.status === 'agrees' ? 'agrees' : 'differs');
@@ -284,7 +296,8 @@ function renderPlots() {
   // shade the laboratory's joint height (z_B2) when it was swept, else the first one
   const lab = entries.find(([z]) => Math.abs(z - s.paper.zB2) < 1e-9) || entries[0];
   s.fig9.card.querySelector('.card-head p').textContent = `Shaded: stable range for z_B = ${fmt(lab[0], 7)} ft${lab === entries[0] && Math.abs(lab[0] - s.paper.zB2) > 1e-9 ? '' : ' (the laboratory\'s)'}.`;
-  linePlot(s.fig9.plot, { traces, shapes: bands(lab[1].stable_ranges_deg), x: { label: 'Roll angle θ', unit: 'deg' }, y: { label: 'Bending frequency', unit: 'Hz' }, filename: 'scole-fig9' });
+  draws.push(linePlot(s.fig9.plot, { traces, shapes: bands(lab[1].stable_ranges_deg), x: { label: 'Roll angle θ', unit: 'deg' }, y: { label: 'Bending frequency', unit: 'Hz' }, filename: 'scole-fig9' }));
+  return Promise.all(draws);
 }
 
 async function pack() {
