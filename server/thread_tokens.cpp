@@ -38,23 +38,16 @@ int ThreadTokens::free_tokens() const {
   return ::ioctl(read_fd_, FIONREAD, &n) == 0 ? n : 0;
 }
 
-void ThreadTokens::put(int n) {
-  if (n <= 0) return;
-  const std::string bytes(static_cast<std::size_t>(n), '+');
-  [[maybe_unused]] const ssize_t w = ::write(write_fd_, bytes.data(), bytes.size());  // < 64 KiB: whole or nothing
-}
-
 void ThreadTokens::refill() {
   std::lock_guard lock(refill_mutex_);
   const int missing = tokens_ - free_tokens();
-  if (missing > 0) return put(missing);
-  std::string extra(static_cast<std::size_t>(-missing), '\0');
-  if (!extra.empty()) [[maybe_unused]] const ssize_t r = ::read(read_fd_, extra.data(), extra.size());
+  if (missing > 0) thread_budget::write_tokens(write_fd_, missing);
+  else thread_budget::read_tokens(read_fd_, -missing);  // beyond the pool's size: taken out
 }
 
 void ThreadTokens::give_back_lost(int n) {
   std::lock_guard lock(refill_mutex_);
-  put(std::min(n, tokens_ - free_tokens()));
+  thread_budget::write_tokens(write_fd_, std::min(n, tokens_ - free_tokens()));
 }
 
 }  // namespace scole::server

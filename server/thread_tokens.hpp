@@ -30,7 +30,6 @@ class ThreadTokens {
   void give_back_lost(int n);
 
  private:
-  void put(int n);  // under refill_mutex_
   int tokens_ = 0;
   int read_fd_ = -1, write_fd_ = -1;
   std::mutex refill_mutex_;

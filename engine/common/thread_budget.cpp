@@ -20,29 +20,34 @@ void use_pipe(int read_fd, int write_fd) {
 
 int pipe_in_use() { return pool_read.load(); }
 
-int take(int wanted) {
-  const int fd = pool_read.load();
-  if (wanted <= 0) return 0;
-  if (fd < 0) return wanted;
-  std::vector<char> tokens(static_cast<std::size_t>(wanted));
+int read_tokens(int read_fd, int n) {
+  if (read_fd < 0 || n <= 0) return 0;
+  std::vector<char> tokens(static_cast<std::size_t>(n));
   for (;;) {
-    const ssize_t n = ::read(fd, tokens.data(), tokens.size());
-    if (n >= 0) return static_cast<int>(n);
+    const ssize_t got = ::read(read_fd, tokens.data(), tokens.size());
+    if (got >= 0) return static_cast<int>(got);
     if (errno != EINTR) return 0;  // EAGAIN: none free
   }
 }
 
-void give_back(int tokens) {
-  const int fd = pool_write.load();
-  if (fd < 0 || tokens <= 0) return;
-  const std::vector<char> bytes(static_cast<std::size_t>(tokens), '+');
+void write_tokens(int write_fd, int n) {
+  if (write_fd < 0 || n <= 0) return;
+  const std::vector<char> bytes(static_cast<std::size_t>(n), '+');
   std::size_t off = 0;
   while (off < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + off, bytes.size() - off);
-    if (n > 0) off += static_cast<std::size_t>(n);
-    else if (n < 0 && errno == EINTR) continue;
+    const ssize_t w = ::write(write_fd, bytes.data() + off, bytes.size() - off);
+    if (w > 0) off += static_cast<std::size_t>(w);
+    else if (w < 0 && errno == EINTR) continue;
     else return;  // the pool is gone (a server that exited): nothing to give back to
   }
 }
+
+int take(int wanted) {
+  const int fd = pool_read.load();
+  if (wanted <= 0) return 0;
+  return fd < 0 ? wanted : read_tokens(fd, wanted);
+}
+
+void give_back(int tokens) { write_tokens(pool_write.load(), tokens); }
 
 }  // namespace scole::thread_budget

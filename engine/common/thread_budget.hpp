@@ -23,4 +23,9 @@ int pipe_in_use();
 int take(int wanted);
 void give_back(int tokens);
 
+// The pipe's token bytes themselves, for the pool's owner (server/thread_tokens.hpp): up to `n`
+// read without waiting (how many came), and `n` written back.
+int read_tokens(int read_fd, int n);
+void write_tokens(int write_fd, int n);
+
 }  // namespace scole::thread_budget
